@@ -1,0 +1,12 @@
+//! armlab: a terminal lab workbench for 2-link robot-arm control, comparing a PD-like Sugeno fuzzy
+//! controller with online-trained FNN compensation against computed torque.
+//!
+//! `sim` is the pure core; `preset` turns TOML text into a scenario; `report` and `export` turn a
+//! run into tables, JSON and CSV; `cli` is the headless front end.
+#![warn(missing_docs)]
+
+pub mod cli;
+pub mod export;
+pub mod preset;
+pub mod report;
+pub mod sim;

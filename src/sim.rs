@@ -1,0 +1,16 @@
+//! The pure simulation core: no terminal, no files, no clock. Parameters and state in, records out.
+
+pub mod controller;
+pub mod disturbance;
+pub mod fnn;
+pub mod fuzzy;
+pub mod integrator;
+pub mod lab;
+pub mod metrics;
+pub mod plant;
+pub mod scenario;
+pub mod trajectory;
+
+pub use controller::Controller;
+pub use lab::{ControllerKind, Lab, LabStep, RunStatus, StepRecord, Tunable};
+pub use scenario::Scenario;

@@ -1,0 +1,108 @@
+//! The proposed structure (paper Fig. 1, SPEC §4): a PD-like fuzzy controller per joint whose
+//! error input is modified by an online-trained FNN output added to the reference:
+//!
+//! ```text
+//! em = qd + τfn − q,   τ = τf = F(em, ėm),   L = k1 e + k2 ė
+//! ```
+//!
+//! The loop em → τf → … → τfn → em is algebraic within one sample, so em uses the FNN output of
+//! the previous sample (a one-step delay), and ėm = ė + (τfn[k−1] − τfn[k−2]) / dt.
+
+use nalgebra::Vector2;
+
+use super::Controller;
+use crate::sim::fnn::{Fnn, FnnParams, Teach};
+use crate::sim::fuzzy::FuzzyParams;
+use crate::sim::integrator::ArmState;
+use crate::sim::trajectory::Reference;
+
+/// Per-joint signals of the last sample, for display.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FuzzyFnnSignals {
+    /// Modified error em (rad).
+    pub em: [f64; 2],
+    /// Its derivative ėm (rad/s).
+    pub dem: [f64; 2],
+    /// Fuzzy output τf (N·m).
+    pub tau_f: [f64; 2],
+    /// FNN output τfn used in em (rad).
+    pub tau_fn: [f64; 2],
+    /// Learning signal L (N·m).
+    pub l: [f64; 2],
+}
+
+/// Fuzzy controller plus one FNN per joint.
+#[derive(Clone, Debug)]
+pub struct FuzzyFnn {
+    /// Fuzzy gains (tunable while running).
+    pub fuzzy: FuzzyParams,
+    /// FNN rates and floor (tunable while running).
+    pub fnn_params: FnnParams,
+    /// The two networks, joint 1 and joint 2.
+    pub fnn: [Fnn; 2],
+    dt: f64,
+    tfn_prev: [f64; 2],
+    tfn_prev2: [f64; 2],
+    signals: FuzzyFnnSignals,
+}
+
+impl FuzzyFnn {
+    /// A fresh controller with untrained networks.
+    pub fn new(fuzzy: &FuzzyParams, fnn: &FnnParams, dt: f64) -> Self {
+        FuzzyFnn {
+            fuzzy: *fuzzy,
+            fnn_params: *fnn,
+            fnn: [Fnn::new(fnn), Fnn::new(fnn)],
+            dt,
+            tfn_prev: [0.0; 2],
+            tfn_prev2: [0.0; 2],
+            signals: FuzzyFnnSignals::default(),
+        }
+    }
+
+    /// The last sample's signals.
+    pub fn signals(&self) -> &FuzzyFnnSignals {
+        &self.signals
+    }
+}
+
+impl Controller for FuzzyFnn {
+    #[inline]
+    fn torque(&mut self, _t: f64, s: &ArmState, r: &Reference) -> Vector2<f64> {
+        let (k1, k2) = (self.fuzzy.k1(), self.fuzzy.k2());
+        let mut tau = Vector2::zeros();
+        for i in 0..2 {
+            let e = r.q[i] - s.q[i];
+            let de = r.dq[i] - s.dq[i];
+            let tfn = self.tfn_prev[i];
+            let em = e + tfn;
+            let dem = de + (tfn - self.tfn_prev2[i]) / self.dt;
+            let tau_f = self.fuzzy.eval(em, dem);
+            let l = k1 * e + k2 * de;
+            let teach = Teach {
+                l,
+                k1,
+                k2,
+                dt: self.dt,
+            };
+            let next = self.fnn[i].step(em, dem, &teach, &self.fnn_params);
+            self.tfn_prev2[i] = tfn;
+            self.tfn_prev[i] = next;
+            self.signals.em[i] = em;
+            self.signals.dem[i] = dem;
+            self.signals.tau_f[i] = tau_f;
+            self.signals.tau_fn[i] = tfn;
+            self.signals.l[i] = l;
+            tau[i] = tau_f;
+        }
+        tau
+    }
+
+    fn tau_fn(&self) -> Option<[f64; 2]> {
+        Some(self.signals.tau_fn)
+    }
+
+    fn is_finite(&self) -> bool {
+        self.fnn.iter().all(Fnn::is_finite) && self.tfn_prev.iter().all(|v| v.is_finite())
+    }
+}

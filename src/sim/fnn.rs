@@ -1,0 +1,328 @@
+//! The fuzzy-neural compensator, one per joint (paper §3.2 and Fig. 4, SPEC §4).
+//!
+//! ```text
+//! layer 1   x1 = s_e·em,  x2 = s_de·ėm                      (per-input scaling, preset data)
+//! layer 2   μij = exp(−(xi − mij)² / σij²),   j = 1..p
+//! layer 3   y3k = μ1a · μ2b,                  k = (a, b), p² rules
+//! layer 4   τfn = Σk wk y3k                   (rad: it is added to the reference)
+//! ```
+//!
+//! Online learning minimises J = ½ L², L = k1 e + k2 ė, with ∂L/∂τfn = −(k1 + k2 d/dt):
+//!
+//! ```text
+//! wk  ← wk  + μw L (k1 y3k + k2 ẏ3k)
+//! mij ← mij + μm L (k1 ∂τfn/∂mij + k2 d/dt ∂τfn/∂mij),   ∂τfn/∂mij = Σ_{k∋ij} wk y3k 2(xi − mij)/σij²
+//! σij ← σij + μσ L (k1 ∂τfn/∂σij + k2 d/dt ∂τfn/∂σij),   ∂τfn/∂σij = Σ_{k∋ij} wk y3k 2(xi − mij)²/σij³
+//! ```
+//!
+//! Time derivatives are backward differences over one sample. The rates are given normalised,
+//! `μ = η / k1²`, so one η serves any fuzzy gain.
+
+use serde::{Deserialize, Serialize};
+
+/// The largest number of memberships per input.
+pub const MAX_P: usize = 15;
+const MAX_RULES: usize = MAX_P * MAX_P;
+
+/// The FNN's preset parameters (the paper gives none of them; SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FnnParams {
+    /// Memberships per input, 2..=15.
+    pub p: usize,
+    /// Scaling of the inputs: x1 = input_scale[0]·em, x2 = input_scale[1]·ėm.
+    pub input_scale: [f64; 2],
+    /// Initial centres lie evenly on [−centre_span, centre_span] per input (scaled units).
+    pub centre_span: [f64; 2],
+    /// Initial width σ per input (scaled units).
+    pub width: [f64; 2],
+    /// Initial rule weight (rad).
+    #[serde(default)]
+    pub weight0: f64,
+    /// Normalised learning rate of the weights, η_w = μ_w·k1².
+    pub eta_w: f64,
+    /// Normalised learning rate of the centres, η_m = μ_m·k1².
+    pub eta_m: f64,
+    /// Normalised learning rate of the widths, η_σ = μ_σ·k1².
+    pub eta_sigma: f64,
+    /// The widths never fall below this floor (scaled units).
+    pub sigma_min: f64,
+}
+
+/// Derivatives of τfn with respect to each parameter, at one sample.
+#[derive(Clone, Debug)]
+pub struct Gradients {
+    /// ∂τfn/∂wk = y3k.
+    pub w: [f64; MAX_RULES],
+    /// ∂τfn/∂mij.
+    pub m: [[f64; MAX_P]; 2],
+    /// ∂τfn/∂σij.
+    pub sigma: [[f64; MAX_P]; 2],
+}
+
+impl Default for Gradients {
+    fn default() -> Self {
+        Gradients {
+            w: [0.0; MAX_RULES],
+            m: [[0.0; MAX_P]; 2],
+            sigma: [[0.0; MAX_P]; 2],
+        }
+    }
+}
+
+/// The learning signal of one sample: L = k1 e + k2 ė, the fuzzy gains, and the sample time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Teach {
+    /// L (N·m).
+    pub l: f64,
+    /// k1 = Gu·Ge.
+    pub k1: f64,
+    /// k2 = Gu·Gde.
+    pub k2: f64,
+    /// Sample time (s).
+    pub dt: f64,
+}
+
+/// What one FNN learns: weights, centres and widths, plus the previous sample's gradients for the
+/// backward differences. Fixed-size arrays: nothing is allocated per step.
+#[derive(Clone, Debug)]
+pub struct Fnn {
+    /// Memberships per input.
+    pub p: usize,
+    /// Input scaling.
+    pub input_scale: [f64; 2],
+    /// Rule weights w[a·p + b].
+    pub w: [f64; MAX_RULES],
+    /// Centres m[i][j].
+    pub m: [[f64; MAX_P]; 2],
+    /// Widths σ[i][j].
+    pub sigma: [[f64; MAX_P]; 2],
+    grad: Gradients,
+    prev: Gradients,
+    has_prev: bool,
+}
+
+impl Fnn {
+    /// A fresh network from preset parameters. `p` is clamped into 1..=MAX_P (validation rejects
+    /// values outside 2..=15 before this point).
+    pub fn new(params: &FnnParams) -> Self {
+        let p = params.p.clamp(1, MAX_P);
+        let mut m = [[0.0; MAX_P]; 2];
+        let mut sigma = [[0.0; MAX_P]; 2];
+        for i in 0..2 {
+            for j in 0..p {
+                m[i][j] = if p == 1 {
+                    0.0
+                } else {
+                    params.centre_span[i] * (-1.0 + 2.0 * j as f64 / (p - 1) as f64)
+                };
+                sigma[i][j] = params.width[i];
+            }
+        }
+        let mut w = [0.0; MAX_RULES];
+        w[..p * p].fill(params.weight0);
+        Fnn {
+            p,
+            input_scale: params.input_scale,
+            w,
+            m,
+            sigma,
+            grad: Gradients::default(),
+            prev: Gradients::default(),
+            has_prev: false,
+        }
+    }
+
+    /// Membership degree of input `i`'s label `j` at scaled input `x`.
+    #[inline]
+    pub fn membership(&self, i: usize, j: usize, x: f64) -> f64 {
+        let d = (x - self.m[i][j]) / self.sigma[i][j];
+        (-d * d).exp()
+    }
+
+    /// Forward pass at (em, ėm): returns τfn and fills `grad` with ∂τfn/∂Φ for every parameter.
+    pub fn forward(&self, em: f64, emd: f64, grad: &mut Gradients) -> f64 {
+        let p = self.p;
+        let x = [self.input_scale[0] * em, self.input_scale[1] * emd];
+        let mut mu = [[0.0; MAX_P]; 2];
+        for i in 0..2 {
+            for j in 0..p {
+                mu[i][j] = self.membership(i, j, x[i]);
+            }
+        }
+        // s[i][j] = Σ_{k uses ij} wk y3k
+        let mut s = [[0.0; MAX_P]; 2];
+        let mut out = 0.0;
+        for a in 0..p {
+            for b in 0..p {
+                let k = a * p + b;
+                let y3 = mu[0][a] * mu[1][b];
+                grad.w[k] = y3;
+                let wy = self.w[k] * y3;
+                out += wy;
+                s[0][a] += wy;
+                s[1][b] += wy;
+            }
+        }
+        for i in 0..2 {
+            for j in 0..p {
+                let sg = self.sigma[i][j];
+                let d = x[i] - self.m[i][j];
+                grad.m[i][j] = s[i][j] * 2.0 * d / (sg * sg);
+                grad.sigma[i][j] = s[i][j] * 2.0 * d * d / (sg * sg * sg);
+            }
+        }
+        out
+    }
+
+    /// One sample of the compensator: evaluates τfn at (em, ėm), then adapts every parameter with
+    /// the learning signal `l` = L. Returns τfn as evaluated before the update.
+    pub fn step(&mut self, em: f64, emd: f64, teach: &Teach, params: &FnnParams) -> f64 {
+        let Teach { l, k1, k2, dt } = *teach;
+        let mut grad = std::mem::take(&mut self.grad);
+        let out = self.forward(em, emd, &mut grad);
+        if !self.has_prev {
+            self.prev.clone_from(&grad);
+            self.has_prev = true;
+        }
+        let k1sq = (k1 * k1).max(f64::MIN_POSITIVE);
+        let (mu_w, mu_m, mu_s) = (
+            params.eta_w / k1sq,
+            params.eta_m / k1sq,
+            params.eta_sigma / k1sq,
+        );
+        let p = self.p;
+        let c = k2 / dt;
+        for k in 0..p * p {
+            let g = grad.w[k];
+            self.w[k] += mu_w * l * (k1 * g + c * (g - self.prev.w[k]));
+        }
+        for i in 0..2 {
+            for j in 0..p {
+                let gm = grad.m[i][j];
+                let gs = grad.sigma[i][j];
+                self.m[i][j] += mu_m * l * (k1 * gm + c * (gm - self.prev.m[i][j]));
+                let s = self.sigma[i][j] + mu_s * l * (k1 * gs + c * (gs - self.prev.sigma[i][j]));
+                self.sigma[i][j] = s.max(params.sigma_min);
+            }
+        }
+        self.grad = std::mem::replace(&mut self.prev, grad);
+        out
+    }
+
+    /// True when every learned parameter is finite.
+    pub fn is_finite(&self) -> bool {
+        let p = self.p;
+        self.w[..p * p].iter().all(|v| v.is_finite())
+            && (0..2).all(|i| {
+                self.m[i][..p].iter().all(|v| v.is_finite())
+                    && self.sigma[i][..p].iter().all(|v| v.is_finite())
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> FnnParams {
+        FnnParams {
+            p: 3,
+            input_scale: [1.0, 0.01],
+            centre_span: [0.5, 0.5],
+            width: [0.7, 0.9],
+            weight0: 0.0,
+            eta_w: 0.1,
+            eta_m: 0.01,
+            eta_sigma: 0.01,
+            sigma_min: 0.05,
+        }
+    }
+
+    fn teach(l: f64) -> Teach {
+        Teach {
+            l,
+            k1: 100.0,
+            k2: 10.0,
+            dt: 1e-3,
+        }
+    }
+
+    fn net() -> Fnn {
+        let mut f = Fnn::new(&params());
+        // Non-trivial weights, centres and widths.
+        for k in 0..9 {
+            f.w[k] = 0.01 * (k as f64 - 3.7);
+        }
+        f.m[0][1] = 0.13;
+        f.sigma[1][2] = 0.55;
+        f
+    }
+
+    #[test]
+    fn analytic_gradients_match_finite_differences() {
+        let f = net();
+        let (em, emd) = (0.21, -13.0);
+        let mut g = Gradients::default();
+        f.forward(em, emd, &mut g);
+        let h = 1e-6;
+        let mut scratch = Gradients::default();
+        let eval = |f: &Fnn, s: &mut Gradients| f.forward(em, emd, s);
+        for k in 0..9 {
+            let (mut a, mut b) = (f.clone(), f.clone());
+            a.w[k] += h;
+            b.w[k] -= h;
+            let fd = (eval(&a, &mut scratch) - eval(&b, &mut scratch)) / (2.0 * h);
+            assert!(
+                (fd - g.w[k]).abs() < 1e-8,
+                "w[{k}]: fd {fd} analytic {}",
+                g.w[k]
+            );
+        }
+        for i in 0..2 {
+            for j in 0..3 {
+                let (mut a, mut b) = (f.clone(), f.clone());
+                a.m[i][j] += h;
+                b.m[i][j] -= h;
+                let fd = (eval(&a, &mut scratch) - eval(&b, &mut scratch)) / (2.0 * h);
+                assert!(
+                    (fd - g.m[i][j]).abs() < 1e-8,
+                    "m[{i}][{j}]: fd {fd} vs {}",
+                    g.m[i][j]
+                );
+                let (mut a, mut b) = (f.clone(), f.clone());
+                a.sigma[i][j] += h;
+                b.sigma[i][j] -= h;
+                let fd = (eval(&a, &mut scratch) - eval(&b, &mut scratch)) / (2.0 * h);
+                assert!(
+                    (fd - g.sigma[i][j]).abs() < 1e-8,
+                    "sigma[{i}][{j}]: fd {fd} vs {}",
+                    g.sigma[i][j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_positive_learning_signal_raises_the_output() {
+        // L > 0 means the arm lags the reference: the compensator must push the reference up.
+        let mut f = Fnn::new(&params());
+        let p = params();
+        let before = f.step(0.01, 0.0, &teach(1.0), &p);
+        let mut g = Gradients::default();
+        let after = f.forward(0.01, 0.0, &mut g);
+        assert!(after > before);
+    }
+
+    #[test]
+    fn widths_respect_the_floor() {
+        let mut p = params();
+        p.eta_sigma = 1e6;
+        let mut f = Fnn::new(&p);
+        f.w[4] = 1.0;
+        for _ in 0..10 {
+            f.step(0.3, 0.0, &teach(-50.0), &p);
+        }
+        assert!((0..3).all(|j| f.sigma[0][j] >= p.sigma_min));
+    }
+}

@@ -1,0 +1,250 @@
+//! The paper's measures (§4.1, SPEC §6) as streaming accumulators, per joint:
+//!
+//! - **mse**  = (1/T) Σk e_k² dt (rad²), **msat** = (1/T) Σk τ_k² dt of the applied torque (N²·m²);
+//! - **msse** = max |e| over the steady window, the last `steady_window_s` of the run (rad);
+//! - **ts**   = the first time after which |e| stays inside max(band_rel·|e(0)|, band_msse·msse)
+//!   for good: the last exit from the band, never the first entry (s).
+//!
+//! Live (before the end) the same formulas apply to the run so far: mse and msat divide by the
+//! elapsed time, msse is taken over the last window up to now, ts against that msse.
+//!
+//! The accumulator keeps a "suffix-maximum staircase" of |e|: the samples larger than every later
+//! one. It answers both the maximum over any suffix (msse) and the last sample above any level
+//! (ts) exactly; its capacity is reserved up front, so pushing never allocates.
+
+use serde::{Deserialize, Serialize};
+
+/// How the measures are taken (the paper leaves these open; SPEC §6 fixes them).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeasureParams {
+    /// Length of the steady-state window at the end of the run (s).
+    #[serde(default = "default_window")]
+    pub steady_window_s: f64,
+    /// Settling band relative to the initial error |e(0)|.
+    #[serde(default = "default_band_rel")]
+    pub band_rel: f64,
+    /// Settling band relative to msse.
+    #[serde(default = "default_band_msse")]
+    pub band_msse: f64,
+}
+
+fn default_window() -> f64 {
+    10.0
+}
+fn default_band_rel() -> f64 {
+    0.02
+}
+fn default_band_msse() -> f64 {
+    1.1
+}
+
+impl Default for MeasureParams {
+    fn default() -> Self {
+        MeasureParams {
+            steady_window_s: default_window(),
+            band_rel: default_band_rel(),
+            band_msse: default_band_msse(),
+        }
+    }
+}
+
+/// The measures of one joint. `None` is "n/a": undefined (no samples, or a diverged run).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct JointMeasures {
+    /// Maximum |e| over the steady window (rad).
+    pub msse: Option<f64>,
+    /// Mean-square tracking error (rad²).
+    pub mse: Option<f64>,
+    /// Mean-square applied torque (N²·m²).
+    pub msat: Option<f64>,
+    /// Settling time (s).
+    pub ts: Option<f64>,
+}
+
+/// Streaming accumulator for one joint.
+#[derive(Clone, Debug)]
+pub struct JointAccumulator {
+    dt: f64,
+    n: u64,
+    sum_e2: f64,
+    sum_tau2: f64,
+    e0: f64,
+    /// (sample index, |e|), strictly decreasing in |e| as the index grows.
+    stair: Vec<(u64, f64)>,
+}
+
+impl JointAccumulator {
+    /// An empty accumulator for samples `dt` apart; `capacity` samples are reserved.
+    pub fn new(dt: f64, capacity: usize) -> Self {
+        JointAccumulator {
+            dt,
+            n: 0,
+            sum_e2: 0.0,
+            sum_tau2: 0.0,
+            e0: 0.0,
+            stair: Vec::with_capacity(capacity.max(1)),
+        }
+    }
+
+    /// Adds sample k = (number pushed so far) with tracking error `e` and applied torque `tau`.
+    #[inline]
+    pub fn push(&mut self, e: f64, tau: f64) {
+        let a = e.abs();
+        if self.n == 0 {
+            self.e0 = a;
+        }
+        self.sum_e2 += e * e;
+        self.sum_tau2 += tau * tau;
+        while let Some(&(_, v)) = self.stair.last() {
+            if v <= a {
+                self.stair.pop();
+            } else {
+                break;
+            }
+        }
+        self.stair.push((self.n, a));
+        self.n += 1;
+    }
+
+    /// Number of samples pushed.
+    pub fn samples(&self) -> u64 {
+        self.n
+    }
+
+    /// Max |e| over samples with index ≥ `k0` (None when there are none).
+    fn suffix_max(&self, k0: u64) -> Option<f64> {
+        // The first staircase entry at or after k0 is the largest of the suffix.
+        let i = self.stair.partition_point(|&(k, _)| k < k0);
+        self.stair.get(i).map(|&(_, v)| v)
+    }
+
+    /// Index of the last sample with |e| > level (None when no sample exceeds it).
+    fn last_above(&self, level: f64) -> Option<u64> {
+        // Values decrease along the staircase: the last entry above the level is the latest sample
+        // above it (any later sample above it would be on the staircase too).
+        let i = self.stair.partition_point(|&(_, v)| v > level);
+        if i == 0 {
+            None
+        } else {
+            Some(self.stair[i - 1].0)
+        }
+    }
+
+    /// The measures over the samples so far.
+    pub fn measures(&self, params: &MeasureParams) -> JointMeasures {
+        if self.n == 0 {
+            return JointMeasures::default();
+        }
+        let elapsed = self.n as f64 * self.dt;
+        let window = (params.steady_window_s / self.dt).round() as u64;
+        let k0 = self.n.saturating_sub(window);
+        let msse = self.suffix_max(k0);
+        let ts = msse.map(|m| {
+            let band = (params.band_rel * self.e0).max(params.band_msse * m);
+            match self.last_above(band) {
+                None => 0.0,
+                Some(k) => (k + 1) as f64 * self.dt,
+            }
+        });
+        JointMeasures {
+            msse,
+            mse: Some(self.sum_e2 * self.dt / elapsed),
+            msat: Some(self.sum_tau2 * self.dt / elapsed),
+            ts,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(signal: impl Fn(f64) -> (f64, f64), dt: f64, t_end: f64) -> JointMeasures {
+        let n = (t_end / dt).round() as usize;
+        let mut acc = JointAccumulator::new(dt, n);
+        for k in 0..n {
+            let (e, tau) = signal(k as f64 * dt);
+            acc.push(e, tau);
+        }
+        acc.measures(&MeasureParams::default())
+    }
+
+    #[test]
+    fn constant_signals() {
+        let m = run(|_| (0.1, -3.0), 0.01, 30.0);
+        assert!((m.mse.unwrap() - 0.01).abs() < 1e-12);
+        assert!((m.msat.unwrap() - 9.0).abs() < 1e-12);
+        assert!((m.msse.unwrap() - 0.1).abs() < 1e-15);
+        // |e| never leaves the band 1.1·msse: settled from the start.
+        assert_eq!(m.ts, Some(0.0));
+    }
+
+    #[test]
+    fn sine_mean_square_is_half_amplitude_squared() {
+        let w = 2.0 * std::f64::consts::PI / 2.0; // 15 whole periods in 30 s
+        let m = run(|t| (0.2 * (w * t).sin(), 10.0 * (w * t).cos()), 0.001, 30.0);
+        assert!((m.mse.unwrap() - 0.02).abs() < 1e-9);
+        assert!((m.msat.unwrap() - 50.0).abs() < 1e-7);
+        assert!((m.msse.unwrap() - 0.2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn settling_is_the_last_exit_not_the_first_entry() {
+        // Decays into the band by t ≈ 1 s, bursts out at t ∈ [5, 5.5), then stays small.
+        let e = |t: f64| {
+            if t < 5.0 {
+                (-4.0 * t).exp()
+            } else if t < 5.5 {
+                0.5
+            } else {
+                1e-3 * (t * 7.0).sin()
+            }
+        };
+        let m = run(|t| (e(t), 0.0), 0.001, 30.0);
+        let msse = m.msse.unwrap();
+        assert!((msse - 1e-3).abs() < 1e-5);
+        // The band is max(0.02·1, 1.1e-3) = 0.02: the last sample above it is at t = 5.499.
+        let ts = m.ts.unwrap();
+        assert!((ts - 5.5).abs() < 1e-9, "ts = {ts}");
+    }
+
+    #[test]
+    fn msse_uses_only_the_last_window() {
+        let m = run(|t| (if t < 19.9 { 5.0 } else { 0.01 }, 0.0), 0.001, 30.0);
+        assert_eq!(m.msse, Some(0.01));
+        let m = run(|t| (if t < 20.01 { 5.0 } else { 0.01 }, 0.0), 0.001, 30.0);
+        assert_eq!(m.msse, Some(5.0));
+    }
+
+    #[test]
+    fn empty_is_not_a_number() {
+        let acc = JointAccumulator::new(0.001, 10);
+        let m = acc.measures(&MeasureParams::default());
+        assert_eq!(m, JointMeasures::default());
+    }
+
+    #[test]
+    fn staircase_matches_brute_force() {
+        // Pseudo-random signal, compare suffix maxima and last exits with a direct scan.
+        let mut x: u64 = 12345;
+        let mut vals = Vec::new();
+        let mut acc = JointAccumulator::new(1.0, 500);
+        for _ in 0..500 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = ((x >> 33) % 1000) as f64 / 1000.0;
+            vals.push(v);
+            acc.push(v, 0.0);
+        }
+        for k0 in [0u64, 1, 17, 250, 499] {
+            let brute = vals[k0 as usize..].iter().cloned().fold(0.0, f64::max);
+            assert_eq!(acc.suffix_max(k0), Some(brute));
+        }
+        for level in [0.0, 0.3, 0.9, 0.999, 1.0] {
+            let brute = vals.iter().rposition(|&v| v > level).map(|i| i as u64);
+            assert_eq!(acc.last_above(level), brute);
+        }
+    }
+}

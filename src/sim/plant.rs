@@ -1,0 +1,177 @@
+//! The 2-link planar arm of the paper (SPEC §1):
+//!
+//! ```text
+//! τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + D(q, q̇, t)
+//!
+//! M11 = (m1 + m2) r1² + m2 r2² + 2 m2 r1 r2 cos q2 + J1
+//! M12 = M21 = m2 r2² + m2 r1 r2 cos q2
+//! M22 = m2 r2² + J2
+//! C q̇ = [ −B12 (2 q̇1 q̇2 + q̇2²) ;  B12 q̇1² ],   B12 = m2 r1 r2 sin q2
+//! g1  = g0 [ (m1 + m2) r1 cos q1 + m2 r2 cos(q1 + q2) ],   g2 = g0 m2 r2 cos(q1 + q2)
+//! ```
+//!
+//! Point masses m1, m2 at the link ends, joint-side inertias J1, J2, angles from the horizontal
+//! with q2 relative to link 1, gravity along −y.
+
+use nalgebra::{Matrix2, Vector2};
+use serde::{Deserialize, Serialize};
+
+/// Physical parameters of the arm. Units: kg, m, kg·m², m/s², N·m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantParams {
+    /// Mass at the end of link 1 (kg).
+    pub m1: f64,
+    /// Mass at the end of link 2, payload included (kg).
+    pub m2: f64,
+    /// Length of link 1 (m).
+    pub r1: f64,
+    /// Length of link 2 (m).
+    pub r2: f64,
+    /// Joint-side inertia of joint 1 (kg·m²).
+    pub j1: f64,
+    /// Joint-side inertia of joint 2 (kg·m²).
+    pub j2: f64,
+    /// Gravitational acceleration g0 (m/s²); the paper's figures need 9.81 (SPEC §1).
+    #[serde(default = "default_g")]
+    pub g: f64,
+    /// Torque limit of each joint drive (N·m): every applied torque is clamped to ±tau_max.
+    #[serde(default = "default_tau_max")]
+    pub tau_max: f64,
+}
+
+fn default_g() -> f64 {
+    9.81
+}
+
+fn default_tau_max() -> f64 {
+    300.0
+}
+
+impl PlantParams {
+    /// The paper's nominal arm: m1 = 0.5 kg, m2 = 1.5 kg, r1 = 1 m, r2 = 0.8 m, J1 = J2 = 5 kg·m².
+    pub const NOMINAL: PlantParams = PlantParams {
+        m1: 0.5,
+        m2: 1.5,
+        r1: 1.0,
+        r2: 0.8,
+        j1: 5.0,
+        j2: 5.0,
+        g: 9.81,
+        tau_max: 300.0,
+    };
+
+    /// Inertia matrix M(q).
+    #[inline]
+    pub fn mass_matrix(&self, q: &Vector2<f64>) -> Matrix2<f64> {
+        let c2 = q[1].cos();
+        let a = self.m2 * self.r2 * self.r2;
+        let b = self.m2 * self.r1 * self.r2 * c2;
+        let m11 = (self.m1 + self.m2) * self.r1 * self.r1 + a + 2.0 * b + self.j1;
+        let m12 = a + b;
+        let m22 = a + self.j2;
+        Matrix2::new(m11, m12, m12, m22)
+    }
+
+    /// Coriolis and centrifugal torques C(q, q̇) q̇.
+    #[inline]
+    pub fn coriolis(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
+        let b12 = self.m2 * self.r1 * self.r2 * q[1].sin();
+        Vector2::new(
+            -b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]),
+            b12 * dq[0] * dq[0],
+        )
+    }
+
+    /// Gravity torques g(q).
+    #[inline]
+    pub fn gravity(&self, q: &Vector2<f64>) -> Vector2<f64> {
+        let c12 = (q[0] + q[1]).cos();
+        let g2 = self.g * self.m2 * self.r2 * c12;
+        Vector2::new(self.g * (self.m1 + self.m2) * self.r1 * q[0].cos() + g2, g2)
+    }
+
+    /// Kinetic energy ½ q̇ᵀ M q̇ (J).
+    pub fn kinetic_energy(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> f64 {
+        0.5 * dq.dot(&(self.mass_matrix(q) * dq))
+    }
+
+    /// Potential energy, zero with both links horizontal (J); its gradient is g(q).
+    pub fn potential_energy(&self, q: &Vector2<f64>) -> f64 {
+        self.g
+            * ((self.m1 + self.m2) * self.r1 * q[0].sin() + self.m2 * self.r2 * (q[0] + q[1]).sin())
+    }
+
+    /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D).
+    #[inline]
+    pub fn acceleration(
+        &self,
+        q: &Vector2<f64>,
+        dq: &Vector2<f64>,
+        tau: &Vector2<f64>,
+        load: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        let m = self.mass_matrix(q);
+        let rhs = tau - self.coriolis(q, dq) - self.gravity(q) - load;
+        solve2(&m, &rhs)
+    }
+}
+
+/// Solves the 2×2 system `m x = rhs` in closed form (M is symmetric positive definite here).
+#[inline]
+pub fn solve2(m: &Matrix2<f64>, rhs: &Vector2<f64>) -> Vector2<f64> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Vector2::new(
+        (m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) / det,
+        (m[(0, 0)] * rhs[1] - m[(1, 0)] * rhs[0]) / det,
+    )
+}
+
+/// The one place torques are limited: clamps each joint to ±`tau_max` and says which were clamped.
+#[inline]
+pub fn clamp_torque(tau: &Vector2<f64>, tau_max: f64) -> (Vector2<f64>, [bool; 2]) {
+    let mut out = *tau;
+    let mut clamped = [false; 2];
+    for i in 0..2 {
+        if out[i] > tau_max {
+            out[i] = tau_max;
+            clamped[i] = true;
+        } else if out[i] < -tau_max {
+            out[i] = -tau_max;
+            clamped[i] = true;
+        }
+    }
+    (out, clamped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nominal_mass_matrix_at_zero() {
+        let m = PlantParams::NOMINAL.mass_matrix(&Vector2::zeros());
+        // (0.5+1.5)·1 + 1.5·0.64 + 2·1.5·0.8 + 5 = 10.36
+        assert!((m[(0, 0)] - 10.36).abs() < 1e-12);
+        assert!((m[(0, 1)] - (0.96 + 1.2)).abs() < 1e-12);
+        assert!((m[(1, 1)] - 5.96).abs() < 1e-12);
+    }
+
+    #[test]
+    fn clamp_counts_only_what_it_clamps() {
+        let (t, c) = clamp_torque(&Vector2::new(350.0, -20.0), 300.0);
+        assert_eq!(t, Vector2::new(300.0, -20.0));
+        assert_eq!(c, [true, false]);
+        let (t, c) = clamp_torque(&Vector2::new(-301.0, 300.0), 300.0);
+        assert_eq!(t, Vector2::new(-300.0, 300.0));
+        assert_eq!(c, [true, false]);
+    }
+
+    #[test]
+    fn solve2_inverts() {
+        let m = Matrix2::new(4.0, 1.0, 1.0, 3.0);
+        let x = Vector2::new(0.3, -2.0);
+        let r = solve2(&m, &(m * x));
+        assert!((r - x).norm() < 1e-12);
+    }
+}

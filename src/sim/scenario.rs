@@ -1,0 +1,135 @@
+//! Everything one run needs, as plain data: what a preset resolves to.
+
+use serde::{Deserialize, Serialize};
+
+use super::controller::computed_torque::ComputedTorqueParams;
+use super::disturbance::Disturbance;
+use super::fnn::FnnParams;
+use super::fuzzy::FuzzyParams;
+use super::metrics::MeasureParams;
+use super::plant::PlantParams;
+use super::trajectory::Trajectory;
+
+/// Sampling and length of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimParams {
+    /// Sample time of controller and integrator (s).
+    pub dt_s: f64,
+    /// Length of the run (s).
+    pub duration_s: f64,
+}
+
+impl SimParams {
+    /// Number of samples N = round(T / dt).
+    pub fn steps(&self) -> u64 {
+        (self.duration_s / self.dt_s).round() as u64
+    }
+}
+
+/// Initial state of the arm.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// q(0) (rad).
+    pub q_rad: [f64; 2],
+    /// q̇(0) (rad/s).
+    #[serde(default)]
+    pub dq_rad_s: [f64; 2],
+}
+
+/// Bounds beyond which a run is declared diverged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DivergenceLimits {
+    /// Largest |q̇| accepted (rad/s).
+    #[serde(default = "default_max_dq")]
+    pub max_dq_rad_s: f64,
+    /// Largest |q| accepted (rad).
+    #[serde(default = "default_max_q")]
+    pub max_q_rad: f64,
+}
+
+fn default_max_dq() -> f64 {
+    1e3
+}
+fn default_max_q() -> f64 {
+    1e3
+}
+
+impl Default for DivergenceLimits {
+    fn default() -> Self {
+        DivergenceLimits {
+            max_dq_rad_s: default_max_dq(),
+            max_q_rad: default_max_q(),
+        }
+    }
+}
+
+/// The paper's measures for one controller in one table (SI units: rad, rad², N²·m², s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperRow {
+    /// msse per joint (rad).
+    pub msse: [f64; 2],
+    /// mse per joint (rad²).
+    pub mse: [f64; 2],
+    /// msat per joint (N²·m²).
+    pub msat: [f64; 2],
+    /// Settling time, one figure for both joints (s).
+    pub ts: f64,
+}
+
+/// Where a preset's reference numbers come from, and the numbers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperRef {
+    /// Bibliographic source of the figures.
+    pub source: String,
+    /// The paper's table number, when the case is tabled.
+    #[serde(default)]
+    pub table: Option<u32>,
+    /// The paper's computed-torque row.
+    #[serde(default)]
+    pub computed_torque: Option<PaperRow>,
+    /// The paper's fuzzy + FNN row.
+    #[serde(default)]
+    pub fuzzy_fnn: Option<PaperRow>,
+}
+
+/// A complete, resolved run description.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short human name.
+    pub name: String,
+    /// What the case is and how its parameters were chosen.
+    #[serde(default)]
+    pub description: String,
+    /// Sampling and duration.
+    pub sim: SimParams,
+    /// The true plant.
+    pub plant: PlantParams,
+    /// Initial state.
+    pub initial: InitialState,
+    /// Desired trajectory.
+    pub trajectory: Trajectory,
+    /// Plant-side load disturbance.
+    #[serde(default)]
+    pub disturbance: Disturbance,
+    /// The baseline controller.
+    pub computed_torque: ComputedTorqueParams,
+    /// The fuzzy controller of the proposed structure.
+    pub fuzzy: FuzzyParams,
+    /// The FNN compensators of the proposed structure.
+    pub fnn: FnnParams,
+    /// How the measures are taken.
+    #[serde(default)]
+    pub measures: MeasureParams,
+    /// Divergence bounds.
+    #[serde(default)]
+    pub limits: DivergenceLimits,
+    /// The paper's numbers for this case, where it reports them.
+    #[serde(default)]
+    pub paper: Option<PaperRef>,
+}

@@ -1,0 +1,38 @@
+//! Two replays of the same preset give bit-identical exports.
+
+use armlab::export::{CsvSink, ExportPlan};
+use armlab::preset;
+use armlab::report::Report;
+use armlab::sim::{ControllerKind, Lab};
+
+fn export(dir: &std::path::Path) -> Vec<Vec<u8>> {
+    let scn = preset::parse(preset::builtin("case2-b100").unwrap()).unwrap();
+    let mut lab = Lab::new(scn);
+    let mut sink = CsvSink::create(ExportPlan::new(dir, "case2-b100"), false).unwrap();
+    lab.run_to_end(|s| sink.push(s).unwrap());
+    let paths = sink.finish(&Report::new("case2-b100", &lab)).unwrap();
+    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
+}
+
+#[test]
+fn two_runs_give_identical_csv() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (x, y) = (export(a.path()), export(b.path()));
+    assert_eq!(x, y);
+    // One header row and N = 30 000 rows per controller.
+    for (bytes, kind) in x
+        .iter()
+        .zip([ControllerKind::ComputedTorque, ControllerKind::FuzzyFnn])
+    {
+        let text = std::str::from_utf8(bytes).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap();
+        assert!(
+            header.starts_with("t_s,q1_rad,q2_rad,qd1_rad,qd2_rad,e1_rad,e2_rad,tau1_nm,tau2_nm")
+        );
+        if kind == ControllerKind::FuzzyFnn {
+            assert!(header.contains("tau_fn1_rad,tau_fn2_rad"));
+        }
+        assert_eq!(lines.count(), 30_000);
+    }
+}
