@@ -97,8 +97,10 @@ pub struct Fnn {
     pub m: [[f64; MAX_P]; 2],
     /// Widths σ[i][j].
     pub sigma: [[f64; MAX_P]; 2],
-    grad: Gradients,
-    prev: Gradients,
+    /// Gradients of this sample and of the previous one; `cur` says which is which, so the
+    /// backward differences need no copying.
+    bufs: Box<[Gradients; 2]>,
+    cur: usize,
     has_prev: bool,
 }
 
@@ -127,8 +129,8 @@ impl Fnn {
             w,
             m,
             sigma,
-            grad: Gradients::default(),
-            prev: Gradients::default(),
+            bufs: Box::new([Gradients::default(), Gradients::default()]),
+            cur: 0,
             has_prev: false,
         }
     }
@@ -142,47 +144,39 @@ impl Fnn {
 
     /// Forward pass at (em, ėm): returns τfn and fills `grad` with ∂τfn/∂Φ for every parameter.
     pub fn forward(&self, em: f64, emd: f64, grad: &mut Gradients) -> f64 {
-        let p = self.p;
-        let x = [self.input_scale[0] * em, self.input_scale[1] * emd];
-        let mut mu = [[0.0; MAX_P]; 2];
-        for i in 0..2 {
-            for j in 0..p {
-                mu[i][j] = self.membership(i, j, x[i]);
-            }
-        }
-        // s[i][j] = Σ_{k uses ij} wk y3k
-        let mut s = [[0.0; MAX_P]; 2];
-        let mut out = 0.0;
-        for a in 0..p {
-            for b in 0..p {
-                let k = a * p + b;
-                let y3 = mu[0][a] * mu[1][b];
-                grad.w[k] = y3;
-                let wy = self.w[k] * y3;
-                out += wy;
-                s[0][a] += wy;
-                s[1][b] += wy;
-            }
-        }
-        for i in 0..2 {
-            for j in 0..p {
-                let sg = self.sigma[i][j];
-                let d = x[i] - self.m[i][j];
-                grad.m[i][j] = s[i][j] * 2.0 * d / (sg * sg);
-                grad.sigma[i][j] = s[i][j] * 2.0 * d * d / (sg * sg * sg);
-            }
-        }
-        out
+        forward(
+            self.p,
+            &self.input_scale,
+            &self.w,
+            &self.m,
+            &self.sigma,
+            em,
+            emd,
+            grad,
+        )
     }
 
     /// One sample of the compensator: evaluates τfn at (em, ėm), then adapts every parameter with
     /// the learning signal `l` = L. Returns τfn as evaluated before the update.
     pub fn step(&mut self, em: f64, emd: f64, teach: &Teach, params: &FnnParams) -> f64 {
         let Teach { l, k1, k2, dt } = *teach;
-        let mut grad = std::mem::take(&mut self.grad);
-        let out = self.forward(em, emd, &mut grad);
+        let p = self.p;
+        let [b0, b1] = &mut *self.bufs;
+        let (grad, prev) = if self.cur == 0 { (b0, b1) } else { (b1, b0) };
+        let out = forward(
+            p,
+            &self.input_scale,
+            &self.w,
+            &self.m,
+            &self.sigma,
+            em,
+            emd,
+            grad,
+        );
         if !self.has_prev {
-            self.prev.clone_from(&grad);
+            prev.w[..p * p].copy_from_slice(&grad.w[..p * p]);
+            prev.m = grad.m;
+            prev.sigma = grad.sigma;
             self.has_prev = true;
         }
         let k1sq = (k1 * k1).max(f64::MIN_POSITIVE);
@@ -191,22 +185,21 @@ impl Fnn {
             params.eta_m / k1sq,
             params.eta_sigma / k1sq,
         );
-        let p = self.p;
         let c = k2 / dt;
         for k in 0..p * p {
             let g = grad.w[k];
-            self.w[k] += mu_w * l * (k1 * g + c * (g - self.prev.w[k]));
+            self.w[k] += mu_w * l * (k1 * g + c * (g - prev.w[k]));
         }
         for i in 0..2 {
             for j in 0..p {
                 let gm = grad.m[i][j];
                 let gs = grad.sigma[i][j];
-                self.m[i][j] += mu_m * l * (k1 * gm + c * (gm - self.prev.m[i][j]));
-                let s = self.sigma[i][j] + mu_s * l * (k1 * gs + c * (gs - self.prev.sigma[i][j]));
+                self.m[i][j] += mu_m * l * (k1 * gm + c * (gm - prev.m[i][j]));
+                let s = self.sigma[i][j] + mu_s * l * (k1 * gs + c * (gs - prev.sigma[i][j]));
                 self.sigma[i][j] = s.max(params.sigma_min);
             }
         }
-        self.grad = std::mem::replace(&mut self.prev, grad);
+        self.cur ^= 1;
         out
     }
 
@@ -219,6 +212,53 @@ impl Fnn {
                     && self.sigma[i][..p].iter().all(|v| v.is_finite())
             })
     }
+}
+
+/// The forward pass over explicit parameters (so [`Fnn::step`] can write into its own buffers).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn forward(
+    p: usize,
+    input_scale: &[f64; 2],
+    w: &[f64; MAX_RULES],
+    m: &[[f64; MAX_P]; 2],
+    sigma: &[[f64; MAX_P]; 2],
+    em: f64,
+    emd: f64,
+    grad: &mut Gradients,
+) -> f64 {
+    let x = [input_scale[0] * em, input_scale[1] * emd];
+    let mut mu = [[0.0; MAX_P]; 2];
+    for i in 0..2 {
+        for j in 0..p {
+            let d = (x[i] - m[i][j]) / sigma[i][j];
+            mu[i][j] = (-d * d).exp();
+        }
+    }
+    // s[i][j] = Σ_{k uses ij} wk y3k
+    let mut s = [[0.0; MAX_P]; 2];
+    let mut out = 0.0;
+    for a in 0..p {
+        for b in 0..p {
+            let k = a * p + b;
+            let y3 = mu[0][a] * mu[1][b];
+            grad.w[k] = y3;
+            let wy = w[k] * y3;
+            out += wy;
+            s[0][a] += wy;
+            s[1][b] += wy;
+        }
+    }
+    for i in 0..2 {
+        for j in 0..p {
+            let sg = sigma[i][j];
+            let d = x[i] - m[i][j];
+            let t = s[i][j] * 2.0 * d / (sg * sg);
+            grad.m[i][j] = t;
+            grad.sigma[i][j] = t * d / sg;
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use super::integrator::{ArmState, rk4_step};
 use super::metrics::{JointAccumulator, JointMeasures};
 use super::plant::clamp_torque;
 use super::scenario::Scenario;
+use super::trajectory::Reference;
 
 /// Which controller.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -194,14 +195,13 @@ impl<C: Controller> Run<C> {
         ]
     }
 
-    fn step(&mut self, k: u64, scn: &Scenario) -> Option<StepRecord> {
+    fn step(&mut self, k: u64, r: &Reference, scn: &Scenario) -> Option<StepRecord> {
         if self.diverged() {
             return None;
         }
         let dt = scn.sim.dt_s;
         let t = k as f64 * dt;
-        let r = scn.trajectory.at(t);
-        let requested = self.controller.torque(t, &self.state, &r);
+        let requested = self.controller.torque(t, &self.state, r);
         if let Some(i) = (0..2).find(|&i| !requested[i].is_finite()) {
             self.diverge(t, DivergenceCause::NonFiniteTorque { joint: i + 1 });
             return None;
@@ -348,9 +348,13 @@ impl Lab {
             return None;
         }
         let k = self.k;
+        let r = self
+            .scenario
+            .trajectory
+            .at(k as f64 * self.scenario.sim.dt_s);
         let out = LabStep {
-            computed_torque: self.ct.step(k, &self.scenario),
-            fuzzy_fnn: self.ff.step(k, &self.scenario),
+            computed_torque: self.ct.step(k, &r, &self.scenario),
+            fuzzy_fnn: self.ff.step(k, &r, &self.scenario),
         };
         self.k += 1;
         Some(out)

@@ -103,6 +103,8 @@ impl PlantParams {
     }
 
     /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D).
+    /// The same formulas as [`Self::mass_matrix`], [`Self::coriolis`] and [`Self::gravity`], with
+    /// the trigonometry shared (the integrator calls this four times a step).
     #[inline]
     pub fn acceleration(
         &self,
@@ -111,9 +113,22 @@ impl PlantParams {
         tau: &Vector2<f64>,
         load: &Vector2<f64>,
     ) -> Vector2<f64> {
-        let m = self.mass_matrix(q);
-        let rhs = tau - self.coriolis(q, dq) - self.gravity(q) - load;
-        solve2(&m, &rhs)
+        let (s2, c2) = q[1].sin_cos();
+        let c1 = q[0].cos();
+        let c12 = (q[0] + q[1]).cos();
+        let a = self.m2 * self.r2 * self.r2;
+        let m2r1r2 = self.m2 * self.r1 * self.r2;
+        let b = m2r1r2 * c2;
+        let m11 = (self.m1 + self.m2) * self.r1 * self.r1 + a + 2.0 * b + self.j1;
+        let m12 = a + b;
+        let m22 = a + self.j2;
+        let b12 = m2r1r2 * s2;
+        let g2 = self.g * self.m2 * self.r2 * c12;
+        let g1 = self.g * (self.m1 + self.m2) * self.r1 * c1 + g2;
+        let r0 = tau[0] + b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]) - g1 - load[0];
+        let r1 = tau[1] - b12 * dq[0] * dq[0] - g2 - load[1];
+        let det = m11 * m22 - m12 * m12;
+        Vector2::new((m22 * r0 - m12 * r1) / det, (m11 * r1 - m12 * r0) / det)
     }
 }
 
@@ -165,6 +180,20 @@ mod tests {
         let (t, c) = clamp_torque(&Vector2::new(-301.0, 300.0), 300.0);
         assert_eq!(t, Vector2::new(-300.0, 300.0));
         assert_eq!(c, [true, false]);
+    }
+
+    #[test]
+    fn acceleration_agrees_with_the_matrix_form() {
+        let p = PlantParams {
+            m1: 0.4,
+            m2: 3.0,
+            ..PlantParams::NOMINAL
+        };
+        let (q, dq) = (Vector2::new(0.7, -1.3), Vector2::new(2.0, -0.5));
+        let (tau, load) = (Vector2::new(30.0, -12.0), Vector2::new(1.5, 4.0));
+        let rhs = tau - p.coriolis(&q, &dq) - p.gravity(&q) - load;
+        let expect = solve2(&p.mass_matrix(&q), &rhs);
+        assert!((p.acceleration(&q, &dq, &tau, &load) - expect).norm() < 1e-12);
     }
 
     #[test]

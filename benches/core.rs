@@ -1,0 +1,87 @@
+//! Benchmarks of the simulation core: one plant RK4 step, one fuzzy evaluation, one FNN forward
+//! pass with its update, one full 30 s preset run with both controllers.
+//! `cargo bench --bench core`
+
+use std::hint::black_box;
+
+use armlab::preset;
+use armlab::sim::Lab;
+use armlab::sim::disturbance::Disturbance;
+use armlab::sim::fnn::{Fnn, Teach};
+use armlab::sim::integrator::{ArmState, rk4_step};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
+
+fn scenario(stem: &str) -> armlab::sim::Scenario {
+    preset::parse(preset::builtin(stem).unwrap()).unwrap()
+}
+
+fn benches(c: &mut Criterion) {
+    let scn = scenario("case2-b100");
+    let s0 = ArmState {
+        q: Vector2::new(0.2, 0.2),
+        dq: Vector2::new(0.1, -0.3),
+    };
+    let tau = Vector2::new(50.0, 20.0);
+    c.bench_function("plant_rk4_step", |b| {
+        b.iter(|| {
+            rk4_step(
+                black_box(&scn.plant),
+                black_box(&scn.disturbance),
+                black_box(1.0),
+                black_box(1e-3),
+                black_box(&s0),
+                black_box(&tau),
+            )
+        })
+    });
+    let no_dist = Disturbance::default();
+    c.bench_function("plant_rk4_step_no_disturbance", |b| {
+        b.iter(|| {
+            rk4_step(
+                black_box(&scn.plant),
+                &no_dist,
+                black_box(1.0),
+                1e-3,
+                black_box(&s0),
+                black_box(&tau),
+            )
+        })
+    });
+    let fz = scn.fuzzy;
+    c.bench_function("fuzzy_eval", |b| {
+        b.iter(|| fz.eval(black_box(0.013), black_box(-0.21)))
+    });
+    let mut fnn = Fnn::new(&scn.fnn);
+    let teach = Teach {
+        l: 0.5,
+        k1: fz.k1(),
+        k2: fz.k2(),
+        dt: 1e-3,
+    };
+    c.bench_function("fnn_forward_and_update_p3", |b| {
+        b.iter(|| fnn.step(black_box(1e-3), black_box(-0.02), &teach, &scn.fnn))
+    });
+    let mut p7 = scn.fnn;
+    p7.p = 7;
+    let mut fnn7 = Fnn::new(&p7);
+    c.bench_function("fnn_forward_and_update_p7", |b| {
+        b.iter(|| fnn7.step(black_box(1e-3), black_box(-0.02), &teach, &p7))
+    });
+    let mut g = c.benchmark_group("full_run");
+    g.sample_size(20);
+    for stem in ["case1-m2-3", "case2-b100"] {
+        let scn = scenario(stem);
+        g.bench_function(format!("{stem}_30s_both_controllers"), |b| {
+            b.iter(|| {
+                let mut lab = Lab::new(scn.clone());
+                lab.run_to_end(|_| {});
+                black_box(lab.steps_taken())
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(core, benches);
+criterion_main!(core);

@@ -1,0 +1,60 @@
+#![allow(unsafe_code)] // a counting global allocator needs an unsafe impl
+//! No heap allocation per simulation step: a counting global allocator (per thread) watches
+//! the Lab stepping every tabled preset after construction.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use armlab::preset;
+use armlab::sim::Lab;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCS.with(Cell::get)
+}
+
+#[test]
+fn stepping_allocates_nothing() {
+    for stem in preset::TABLED {
+        let scn = preset::parse(preset::builtin(stem).unwrap()).unwrap();
+        let mut lab = Lab::new(scn);
+        let before = allocations();
+        let mut steps = 0u64;
+        let mut sum = 0.0;
+        lab.run_to_end(|s| {
+            steps += 1;
+            sum += s.fuzzy_fnn.map_or(0.0, |r| r.e[0]);
+        });
+        let after = allocations();
+        assert_eq!(steps, 30_000, "{stem}");
+        assert!(sum.is_finite());
+        assert_eq!(
+            after - before,
+            0,
+            "{stem}: {} allocations in {steps} steps",
+            after - before
+        );
+    }
+}
