@@ -139,7 +139,7 @@ pub fn preset_message(file: &str, e: &PresetError) -> String {
         PresetError::Syntax { .. } => format!("{file}: {e}"),
         PresetError::Invalid(list) => list
             .iter()
-            .map(|i| format!("{file}: {}: {}", i.key, i.message))
+            .map(|i| format!("{file}: {i}"))
             .collect::<Vec<_>>()
             .join("\nerror: "),
     }
