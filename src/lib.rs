@@ -2,11 +2,15 @@
 //! controller with online-trained FNN compensation against computed torque.
 //!
 //! `sim` is the pure core; `preset` turns TOML text into a scenario; `report` and `export` turn a
-//! run into tables, JSON and CSV; `cli` is the headless front end.
+//! run into tables, JSON and CSV; `cli` is the headless front end. The workbench is `app` (state
+//! and its one update function), `ui` (pure rendering into a buffer) and `tui` (the terminal).
 #![warn(missing_docs)]
 
+pub mod app;
 pub mod cli;
 pub mod export;
 pub mod preset;
 pub mod report;
 pub mod sim;
+pub mod tui;
+pub mod ui;

@@ -13,6 +13,7 @@ fn main() -> ExitCode {
             force,
         }) => cli::run(&preset, json, export.as_deref(), force),
         Some(Command::Paper { json }) => cli::paper(json),
-        Some(Command::Tui { .. }) | None => cli::paper(false),
+        Some(Command::Tui { preset, args }) => armlab::tui::main(preset.as_deref(), &args),
+        None => armlab::tui::main(None, &cli.tui),
     }
 }

@@ -1,0 +1,197 @@
+//! Pure rendering: an `&App` (through a per-frame [`View`]) into a [`Buffer`]. Nothing here
+//! mutates the simulation or touches the terminal; [`Cache`] holds only reusable drawing buffers.
+//!
+//! The full layout (≥ 120×40):
+//!
+//! ```text
+//! ┌ header: armlab · preset · t / T · speed · state · steps · tuned mark ──────────────────┐
+//! │ [divergence banner, when a controller diverged]                                        │
+//! │ ┌ joint 1 error ──────────────┐ ┌ rule surface τf(em, ėm) ┐                             │
+//! │ ├ joint 2 error ──────────────┤ │  heatmap + points       │                             │
+//! │ ├ torque (selected joint) ────┤ ├ FNN memberships ────────┤                             │
+//! │ └─────────────────────────────┘ └─────────────────────────┘                             │
+//! │ ┌ metrics (live | paper) ─────────────────┐ ┌ tuning ──────┐                            │
+//! │ status line                                                                            │
+//! │ footer: main keys                                                                      │
+//! ```
+//!
+//! The compact layout (≥ 60×20): header, [banner], one tab per panel, a three-line summary of
+//! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
+
+pub mod heatmap;
+pub mod overlay;
+pub mod plots;
+pub mod text;
+pub mod theme;
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Tabs, Widget};
+
+use crate::app::history::FF;
+use crate::app::{App, Overlay, Panel};
+use crate::sim::ControllerKind;
+use crate::sim::metrics::JointMeasures;
+pub use theme::{ColorMode, Theme};
+
+/// The smallest usable terminal.
+pub const MIN_SIZE: (u16, u16) = (60, 20);
+/// From this size on, every panel is shown at once.
+pub const FULL_SIZE: (u16, u16) = (120, 40);
+
+/// What one frame shows, computed once per frame from the app.
+pub struct View<'a> {
+    /// The app.
+    pub app: &'a App,
+    /// The theme.
+    pub theme: &'a Theme,
+    /// Measures so far, `[controller slot][joint]`.
+    pub measures: [[JointMeasures; 2]; 2],
+    /// Clamped steps, `[controller slot][joint]`.
+    pub clamped: [[u64; 2]; 2],
+}
+
+impl<'a> View<'a> {
+    /// The view of `app` now.
+    pub fn new(app: &'a App, theme: &'a Theme) -> Self {
+        let kinds = [ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque];
+        View {
+            app,
+            theme,
+            measures: kinds.map(|k| app.lab.measures(k)),
+            clamped: kinds.map(|k| app.lab.clamped_steps(k)),
+        }
+    }
+
+    /// The controller kind of slot `c`.
+    pub fn kind(c: usize) -> ControllerKind {
+        if c == FF {
+            ControllerKind::FuzzyFnn
+        } else {
+            ControllerKind::ComputedTorque
+        }
+    }
+}
+
+/// Drawing buffers reused from frame to frame (plot points, the sampled surface).
+#[derive(Default)]
+pub struct Cache {
+    /// Plot point buffers.
+    pub plots: plots::PlotCache,
+    /// The sampled rule surface.
+    pub surface: heatmap::SurfaceCache,
+}
+
+/// Renders one whole frame of `app` into `buf`.
+pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
+    if area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1 {
+        overlay::too_small(area, buf);
+        return;
+    }
+    let view = View::new(app, theme);
+    let banner = u16::from(app.any_diverged());
+    let [header, banner_area, body, status, footer] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Length(banner),
+        Constraint::Min(0),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    text::header(&view, header, buf);
+    if banner > 0 {
+        text::banner(&view, banner_area, buf);
+    }
+    if area.width >= FULL_SIZE.0 && area.height >= FULL_SIZE.1 {
+        full(&view, cache, body, buf);
+    } else {
+        compact(&view, cache, body, buf);
+    }
+    text::status(&view, status, buf);
+    text::footer(&view, footer, buf);
+    match &app.overlay {
+        Overlay::None => {}
+        Overlay::Help => overlay::help(&view, area, buf),
+        Overlay::Picker { entries, cursor } => overlay::picker(&view, entries, *cursor, area, buf),
+    }
+}
+
+fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
+    let [top, bottom] = Layout::vertical([Constraint::Min(0), Constraint::Length(9)]).areas(body);
+    let [left, right] =
+        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
+    errors_column(view, cache, left, buf);
+    let [surf, fnn] =
+        Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(right);
+    panel(view, Panel::Surface, cache, surf, buf);
+    panel(view, Panel::Fnn, cache, fnn, buf);
+    let [metrics, tuning] =
+        Layout::horizontal([Constraint::Min(0), Constraint::Length(40)]).areas(bottom);
+    panel(view, Panel::Metrics, cache, metrics, buf);
+    panel(view, Panel::Tuning, cache, tuning, buf);
+}
+
+fn errors_column(view: &View, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
+    let [j1, j2, tau] = Layout::vertical([
+        Constraint::Ratio(1, 3),
+        Constraint::Ratio(1, 3),
+        Constraint::Ratio(1, 3),
+    ])
+    .areas(area);
+    let focused = view.app.focus == Panel::Errors;
+    plots::error_chart(view, &mut cache.plots, 0, focused, j1, buf);
+    plots::error_chart(view, &mut cache.plots, 1, focused, j2, buf);
+    plots::torque_chart(view, &mut cache.plots, focused, tau, buf);
+}
+
+fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
+    let focused = view.app.focus == which;
+    match which {
+        Panel::Errors => errors_column(view, cache, area, buf),
+        Panel::Surface => heatmap::surface_panel(view, &mut cache.surface, focused, area, buf),
+        Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
+        Panel::Metrics => text::metrics(view, focused, area, buf),
+        Panel::Tuning => text::tuning(view, focused, area, buf),
+    }
+}
+
+fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
+    let [tabs, summary, rest] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Length(3),
+        Constraint::Min(0),
+    ])
+    .areas(body);
+    let t = view.theme;
+    let titles = Panel::ALL.iter().map(|p| p.title());
+    let sel = Panel::ALL
+        .iter()
+        .position(|&p| p == view.app.focus)
+        .unwrap_or(0);
+    Tabs::new(titles)
+        .select(sel)
+        .highlight_style(t.selected().patch(t.strong()))
+        .divider("│")
+        .render(tabs, buf);
+    text::summary(view, summary, buf);
+    panel(view, view.app.focus, cache, rest, buf);
+}
+
+/// A bordered block; the focused one is marked by style and a `▶` before its title.
+pub fn block<'a>(view: &View, title: Line<'a>, focused: bool) -> Block<'a> {
+    let t = view.theme;
+    let (style, mark) = if focused {
+        (t.focused(), "▶ ")
+    } else {
+        (t.border(), "")
+    };
+    let mut spans = vec![Span::styled(mark, style)];
+    spans.extend(title.spans);
+    Block::default()
+        .borders(Borders::ALL)
+        .border_style(style)
+        .title(Line::from(spans))
+        .title_style(Style::new())
+}

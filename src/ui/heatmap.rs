@@ -1,0 +1,189 @@
+//! The fuzzy rule surface τf(em, ėm) as a heatmap: em along x (left = −1/Ge), ėm along y
+//! (bottom = −1/Gde), a legend with the numeric scale, and each joint's operating point with a
+//! short trail. The sampled surface is cached until the fuzzy gains or the panel size change.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use super::plots::sci;
+use super::{View, block};
+use crate::sim::fuzzy::{FuzzyParams, Surface};
+
+/// The last sampled surface and what it was sampled for.
+#[derive(Default)]
+pub struct SurfaceCache {
+    key: Option<(FuzzyParams, usize, usize)>,
+    surface: Option<Surface>,
+}
+
+impl SurfaceCache {
+    /// The surface of `f` on an `nx × ny` grid, sampled again only when something changed.
+    pub fn get(&mut self, f: &FuzzyParams, nx: usize, ny: usize) -> &Surface {
+        let key = (*f, nx, ny);
+        if self.key != Some(key) || self.surface.is_none() {
+            self.surface = Some(f.surface(nx, ny));
+            self.key = Some(key);
+        }
+        self.surface.as_ref().expect("just sampled")
+    }
+}
+
+/// Samples of the trail: every this many history samples…
+const TRAIL_STRIDE: usize = 4;
+/// …this many of them.
+const TRAIL_LEN: usize = 12;
+/// Width of the y-axis labels.
+const Y_LABEL_W: u16 = 7;
+
+/// The grid cell of (em, ėm) in a `nx × ny` plot (column from the left, row from the top).
+pub fn cell_of(s: &Surface, em: f64, dem: f64, nx: usize, ny: usize) -> Option<(usize, usize)> {
+    if !(em.is_finite() && dem.is_finite()) || nx == 0 || ny == 0 {
+        return None;
+    }
+    let u = ((em / s.em_max).clamp(-1.0, 1.0) + 1.0) / 2.0;
+    let v = ((dem / s.emd_max).clamp(-1.0, 1.0) + 1.0) / 2.0;
+    let c = (u * (nx - 1) as f64).round() as usize;
+    let r = (v * (ny - 1) as f64).round() as usize;
+    Some((c.min(nx - 1), ny - 1 - r.min(ny - 1)))
+}
+
+/// The surface panel.
+pub fn surface_panel(
+    view: &View,
+    cache: &mut SurfaceCache,
+    focused: bool,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let t = view.theme;
+    let app = view.app;
+    let fuzzy = app.lab.scenario().fuzzy;
+    let title = Line::from(vec![Span::styled(
+        "Rule surface τf(em, ėm) · x = em, y = ėm",
+        t.strong(),
+    )]);
+    let b = block(view, title, focused);
+    let inner = b.inner(area);
+    b.render(area, buf);
+    // Rows: legend, plot…, x axis labels, operating points (one line per joint when room).
+    let point_rows: u16 = if inner.height >= 10 { 2 } else { 1 };
+    if inner.height < 4 + point_rows || inner.width < Y_LABEL_W + 10 {
+        return;
+    }
+    let plot = Rect {
+        x: inner.x + Y_LABEL_W,
+        y: inner.y + 1,
+        width: inner.width - Y_LABEL_W,
+        height: inner.height - 2 - point_rows,
+    };
+    let (nx, ny) = (plot.width as usize, plot.height as usize);
+    let s = cache.get(&fuzzy, nx, ny);
+    let gu = s.gu.abs().max(f64::MIN_POSITIVE);
+
+    // Legend: the scale, low to high, with its numbers.
+    let mut x = inner.x;
+    let y = inner.y;
+    buf.set_string(x, y, "ėm ↑  ", t.strong());
+    x += 6;
+    let low = format!("{:+.0} ", -s.gu);
+    buf.set_string(x, y, &low, Style::new());
+    x += low.chars().count() as u16;
+    let steps = 16u16.min(inner.right().saturating_sub(x + 14));
+    for k in 0..steps {
+        let v = -1.0 + 2.0 * (f64::from(k) + 0.5) / f64::from(steps);
+        let (ch, st) = t.heat(v);
+        buf[(x + k, y)].set_char(ch).set_style(st);
+    }
+    x += steps;
+    buf.set_string(x, y, format!(" {:+.0} N·m", s.gu), Style::new());
+
+    // The cells.
+    for r in 0..ny {
+        for c in 0..nx {
+            let v = s.at(c, ny - 1 - r) / gu;
+            let (ch, st) = t.heat(v);
+            buf[(plot.x + c as u16, plot.y + r as u16)]
+                .set_char(ch)
+                .set_style(st);
+        }
+    }
+
+    // y labels: top, middle, bottom.
+    let label = |v: f64| format!("{v:>+6.2}");
+    buf.set_string(inner.x, plot.y, label(s.emd_max), t.faint());
+    buf.set_string(
+        inner.x,
+        plot.y + plot.height - 1,
+        label(-s.emd_max),
+        t.faint(),
+    );
+    if plot.height >= 5 {
+        buf.set_string(inner.x, plot.y + plot.height / 2, " rad/s", t.faint());
+    }
+    // x labels.
+    let xl = plot.y + plot.height;
+    let left = format!("{:+.3}", -s.em_max);
+    let right = format!("{:+.3}", s.em_max);
+    buf.set_string(plot.x, xl, &left, t.faint());
+    let mid = "em (rad) →";
+    let mid_x = plot.x + (plot.width.saturating_sub(mid.chars().count() as u16)) / 2;
+    buf.set_string(mid_x, xl, mid, t.strong());
+    buf.set_string(
+        plot.right().saturating_sub(right.len() as u16),
+        xl,
+        &right,
+        t.faint(),
+    );
+
+    // Trails, then the points (the selected joint last, on top).
+    let hist = &app.history;
+    let order = if app.joint == 0 { [1, 0] } else { [0, 1] };
+    for j in order {
+        let skip = hist.len().saturating_sub(TRAIL_STRIDE * TRAIL_LEN);
+        for smp in hist.iter().skip(skip).step_by(TRAIL_STRIDE) {
+            if let Some((c, r)) = cell_of(s, smp.em[j], smp.dem[j], nx, ny) {
+                let v = s.at(c, ny - 1 - r) / gu;
+                buf[(plot.x + c as u16, plot.y + r as u16)]
+                    .set_char('·')
+                    .set_style(t.over_heat(v));
+            }
+        }
+    }
+    let sig = app.lab.ff.controller.signals();
+    let has_run = !hist.is_empty();
+    for j in order {
+        if !has_run {
+            break;
+        }
+        if let Some((c, r)) = cell_of(s, sig.em[j], sig.dem[j], nx, ny) {
+            let v = s.at(c, ny - 1 - r) / gu;
+            buf[(plot.x + c as u16, plot.y + r as u16)]
+                .set_char(if j == 0 { '1' } else { '2' })
+                .set_style(t.over_heat(v));
+        }
+    }
+
+    // Operating points as numbers.
+    let py = xl + 1;
+    let point = |j: usize| {
+        format!(
+            "{}{} em {} ėm {} τf {:+.1}",
+            j + 1,
+            if app.joint == j { "●" } else { " " },
+            sci(sig.em[j]),
+            sci(sig.dem[j]),
+            sig.tau_f[j]
+        )
+    };
+    let w = inner.width as usize;
+    if point_rows == 2 {
+        buf.set_stringn(inner.x, py, point(0), w, Style::new());
+        buf.set_stringn(inner.x, py + 1, point(1), w, Style::new());
+    } else {
+        let j = app.joint;
+        buf.set_stringn(inner.x, py, point(j), w, Style::new());
+    }
+}
