@@ -6,7 +6,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use tempfile::NamedTempFile;
+use tempfile::{NamedTempFile, TempPath};
 
 use crate::report::Report;
 use crate::sim::{ControllerKind, LabStep, StepRecord};
@@ -15,22 +15,46 @@ use crate::sim::{ControllerKind, LabStep, StepRecord};
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     /// The target folder does not exist.
-    #[error("{}: no such folder", .0.display())]
+    #[error("export folder {}: no such folder", .0.display())]
     MissingDir(PathBuf),
     /// The target is not a folder.
-    #[error("{}: not a folder", .0.display())]
+    #[error("export folder {}: not a folder", .0.display())]
     NotADir(PathBuf),
     /// A file would be overwritten.
     #[error("{}: already exists (use --force to replace it)", .0.display())]
     Exists(PathBuf),
+    /// A target name is taken by a folder, which even --force does not replace.
+    #[error("{}: is a folder; not replacing it", .0.display())]
+    TargetIsDir(PathBuf),
+    /// No file can be created in the target folder.
+    #[error("export folder {}: cannot create a file there: {}", dir.display(), describe(source))]
+    Unwritable {
+        /// The target folder.
+        dir: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
     /// Writing failed.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: cannot write: {}", path.display(), describe(source))]
     Io {
         /// The file or folder concerned.
         path: PathBuf,
         /// The underlying error.
         source: std::io::Error,
     },
+}
+
+/// An I/O error in words, without the temporary file's name (tempfile appends it).
+fn describe(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::Other => e
+            .get_ref()
+            .map_or_else(|| e.to_string(), |inner| inner.to_string()),
+        kind => match e.raw_os_error() {
+            Some(code) => format!("{kind} (os error {code})"),
+            None => kind.to_string(),
+        },
+    }
 }
 
 /// One CSV row of a computed-torque run.
@@ -191,9 +215,11 @@ impl ExportPlan {
             Ok(m) if !m.is_dir() => return Err(ExportError::NotADir(self.dir.clone())),
             Ok(_) => {}
         }
-        if !force {
-            if let Some(p) = self.paths().into_iter().find(|p| p.exists()) {
-                return Err(ExportError::Exists(p));
+        for p in self.paths() {
+            match std::fs::symlink_metadata(&p) {
+                Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(p)),
+                Ok(_) if !force => return Err(ExportError::Exists(p)),
+                _ => {}
             }
         }
         Ok(())
@@ -218,8 +244,8 @@ impl CsvSink {
                 .prefix(".armlab-")
                 .suffix(".part")
                 .tempfile_in(dir)
-                .map_err(|source| ExportError::Io {
-                    path: dir.to_path_buf(),
+                .map_err(|source| ExportError::Unwritable {
+                    dir: dir.to_path_buf(),
                     source,
                 })
         };
@@ -284,7 +310,10 @@ impl CsvSink {
             .prefix(".armlab-")
             .suffix(".part")
             .tempfile_in(&dir)
-            .map_err(io(&dir))?;
+            .map_err(|source| ExportError::Unwritable {
+                dir: dir.clone(),
+                source,
+            })?;
         serde_json::to_writer_pretty(&mut meta_file, &meta).map_err(|e| ExportError::Io {
             path: paths[2].clone(),
             source: std::io::Error::other(e),
@@ -298,27 +327,76 @@ impl CsvSink {
             .ff
             .into_inner()
             .map_err(|e| io(&paths[1])(e.into_error()))?;
-        let mut done = Vec::new();
-        for (file, path) in [ct, ff, meta_file].into_iter().zip(paths.iter()) {
+        let files = [ct, ff, meta_file];
+        // Everything on disk before anything is put in place.
+        for (file, path) in files.iter().zip(paths.iter()) {
             file.as_file().sync_all().map_err(io(path))?;
-            let res = if self.force {
-                file.persist(path).map(|_| ())
-            } else {
-                file.persist_noclobber(path).map(|_| ())
-            };
-            if let Err(e) = res {
-                // Undo what this export already put in place, so nothing partial stays.
-                for p in &done {
-                    let _ = std::fs::remove_file(p);
-                }
-                return Err(if e.error.kind() == std::io::ErrorKind::AlreadyExists {
-                    ExportError::Exists(path.clone())
-                } else {
-                    io(path)(e.error)
-                });
-            }
-            done.push(path.clone());
         }
+        let mut placed: Vec<(PathBuf, Option<TempPath>)> = Vec::new();
+        for (file, path) in files.into_iter().zip(paths.iter()) {
+            match place(file, path, self.force, &dir) {
+                Ok(backup) => placed.push((path.clone(), backup)),
+                Err(e) => {
+                    // Undo what this export already put in place, restoring what --force
+                    // moved aside, so nothing partial stays and nothing is lost.
+                    for (p, backup) in placed.into_iter().rev() {
+                        let _ = std::fs::remove_file(&p);
+                        if let Some(b) = backup {
+                            let _ = std::fs::rename(&b, &p);
+                        }
+                    }
+                    return Err(e);
+                }
+            }
+        }
+        // Success: the replaced files' backups go (dropping a TempPath deletes it).
+        drop(placed);
         Ok(paths)
+    }
+}
+
+/// Moves `file` to `path` without ever replacing what is there: with `force`, an existing file is
+/// first moved aside to a backup in `dir` (returned, to restore or drop), and put back if the
+/// move fails.
+fn place(
+    file: NamedTempFile,
+    path: &Path,
+    force: bool,
+    dir: &Path,
+) -> Result<Option<TempPath>, ExportError> {
+    let io = |source| ExportError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let backup = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(path.to_path_buf())),
+        Ok(_) if force => {
+            let b = tempfile::Builder::new()
+                .prefix(".armlab-")
+                .suffix(".old")
+                .tempfile_in(dir)
+                .map_err(|source| ExportError::Unwritable {
+                    dir: dir.to_path_buf(),
+                    source,
+                })?
+                .into_temp_path();
+            std::fs::rename(path, &b).map_err(io)?;
+            Some(b)
+        }
+        Ok(_) => return Err(ExportError::Exists(path.to_path_buf())),
+        Err(_) => None,
+    };
+    match file.persist_noclobber(path) {
+        Ok(_) => Ok(backup),
+        Err(e) => {
+            if let Some(b) = &backup {
+                let _ = std::fs::rename(b, path);
+            }
+            Err(if e.error.kind() == std::io::ErrorKind::AlreadyExists {
+                ExportError::Exists(path.to_path_buf())
+            } else {
+                io(e.error)
+            })
+        }
     }
 }

@@ -601,6 +601,22 @@ fn push_check(out: &mut Vec<Invalid>, key: &str, v: f64, ok: bool, allowed: &str
 mod tests {
     use super::*;
 
+    /// The nominal preset with the first line of `key` (in any table) set to `key = value`.
+    fn nominal_with(edits: &[(&str, &str)]) -> String {
+        let mut text = builtin("nominal").unwrap().to_string();
+        for (key, value) in edits {
+            let start = text
+                .match_indices(&format!("\n{key} "))
+                .next()
+                .unwrap_or_else(|| panic!("no {key}"))
+                .0
+                + 1;
+            let end = text[start..].find('\n').map_or(text.len(), |e| start + e);
+            text.replace_range(start..end, &format!("{key} = {value}"));
+        }
+        text
+    }
+
     #[test]
     fn every_builtin_parses() {
         for (stem, text) in BUILTIN {
@@ -623,10 +639,7 @@ mod tests {
 
     #[test]
     fn all_range_problems_are_reported_together() {
-        let text = builtin("nominal")
-            .unwrap()
-            .replace("\nm1 = 0.5 ", "\nm1 = -0.5 ")
-            .replace("\np = ", "\np = 40 #");
+        let text = nominal_with(&[("m1", "-0.5"), ("p", "40")]);
         match parse(&text) {
             Err(PresetError::Invalid(list)) => {
                 let keys: Vec<_> = list.iter().map(|i| i.key.as_str()).collect();
@@ -647,9 +660,7 @@ mod tests {
 
     #[test]
     fn array_elements_and_defaulted_keys_are_located() {
-        let text = builtin("nominal")
-            .unwrap()
-            .replace("width = [0.7, 0.7]", "width = [0.7, -0.7]");
+        let text = nominal_with(&[("width", "[0.7, -0.7]")]);
         let Err(PresetError::Invalid(list)) = parse(&text) else {
             panic!("expected a validation error");
         };
@@ -658,7 +669,7 @@ mod tests {
         let at = list[0].at.as_ref().unwrap();
         assert_eq!(&at.snippet[at.column - 1..at.column + 3], "-0.7");
         // A defaulted key has no line of its own: its table header stands in.
-        let text = text.replace("labels = 7", "");
+        let text = nominal_with(&[("labels", "7")]).replace("labels = 7", "");
         let spans = Spans::of(toml::de::DeTable::parse(&text).unwrap().get_ref());
         let header = text.find("[fuzzy]").unwrap();
         assert_eq!(spans.locate("fuzzy.labels"), Some(header + 1));
@@ -667,9 +678,7 @@ mod tests {
 
     #[test]
     fn extra_array_elements_are_refused() {
-        let text = builtin("nominal")
-            .unwrap()
-            .replace("q_rad = [0.2, 0.2]", "q_rad = [0.2, 0.2, 0.3]");
+        let text = nominal_with(&[("q_rad", "[0.2, 0.2, 0.3]")]);
         match parse(&text) {
             Err(PresetError::Syntax { message, .. }) => {
                 assert!(
@@ -683,10 +692,7 @@ mod tests {
 
     #[test]
     fn too_many_steps_are_refused() {
-        let text = builtin("nominal")
-            .unwrap()
-            .replace("dt_s = 0.001", "dt_s = 1e-6")
-            .replace("duration_s = 30.0", "duration_s = 3600.0");
+        let text = nominal_with(&[("dt_s", "1e-6"), ("duration_s", "3600.0")]);
         let Err(PresetError::Invalid(list)) = parse(&text) else {
             panic!("expected a validation error");
         };

@@ -24,6 +24,42 @@ fn preset_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
     (dir, path)
 }
 
+/// `text` with the value of `key` in `[table]` replaced by `value` (the rest of that line,
+/// comment included, goes). Keeps the tests independent of the presets' tuned values.
+fn set(text: &str, table: &str, key: &str, value: &str) -> String {
+    let header = format!("[{table}]");
+    let mut in_table = table.is_empty();
+    let mut done = false;
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with('[') {
+            in_table = line.split_whitespace().next() == Some(header.as_str());
+        }
+        let is_key = line
+            .strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with('='));
+        if in_table && is_key && !done {
+            out.push_str(&format!("{key} = {value}\n"));
+            done = true;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    assert!(done, "no {key} in [{table}]");
+    out
+}
+
+/// `text` without the line of `key` in `[table]`.
+fn unset(text: &str, table: &str, key: &str) -> String {
+    let marked = set(text, table, key, "REMOVED");
+    marked
+        .lines()
+        .filter(|l| *l != format!("{key} = REMOVED"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 /// Runs `armlab run <file>`, expects status 2 and returns stderr.
 fn refused(path: &Path) -> String {
     let out = armlab().arg("run").arg(path).output().unwrap();
@@ -48,7 +84,7 @@ fn line_of(text: &str, start: &str) -> usize {
 
 #[test]
 fn toml_syntax_error_names_line_column_and_text() {
-    let text = NOMINAL.replace("dt_s = 0.001", "dt_s = = 0.001");
+    let text = set(NOMINAL, "sim", "dt_s", "= 0.001");
     let (_d, path) = preset_file("syntax.toml", &text);
     let err = refused(&path);
     let line = line_of(&text, "dt_s = =");
@@ -59,7 +95,8 @@ fn toml_syntax_error_names_line_column_and_text() {
 
 #[test]
 fn unknown_key_suggests_the_nearest_valid_key() {
-    let text = NOMINAL.replace("duration_s = 30.0", "duraton_s = 30.0");
+    let text =
+        set(NOMINAL, "sim", "duration_s", "30.0").replace("duration_s = 30.0", "duraton_s = 30.0");
     let (_d, path) = preset_file("unknown.toml", &text);
     let err = refused(&path);
     let line = line_of(&text, "duraton_s");
@@ -87,7 +124,7 @@ fn unknown_table_suggests_the_nearest_table() {
 
 #[test]
 fn wrong_type_names_the_key_and_the_expected_type() {
-    let text = NOMINAL.replacen("\nm2 = 1.5 ", "\nm2 = \"heavy\" ", 1);
+    let text = set(NOMINAL, "plant", "m2", "\"heavy\"");
     let (_d, path) = preset_file("type.toml", &text);
     let err = refused(&path);
     let line = line_of(&text, "m2 = \"heavy\"");
@@ -101,11 +138,7 @@ fn wrong_type_names_the_key_and_the_expected_type() {
 
 #[test]
 fn missing_key_names_its_full_path_and_its_table() {
-    let text: String = NOMINAL
-        .lines()
-        .filter(|l| !l.starts_with("m2 = 1.5 "))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let text = unset(NOMINAL, "plant", "m2");
     assert_eq!(text.lines().count() + 1, NOMINAL.lines().count());
     let (_d, path) = preset_file("missing.toml", &text);
     let err = refused(&path);
@@ -135,7 +168,7 @@ fn missing_top_level_table_is_named() {
 
 #[test]
 fn array_of_the_wrong_length_is_refused() {
-    let text = NOMINAL.replace("kp = [250, 280]", "kp = [250, 280, 10]");
+    let text = set(NOMINAL, "computed_torque", "kp", "[250, 280, 10]");
     let (_d, path) = preset_file("len.toml", &text);
     let err = refused(&path);
     let line = line_of(&text, "kp = ");
@@ -149,14 +182,18 @@ fn array_of_the_wrong_length_is_refused() {
 
 #[test]
 fn every_out_of_range_value_is_reported_together_with_its_line() {
-    let text = NOMINAL
-        .replace("dt_s = 0.001", "dt_s = 0.05")
-        .replacen("\nm1 = 0.5 ", "\nm1 = -0.5 ", 1)
-        .replace("j2 = 5.0 ", "j2 = -1.0 ")
-        .replace("\np = 3", "\np = 16")
-        .replace("width = [0.7, 0.7]", "width = [0.7, 0.0]")
-        .replace("tau_max = 300.0", "tau_max = inf")
-        .replace("duration_s = 30.0", "duration_s = nan");
+    let mut text = NOMINAL.to_string();
+    for (table, key, value) in [
+        ("sim", "dt_s", "0.05"),
+        ("sim", "duration_s", "nan"),
+        ("plant", "m1", "-0.5"),
+        ("plant", "j2", "-1.0"),
+        ("plant", "tau_max", "inf"),
+        ("fnn", "p", "16"),
+        ("fnn", "width", "[0.7, 0.0]"),
+    ] {
+        text = set(&text, table, key, value);
+    }
     let (_d, path) = preset_file("ranges.toml", &text);
     let err = refused(&path);
     let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error: ")).collect();
