@@ -356,7 +356,8 @@ impl App {
         let want = match self.speed() {
             Some(s) => {
                 self.step_debt += s * dt_wall_s / dt;
-                let n = self.step_debt.floor();
+                // A hair of tolerance, so that ten ticks of 0.1 step make one step.
+                let n = (self.step_debt + 1e-9).floor();
                 self.step_debt -= n;
                 n as u64
             }

@@ -88,7 +88,7 @@ pub fn surface_panel(
     let y = inner.y;
     buf.set_string(x, y, "ėm ↑  ", t.strong());
     x += 6;
-    let low = format!("{:+.0} ", -s.gu);
+    let low = format!("{} ", compact(-s.gu));
     buf.set_string(x, y, &low, Style::new());
     x += low.chars().count() as u16;
     let steps = 16u16.min(inner.right().saturating_sub(x + 14));
@@ -98,7 +98,7 @@ pub fn surface_panel(
         buf[(x + k, y)].set_char(ch).set_style(st);
     }
     x += steps;
-    buf.set_string(x, y, format!(" {:+.0} N·m", s.gu), Style::new());
+    buf.set_string(x, y, format!(" {} N·m", compact(s.gu)), Style::new());
 
     // The cells.
     for r in 0..ny {
@@ -170,12 +170,12 @@ pub fn surface_panel(
     let py = xl + 1;
     let point = |j: usize| {
         format!(
-            "{}{} em {} ėm {} τf {:+.1}",
+            "{}{} em {} ėm {} τf {}",
             j + 1,
             if app.joint == j { "●" } else { " " },
             sci(sig.em[j]),
             sci(sig.dem[j]),
-            sig.tau_f[j]
+            compact(sig.tau_f[j])
         )
     };
     let w = inner.width as usize;
@@ -185,5 +185,14 @@ pub fn surface_panel(
     } else {
         let j = app.joint;
         buf.set_stringn(inner.x, py, point(j), w, Style::new());
+    }
+}
+
+/// A signed torque: `+55.5`, or `+1.0e8` when large.
+pub fn compact(v: f64) -> String {
+    if v.abs() >= 1e4 {
+        format!("{v:+.1e}")
+    } else {
+        format!("{v:+.1}")
     }
 }

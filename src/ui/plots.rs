@@ -279,7 +279,7 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
             ),
             t.strong(),
         ),
-        Span::styled(" now (bright) over initial (faint) · i input ", t.faint()),
+        Span::styled(" i input ", t.faint()),
     ]);
     let b = block(view, title, focused);
     let inner = b.inner(area);

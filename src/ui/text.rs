@@ -126,12 +126,11 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
             ));
         }
     }
-    let other = if parts.len() == 1 {
-        " · plots stop at its last finite sample; the other controller runs on"
-    } else {
-        ""
-    };
-    let text = format!(" ⚠ {}{other} ", parts.join(" · "));
+    let mut text = format!(" ⚠ {} ", parts.join(" · "));
+    let more = "· its plots end at its last finite sample ";
+    if parts.len() == 1 && text.chars().count() + more.chars().count() <= area.width as usize {
+        text.push_str(more);
+    }
     buf.set_style(area, t.banner());
     buf.set_stringn(area.x, area.y, text, area.width as usize, t.banner());
 }

@@ -1,0 +1,398 @@
+//! The workbench's one update function: each action's effect on the state.
+
+use armlab::app::history::{CT, FF};
+use armlab::app::{Action, App, Config, DEFAULT_SPEED, Overlay, Panel, SPEEDS, update};
+use armlab::sim::Tunable;
+
+const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
+
+fn app_in(export_dir: &std::path::Path) -> App {
+    let scn = armlab::preset::parse(CASE).expect("fixture parses");
+    let config = Config {
+        export_dir: export_dir.to_path_buf(),
+        preset_dir: None,
+        version: "test",
+    };
+    App::new(scn, "case1-m2-3", "case1-m2-3", config)
+}
+
+fn app() -> App {
+    app_in(&std::env::temp_dir().join("armlab-tui-update-unused"))
+}
+
+fn tick(app: &mut App, dt: f64) {
+    update(
+        app,
+        Action::Tick {
+            dt_wall_s: dt,
+            max_steps: u64::MAX,
+        },
+    );
+}
+
+#[test]
+fn starts_running_at_one_times_real_time() {
+    let a = app();
+    assert!(a.running() && !a.paused && !a.quit);
+    assert_eq!(a.speed(), Some(1.0));
+    assert_eq!(a.speed_idx, DEFAULT_SPEED);
+    assert_eq!(a.lab.steps_taken(), 0);
+    assert_eq!(a.focus, Panel::Errors);
+    assert_eq!(a.overlay, Overlay::None);
+}
+
+#[test]
+fn ticks_advance_simulated_time_by_wall_time_times_speed() {
+    let mut a = app();
+    tick(&mut a, 0.5);
+    assert_eq!(a.lab.steps_taken(), 500);
+    update(&mut a, Action::Slower);
+    update(&mut a, Action::Slower);
+    update(&mut a, Action::Slower);
+    assert_eq!(a.speed(), Some(0.1));
+    tick(&mut a, 1.0);
+    assert_eq!(a.lab.steps_taken(), 600);
+    // Fractions of a step carry over from tick to tick.
+    for _ in 0..20 {
+        tick(&mut a, 0.001);
+    }
+    assert_eq!(a.lab.steps_taken(), 602);
+    // The step budget caps a tick; the backlog is dropped, not piled up.
+    update(
+        &mut a,
+        Action::Tick {
+            dt_wall_s: 10.0,
+            max_steps: 7,
+        },
+    );
+    assert_eq!(a.lab.steps_taken(), 609);
+    assert!(!a.history.is_empty());
+}
+
+#[test]
+fn max_speed_takes_the_whole_budget_each_tick() {
+    let mut a = app();
+    for _ in 0..20 {
+        update(&mut a, Action::Faster);
+    }
+    assert_eq!(a.speed_idx, SPEEDS.len());
+    assert_eq!(a.speed(), None);
+    update(
+        &mut a,
+        Action::Tick {
+            dt_wall_s: 0.01,
+            max_steps: 1234,
+        },
+    );
+    assert_eq!(a.lab.steps_taken(), 1234);
+    assert!(a.achieved_speed > 100.0);
+    for _ in 0..20 {
+        update(&mut a, Action::Slower);
+    }
+    assert_eq!(a.speed_idx, 0);
+}
+
+#[test]
+fn pause_stops_the_clock_and_resumes() {
+    let mut a = app();
+    update(&mut a, Action::TogglePause);
+    assert!(a.paused && !a.running());
+    tick(&mut a, 1.0);
+    assert_eq!(a.lab.steps_taken(), 0);
+    update(&mut a, Action::TogglePause);
+    tick(&mut a, 0.01);
+    assert_eq!(a.lab.steps_taken(), 10);
+}
+
+#[test]
+fn single_steps_pause_and_step_exactly() {
+    let mut a = app();
+    update(&mut a, Action::Step { ms: 1 });
+    assert!(a.paused);
+    assert_eq!(a.lab.steps_taken(), 1);
+    update(&mut a, Action::Step { ms: 100 });
+    assert_eq!(a.lab.steps_taken(), 101);
+    assert!((a.lab.time_s() - 0.101).abs() < 1e-12);
+}
+
+#[test]
+fn runs_to_the_end_and_stops() {
+    let mut a = app();
+    update(&mut a, Action::Faster);
+    for _ in 0..10 {
+        tick(&mut a, 10.0);
+    }
+    assert!(a.lab.finished() && !a.running());
+    assert_eq!(a.lab.steps_taken(), a.lab.total_steps());
+    assert_eq!(a.records.len() as u64, a.lab.total_steps());
+    // On m2 = 3 the measures of a whole run are those of the headless replay.
+    let mut lab = armlab::sim::Lab::new(armlab::preset::parse(CASE).unwrap());
+    lab.run_to_end(|_| {});
+    for k in armlab::sim::ControllerKind::ALL {
+        assert_eq!(a.lab.measures(k), lab.measures(k));
+    }
+    // Four full trajectory periods in 30 s; fuzzy + FNN learns: its last period beats its first.
+    assert_eq!(a.periods.count, 4);
+    let first = a.periods.done.iter().next().unwrap();
+    let last = a.periods.done.last().unwrap();
+    assert!(last[FF][0] < first[FF][0]);
+    // And it tracks better than computed torque in steady state.
+    assert!(last[FF][0] < last[CT][0]);
+}
+
+#[test]
+fn reset_goes_back_to_zero_and_keeps_tuning() {
+    let mut a = app();
+    update(&mut a, Action::FocusTuning);
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: true,
+        },
+    );
+    let ge = Tunable::Ge.get(a.lab.scenario());
+    tick(&mut a, 0.3);
+    update(&mut a, Action::Reset);
+    assert_eq!(a.lab.steps_taken(), 0);
+    assert!(a.history.is_empty() && a.records.is_empty());
+    assert_eq!(Tunable::Ge.get(a.lab.scenario()), ge);
+    assert!(a.tuned());
+}
+
+#[test]
+fn focus_cycles_through_every_panel() {
+    let mut a = app();
+    for p in Panel::ALL.iter().skip(1) {
+        update(&mut a, Action::FocusNext);
+        assert_eq!(a.focus, *p);
+    }
+    update(&mut a, Action::FocusNext);
+    assert_eq!(a.focus, Panel::Errors);
+    update(&mut a, Action::FocusPrev);
+    assert_eq!(a.focus, Panel::Tuning);
+    update(&mut a, Action::FocusNext);
+    update(&mut a, Action::FocusTuning);
+    assert_eq!(a.focus, Panel::Tuning);
+}
+
+#[test]
+fn joints_by_number_and_by_up_down_outside_tuning() {
+    let mut a = app();
+    update(&mut a, Action::Joint(1));
+    assert_eq!(a.joint, 1);
+    update(&mut a, Action::Up);
+    assert_eq!(a.joint, 0);
+    update(&mut a, Action::Down);
+    assert_eq!(a.joint, 1);
+    update(&mut a, Action::Joint(7));
+    assert_eq!(a.joint, 1);
+    update(&mut a, Action::ToggleInput);
+    assert_eq!(a.fnn_input, 1);
+    update(&mut a, Action::ToggleInput);
+    assert_eq!(a.fnn_input, 0);
+}
+
+#[test]
+fn tuning_selects_nudges_and_restores() {
+    let mut a = app();
+    // Outside the tuning panel a nudge changes nothing.
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: false,
+        },
+    );
+    assert!(!a.tuned());
+    update(&mut a, Action::FocusTuning);
+    update(&mut a, Action::Up);
+    assert_eq!(a.tunable(), Tunable::B);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    assert_eq!(a.tunable(), Tunable::Gu);
+    let gu = a.preset.fuzzy.gu;
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: false,
+        },
+    );
+    assert!((a.lab.scenario().fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    // The controller sees it at once.
+    assert!((a.lab.ff.controller.fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    assert!(a.tuned());
+    assert!(a.status.as_ref().unwrap().text.contains("fuzzy.gu"));
+    update(
+        &mut a,
+        Action::Nudge {
+            up: false,
+            big: true,
+        },
+    );
+    assert!((a.lab.scenario().fuzzy.gu - gu * 0.55).abs() < 1e-9);
+    update(&mut a, Action::RestoreParam);
+    assert_eq!(a.lab.scenario().fuzzy.gu, gu);
+    assert!(!a.tuned());
+    // b starts at 0: up gives a first step, down goes back to 0.
+    while a.tunable() != Tunable::B {
+        update(&mut a, Action::Down);
+    }
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: false,
+        },
+    );
+    assert_eq!(a.lab.scenario().disturbance.b, 10.0);
+    for _ in 0..30 {
+        update(
+            &mut a,
+            Action::Nudge {
+                up: false,
+                big: false,
+            },
+        );
+    }
+    assert_eq!(a.lab.scenario().disturbance.b, 0.0);
+    // The preset itself is never touched.
+    assert_eq!(a.preset.fuzzy.gu, gu);
+}
+
+#[test]
+fn help_opens_and_esc_closes_it_before_quitting() {
+    let mut a = app();
+    update(&mut a, Action::ToggleHelp);
+    assert_eq!(a.overlay, Overlay::Help);
+    update(&mut a, Action::Back);
+    assert_eq!(a.overlay, Overlay::None);
+    assert!(!a.quit);
+    update(&mut a, Action::ToggleHelp);
+    update(&mut a, Action::ToggleHelp);
+    assert_eq!(a.overlay, Overlay::None);
+    update(&mut a, Action::Back);
+    assert!(a.quit);
+    let mut b = app();
+    update(&mut b, Action::Quit);
+    assert!(b.quit);
+}
+
+#[test]
+fn picker_lists_builtins_moves_and_opens() {
+    let mut a = app();
+    update(&mut a, Action::OpenPicker);
+    let Overlay::Picker { entries, cursor } = &a.overlay else {
+        panic!("picker not open");
+    };
+    assert_eq!(entries.len(), armlab::preset::BUILTIN.len());
+    assert_eq!(*cursor, 0, "the open preset is selected first");
+    // Up wraps to the end, Down wraps back.
+    update(&mut a, Action::Up);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    let Overlay::Picker { entries, cursor } = &a.overlay else {
+        panic!("picker closed");
+    };
+    assert_eq!(entries[*cursor].label, "case1-m2-7 (built-in)");
+    // The clock runs on behind the picker; opening a preset starts it at t = 0.
+    tick(&mut a, 0.1);
+    update(&mut a, Action::Confirm);
+    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.stem, "case1-m2-7");
+    assert_eq!(a.lab.steps_taken(), 0);
+    assert_eq!(a.lab.scenario().plant.m2, 7.0);
+    // Esc closes it without loading.
+    update(&mut a, Action::OpenPicker);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Back);
+    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.stem, "case1-m2-7");
+    assert!(!a.quit);
+}
+
+#[test]
+fn picker_lists_preset_files_of_the_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("mine.toml"), CASE).unwrap();
+    std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
+    std::fs::write(dir.path().join("broken.toml"), "name = 3").unwrap();
+    let mut a = app();
+    a.config.preset_dir = Some(dir.path().to_path_buf());
+    update(&mut a, Action::OpenPicker);
+    let Overlay::Picker { entries, .. } = &a.overlay else {
+        panic!("picker not open");
+    };
+    assert_eq!(entries.len(), armlab::preset::BUILTIN.len() + 2);
+    assert!(entries[0].label.ends_with("broken.toml"));
+    // The open preset (a built-in) is selected first; above it are the two files.
+    update(&mut a, Action::Up);
+    update(&mut a, Action::Up);
+    // Opening a broken file reports it and keeps the current run.
+    update(&mut a, Action::Confirm);
+    let st = a.status.clone().unwrap();
+    assert!(st.error && st.text.contains("broken.toml"), "{}", st.text);
+    assert_eq!(a.stem, "case1-m2-3");
+    update(&mut a, Action::OpenPicker);
+    update(&mut a, Action::Up);
+    update(&mut a, Action::Confirm);
+    assert_eq!(a.stem, "mine");
+}
+
+#[test]
+fn export_writes_the_run_so_far_and_never_overwrites() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("exports");
+    let mut a = app_in(&out);
+    update(&mut a, Action::Export);
+    assert!(a.status.as_ref().unwrap().error, "nothing to export yet");
+    update(&mut a, Action::Step { ms: 100 });
+    update(&mut a, Action::Export);
+    let st = a.status.clone().unwrap();
+    assert!(!st.error, "{}", st.text);
+    let ff = out.join("case1-m2-3-fuzzy_fnn.csv");
+    let text = std::fs::read_to_string(&ff).unwrap();
+    assert_eq!(text.lines().count(), 101);
+    assert!(text.starts_with("t_s,q1_rad"));
+    assert!(out.join("case1-m2-3-computed_torque.csv").is_file());
+    assert!(out.join("case1-m2-3.meta.json").is_file());
+    // Again: a new name, the first files untouched.
+    update(&mut a, Action::Step { ms: 1 });
+    update(&mut a, Action::Export);
+    assert!(!a.status.as_ref().unwrap().error);
+    assert_eq!(std::fs::read_to_string(&ff).unwrap(), text);
+    let second = std::fs::read_to_string(out.join("case1-m2-3-2-fuzzy_fnn.csv")).unwrap();
+    assert_eq!(second.lines().count(), 102);
+    // Tuned runs say so in the name.
+    update(&mut a, Action::FocusTuning);
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: false,
+        },
+    );
+    update(&mut a, Action::Export);
+    assert!(out.join("case1-m2-3-tuned-fuzzy_fnn.csv").is_file());
+}
+
+#[test]
+fn export_failure_is_reported_not_fatal() {
+    let dir = tempfile::tempdir().unwrap();
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, "x").unwrap();
+    let mut a = app_in(&blocker.join("exports"));
+    update(&mut a, Action::Step { ms: 10 });
+    update(&mut a, Action::Export);
+    let st = a.status.clone().unwrap();
+    assert!(
+        st.error && st.text.starts_with("export failed"),
+        "{}",
+        st.text
+    );
+    assert!(!a.quit);
+}
