@@ -182,26 +182,42 @@ pub fn run(preset: &str, json: bool, export: Option<&Path>, force: bool) -> Exit
         None
     };
     let rep = Report::new(preset, &lab);
+    let mut out = String::new();
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rep).expect("a report serialises")
-        );
+        out = serde_json::to_string_pretty(&rep).expect("a report serialises");
+        out.push('\n');
     } else {
-        print!("{}", report::run_table(&rep));
+        out.push_str(&report::run_table(&rep));
         if let Some(paths) = &exported {
             for p in paths {
-                println!("wrote {}", p.display());
+                out.push_str(&format!("wrote {}\n", p.display()));
             }
         }
     }
-    if rep.any_diverged() {
+    let status = if rep.any_diverged() {
         if !json {
             eprintln!("error: a controller diverged (see above)");
         }
-        return ExitCode::from(EXIT_DIVERGED);
+        ExitCode::from(EXIT_DIVERGED)
+    } else {
+        ExitCode::SUCCESS
+    };
+    emit(&out, status)
+}
+
+/// Writes `text` to standard output and returns `status`. A reader that went away (a closed
+/// pipe, `| head`) is not an error; any other failure to write is, with status 2.
+fn emit(text: &str, status: ExitCode) -> ExitCode {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Ok(()) => status,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => status,
+        Err(e) => fail(&format!("cannot write to standard output: {e}")),
     }
-    ExitCode::SUCCESS
 }
 
 /// Runs the three tabled built-in presets.
@@ -221,23 +237,24 @@ pub fn paper_reports() -> Vec<Report> {
 /// `armlab paper`.
 pub fn paper(json: bool) -> ExitCode {
     let reports = paper_reports();
+    let mut out = String::new();
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&reports).expect("reports serialise")
-        );
+        out = serde_json::to_string_pretty(&reports).expect("reports serialise");
+        out.push('\n');
     } else {
-        println!("The paper's Tables 2–4 beside armlab's replay of the same cases.");
+        out.push_str("The paper's Tables 2–4 beside armlab's replay of the same cases.\n");
         if let Some(p) = reports.first().and_then(|r| r.params.paper.as_ref()) {
-            println!("Paper: {}", p.source);
+            out.push_str(&format!("Paper: {}\n", p.source));
         }
         for r in &reports {
-            println!();
-            print!("{}", report::paper_table(r));
+            out.push('\n');
+            out.push_str(&report::paper_table(r));
         }
     }
-    if reports.iter().any(Report::any_diverged) {
-        return ExitCode::from(EXIT_DIVERGED);
-    }
-    ExitCode::SUCCESS
+    let status = if reports.iter().any(Report::any_diverged) {
+        ExitCode::from(EXIT_DIVERGED)
+    } else {
+        ExitCode::SUCCESS
+    };
+    emit(&out, status)
 }
