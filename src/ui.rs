@@ -51,17 +51,33 @@ pub struct View<'a> {
     pub measures: [[JointMeasures; 2]; 2],
     /// Clamped steps, `[controller slot][joint]`.
     pub clamped: [[u64; 2]; 2],
+    /// True while the run is shorter than the steady-state window: msse and ts (defined over
+    /// that window) are shown as pending, not as the transient's maximum.
+    pub steady_pending: bool,
 }
 
 impl<'a> View<'a> {
     /// The view of `app` now.
     pub fn new(app: &'a App, theme: &'a Theme) -> Self {
         let kinds = [ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque];
+        let lab = &app.lab;
+        let steady_pending =
+            lab.time_s() < lab.scenario().measures.steady_window_s && !lab.finished();
         View {
             app,
             theme,
-            measures: kinds.map(|k| app.lab.measures(k)),
-            clamped: kinds.map(|k| app.lab.clamped_steps(k)),
+            measures: kinds.map(|k| lab.measures(k)),
+            clamped: kinds.map(|k| lab.clamped_steps(k)),
+            steady_pending,
+        }
+    }
+
+    /// msse or ts as text: `…` while the steady window is not yet full, `n/a` when undefined.
+    pub fn steady_text(&self, v: Option<f64>) -> String {
+        if self.steady_pending && v.is_some() {
+            "…".into()
+        } else {
+            crate::ui::plots::sci_opt(v)
         }
     }
 

@@ -87,8 +87,8 @@ fn memberships_learn_in_every_preset() {
                     ds = ds.max((f.sigma[i][k] - fresh.sigma[i][k]).abs());
                 }
             }
-            assert!(dm > 1e-4, "{stem} FNN {}: centres moved only {dm:e}", j + 1);
-            assert!(ds > 1e-4, "{stem} FNN {}: widths moved only {ds:e}", j + 1);
+            assert!(dm > 1e-3, "{stem} FNN {}: centres moved only {dm:e}", j + 1);
+            assert!(ds > 1e-3, "{stem} FNN {}: widths moved only {ds:e}", j + 1);
         }
     }
 }

@@ -154,13 +154,13 @@ pub fn error_chart(
             lines.push(Line::from(format!("  e    {}", sci(e))));
             lines.push(Line::from(format!(
                 "  msse {} mse {}",
-                sci_opt(m.msse),
+                view.steady_text(m.msse),
                 sci_opt(m.mse)
             )));
         } else {
             lines.push(Line::from(vec![
                 legend(view, c, short(c).into()),
-                Span::raw(format!(" {} ms {}", sci(e), sci_opt(m.msse))),
+                Span::raw(format!(" {} ms {}", sci(e), view.steady_text(m.msse))),
             ]));
         }
     }

@@ -153,7 +153,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
             spans.push(Span::styled(short(c), t.series(c)));
             spans.push(Span::raw(format!(
                 " {} ",
-                sci_opt(view.measures[c][j].msse)
+                view.steady_text(view.measures[c][j].msse)
             )));
         }
         spans.push(Span::styled("│ τ ", t.faint()));
@@ -213,8 +213,12 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         "", "j", "msse 1e-4rad", "mse 1e-3 rad²", "msat N²m²", "ts s", "clamp"
     );
     let mut lines = vec![Line::from(Span::styled(head, t.faint()))];
-    let pair = |live: Option<f64>, paper: Option<f64>, k: f64| {
-        let l = live.map(|x| fmt_sig(x * k)).unwrap_or_else(|| "n/a".into());
+    let pair = |live: Option<f64>, paper: Option<f64>, k: f64, steady: bool| {
+        let l = match live {
+            Some(_) if steady && view.steady_pending => "…".into(),
+            Some(x) => fmt_sig(x * k),
+            None => "n/a".into(),
+        };
         match paper {
             Some(p) => format!("{l} ({})", fmt_sig(p * k)),
             None => l,
@@ -232,10 +236,10 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
                 "{:<15} {:>1} {:>12} {:>13} {:>13} {:>13} {:>5}",
                 name,
                 j + 1,
-                pair(m.msse, paper.map(|p| p.msse[j]), 1e4),
-                pair(m.mse, paper.map(|p| p.mse[j]), 1e3),
-                pair(m.msat, paper.map(|p| p.msat[j]), 1.0),
-                pair(m.ts, paper_ts, 1.0),
+                pair(m.msse, paper.map(|p| p.msse[j]), 1e4, true),
+                pair(m.mse, paper.map(|p| p.mse[j]), 1e3, false),
+                pair(m.msat, paper.map(|p| p.msat[j]), 1.0, false),
+                pair(m.ts, paper_ts, 1.0, true),
                 view.clamped[c][j],
             );
             let style = if diverged { t.faint() } else { Style::new() };
@@ -248,9 +252,9 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     }
     let note = match &scn.paper {
         Some(p) => format!(
-            "paper: Table {} · measures over the run so far (msse over the last {} s)",
-            p.table.map(|n| n.to_string()).unwrap_or("-".into()),
-            scn.measures.steady_window_s
+            "paper: Table {table} · measures so far; msse over the last {w} s, shown from t = {w} s",
+            table = p.table.map(|n| n.to_string()).unwrap_or("-".into()),
+            w = scn.measures.steady_window_s
         ),
         None => "this preset has no paper values".into(),
     };
