@@ -1,0 +1,36 @@
+//! Output sized for SSH: the bytes one steady-state animated frame writes through a crossterm
+//! backend, at 120×40 and 80×24, in every colour mode. Deterministic (simulated time drives
+//! every frame), so the bound is held here rather than in a timed test.
+//! `cargo test --test frame_bytes -- --nocapture` prints the figures.
+
+#[path = "support/frames.rs"]
+mod frames;
+
+use armlab::ui::theme::ColorMode;
+
+const LIMIT: usize = 8 * 1024;
+
+#[test]
+fn a_steady_frame_writes_at_most_8_kb() {
+    for (w, h) in [(120, 40), (80, 24)] {
+        for mode in [
+            ColorMode::TrueColor,
+            ColorMode::Indexed256,
+            ColorMode::Ansi16,
+            ColorMode::Mono,
+        ] {
+            let (mean, worst) = frames::steady_bytes(mode, w, h, 90);
+            println!("{w}x{h} {mode:?}: {mean:.0} B/frame mean, {worst} B worst over 90 frames");
+            assert!(worst <= LIMIT, "{w}x{h} {mode:?}: a frame wrote {worst} B");
+            // Something is animated: frames are not empty.
+            assert!(mean > 0.0);
+        }
+    }
+}
+
+#[test]
+fn the_byte_count_is_deterministic() {
+    let a = frames::steady_bytes(ColorMode::TrueColor, 120, 40, 30);
+    let b = frames::steady_bytes(ColorMode::TrueColor, 120, 40, 30);
+    assert_eq!(a, b);
+}
