@@ -235,22 +235,29 @@ pub struct CsvSink {
     t_end_s: f64,
 }
 
+/// A temporary `.armlab-*.part` file in `dir`, created with the mode of an ordinary file
+/// (0o666 less the umask, as the shell would create it; tempfile's default is owner-only).
+fn part_file(dir: &Path) -> Result<NamedTempFile, ExportError> {
+    let mut b = tempfile::Builder::new();
+    b.prefix(".armlab-").suffix(".part");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    b.tempfile_in(dir)
+        .map_err(|source| ExportError::Unwritable {
+            dir: dir.to_path_buf(),
+            source,
+        })
+}
+
 impl CsvSink {
     /// Checks the plan and opens the temporary files in its folder.
     pub fn create(plan: ExportPlan, force: bool) -> Result<Self, ExportError> {
         plan.check(force)?;
-        let tmp = |dir: &Path| {
-            tempfile::Builder::new()
-                .prefix(".armlab-")
-                .suffix(".part")
-                .tempfile_in(dir)
-                .map_err(|source| ExportError::Unwritable {
-                    dir: dir.to_path_buf(),
-                    source,
-                })
-        };
-        let ct = csv::Writer::from_writer(tmp(&plan.dir)?);
-        let ff = csv::Writer::from_writer(tmp(&plan.dir)?);
+        let ct = csv::Writer::from_writer(part_file(&plan.dir)?);
+        let ff = csv::Writer::from_writer(part_file(&plan.dir)?);
         Ok(CsvSink {
             plan,
             force,
@@ -306,14 +313,7 @@ impl CsvSink {
             let path = path.to_path_buf();
             move |source| ExportError::Io { path, source }
         };
-        let mut meta_file = tempfile::Builder::new()
-            .prefix(".armlab-")
-            .suffix(".part")
-            .tempfile_in(&dir)
-            .map_err(|source| ExportError::Unwritable {
-                dir: dir.clone(),
-                source,
-            })?;
+        let mut meta_file = part_file(&dir)?;
         serde_json::to_writer_pretty(&mut meta_file, &meta).map_err(|e| ExportError::Io {
             path: paths[2].clone(),
             source: std::io::Error::other(e),

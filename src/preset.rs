@@ -7,8 +7,7 @@ use std::ops::Range;
 use crate::sim::Scenario;
 use crate::sim::fnn::MAX_P;
 
-/// The most samples one run may take (`duration_s / dt_s`): 3600 s at dt = 0.36 ms.
-pub const MAX_STEPS: u64 = 10_000_000;
+pub use crate::sim::scenario::MAX_STEPS;
 
 /// The presets compiled into the binary: (stem, TOML text). The first is the default.
 pub const BUILTIN: &[(&str, &str)] = &[
@@ -43,6 +42,9 @@ pub struct Invalid {
     pub at: Option<Location>,
 }
 
+/// The longest snippet of preset text an error message quotes, in characters.
+const SNIPPET_MAX: usize = 120;
+
 /// A place in preset text.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Location {
@@ -65,12 +67,12 @@ impl Location {
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
         let column = before[line_start..].chars().count() + 1;
-        let snippet = text[line_start..]
-            .lines()
-            .next()
-            .unwrap_or("")
-            .trim_end()
-            .to_string();
+        let line_text = text[line_start..].lines().next().unwrap_or("").trim_end();
+        // A pathological line (a huge array on one line, say) is cut, not printed whole.
+        let snippet = match line_text.char_indices().nth(SNIPPET_MAX) {
+            Some((cut, _)) => format!("{}…", &line_text[..cut]),
+            None => line_text.to_string(),
+        };
         Location {
             line,
             column,
@@ -167,6 +169,9 @@ pub fn parse(text: &str) -> Result<Scenario, PresetError> {
     }
     let mut problems = validate(&scn);
     if problems.is_empty() {
+        // Resolved: what the computed-torque model leaves out is the plant's, said explicitly.
+        let mut scn = scn;
+        scn.computed_torque.model = scn.computed_torque.model.filled(&scn.plant);
         return Ok(scn);
     }
     for p in &mut problems {
@@ -212,14 +217,22 @@ impl Spans {
     /// The first array with more than two elements: every array of the schema is a
     /// `[joint 1, joint 2]` pair, and serde would silently drop the rest.
     fn long_array(&self) -> Option<(&str, usize, usize)> {
-        self.0.iter().find_map(|(p, k, _)| {
-            let base = p.strip_suffix("[3]")?;
-            let n = (3..)
-                .take_while(|i| self.0.iter().any(|(q, _, _)| *q == format!("{base}[{i}]")))
-                .count()
-                + 2;
-            Some((base, n, k.start))
-        })
+        let (base, at) = self
+            .0
+            .iter()
+            .find_map(|(p, k, _)| p.strip_suffix("[3]").map(|b| (b, k.start)))?;
+        // One pass: the elements of `base` are the entries `base[i]` (not their sub-keys).
+        let n = self
+            .0
+            .iter()
+            .filter(|(q, _, _)| {
+                q.strip_prefix(base)
+                    .and_then(|r| r.strip_prefix('['))
+                    .and_then(|r| r.strip_suffix(']'))
+                    .is_some_and(|i| i.bytes().all(|b| b.is_ascii_digit()))
+            })
+            .count();
+        Some((base, n, at))
     }
 
     /// The innermost entry whose key or value contains byte `offset`.
@@ -600,6 +613,38 @@ fn push_check(out: &mut Vec<Invalid>, key: &str, v: f64, ok: bool, allowed: &str
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_parsed_model_is_resolved_against_the_plant() {
+        let scn = parse(builtin("case1-m2-7").unwrap()).unwrap();
+        let m = scn.computed_torque.model;
+        assert_eq!((m.m1, m.m2), (0.5, 1.5));
+        assert_eq!(m.r1, Some(scn.plant.r1));
+        assert_eq!(m.j2, Some(scn.plant.j2));
+        assert_eq!(m.g, Some(scn.plant.g));
+    }
+
+    #[test]
+    fn a_huge_array_is_refused_with_its_length_and_a_short_snippet() {
+        let many = vec!["0.2"; 50_000].join(", ");
+        let text = builtin("nominal")
+            .unwrap()
+            .replace("q_rad = [0.2, 0.2]", &format!("q_rad = [{many}]"));
+        match parse(&text) {
+            Err(PresetError::Syntax {
+                message, snippet, ..
+            }) => {
+                assert!(message.contains("invalid length 50000"), "{message}");
+                assert!(
+                    snippet.chars().count() <= SNIPPET_MAX + 1,
+                    "{}",
+                    snippet.len()
+                );
+                assert!(snippet.ends_with('…'));
+            }
+            other => panic!("expected a length error, got {other:?}"),
+        }
+    }
 
     /// The nominal preset with the first line of `key` (in any table) set to `key = value`.
     fn nominal_with(edits: &[(&str, &str)]) -> String {

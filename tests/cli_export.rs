@@ -52,6 +52,33 @@ fn export_writes_three_files_and_nothing_else() {
     assert_eq!(lines.count(), 30_000, "one row per step");
 }
 
+#[cfg(unix)]
+#[test]
+fn exported_files_get_an_ordinary_files_mode() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    armlab()
+        .args(["run", "nominal", "--export"])
+        .arg(dir.path())
+        .assert()
+        .code(0);
+    // What the umask gives any new file here (the temporary files' default is owner-only).
+    let probe = dir.path().join("probe");
+    std::fs::write(&probe, "x").unwrap();
+    let want = std::fs::metadata(&probe).unwrap().permissions().mode() & 0o777;
+    for f in FILES {
+        let mode = std::fs::metadata(dir.path().join(f))
+            .unwrap()
+            .permissions()
+            .mode()
+            & 0o777;
+        assert_eq!(
+            mode, want,
+            "{f}: mode {mode:o}, an ordinary file gets {want:o}"
+        );
+    }
+}
+
 #[test]
 fn existing_files_are_never_replaced_without_force() {
     let dir = tempfile::tempdir().unwrap();

@@ -90,7 +90,7 @@ fn power_balance_de_dt_equals_qdot_tau() {
         let de = s1.energy(&p) - s.energy(&p);
         let work = 0.5 * (s.dq + s1.dq).dot(&tau) * dt; // trapezoid
         assert!(
-            (de - work).abs() < 1e-8 * (1.0 + work.abs() / dt * dt),
+            (de - work).abs() < 1e-8 * (1.0 + work.abs()),
             "step {k}: dE {de:e} vs work {work:e}"
         );
         s = s1;

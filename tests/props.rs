@@ -141,7 +141,12 @@ proptest! {
                     let at = p.at.as_ref();
                     prop_assert!(at.is_some(), "{} has no location", p.key);
                     let at = at.unwrap();
-                    prop_assert_eq!(text.lines().nth(at.line - 1).unwrap().trim_end(), at.snippet.as_str());
+                    let line = text.lines().nth(at.line - 1).unwrap().trim_end();
+                    // Long lines are quoted cut, with an ellipsis.
+                    match at.snippet.strip_suffix('…') {
+                        Some(head) => prop_assert!(line.starts_with(head) && head.chars().count() == 120),
+                        None => prop_assert_eq!(line, at.snippet.as_str()),
+                    }
                 }
                 for (key, v) in &set {
                     if !v.is_finite() {

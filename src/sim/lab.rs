@@ -15,6 +15,9 @@ use super::plant::clamp_torque;
 use super::scenario::Scenario;
 use super::trajectory::Reference;
 
+/// Samples reserved up front in each measure accumulator.
+const RESERVED_SAMPLES: u64 = 1 << 16;
+
 /// Which controller.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -164,7 +167,9 @@ pub struct Run<C> {
 
 impl<C: Controller> Run<C> {
     fn new(controller: C, scn: &Scenario) -> Self {
-        let cap = scn.sim.steps().min(10_000_000) as usize + 1;
+        // Enough for every paper case (30 000 samples) so stepping never allocates there; longer
+        // runs grow the staircases as they need (rarely: they hold only falling records).
+        let cap = (scn.sim.steps() + 1).min(RESERVED_SAMPLES) as usize;
         let dt = scn.sim.dt_s;
         Run {
             controller,

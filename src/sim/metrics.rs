@@ -10,7 +10,8 @@
 //!
 //! The accumulator keeps a "suffix-maximum staircase" of |e|: the samples larger than every later
 //! one. It answers both the maximum over any suffix (msse) and the last sample above any level
-//! (ts) exactly; its capacity is reserved up front, so pushing never allocates.
+//! (ts) exactly; its capacity is reserved up front, so pushing does not allocate within it.
+//! A measure that is not a finite number (a torque so large its square overflows) is "n/a".
 
 use serde::{Deserialize, Serialize};
 
@@ -147,11 +148,12 @@ impl JointAccumulator {
                 Some(k) => (k + 1) as f64 * self.dt,
             }
         });
+        let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
         JointMeasures {
-            msse,
-            mse: Some(self.sum_e2 * self.dt / elapsed),
-            msat: Some(self.sum_tau2 * self.dt / elapsed),
-            ts,
+            msse: finite(msse),
+            mse: finite(Some(self.sum_e2 * self.dt / elapsed)),
+            msat: finite(Some(self.sum_tau2 * self.dt / elapsed)),
+            ts: finite(ts),
         }
     }
 }
@@ -215,6 +217,15 @@ mod tests {
         assert_eq!(m.msse, Some(0.01));
         let m = run(|t| (if t < 20.01 { 5.0 } else { 0.01 }, 0.0), 0.001, 30.0);
         assert_eq!(m.msse, Some(5.0));
+    }
+
+    #[test]
+    fn an_overflowing_measure_is_not_a_number() {
+        let mut acc = JointAccumulator::new(0.001, 10);
+        acc.push(0.1, 1e200);
+        let m = acc.measures(&MeasureParams::default());
+        assert_eq!(m.msat, None);
+        assert!(m.mse.is_some() && m.msse.is_some());
     }
 
     #[test]

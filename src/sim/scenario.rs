@@ -10,6 +10,10 @@ use super::metrics::MeasureParams;
 use super::plant::PlantParams;
 use super::trajectory::Trajectory;
 
+/// The most samples one run may take (`duration_s / dt_s`; validation refuses longer runs):
+/// 3600 s at dt = 0.36 ms.
+pub const MAX_STEPS: u64 = 10_000_000;
+
 /// Sampling and length of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

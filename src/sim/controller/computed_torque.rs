@@ -40,6 +40,20 @@ pub struct ModelParams {
 }
 
 impl ModelParams {
+    /// The same model with every absent field filled in from `plant`.
+    pub fn filled(&self, plant: &PlantParams) -> ModelParams {
+        let r = self.resolve(plant);
+        ModelParams {
+            m1: r.m1,
+            m2: r.m2,
+            r1: Some(r.r1),
+            r2: Some(r.r2),
+            j1: Some(r.j1),
+            j2: Some(r.j2),
+            g: Some(r.g),
+        }
+    }
+
     /// The nominal model as plant parameters, filling what is absent from `plant`.
     pub fn resolve(&self, plant: &PlantParams) -> PlantParams {
         PlantParams {
