@@ -24,6 +24,12 @@ pub const SAMPLE_EVERY_S: f64 = 0.01;
 pub const WINDOW_S: f64 = 10.0;
 /// The export history holds at most this many steps (the first ones of a very long run).
 pub const MAX_RECORDS: usize = 400_000;
+/// A nudge that would take a parameter below this magnitude (other than to exactly 0, which
+/// only `b` reaches) is refused: halving forever would end in subnormals.
+pub const TUNE_FLOOR: f64 = 1e-9;
+/// A nudge that would take a parameter above this magnitude is refused: doubling forever would
+/// end at infinity long after the physics stopped making sense.
+pub const TUNE_CEILING: f64 = 1e12;
 
 /// Everything a key (or the clock) can ask for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,6 +82,11 @@ pub enum Action {
     Export,
     /// Picker: open the selected entry.
     Confirm,
+    /// Text was pasted (bracketed paste): ignored, but said so, so that it does not run as keys.
+    Pasted {
+        /// Characters pasted.
+        chars: usize,
+    },
     /// Wall time passed: advance the simulation by `dt_wall_s` × speed, at most `max_steps` steps
     /// (also the step count per tick at "max" speed).
     Tick {
@@ -231,6 +242,9 @@ pub struct App {
     pub quit: bool,
     /// Session settings.
     pub config: Config,
+    /// Set once the run since t = 0 has used a parameter that differs from the preset; only a
+    /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
+    tuned_since_reset: bool,
     step_debt: f64,
     sample_every: u64,
 }
@@ -263,6 +277,7 @@ impl App {
             status: None,
             quit: false,
             config,
+            tuned_since_reset: false,
             step_debt: 0.0,
             sample_every,
         }
@@ -278,8 +293,16 @@ impl App {
         !self.paused && !self.lab.finished()
     }
 
-    /// True when any parameter differs from the preset's.
+    /// True when the run since t = 0 used tuned values, or the values now differ from the
+    /// preset's: the header's `✎ tuned` and the `-tuned` export names. Sticky: restoring every
+    /// value (`u`) after tuned steps ran keeps it, since those steps ran tuned; a reset with
+    /// the preset's values (or opening a preset) clears it.
     pub fn tuned(&self) -> bool {
+        self.tuned_since_reset || self.values_tuned()
+    }
+
+    /// True when any parameter differs from the preset's now.
+    pub fn values_tuned(&self) -> bool {
         Tunable::ALL
             .iter()
             .any(|p| p.get(self.lab.scenario()) != p.get(&self.preset))
@@ -332,6 +355,7 @@ impl App {
         self.periods.clear();
         self.records.clear();
         self.step_debt = 0.0;
+        self.tuned_since_reset = self.values_tuned();
     }
 
     fn load(&mut self, scenario: Scenario, stem: &str, source: &str) {
@@ -392,11 +416,40 @@ impl App {
                 n
             }
         };
-        self.set_param(p, new);
+        let why = if !new.is_finite() {
+            Some("not a finite number".to_string())
+        } else if new.abs() > TUNE_CEILING && new.abs() > v.abs() {
+            Some(format!("above {}", fmt_value(TUNE_CEILING)))
+        } else if new != 0.0 && new.abs() < TUNE_FLOOR && new.abs() < v.abs() {
+            Some(format!("below {}", fmt_value(TUNE_FLOOR)))
+        } else {
+            None
+        };
+        match why {
+            Some(why) => self.refuse(p, &format!("{} is {why}", fmt_value(new))),
+            None => self.set_param(p, new),
+        }
     }
 
+    /// Applies `v` to `p` if the scenario stays valid; otherwise keeps the old value and says why.
     fn set_param(&mut self, p: Tunable, v: f64) {
+        if !v.is_finite() {
+            self.refuse(p, &format!("{v} is not a finite number"));
+            return;
+        }
+        let mut copy = self.lab.scenario().clone();
+        p.set(&mut copy, v);
+        if let Some(problem) = crate::preset::validate(&copy).into_iter().next() {
+            self.refuse(p, &problem.to_string());
+            return;
+        }
         self.lab.tune(p, v);
+        if self.values_tuned() {
+            self.tuned_since_reset = true;
+        } else if self.lab.steps_taken() == 0 {
+            // Back at the preset before any step ran: nothing ran tuned.
+            self.tuned_since_reset = false;
+        }
         let preset = p.get(&self.preset);
         self.say(
             format!(
@@ -407,6 +460,19 @@ impl App {
                 fmt_value(preset)
             ),
             false,
+        );
+    }
+
+    fn refuse(&mut self, p: Tunable, why: &str) {
+        let now = p.get(self.lab.scenario());
+        self.say(
+            format!(
+                "{} refused: {why}; kept {} {}",
+                p.key(),
+                fmt_value(now),
+                p.unit()
+            ),
+            true,
         );
     }
 
@@ -441,19 +507,23 @@ impl App {
                     .and_then(|s| s.fuzzy_fnn.or(s.computed_torque))
                     .map(|r| r.t_s)
                     .unwrap_or(0.0);
-                let cut = if self.records.len() >= MAX_RECORDS {
-                    " (history full: the first steps only)"
-                } else {
-                    ""
-                };
-                self.say(
+                let n = self.records.len();
+                let total = self.lab.steps_taken();
+                let text = if (n as u64) < total {
+                    // The history is full: the CSVs hold the first steps only, while the sidecar's
+                    // measures (from the live lab) cover the whole run so far. Say so.
                     format!(
-                        "exported {} steps (t ≤ {t:.3} s) to {} + .meta.json{cut}",
-                        self.records.len(),
+                        "exported the first {n} of {total} steps (t ≤ {t:.3} s; history full; \
+                         the .meta.json measures are of all {total}) to {} + .meta.json",
                         shown.display()
-                    ),
-                    false,
-                );
+                    )
+                } else {
+                    format!(
+                        "exported {n} steps (t ≤ {t:.3} s) to {} + .meta.json",
+                        shown.display()
+                    )
+                };
+                self.say(text, false);
             }
             Err(e) => self.say(format!("export failed: {e}"), true),
         }
@@ -647,6 +717,10 @@ pub fn update(app: &mut App, action: Action) {
         Action::ToggleInput => app.fnn_input = 1 - app.fnn_input.min(1),
         Action::Export => app.export(),
         Action::Confirm => {}
+        Action::Pasted { chars } => app.say(
+            format!("paste ignored ({chars} characters): the workbench takes keys only"),
+            false,
+        ),
         Action::Tick {
             dt_wall_s,
             max_steps,

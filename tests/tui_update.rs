@@ -396,3 +396,133 @@ fn export_failure_is_reported_not_fatal() {
     );
     assert!(!a.quit);
 }
+
+fn nudge(app: &mut App, up: bool, big: bool) {
+    update(app, Action::Nudge { up, big });
+}
+
+fn select(app: &mut App, p: Tunable) {
+    update(app, Action::FocusTuning);
+    while app.tunable() != p {
+        update(app, Action::Down);
+    }
+}
+
+#[test]
+fn doubling_or_halving_forever_never_leaves_the_valid_finite_range() {
+    for p in Tunable::ALL {
+        for up in [true, false] {
+            let mut a = app();
+            select(&mut a, p);
+            for _ in 0..2000 {
+                let before = p.get(a.lab.scenario());
+                nudge(&mut a, up, true);
+                let v = p.get(a.lab.scenario());
+                assert!(v.is_finite(), "{p:?} {up}: {v}");
+                assert!(v.abs() <= armlab::app::TUNE_CEILING, "{p:?}: {v}");
+                assert!(
+                    v == 0.0 || v.abs() >= armlab::app::TUNE_FLOOR.min(before.abs()),
+                    "{p:?}: {v}"
+                );
+                let problems = armlab::preset::validate(a.lab.scenario());
+                assert!(problems.is_empty(), "{p:?} = {v}: {problems:?}");
+            }
+        }
+    }
+    // fuzzy.ge doubled to the ceiling: the run goes on, finite.
+    let mut a = app();
+    select(&mut a, Tunable::Ge);
+    for _ in 0..100 {
+        nudge(&mut a, true, true);
+    }
+    assert!(a.lab.scenario().fuzzy.ge > 1e11);
+    update(&mut a, Action::Step { ms: 200 });
+    assert_eq!(a.lab.steps_taken(), 200);
+    assert!(
+        a.history.last().unwrap().e[FF]
+            .iter()
+            .all(|e| e.is_finite())
+    );
+}
+
+#[test]
+fn a_refused_nudge_keeps_the_value_and_says_why() {
+    let mut a = app();
+    select(&mut a, Tunable::Kp1);
+    for _ in 0..200 {
+        nudge(&mut a, false, true);
+    }
+    let floor = a.lab.scenario().computed_torque.kp[0];
+    assert!((armlab::app::TUNE_FLOOR..2.0 * armlab::app::TUNE_FLOOR).contains(&floor));
+    a.status = None;
+    nudge(&mut a, false, true);
+    assert_eq!(a.lab.scenario().computed_torque.kp[0], floor);
+    assert_eq!(a.lab.ct.controller.kp[0], floor);
+    let st = a.status.clone().expect("a status");
+    assert!(st.error, "{}", st.text);
+    assert!(
+        st.text.starts_with("computed_torque.kp[1] refused") && st.text.contains("below"),
+        "{}",
+        st.text
+    );
+    // Upwards it still moves; at the ceiling it stops the same way.
+    nudge(&mut a, true, true);
+    assert_eq!(a.lab.scenario().computed_torque.kp[0], 2.0 * floor);
+    assert!(!a.status.as_ref().unwrap().error);
+    select(&mut a, Tunable::M2);
+    for _ in 0..200 {
+        nudge(&mut a, true, true);
+    }
+    let top = a.lab.scenario().plant.m2;
+    nudge(&mut a, true, true);
+    assert_eq!(a.lab.scenario().plant.m2, top);
+    let st = a.status.clone().unwrap();
+    assert!(st.error && st.text.contains("above"), "{}", st.text);
+    // u still restores the preset's value.
+    update(&mut a, Action::RestoreParam);
+    assert_eq!(a.lab.scenario().plant.m2, a.preset.plant.m2);
+}
+
+#[test]
+fn the_tuned_mark_sticks_while_the_run_used_tuned_values() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = app_in(dir.path());
+    select(&mut a, Tunable::Gu);
+    // Tuned and restored before any step ran: nothing ran tuned.
+    nudge(&mut a, true, false);
+    assert!(a.tuned());
+    update(&mut a, Action::RestoreParam);
+    assert!(!a.tuned());
+    // Tuned, run, restored: the steps ran tuned, so the mark and the export name stay.
+    nudge(&mut a, true, false);
+    update(&mut a, Action::Step { ms: 10 });
+    update(&mut a, Action::RestoreParam);
+    assert!(!a.values_tuned());
+    assert!(a.tuned());
+    update(&mut a, Action::Export);
+    assert!(dir.path().join("case1-m2-3-tuned-fuzzy_fnn.csv").is_file());
+    // A reset with the preset's values clears it.
+    update(&mut a, Action::Reset);
+    assert!(!a.tuned());
+    update(&mut a, Action::Step { ms: 10 });
+    update(&mut a, Action::Export);
+    assert!(dir.path().join("case1-m2-3-fuzzy_fnn.csv").is_file());
+    // A reset with values still tuned keeps it.
+    nudge(&mut a, false, false);
+    update(&mut a, Action::Reset);
+    assert!(a.tuned());
+    // Opening a preset starts clean.
+    update(&mut a, Action::OpenPicker);
+    update(&mut a, Action::Confirm);
+    assert!(!a.tuned());
+}
+
+#[test]
+fn pasted_text_is_ignored_not_run_as_keys() {
+    let mut a = app();
+    update(&mut a, Action::Pasted { chars: 12 });
+    assert!(!a.quit && a.running());
+    assert_eq!(a.lab.steps_taken(), 0);
+    let st = a.status.clone().unwrap();
+    assert!(st.text.starts_with("paste ignored"), "{}", st.text);
+}
