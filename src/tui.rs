@@ -1,5 +1,5 @@
-//! The only code that touches the terminal: sets it up (raw mode, alternate screen, a panic hook
-//! that restores it), turns terminal events into [`Action`]s, feeds the wall clock in as
+//! The only code that touches the terminal: sets it up (raw mode, alternate screen, bracketed
+//! paste, a panic hook that restores it), turns terminal events into [`Action`]s, feeds the wall clock in as
 //! [`Action::Tick`], draws frames at most `--fps` times a second, and restores the terminal on
 //! quit, on error and on panic. While paused (or finished) it blocks on input: no busy loop.
 
@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use ratatui::DefaultTerminal;
-use ratatui::crossterm::event::{self, Event};
+use ratatui::crossterm::event::{self, DisableBracketedPaste, EnableBracketedPaste, Event};
 use ratatui::symbols::Marker;
 
 use crate::app::keymap::action_for;
@@ -77,7 +77,17 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let result = run(&mut terminal, &mut app, &theme, args.fps);
+    // Pasted text arrives as one Event::Paste instead of a burst of keys (a pasted "q" would
+    // quit). ratatui's panic hook restores raw mode and the screen; ours, in front of it, turns
+    // bracketed paste off first.
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        disable_paste();
+        previous(info);
+    }));
+    let result = crossterm::execute!(io::stdout(), EnableBracketedPaste)
+        .and_then(|()| run(&mut terminal, &mut app, &theme, args.fps));
+    disable_paste();
     ratatui::restore();
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -88,13 +98,27 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
     }
 }
 
+fn disable_paste() {
+    // Best effort: on a terminal that never enabled it this is a no-op escape sequence.
+    let _ = crossterm::execute!(io::stdout(), DisableBracketedPaste);
+}
+
 fn handle(app: &mut App, ev: &Event) {
-    if let Event::Key(k) = ev {
-        if let Some(a) = action_for(k) {
-            update(app, a);
+    match ev {
+        Event::Key(k) => {
+            if let Some(a) = action_for(k) {
+                update(app, a);
+            }
         }
+        Event::Paste(text) => update(
+            app,
+            Action::Pasted {
+                chars: text.chars().count(),
+            },
+        ),
+        // Resize (and anything else) only needs a redraw, which follows.
+        _ => {}
     }
-    // Resize (and anything else) only needs a redraw, which follows.
 }
 
 /// The event loop.
