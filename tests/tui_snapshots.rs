@@ -261,3 +261,20 @@ fn rendering_never_steps_the_simulation() {
         (a.lab.steps_taken(), a.lab.ff.controller.signals().em)
     );
 }
+
+#[test]
+fn help_overlay_80x24_shows_every_key() {
+    let mut a = app();
+    update(&mut a, Action::ToggleHelp);
+    let f = frame(&a, &colour(), 80, 24);
+    for b in armlab::app::keymap::KEYMAP {
+        let keys = armlab::app::keymap::keys_label(b);
+        assert!(f.contains(&format!(" {keys} ")), "{keys} missing:\n{f}");
+    }
+    insta::assert_snapshot!("help_overlay_80x24", f);
+    // The smallest usable terminal still shows the closing and quitting keys.
+    let f = frame(&a, &colour(), 60, 20);
+    for keys in ["?", "Esc", "q Ctrl-C"] {
+        assert!(f.contains(&format!(" {keys} ")), "{keys} missing:\n{f}");
+    }
+}

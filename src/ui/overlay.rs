@@ -2,7 +2,7 @@
 //! the notice shown when the terminal is too small.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
@@ -41,39 +41,152 @@ pub fn too_small(area: Rect, buf: &mut Buffer) {
         .render(r, buf);
 }
 
-/// The help overlay: one line per keymap binding.
+/// The help's closing line.
+const HELP_NOTE: &str = " FF = fuzzy + FNN, CT = computed torque. Esc or ? closes this help.";
+
+/// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
+/// (help texts wrapped, or at worst cut with `…`), so that every key, above all `?`, `Esc` and
+/// `q`, stays visible down to the smallest usable terminal.
 pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    let key_w = KEYMAP
+    let entries: Vec<(String, &str)> = KEYMAP.iter().map(|b| (keys_label(b), b.help)).collect();
+    let key_w = entries
         .iter()
-        .map(|b| keys_label(b).chars().count())
+        .map(|(k, _)| k.chars().count())
         .max()
         .unwrap_or(0);
-    let mut lines: Vec<Line> = KEYMAP
+    let block = Block::default()
+        .borders(Borders::ALL)
+        .border_style(t.focused())
+        .title(Span::styled(" Keys ", t.strong()));
+    let entry = |key: &str, help: String| {
+        Line::from(vec![
+            Span::styled(format!(" {key:<key_w$}  "), t.strong()),
+            Span::raw(help),
+        ])
+    };
+    // One column, as long as it fits.
+    let help_w = entries
         .iter()
-        .map(|b| {
-            Line::from(vec![
-                Span::styled(format!(" {:<key_w$}  ", keys_label(b)), t.strong()),
-                Span::raw(b.help),
-            ])
-        })
-        .collect();
-    lines.push(Line::from(""));
-    lines.push(Line::from(Span::styled(
-        " FF = fuzzy + FNN, CT = computed torque. Esc or ? closes this help.",
-        t.faint(),
-    )));
-    let w = lines.iter().map(Line::width).max().unwrap_or(0) as u16 + 3;
-    let r = centred(area, w, lines.len() as u16 + 2);
+        .map(|(_, h)| h.chars().count())
+        .max()
+        .unwrap_or(0);
+    let one_w = (key_w + 3 + help_w).max(HELP_NOTE.chars().count()) + 3;
+    let one_h = entries.len() + 4;
+    if one_w <= area.width as usize && one_h <= area.height as usize {
+        let mut lines: Vec<Line> = entries
+            .iter()
+            .map(|(k, h)| entry(k, (*h).to_string()))
+            .collect();
+        lines.push(Line::from(""));
+        lines.push(Line::from(Span::styled(HELP_NOTE, t.faint())));
+        let r = centred(area, one_w as u16, one_h as u16);
+        Clear.render(r, buf);
+        Paragraph::new(lines).block(block).render(r, buf);
+        return;
+    }
+    // Two columns across the whole width: the help texts wrapped under themselves.
+    let inner_w = (area.width as usize).saturating_sub(2);
+    let col_w = inner_w.saturating_sub(1) / 2;
+    let text_w = col_w.saturating_sub(key_w + 3).max(1);
+    let wrapped: Vec<Vec<String>> = entries.iter().map(|(_, h)| wrap(h, text_w)).collect();
+    let rows = |r: &[Vec<String>]| r.iter().map(Vec::len).sum::<usize>();
+    let split = (1..entries.len())
+        .min_by_key(|&i| rows(&wrapped[..i]).max(rows(&wrapped[i..])))
+        .unwrap_or(entries.len());
+    let note = wrap(HELP_NOTE.trim_start(), inner_w.saturating_sub(1).max(1));
+    let avail = (area.height as usize).saturating_sub(2);
+    let tall = rows(&wrapped[..split]).max(rows(&wrapped[split..]));
+    let half = entries.len().div_ceil(2);
+    let (cols, body_h): ([Vec<Line>; 2], usize) = if tall + 1 + note.len() <= avail {
+        let col = |range: std::ops::Range<usize>| {
+            let mut lines = Vec::new();
+            for i in range {
+                for (n, part) in wrapped[i].iter().enumerate() {
+                    let key = if n == 0 { entries[i].0.as_str() } else { "" };
+                    lines.push(entry(key, part.clone()));
+                }
+            }
+            lines
+        };
+        ([col(0..split), col(split..entries.len())], tall)
+    } else {
+        // Still too tall: one row per key, the help text cut.
+        let col = |range: std::ops::Range<usize>| {
+            range
+                .map(|i| entry(&entries[i].0, clip(entries[i].1, text_w)))
+                .collect::<Vec<_>>()
+        };
+        ([col(0..half), col(half..entries.len())], half)
+    };
+    let show_note = body_h + 1 + note.len() <= avail;
+    let h = body_h + 2 + if show_note { 1 + note.len() } else { 0 };
+    let r = centred(area, area.width, h as u16);
     Clear.render(r, buf);
-    Paragraph::new(lines)
-        .block(
-            Block::default()
-                .borders(Borders::ALL)
-                .border_style(t.focused())
-                .title(Span::styled(" Keys ", t.strong())),
-        )
-        .render(r, buf);
+    let inner = block.inner(r);
+    block.render(r, buf);
+    let [body, _, foot] = Layout::vertical([
+        Constraint::Length(body_h as u16),
+        Constraint::Length(u16::from(show_note)),
+        Constraint::Min(0),
+    ])
+    .areas(inner);
+    let [left, _, right] = Layout::horizontal([
+        Constraint::Length(col_w as u16),
+        Constraint::Length(1),
+        Constraint::Length(col_w as u16),
+    ])
+    .areas(body);
+    let [l, r2] = cols;
+    Paragraph::new(l).render(left, buf);
+    Paragraph::new(r2).render(right, buf);
+    if show_note {
+        let lines: Vec<Line> = note
+            .into_iter()
+            .map(|n| Line::from(Span::styled(format!(" {n}"), t.faint())))
+            .collect();
+        Paragraph::new(lines).render(foot, buf);
+    }
+}
+
+/// `text` word-wrapped to lines of at most `width` characters (longer words are split).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        while word.len() > width {
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+            }
+            lines.push(word.drain(..width).collect());
+        }
+        let word: String = word.into_iter().collect();
+        let n = line.chars().count();
+        if n > 0 && n + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// `text` cut to `width` characters, with `…` when cut.
+fn clip(text: &str, width: usize) -> String {
+    if text.chars().count() <= width {
+        text.to_string()
+    } else {
+        let mut s: String = text.chars().take(width.saturating_sub(1)).collect();
+        s.push('…');
+        s
+    }
 }
 
 /// The preset picker.
@@ -86,7 +199,8 @@ pub fn picker(view: &View, entries: &[PickerEntry], cursor: usize, area: Rect, b
         .unwrap_or(20)
         .max(44) as u16
         + 6;
-    let h = (entries.len() as u16 + 4).min(area.height.saturating_sub(2));
+    // The entries and the two borders (the titles sit on the borders).
+    let h = (entries.len() as u16 + 2).min(area.height.saturating_sub(2));
     let r = centred(area, w, h);
     Clear.render(r, buf);
     let b = Block::default()
