@@ -85,6 +85,40 @@ fn fill(buf: &mut Vec<(f64, f64)>, pts: impl Iterator<Item = (f64, f64)>) -> f64
     max
 }
 
+/// Both controllers' series (slot `FF`, `CT`) as lines on x in `x`, y in ±`ymax`; CT drawn
+/// first, so FF lies on top.
+fn both_series(
+    view: &View,
+    series: &[Vec<(f64, f64)>; 2],
+    x: [f64; 2],
+    ymax: f64,
+    labels: [String; 3],
+    plot: Rect,
+    buf: &mut Buffer,
+) {
+    let t = view.theme;
+    let datasets = [CT, FF]
+        .into_iter()
+        .map(|c| {
+            Dataset::default()
+                .marker(t.series_marker(c))
+                .graph_type(GraphType::Line)
+                .style(t.series(c))
+                .data(&series[c])
+        })
+        .collect();
+    Chart::new(datasets)
+        .x_axis(Axis::default().bounds(x).style(t.faint()))
+        .y_axis(
+            Axis::default()
+                .bounds([-ymax, ymax])
+                .labels(labels)
+                .style(t.faint()),
+        )
+        .legend_position(None)
+        .render(plot, buf);
+}
+
 /// Joint `j`'s tracking error, both controllers on one scale, with the numbers beside.
 pub fn error_chart(
     view: &View,
@@ -115,26 +149,8 @@ pub fn error_chart(
         ymax = ymax.max(fill(&mut cache.err[j][c], pts));
     }
     let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1e-3 };
-    let datasets = [CT, FF]
-        .into_iter()
-        .map(|c| {
-            Dataset::default()
-                .marker(t.series_marker(c))
-                .graph_type(GraphType::Line)
-                .style(t.series(c))
-                .data(&cache.err[j][c])
-        })
-        .collect();
-    Chart::new(datasets)
-        .x_axis(Axis::default().bounds([x0, x1]).style(t.faint()))
-        .y_axis(
-            Axis::default()
-                .bounds([-ymax, ymax])
-                .labels([sci(-ymax), "0".into(), sci(ymax)])
-                .style(t.faint()),
-        )
-        .legend_position(None)
-        .render(plot, buf);
+    let labels = [sci(-ymax), "0".into(), sci(ymax)];
+    both_series(view, &cache.err[j], [x0, x1], ymax, labels, plot, buf);
     let mut lines = Vec::with_capacity(6);
     for c in [FF, CT] {
         let e = view
@@ -210,26 +226,7 @@ pub fn torque_chart(
             }
         }
     }
-    let datasets = [CT, FF]
-        .into_iter()
-        .map(|c| {
-            Dataset::default()
-                .marker(t.series_marker(c))
-                .graph_type(GraphType::Line)
-                .style(t.series(c))
-                .data(&cache.tau[c])
-        })
-        .collect();
-    Chart::new(datasets)
-        .x_axis(Axis::default().bounds([x0, x1]).style(t.faint()))
-        .y_axis(
-            Axis::default()
-                .bounds([-tau_max, tau_max])
-                .labels(labels)
-                .style(t.faint()),
-        )
-        .legend_position(None)
-        .render(plot, buf);
+    both_series(view, &cache.tau, [x0, x1], tau_max, labels, plot, buf);
     let mut lines = Vec::with_capacity(6);
     for c in [FF, CT] {
         let tau = view
