@@ -57,9 +57,11 @@ fn describe(e: &std::io::Error) -> String {
     }
 }
 
-/// One CSV row of a computed-torque run.
+/// One CSV row: the state at t_k, the reference, the error and the torque held over the step.
+/// The FNN columns exist only for the controller that has an FNN (fuzzy + FNN); each file has
+/// one controller, so its columns are the same on every row.
 #[derive(Debug, Serialize)]
-pub struct CtRow {
+pub struct Row {
     t_s: f64,
     q1_rad: f64,
     q2_rad: f64,
@@ -69,35 +71,19 @@ pub struct CtRow {
     e2_rad: f64,
     tau1_nm: f64,
     tau2_nm: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tau_fn1_rad: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tau_fn2_rad: Option<f64>,
     dq1_rad_s: f64,
     dq2_rad_s: f64,
     clamped1: u8,
     clamped2: u8,
 }
 
-/// One CSV row of a fuzzy + FNN run.
-#[derive(Debug, Serialize)]
-pub struct FfRow {
-    t_s: f64,
-    q1_rad: f64,
-    q2_rad: f64,
-    qd1_rad: f64,
-    qd2_rad: f64,
-    e1_rad: f64,
-    e2_rad: f64,
-    tau1_nm: f64,
-    tau2_nm: f64,
-    tau_fn1_rad: f64,
-    tau_fn2_rad: f64,
-    dq1_rad_s: f64,
-    dq2_rad_s: f64,
-    clamped1: u8,
-    clamped2: u8,
-}
-
-impl From<&StepRecord> for CtRow {
+impl From<&StepRecord> for Row {
     fn from(r: &StepRecord) -> Self {
-        CtRow {
+        Row {
             t_s: r.t_s,
             q1_rad: r.q[0],
             q2_rad: r.q[1],
@@ -107,29 +93,8 @@ impl From<&StepRecord> for CtRow {
             e2_rad: r.e[1],
             tau1_nm: r.tau[0],
             tau2_nm: r.tau[1],
-            dq1_rad_s: r.dq[0],
-            dq2_rad_s: r.dq[1],
-            clamped1: u8::from(r.clamped[0]),
-            clamped2: u8::from(r.clamped[1]),
-        }
-    }
-}
-
-impl From<&StepRecord> for FfRow {
-    fn from(r: &StepRecord) -> Self {
-        let tfn = r.tau_fn.unwrap_or([f64::NAN; 2]);
-        FfRow {
-            t_s: r.t_s,
-            q1_rad: r.q[0],
-            q2_rad: r.q[1],
-            qd1_rad: r.q_ref[0],
-            qd2_rad: r.q_ref[1],
-            e1_rad: r.e[0],
-            e2_rad: r.e[1],
-            tau1_nm: r.tau[0],
-            tau2_nm: r.tau[1],
-            tau_fn1_rad: tfn[0],
-            tau_fn2_rad: tfn[1],
+            tau_fn1_rad: r.tau_fn.map(|t| t[0]),
+            tau_fn2_rad: r.tau_fn.map(|t| t[1]),
             dq1_rad_s: r.dq[0],
             dq2_rad_s: r.dq[1],
             clamped1: u8::from(r.clamped[0]),
@@ -277,8 +242,8 @@ impl CsvSink {
     /// Appends one record of one controller.
     pub fn push_record(&mut self, kind: ControllerKind, r: &StepRecord) -> Result<(), ExportError> {
         let res = match kind {
-            ControllerKind::ComputedTorque => self.ct.serialize(CtRow::from(r)),
-            ControllerKind::FuzzyFnn => self.ff.serialize(FfRow::from(r)),
+            ControllerKind::ComputedTorque => self.ct.serialize(Row::from(r)),
+            ControllerKind::FuzzyFnn => self.ff.serialize(Row::from(r)),
         };
         self.t_end_s = self.t_end_s.max(r.t_s);
         res.map_err(|e| self.io(kind, e))

@@ -30,9 +30,15 @@ fn two_runs_give_identical_csv() {
         assert!(
             header.starts_with("t_s,q1_rad,q2_rad,qd1_rad,qd2_rad,e1_rad,e2_rad,tau1_nm,tau2_nm")
         );
-        if kind == ControllerKind::FuzzyFnn {
-            assert!(header.contains("tau_fn1_rad,tau_fn2_rad"));
-        }
+        assert!(
+            header.ends_with("dq1_rad_s,dq2_rad_s,clamped1,clamped2"),
+            "{header}"
+        );
+        assert_eq!(
+            header.contains("tau_fn1_rad,tau_fn2_rad"),
+            kind == ControllerKind::FuzzyFnn,
+            "{header}"
+        );
         assert_eq!(lines.count(), 30_000);
     }
 }
