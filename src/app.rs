@@ -344,7 +344,7 @@ impl App {
             return;
         };
         self.periods.push(sample.t_s, &sample.e);
-        if k % self.sample_every == 0 {
+        if k.is_multiple_of(self.sample_every) {
             self.history.push(sample);
         }
     }
