@@ -6,20 +6,15 @@ use std::path::Path;
 use assert_cmd::Command;
 use predicates::prelude::*;
 
+#[path = "support/files.rs"]
+mod files;
+
+use files::{NOMINAL_FILES, names};
+
 fn armlab() -> Command {
     let mut c = Command::cargo_bin("armlab").expect("the armlab binary is built");
     c.env("RUST_BACKTRACE", "1");
     c
-}
-
-/// Names in `dir`, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 fn no_leftovers(dir: &Path) {
@@ -30,11 +25,7 @@ fn no_leftovers(dir: &Path) {
     assert!(left.is_empty(), "temporary files left in {dir:?}: {left:?}");
 }
 
-const FILES: [&str; 3] = [
-    "nominal-computed_torque.csv",
-    "nominal-fuzzy_fnn.csv",
-    "nominal.meta.json",
-];
+const FILES: [&str; 3] = NOMINAL_FILES;
 
 #[test]
 fn export_writes_three_files_and_nothing_else() {

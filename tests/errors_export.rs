@@ -9,6 +9,11 @@ use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::Lab;
 
+#[path = "support/files.rs"]
+mod files;
+
+use files::{NOMINAL_FILES, names};
+
 /// A short run of the nominal preset, streamed into a sink on `dir`; returns the sink ready to
 /// finish and the report.
 fn filled_sink(dir: &Path, force: bool) -> (CsvSink, Report) {
@@ -27,15 +32,6 @@ fn filled_sink(dir: &Path, force: bool) -> (CsvSink, Report) {
     (sink, rep)
 }
 
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
 fn temporary_files_live_in_the_target_folder_until_finish() {
     let dir = tempfile::tempdir().unwrap();
@@ -49,14 +45,7 @@ fn temporary_files_live_in_the_target_folder_until_finish() {
     );
     let paths = sink.finish(&rep).unwrap();
     assert!(paths.iter().all(|p| p.is_file()));
-    assert_eq!(
-        names(dir.path()),
-        [
-            "nominal-computed_torque.csv",
-            "nominal-fuzzy_fnn.csv",
-            "nominal.meta.json"
-        ]
-    );
+    assert_eq!(names(dir.path()), NOMINAL_FILES);
 }
 
 #[test]
@@ -106,14 +95,7 @@ fn with_force_a_late_failure_restores_the_replaced_files() {
     // The files --force had replaced are back as they were; nothing else is there.
     assert_eq!(std::fs::read_to_string(&ct).unwrap(), "old ct\n");
     assert_eq!(std::fs::read_to_string(&ff).unwrap(), "old ff\n");
-    assert_eq!(
-        names(dir.path()),
-        [
-            "nominal-computed_torque.csv",
-            "nominal-fuzzy_fnn.csv",
-            "nominal.meta.json"
-        ]
-    );
+    assert_eq!(names(dir.path()), NOMINAL_FILES);
 }
 
 #[test]
