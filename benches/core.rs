@@ -1,14 +1,15 @@
 //! Benchmarks of the simulation core: one plant RK4 step, one fuzzy evaluation, one FNN forward
-//! pass with its update, one full 30 s preset run with both controllers.
+//! pass with its update, one full 30 s preset run with the paper's two controllers, with all
+//! four, and with each controller alone (its step cost, plant included).
 //! `cargo bench --bench core`
 
 use std::hint::black_box;
 
 use armlab::preset;
-use armlab::sim::Lab;
 use armlab::sim::disturbance::Disturbance;
 use armlab::sim::fnn::{Fnn, Teach};
 use armlab::sim::integrator::{ArmState, rk4_step};
+use armlab::sim::{ControllerKind, Lab};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
 
@@ -75,6 +76,27 @@ fn benches(c: &mut Criterion) {
         g.bench_function(format!("{stem}_30s_both_controllers"), |b| {
             b.iter(|| {
                 let mut lab = Lab::new(scn.clone());
+                lab.run_to_end(|_| {});
+                black_box(lab.steps_taken())
+            })
+        });
+    }
+    let scn = scenario("case1-m2-3");
+    let mut all = scn.clone();
+    all.lab.controllers = ControllerKind::ALL.to_vec();
+    g.bench_function("case1-m2-3_30s_four_controllers", |b| {
+        b.iter(|| {
+            let mut lab = Lab::new(all.clone());
+            lab.run_to_end(|_| {});
+            black_box(lab.steps_taken())
+        })
+    });
+    for &kind in ControllerKind::ALL {
+        let mut one = scn.clone();
+        one.lab.controllers = vec![kind];
+        g.bench_function(format!("case1-m2-3_30s_{}_alone", kind.key()), |b| {
+            b.iter(|| {
+                let mut lab = Lab::new(one.clone());
                 lab.run_to_end(|_| {});
                 black_box(lab.steps_taken())
             })

@@ -1,49 +1,59 @@
-//! Calibration helper: runs a preset with overrides and prints the measures against the paper.
-//! `cargo run --release --example calibrate -- PRESET [key=value ...]`
-use armlab::preset;
+//! Calibration helper: runs a preset with overrides and prints every controller's measures
+//! against the paper's, and how far the FNN memberships moved.
+//!
+//! `cargo run --release --example calibrate -- PRESET [KEY=VALUE ...]`
+//!
+//! PRESET is a file or a built-in stem; each KEY=VALUE is a `--set` override of the parameter
+//! registry (`pid.kp=[6000, 3000]`, `lab.controllers=fuzzy,pid`), validated the same way.
+use std::process::ExitCode;
+
+use armlab::params::Override;
+use armlab::presets;
+use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
+use armlab::sim::fnn::Fnn;
 use armlab::sim::{ControllerKind, Lab};
 
-fn main() {
+fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let text = std::fs::read_to_string(&args[0]).expect("read preset");
-    let mut value: toml::Table = toml::from_str(&text).expect("toml");
-    for kv in &args[1..] {
-        let (k, v) = kv.split_once('=').expect("key=value");
-        let parts: Vec<&str> = k.split('.').collect();
-        let mut t = &mut value;
-        for p in &parts[..parts.len() - 1] {
-            t = t.get_mut(*p).and_then(|x| x.as_table_mut()).expect("table");
+    let Some(preset) = args.first() else {
+        eprintln!("usage: calibrate PRESET [KEY=VALUE ...]");
+        return ExitCode::from(2);
+    };
+    let overrides: Result<Vec<Override>, String> = args[1..]
+        .iter()
+        .map(|a| Override::parse(a).map_err(|e| format!("{a}: {e}")))
+        .collect();
+    let loaded = match overrides.and_then(|o| presets::load_with(preset, &o)) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
         }
-        let parsed: toml::Value =
-            toml::from_str::<toml::Table>(&format!("x = {v}")).unwrap()["x"].clone();
-        t.insert(parts[parts.len() - 1].to_string(), parsed);
-    }
-    let scn = preset::parse(&toml::to_string(&value).unwrap()).expect("preset");
+    };
+    let scn = loaded.scenario;
     let mut lab = Lab::new(scn.clone());
     lab.run_to_end(|_| {});
-    let fresh = armlab::sim::fnn::Fnn::new(&scn.fnn);
-    for (j, f) in lab.ff.controller.fnn.iter().enumerate() {
-        let mut dm: f64 = 0.0;
-        let mut ds: f64 = 0.0;
-        for i in 0..2 {
-            for k in 0..f.p {
-                dm = dm.max((f.m[i][k] - fresh.m[i][k]).abs());
-                ds = ds.max((f.sigma[i][k] - fresh.sigma[i][k]).abs());
+    if let Some(ff) = lab.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn) {
+        let fresh = Fnn::new(&scn.fnn);
+        for (j, f) in ff.fnn().iter().enumerate() {
+            let mut dm: f64 = 0.0;
+            let mut ds: f64 = 0.0;
+            for i in 0..2 {
+                for k in 0..f.p {
+                    dm = dm.max((f.m[i][k] - fresh.m[i][k]).abs());
+                    ds = ds.max((f.sigma[i][k] - fresh.sigma[i][k]).abs());
+                }
             }
+            println!(
+                "fnn{} max|dm| {dm:.3e} max|dsigma| {ds:.3e} m {:?} s {:?}",
+                j + 1,
+                &f.m[0][..f.p],
+                &f.sigma[0][..f.p]
+            );
         }
-        println!(
-            "fnn{} max|dm| {dm:.3e} max|dsigma| {ds:.3e} m {:?} s {:?}",
-            j + 1,
-            &f.m[0][..f.p],
-            &f.sigma[0][..f.p]
-        );
     }
-    for kind in ControllerKind::ALL {
+    for kind in lab.kinds() {
         let m = lab.measures(kind);
-        let paper = scn.paper.as_ref().and_then(|p| match kind {
-            ControllerKind::ComputedTorque => p.computed_torque,
-            ControllerKind::FuzzyFnn => p.fuzzy_fnn,
-        });
         let f = |o: Option<f64>| o.map(|v| format!("{v:.3e}")).unwrap_or("n/a".into());
         println!(
             "{:16} msse {} {} | mse {} {} | msat {} {} | ts {} {} | clamp {:?} {:?}",
@@ -59,7 +69,7 @@ fn main() {
             lab.clamped_steps(kind),
             lab.status(kind)
         );
-        if let Some(p) = paper {
+        if let Some(p) = armlab::report::paper_row(&scn, kind) {
             println!(
                 "{:16} ratio msse {:.2} {:.2} | mse {:.2} {:.2} | msat {:.3} {:.3} | ts paper {}",
                 "  vs paper",
@@ -73,4 +83,5 @@ fn main() {
             );
         }
     }
+    ExitCode::SUCCESS
 }

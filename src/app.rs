@@ -1,17 +1,25 @@
-//! The workbench's state and the one function that changes it: [`update`]`(&mut App, Action)`.
+//! The workbench's state and the one function that changes it:
+//! [`update`]`(&mut App, Action) -> Vec<Effect>`.
 //!
 //! Keys become [`Action`]s through the [`keymap`]; the wall clock enters as
 //! [`Action::Tick`] (so tests drive simulated time exactly); the UI only reads an `&App`.
+//! `update` does no I/O: what needs the world (an export, the preset folder, a preset file) it
+//! returns as an [`Effect`], which the edge (`tui.rs`) carries out, feeding the result back in
+//! as an action ([`Action::ExportDone`], [`Action::PresetsListed`], [`Action::PresetLoaded`]).
 
 pub mod history;
 pub mod keymap;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::export::{CsvSink, ExportPlan};
+use crate::export::{ExportPlan, StepLog};
+use crate::params::Key;
+use crate::presets::{Entry, Loaded, Source};
 use crate::report::Report;
 use crate::sim::fnn::Fnn;
-use crate::sim::{ControllerKind, Lab, LabStep, RunStatus, Scenario, Tunable};
+use crate::sim::{ByController, ControllerKind, Lab, LabStep, Scenario};
 use history::{PeriodRms, Ring, Sample};
 
 /// Speed settings (× real time); one past the last index is "max".
@@ -30,9 +38,12 @@ pub const TUNE_FLOOR: f64 = 1e-9;
 /// A nudge that would take a parameter above this magnitude is refused: doubling forever would
 /// end at infinity long after the physics stopped making sense.
 pub const TUNE_CEILING: f64 = 1e12;
+/// The most samples one tick may take whatever the speed: a safety net against a wall clock
+/// that jumps (the edge adapts the budget it passes to the machine's speed).
+pub const MAX_STEPS_PER_TICK: u64 = 2_000_000;
 
-/// Everything a key (or the clock) can ask for.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Everything a key, the clock or a finished effect can ask for.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Action {
     /// Quit.
     Quit,
@@ -53,6 +64,10 @@ pub enum Action {
     Reset,
     /// Open the preset picker.
     OpenPicker,
+    /// Open the overlay that chooses which controllers the plots show.
+    OpenControllers,
+    /// Controllers overlay: show or hide the selected controller.
+    ToggleShown,
     /// Open or close the help overlay.
     ToggleHelp,
     /// Focus the next panel.
@@ -63,9 +78,9 @@ pub enum Action {
     FocusTuning,
     /// Select joint 0 or 1.
     Joint(usize),
-    /// Previous joint, parameter or picker entry.
+    /// Previous joint, parameter or overlay entry.
     Up,
-    /// Next joint, parameter or picker entry.
+    /// Next joint, parameter or overlay entry.
     Down,
     /// Tuning: raise (`up`) or lower the selected parameter by 10 % (`big`: ×2 or ÷2).
     Nudge {
@@ -80,7 +95,7 @@ pub enum Action {
     ToggleInput,
     /// Export the run so far.
     Export,
-    /// Picker: open the selected entry.
+    /// Overlay: open (picker) or toggle (controllers) the selected entry.
     Confirm,
     /// Text was pasted (bracketed paste): ignored, but said so, so that it does not run as keys.
     Pasted {
@@ -95,6 +110,53 @@ pub enum Action {
         /// Step budget of this tick.
         max_steps: u64,
     },
+    /// An [`Effect::Export`] finished: the files written, or the whole message of its failure.
+    ExportDone(Result<Vec<PathBuf>, String>),
+    /// An [`Effect::ListPresets`] finished.
+    PresetsListed(Vec<Entry>),
+    /// An [`Effect::LoadPreset`] finished: the preset, or the whole message of its failure.
+    PresetLoaded(Box<Result<Loaded, String>>),
+}
+
+/// What `update` asks the edge to do.
+#[derive(Debug)]
+pub enum Effect {
+    /// Write the run so far as CSV files plus sidecar (on a worker thread), then
+    /// [`Action::ExportDone`].
+    Export(Box<ExportJob>),
+    /// List the presets (the folder's files and the built-ins), then [`Action::PresetsListed`].
+    ListPresets {
+        /// The folder to list, if any.
+        dir: Option<PathBuf>,
+    },
+    /// Read and validate a preset, then [`Action::PresetLoaded`].
+    LoadPreset(Source),
+}
+
+/// An export, as data: the log snapshot, where it goes, and what the sidecar says.
+#[derive(Debug)]
+pub struct ExportJob {
+    /// The target folder (created when missing).
+    pub dir: PathBuf,
+    /// The file stem (the job picks `stem`, `stem-2`, … so nothing is overwritten).
+    pub stem: String,
+    /// The steps to write (a snapshot: the run goes on).
+    pub log: StepLog,
+    /// The sidecar's report.
+    pub report: Report,
+    /// Rows written so far, for the status line.
+    pub progress: Arc<AtomicU64>,
+}
+
+impl ExportJob {
+    /// Carries the export out (blocking: file I/O). Never overwrites a file.
+    pub fn run(&self) -> Result<Vec<PathBuf>, String> {
+        std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
+        let plan = ExportPlan::unique(&self.dir, &self.stem, &self.log.kinds());
+        self.log
+            .export(plan, false, &self.report, &self.progress)
+            .map_err(|e| e.to_string())
+    }
 }
 
 /// The panels, in focus order.
@@ -113,7 +175,7 @@ pub enum Panel {
 }
 
 impl Panel {
-    /// In focus order.
+    /// Every panel, in focus order.
     pub const ALL: [Panel; 5] = [
         Panel::Errors,
         Panel::Surface,
@@ -132,28 +194,6 @@ impl Panel {
             Panel::Tuning => "Tuning",
         }
     }
-
-    fn index(self) -> usize {
-        Panel::ALL.iter().position(|&p| p == self).unwrap_or(0)
-    }
-}
-
-/// Where a preset comes from.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PresetSource {
-    /// A built-in stem.
-    Builtin(&'static str),
-    /// A file.
-    File(PathBuf),
-}
-
-/// One entry of the preset picker.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PickerEntry {
-    /// What the list shows.
-    pub label: String,
-    /// What opening it loads.
-    pub source: PresetSource,
 }
 
 /// The open overlay, if any.
@@ -165,9 +205,14 @@ pub enum Overlay {
     Help,
     /// The preset picker.
     Picker {
-        /// Entries: presets/ files first, then the built-ins.
-        entries: Vec<PickerEntry>,
+        /// Entries: the folder's files first, then the built-ins they do not replace.
+        entries: Vec<Entry>,
         /// The selected entry.
+        cursor: usize,
+    },
+    /// Which controllers the plots show.
+    Controllers {
+        /// The selected controller (an index into the lab's controllers).
         cursor: usize,
     },
 }
@@ -202,24 +247,40 @@ impl Default for Config {
     }
 }
 
+/// An export under way: its progress counter and the rows it will write.
+#[derive(Clone, Debug)]
+pub struct Exporting {
+    /// Rows written so far.
+    pub progress: Arc<AtomicU64>,
+    /// Rows in all.
+    pub rows: u64,
+    /// Steps exported, and the steps run when it started.
+    pub steps: (usize, u64),
+}
+
+impl Exporting {
+    /// Done so far, 0 … 1.
+    pub fn fraction(&self) -> f64 {
+        if self.rows == 0 {
+            1.0
+        } else {
+            self.progress.load(Ordering::Relaxed) as f64 / self.rows as f64
+        }
+    }
+}
+
 /// The workbench state.
 pub struct App {
-    /// The lab being run (read by the UI, stepped only here).
-    pub lab: Lab,
-    /// The preset as loaded, before any tuning.
-    pub preset: Scenario,
+    lab: Lab,
+    preset: Scenario,
     /// The preset's file stem (export names).
     pub stem: String,
     /// How the preset was named (path or built-in stem).
     pub source: String,
-    /// The FNN as initialised, to draw under the learned one.
-    pub fnn_initial: Fnn,
-    /// Decimated samples for the plots (the last [`WINDOW_S`]).
-    pub history: Ring<Sample>,
-    /// RMS error per trajectory period.
-    pub periods: PeriodRms,
-    /// Every step so far, for export (at most [`MAX_RECORDS`]).
-    pub records: Vec<LabStep>,
+    fnn_initial: Option<Fnn>,
+    history: Ring<Sample>,
+    periods: PeriodRms,
+    log: StepLog,
     /// Paused by the user.
     pub paused: bool,
     /// Index into [`SPEEDS`]; `SPEEDS.len()` is max.
@@ -232,7 +293,7 @@ pub struct App {
     pub joint: usize,
     /// The FNN input shown, 0 (em) or 1 (ėm).
     pub fnn_input: usize,
-    /// Index into [`Tunable::ALL`].
+    /// Index into [`App::tunables`].
     pub tune_sel: usize,
     /// The open overlay.
     pub overlay: Overlay,
@@ -242,6 +303,8 @@ pub struct App {
     pub quit: bool,
     /// Session settings.
     pub config: Config,
+    hidden: ByController<()>,
+    exporting: Option<Exporting>,
     /// Set once the run since t = 0 has used a parameter that differs from the preset; only a
     /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
     tuned_since_reset: bool,
@@ -250,22 +313,34 @@ pub struct App {
 }
 
 impl App {
-    /// A paused-or-running workbench at t = 0 on `scenario`.
+    /// A running workbench at t = 0 on `scenario`.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
         let dt = scenario.sim.dt_s;
-        let sample_every = ((SAMPLE_EVERY_S / dt).round() as u64).max(1);
-        let cap = ((WINDOW_S / (sample_every as f64 * dt)).round() as usize).max(2);
-        let periods = (scenario.sim.duration_s / std::f64::consts::TAU).ceil() as usize + 1;
-        let records = (scenario.sim.steps() as usize).min(MAX_RECORDS);
+        // Saturates for absurdly small dt; the ring's size is what matters and is bounded.
+        let every = (SAMPLE_EVERY_S / dt).round();
+        let sample_every = if every.is_finite() && every >= 1.0 {
+            (every as u64).min(1 << 40)
+        } else {
+            1
+        };
+        let cap = (WINDOW_S / (sample_every as f64 * dt))
+            .round()
+            .clamp(2.0, 4096.0) as usize;
+        let lab = Lab::new(scenario.clone());
+        let kinds: Vec<ControllerKind> = lab.kinds().collect();
+        let periods = PeriodRms::new(std::f64::consts::TAU, 64, kinds.iter().copied());
+        let signals = lab.runs().map(|_, r| r.controller().signals());
         App {
-            lab: Lab::new(scenario.clone()),
-            fnn_initial: Fnn::new(&scenario.fnn),
+            log: StepLog::new(dt, MAX_RECORDS, signals),
+            fnn_initial: lab
+                .has(ControllerKind::FuzzyFnn)
+                .then(|| Fnn::new(&scenario.fnn)),
+            lab,
             preset: scenario,
             stem: stem.to_string(),
             source: source.to_string(),
             history: Ring::new(cap),
-            periods: PeriodRms::new(std::f64::consts::TAU, periods.min(64)),
-            records: Vec::with_capacity(records),
+            periods,
             paused: false,
             speed_idx: DEFAULT_SPEED,
             achieved_speed: 0.0,
@@ -277,10 +352,74 @@ impl App {
             status: None,
             quit: false,
             config,
+            hidden: ByController::new(),
+            exporting: None,
             tuned_since_reset: false,
             step_debt: 0.0,
             sample_every,
         }
+    }
+
+    /// The lab being run (stepped only by [`update`]).
+    pub fn lab(&self) -> &Lab {
+        &self.lab
+    }
+
+    /// The preset as loaded, before any tuning.
+    pub fn preset(&self) -> &Scenario {
+        &self.preset
+    }
+
+    /// The FNN as initialised, to draw beside the learned one (when fuzzy + FNN runs).
+    pub fn fnn_initial(&self) -> Option<&Fnn> {
+        self.fnn_initial.as_ref()
+    }
+
+    /// Decimated samples for the plots (the last [`WINDOW_S`]).
+    pub fn history(&self) -> &Ring<Sample> {
+        &self.history
+    }
+
+    /// RMS error per trajectory period.
+    pub fn periods(&self) -> &PeriodRms {
+        &self.periods
+    }
+
+    /// Every step so far, as an export writes it (at most [`MAX_RECORDS`]).
+    pub fn log(&self) -> &StepLog {
+        &self.log
+    }
+
+    /// The export under way, if any.
+    pub fn exporting(&self) -> Option<&Exporting> {
+        self.exporting.as_ref()
+    }
+
+    /// The controllers the plots show, in display order (every one that runs, unless hidden).
+    pub fn shown(&self) -> Vec<ControllerKind> {
+        self.lab
+            .kinds()
+            .filter(|k| !self.hidden.contains(*k))
+            .collect()
+    }
+
+    /// The panels this run has, in focus order: the rule surface only when a fuzzy controller
+    /// runs, the FNN panel only when fuzzy + FNN does.
+    pub fn panels(&self) -> Vec<Panel> {
+        let fuzzy = self.lab.has(ControllerKind::FuzzyFnn) || self.lab.has(ControllerKind::Fuzzy);
+        Panel::ALL
+            .into_iter()
+            .filter(|p| match p {
+                Panel::Surface => fuzzy,
+                Panel::Fnn => self.lab.has(ControllerKind::FuzzyFnn),
+                _ => true,
+            })
+            .collect()
+    }
+
+    /// True when `kind` runs and is shown.
+    pub fn is_shown(&self, kind: ControllerKind) -> bool {
+        self.lab.has(kind) && !self.hidden.contains(kind)
     }
 
     /// The speed setting: `Some(× real time)`, or `None` for max.
@@ -293,6 +432,28 @@ impl App {
         !self.paused && !self.lab.finished()
     }
 
+    /// The parameters the tuning panel offers: every live key of the controllers that run (in
+    /// controller order), then the plant's and the disturbance's.
+    pub fn tunables(&self) -> Vec<Key> {
+        let mut keys: Vec<Key> = Key::tunables()
+            .into_iter()
+            .filter(|k| {
+                let of = k.param.controllers;
+                of.is_empty() || of.iter().any(|c| self.lab.has(*c))
+            })
+            .collect();
+        let group = |k: &Key| {
+            k.param
+                .controllers
+                .iter()
+                .filter_map(|c| ControllerKind::ALL.iter().position(|x| x == c))
+                .min()
+                .unwrap_or(usize::MAX)
+        };
+        keys.sort_by_key(group);
+        keys
+    }
+
     /// True when the run since t = 0 used tuned values, or the values now differ from the
     /// preset's: the header's `✎ tuned` and the `-tuned` export names. Sticky: restoring every
     /// value (`u`) after tuned steps ran keeps it, since those steps ran tuned; a reset with
@@ -303,21 +464,20 @@ impl App {
 
     /// True when any parameter differs from the preset's now.
     pub fn values_tuned(&self) -> bool {
-        Tunable::ALL
+        Key::tunables()
             .iter()
-            .any(|p| p.get(self.lab.scenario()) != p.get(&self.preset))
+            .any(|k| k.number(self.lab.scenario()) != k.number(&self.preset))
     }
 
     /// The selected tunable.
-    pub fn tunable(&self) -> Tunable {
-        Tunable::ALL[self.tune_sel.min(Tunable::ALL.len() - 1)]
+    pub fn tunable(&self) -> Key {
+        let t = self.tunables();
+        t[self.tune_sel.min(t.len() - 1)]
     }
 
-    /// Whether either controller diverged.
+    /// Whether any controller diverged.
     pub fn any_diverged(&self) -> bool {
-        ControllerKind::ALL
-            .iter()
-            .any(|&k| matches!(self.lab.status(k), RunStatus::Diverged { .. }))
+        self.lab.any_diverged()
     }
 
     /// Takes up to `n` lockstep steps, recording each.
@@ -325,41 +485,29 @@ impl App {
         let mut taken = 0;
         while taken < n {
             let Some(step) = self.lab.step() else { break };
-            self.record(&step);
+            record(
+                &mut self.log,
+                &mut self.history,
+                &mut self.periods,
+                self.sample_every,
+                step,
+            );
             taken += 1;
         }
         taken
     }
 
-    fn record(&mut self, step: &LabStep) {
-        if self.records.len() < MAX_RECORDS {
-            self.records.push(*step);
-        }
-        let k = step
-            .fuzzy_fnn
-            .or(step.computed_torque)
-            .map(|r| r.k)
-            .unwrap_or(0);
-        let Some(sample) = Sample::from_step(step, self.lab.ff.controller.signals()) else {
-            return;
-        };
-        self.periods.push(sample.t_s, &sample.e);
-        if k.is_multiple_of(self.sample_every) {
-            self.history.push(sample);
-        }
-    }
-
-    fn restart(&mut self, scenario: Scenario) {
-        self.lab = Lab::new(scenario);
+    fn restart(&mut self) {
+        self.lab.reset();
         self.history.clear();
         self.periods.clear();
-        self.records.clear();
+        self.log.clear();
         self.step_debt = 0.0;
         self.tuned_since_reset = self.values_tuned();
     }
 
-    fn load(&mut self, scenario: Scenario, stem: &str, source: &str) {
-        let fresh = App::new(scenario, stem, source, self.config.clone());
+    fn load(&mut self, l: Loaded) {
+        let fresh = App::new(l.scenario, &l.stem, &l.source, self.config.clone());
         let keep = (self.paused, self.speed_idx, self.focus, self.joint);
         *self = fresh;
         (self.paused, self.speed_idx, self.focus, self.joint) = keep;
@@ -376,6 +524,7 @@ impl App {
         if !self.running() || dt_wall_s.is_nan() || dt_wall_s <= 0.0 {
             return;
         }
+        let max_steps = max_steps.min(MAX_STEPS_PER_TICK);
         let dt = self.lab.scenario().sim.dt_s;
         let want = match self.speed() {
             Some(s) => {
@@ -383,7 +532,11 @@ impl App {
                 // A hair of tolerance, so that ten ticks of 0.1 step make one step.
                 let n = (self.step_debt + 1e-9).floor();
                 self.step_debt -= n;
-                n as u64
+                if n >= max_steps as f64 {
+                    u64::MAX
+                } else {
+                    n as u64
+                }
             }
             None => max_steps,
         };
@@ -401,16 +554,21 @@ impl App {
     }
 
     fn nudge(&mut self, up: bool, big: bool) {
-        let p = self.tunable();
-        let v = p.get(self.lab.scenario());
+        let key = self.tunable();
+        let Some(v) = key.number(self.lab.scenario()) else {
+            return;
+        };
         let f = if big { 2.0 } else { 1.1 };
+        // Only the disturbance gain is at home at 0 (no disturbance); it reaches 0 from below a
+        // tenth of its default step.
+        let may_be_zero = key.param.path == "disturbance.b";
         let new = if v == 0.0 {
-            if up { default_step(p) } else { 0.0 }
+            if up { default_step(key) } else { 0.0 }
         } else if up {
             v * f
         } else {
             let n = v / f;
-            if p == Tunable::B && n.abs() < 1.0 {
+            if may_be_zero && n.abs() < default_step(key) * 0.1 {
                 0.0
             } else {
                 n
@@ -426,92 +584,109 @@ impl App {
             None
         };
         match why {
-            Some(why) => self.refuse(p, &format!("{} is {why}", fmt_value(new))),
-            None => self.set_param(p, new),
+            Some(why) => self.refuse(key, &format!("{} is {why}", fmt_value(new))),
+            None => self.set_param(key, new),
         }
     }
 
-    /// Applies `v` to `p` if the scenario stays valid; otherwise keeps the old value and says why.
-    fn set_param(&mut self, p: Tunable, v: f64) {
+    /// Applies `v` to `key` if the scenario stays valid; otherwise keeps the old value and says
+    /// why.
+    fn set_param(&mut self, key: Key, v: f64) {
         if !v.is_finite() {
-            self.refuse(p, &format!("{v} is not a finite number"));
+            self.refuse(key, &format!("{v} is not a finite number"));
             return;
         }
         let mut copy = self.lab.scenario().clone();
-        p.set(&mut copy, v);
-        if let Some(problem) = crate::preset::validate(&copy).into_iter().next() {
-            self.refuse(p, &problem.to_string());
+        if let Err(e) = key.set_number(&mut copy, v) {
+            self.refuse(key, &e);
             return;
         }
-        self.lab.tune(p, v);
+        if let Some(problem) = crate::preset::validate(&copy).into_iter().next() {
+            self.refuse(key, &problem.to_string());
+            return;
+        }
+        self.lab.retune(&copy);
         if self.values_tuned() {
             self.tuned_since_reset = true;
         } else if self.lab.steps_taken() == 0 {
             // Back at the preset before any step ran: nothing ran tuned.
             self.tuned_since_reset = false;
         }
-        let preset = p.get(&self.preset);
+        let preset = key.number(&self.preset).unwrap_or(f64::NAN);
         self.say(
             format!(
                 "{} = {} {} (preset {})",
-                p.key(),
+                key.path(),
                 fmt_value(v),
-                p.unit(),
+                key.param.unit,
                 fmt_value(preset)
             ),
             false,
         );
     }
 
-    fn refuse(&mut self, p: Tunable, why: &str) {
-        let now = p.get(self.lab.scenario());
+    fn refuse(&mut self, key: Key, why: &str) {
+        let now = key.number(self.lab.scenario()).unwrap_or(f64::NAN);
         self.say(
             format!(
                 "{} refused: {why}; kept {} {}",
-                p.key(),
+                key.path(),
                 fmt_value(now),
-                p.unit()
+                key.param.unit
             ),
             true,
         );
     }
 
-    fn export(&mut self) {
-        if self.records.is_empty() {
-            self.say("nothing to export yet: run or step first", true);
-            return;
+    fn export(&mut self) -> Vec<Effect> {
+        if self.exporting.is_some() {
+            self.say("an export is still being written: e ignored", false);
+            return Vec::new();
         }
-        let dir = self.config.export_dir.clone();
-        if let Err(e) = std::fs::create_dir_all(&dir) {
-            self.say(format!("export failed: {}: {e}", dir.display()), true);
-            return;
+        if self.log.is_empty() {
+            self.say("nothing to export yet: run or step first", true);
+            return Vec::new();
         }
         let stem = if self.tuned() {
             format!("{}-tuned", self.stem)
         } else {
             self.stem.clone()
         };
-        let plan = ExportPlan::unique(&dir, &stem);
-        let shown = plan.dir.join(format!("{}-*.csv", plan.stem));
-        let result = CsvSink::create(plan, false).and_then(|mut sink| {
-            for s in &self.records {
-                sink.push(s)?;
-            }
-            sink.finish(&Report::new(&self.source, &self.lab))
+        let progress = Arc::new(AtomicU64::new(0));
+        self.exporting = Some(Exporting {
+            progress: progress.clone(),
+            rows: self.log.rows(),
+            steps: (self.log.len(), self.lab.steps_taken()),
         });
+        self.say("exporting…", false);
+        vec![Effect::Export(Box::new(ExportJob {
+            dir: self.config.export_dir.clone(),
+            stem,
+            log: self.log.clone(),
+            report: Report::new(&self.source, &self.lab),
+            progress,
+        }))]
+    }
+
+    fn export_done(&mut self, result: Result<Vec<PathBuf>, String>) {
+        let Some(job) = self.exporting.take() else {
+            return;
+        };
         match result {
-            Ok(_) => {
-                let t = self
-                    .records
-                    .last()
-                    .and_then(|s| s.fuzzy_fnn.or(s.computed_torque))
-                    .map(|r| r.t_s)
-                    .unwrap_or(0.0);
-                let n = self.records.len();
-                let total = self.lab.steps_taken();
+            Ok(paths) => {
+                let (n, total) = job.steps;
+                let t = n.saturating_sub(1) as f64 * self.lab.scenario().sim.dt_s;
+                let shown = paths
+                    .first()
+                    .and_then(|p| {
+                        let name = p.file_name()?.to_string_lossy().into_owned();
+                        let stem = name.rsplit_once('-').map(|(s, _)| s.to_string())?;
+                        Some(p.with_file_name(format!("{stem}-*.csv")))
+                    })
+                    .unwrap_or_default();
                 let text = if (n as u64) < total {
-                    // The history is full: the CSVs hold the first steps only, while the sidecar's
-                    // measures (from the live lab) cover the whole run so far. Say so.
+                    // The history is full: the CSVs hold the first steps only, while the
+                    // sidecar's measures (from the live lab) cover the whole run so far.
                     format!(
                         "exported the first {n} of {total} steps (t ≤ {t:.3} s; history full; \
                          the .meta.json measures are of all {total}) to {} + .meta.json",
@@ -529,50 +704,33 @@ impl App {
         }
     }
 
-    fn open_picker(&mut self) {
-        let mut entries = Vec::new();
-        if let Some(dir) = &self.config.preset_dir {
-            entries.extend(list_presets(dir));
-        }
-        for (stem, _) in crate::preset::BUILTIN {
-            entries.push(PickerEntry {
-                label: format!("{stem} (built-in)"),
-                source: PresetSource::Builtin(stem),
-            });
-        }
+    fn open_picker(&mut self, entries: Vec<Entry>) {
         let cursor = entries
             .iter()
             .position(|e| match &e.source {
-                PresetSource::Builtin(s) => *s == self.stem,
-                PresetSource::File(_) => false,
+                Source::Builtin(s) => *s == self.stem,
+                Source::File(p) => p.file_stem().is_some_and(|s| s == self.stem.as_str()),
             })
             .unwrap_or(0);
         self.overlay = Overlay::Picker { entries, cursor };
     }
 
-    fn confirm_picker(&mut self) {
+    fn confirm_picker(&mut self) -> Vec<Effect> {
         let Overlay::Picker { entries, cursor } = &self.overlay else {
-            return;
+            return Vec::new();
         };
         let Some(entry) = entries.get(*cursor).cloned() else {
-            return;
+            return Vec::new();
         };
         self.overlay = Overlay::None;
-        let loaded = match &entry.source {
-            PresetSource::Builtin(stem) => crate::preset::builtin(stem)
-                .ok_or_else(|| format!("{stem}: no such built-in preset"))
-                .and_then(|t| {
-                    crate::preset::parse(t).map_err(|e| crate::cli::preset_message(stem, &e))
-                })
-                .map(|s| (s, stem.to_string(), stem.to_string())),
-            PresetSource::File(p) => {
-                let arg = p.to_string_lossy().into_owned();
-                crate::cli::load_preset(&arg).map(|l| (l.scenario, l.stem, l.source))
-            }
-        };
-        match loaded {
-            Ok((scn, stem, source)) => {
-                self.load(scn, &stem, &source);
+        vec![Effect::LoadPreset(entry.source)]
+    }
+
+    fn preset_loaded(&mut self, result: Result<Loaded, String>) {
+        match result {
+            Ok(l) => {
+                let source = l.source.clone();
+                self.load(l);
                 self.say(format!("opened {source}"), false);
             }
             Err(msg) => {
@@ -581,31 +739,44 @@ impl App {
             }
         }
     }
+
+    fn toggle_shown(&mut self, cursor: usize) {
+        let kinds: Vec<ControllerKind> = self.lab.kinds().collect();
+        let Some(&kind) = kinds.get(cursor) else {
+            return;
+        };
+        if self.hidden.contains(kind) {
+            self.hidden.remove(kind);
+        } else if self.shown().len() > 1 {
+            self.hidden.insert(kind, ());
+        } else {
+            self.say("at least one controller stays shown", false);
+        }
+    }
 }
 
-/// The `*.toml` files of `dir`, sorted; none when it cannot be read.
-pub fn list_presets(dir: &Path) -> Vec<PickerEntry> {
-    let Ok(rd) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut files: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|p| PickerEntry {
-            label: p.display().to_string(),
-            source: PresetSource::File(p),
-        })
-        .collect()
+/// One lockstep step into the export log, the period RMS and (every `sample_every` steps) the
+/// plot history.
+fn record(
+    log: &mut StepLog,
+    history: &mut Ring<Sample>,
+    periods: &mut PeriodRms,
+    sample_every: u64,
+    step: &LabStep,
+) {
+    log.push(step);
+    let sample = Sample::from_step(step);
+    periods.push(&sample);
+    if step.k.is_multiple_of(sample_every) {
+        history.push(sample);
+    }
 }
 
-fn default_step(p: Tunable) -> f64 {
-    match p {
-        Tunable::B => 10.0,
-        Tunable::EtaW | Tunable::EtaM | Tunable::EtaSigma => 1e-3,
+/// The step a nudge takes from 0.
+fn default_step(key: Key) -> f64 {
+    match key.param.path.as_str() {
+        "disturbance.b" => 10.0,
+        p if p.starts_with("fnn.eta") => 1e-3,
         _ => 1.0,
     }
 }
@@ -623,81 +794,114 @@ pub fn fmt_value(v: f64) -> String {
     }
 }
 
-/// Applies one action. The only place the workbench state changes.
-pub fn update(app: &mut App, action: Action) {
+fn wrap(cursor: usize, len: usize, up: bool) -> usize {
+    if len == 0 {
+        0
+    } else if up {
+        cursor.checked_sub(1).unwrap_or(len - 1)
+    } else if cursor + 1 >= len {
+        0
+    } else {
+        cursor + 1
+    }
+}
+
+/// Applies one action and returns what the edge must do. The only place the workbench state
+/// changes; no I/O here.
+pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
+    // Results of effects first: they arrive whatever is open.
+    match action {
+        Action::ExportDone(r) => {
+            app.export_done(r);
+            return Vec::new();
+        }
+        Action::PresetsListed(entries) => {
+            app.open_picker(entries);
+            return Vec::new();
+        }
+        Action::PresetLoaded(r) => {
+            app.preset_loaded(*r);
+            return Vec::new();
+        }
+        _ => {}
+    }
     // Overlays take the keys they understand first.
-    match (&mut app.overlay, action) {
+    let n_kinds = app.lab.kinds().count();
+    match (&mut app.overlay, &action) {
         (Overlay::Help, Action::ToggleHelp | Action::Back) => {
             app.overlay = Overlay::None;
-            return;
+            return Vec::new();
         }
-        (Overlay::Picker { .. }, Action::Back | Action::OpenPicker) => {
+        (Overlay::Picker { .. } | Overlay::Controllers { .. }, Action::Back)
+        | (Overlay::Picker { .. }, Action::OpenPicker)
+        | (Overlay::Controllers { .. }, Action::OpenControllers) => {
             app.overlay = Overlay::None;
-            return;
+            return Vec::new();
         }
-        (Overlay::Picker { entries, cursor }, Action::Up) => {
-            *cursor = cursor
-                .checked_sub(1)
-                .unwrap_or(entries.len().saturating_sub(1));
-            return;
+        (Overlay::Picker { entries, cursor }, Action::Up | Action::Down) => {
+            *cursor = wrap(*cursor, entries.len(), action == Action::Up);
+            return Vec::new();
         }
-        (Overlay::Picker { entries, cursor }, Action::Down) => {
-            *cursor = if *cursor + 1 >= entries.len() {
-                0
-            } else {
-                *cursor + 1
-            };
-            return;
+        (Overlay::Controllers { cursor }, Action::Up | Action::Down) => {
+            *cursor = wrap(*cursor, n_kinds, action == Action::Up);
+            return Vec::new();
         }
-        (Overlay::Picker { .. }, Action::Confirm) => {
-            app.confirm_picker();
-            return;
+        (Overlay::Picker { .. }, Action::Confirm) => return app.confirm_picker(),
+        (
+            Overlay::Controllers { cursor },
+            Action::Confirm | Action::ToggleShown | Action::TogglePause,
+        ) => {
+            let c = *cursor;
+            app.toggle_shown(c);
+            return Vec::new();
         }
         _ => {}
     }
     match action {
-        Action::Quit => app.quit = true,
-        Action::Back => app.quit = true,
+        Action::Quit | Action::Back => app.quit = true,
         Action::TogglePause => {
             app.paused = !app.paused;
             app.step_debt = 0.0;
         }
         Action::Step { ms } => {
             let dt = app.lab.scenario().sim.dt_s;
-            let n = ((f64::from(ms) * 1e-3 / dt).round() as u64).max(1);
+            let n = ((f64::from(ms) * 1e-3 / dt).round() as u64).clamp(1, MAX_STEPS_PER_TICK);
             app.paused = true;
             app.advance(n);
         }
         Action::Faster => app.speed_idx = (app.speed_idx + 1).min(SPEEDS.len()),
         Action::Slower => app.speed_idx = app.speed_idx.saturating_sub(1),
         Action::Reset => {
-            let scn = app.lab.scenario().clone();
-            app.restart(scn);
+            app.restart();
             app.say("reset to t = 0", false);
         }
-        Action::OpenPicker => app.open_picker(),
+        Action::OpenPicker => {
+            return vec![Effect::ListPresets {
+                dir: app.config.preset_dir.clone(),
+            }];
+        }
+        Action::OpenControllers => app.overlay = Overlay::Controllers { cursor: 0 },
+        Action::ToggleShown => {}
         Action::ToggleHelp => app.overlay = Overlay::Help,
-        Action::FocusNext => app.focus = Panel::ALL[(app.focus.index() + 1) % Panel::ALL.len()],
-        Action::FocusPrev => {
-            app.focus = Panel::ALL[(app.focus.index() + Panel::ALL.len() - 1) % Panel::ALL.len()]
+        Action::FocusNext | Action::FocusPrev => {
+            let panels = app.panels();
+            let n = panels.len();
+            let i = panels.iter().position(|&p| p == app.focus).unwrap_or(0);
+            let step = if action == Action::FocusNext {
+                1
+            } else {
+                n - 1
+            };
+            app.focus = panels[(i + step) % n];
         }
         Action::FocusTuning => app.focus = Panel::Tuning,
         Action::Joint(j) => app.joint = j.min(1),
-        Action::Up => {
+        Action::Up | Action::Down => {
             if app.focus == Panel::Tuning {
-                app.tune_sel = app
-                    .tune_sel
-                    .checked_sub(1)
-                    .unwrap_or(Tunable::ALL.len() - 1);
+                let n = app.tunables().len();
+                app.tune_sel = wrap(app.tune_sel.min(n - 1), n, action == Action::Up);
             } else {
-                app.joint = 0;
-            }
-        }
-        Action::Down => {
-            if app.focus == Panel::Tuning {
-                app.tune_sel = (app.tune_sel + 1) % Tunable::ALL.len();
-            } else {
-                app.joint = 1;
+                app.joint = usize::from(action == Action::Down);
             }
         }
         Action::Nudge { up, big } => {
@@ -709,13 +913,14 @@ pub fn update(app: &mut App, action: Action) {
         }
         Action::RestoreParam => {
             if app.focus == Panel::Tuning {
-                let p = app.tunable();
-                let v = p.get(&app.preset);
-                app.set_param(p, v);
+                let key = app.tunable();
+                if let Some(v) = key.number(&app.preset) {
+                    app.set_param(key, v);
+                }
             }
         }
         Action::ToggleInput => app.fnn_input = 1 - app.fnn_input.min(1),
-        Action::Export => app.export(),
+        Action::Export => return app.export(),
         Action::Confirm => {}
         Action::Pasted { chars } => app.say(
             format!("paste ignored ({chars} characters): the workbench takes keys only"),
@@ -725,5 +930,7 @@ pub fn update(app: &mut App, action: Action) {
             dt_wall_s,
             max_steps,
         } => app.tick(dt_wall_s, max_steps),
+        Action::ExportDone(_) | Action::PresetsListed(_) | Action::PresetLoaded(_) => {}
     }
+    Vec::new()
 }

@@ -7,9 +7,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::export::{CsvSink, ExportPlan};
-use crate::preset::{self, PresetError};
+use crate::params::Override;
+use crate::preset;
+use crate::presets;
 use crate::report::{self, Report};
-use crate::sim::{Lab, Scenario};
+use crate::sim::{ByController, ControllerKind, Lab};
 
 /// Exit status for bad input.
 pub const EXIT_BAD_INPUT: u8 = 2;
@@ -37,6 +39,9 @@ pub struct TuiArgs {
     /// Plot marker: braille is finest; dot or block for fonts without Braille.
     #[arg(long, value_enum, default_value_t = MarkerArg::Braille)]
     pub marker: MarkerArg,
+    /// Override a preset key (repeatable): `--set plant.m2=6`, `--set computed_torque.kp=[300, 280]`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Plot markers offered on the command line.
@@ -57,6 +62,9 @@ pub enum Command {
     Run {
         /// A preset file, or the stem of a built-in preset (e.g. case1-m2-3).
         preset: String,
+        /// Override a preset key (repeatable): `--set plant.m2=6`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
@@ -83,66 +91,17 @@ pub enum Command {
     },
 }
 
-/// A preset as loaded: where from, its stem, and the scenario.
-#[derive(Clone, Debug)]
-pub struct Loaded {
-    /// How the user named it.
-    pub source: String,
-    /// File stem, for export names.
-    pub stem: String,
-    /// The validated scenario.
-    pub scenario: Scenario,
+/// Parses `--set` arguments; the error names the flag: `--set plant.m2=abc: expected a number`.
+pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, String> {
+    args.iter()
+        .map(|a| Override::parse(a).map_err(|e| format!("--set {a}: {e}")))
+        .collect()
 }
 
-/// Reads and validates a preset given as a path or a built-in stem. The error is the whole
-/// message to print after `error: `.
-pub fn load_preset(arg: &str) -> Result<Loaded, String> {
-    let path = Path::new(arg);
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| arg.to_string());
-    let (text, source) = if path.is_file() {
-        match std::fs::read_to_string(path) {
-            Ok(t) => (t, arg.to_string()),
-            Err(e) => return Err(format!("{arg}: cannot read: {e}")),
-        }
-    } else if let Some(t) = bare_stem(arg).and_then(preset::builtin) {
-        (t.to_string(), format!("{arg} (built-in)"))
-    } else if path.exists() {
-        return Err(format!("{arg}: not a file"));
-    } else {
-        let names: Vec<&str> = preset::BUILTIN.iter().map(|(s, _)| *s).collect();
-        return Err(format!(
-            "{arg}: no such file, and no built-in preset of that name (built-in: {})",
-            names.join(", ")
-        ));
-    };
-    let scenario = preset::parse(&text).map_err(|e| preset_message(arg, &e))?;
-    Ok(Loaded {
-        source,
-        stem,
-        scenario,
-    })
-}
-
-fn bare_stem(arg: &str) -> Option<&str> {
-    if arg.contains('/') || arg.contains('\\') {
-        return None;
-    }
-    Some(arg.strip_suffix(".toml").unwrap_or(arg))
-}
-
-/// `<file>: line L, column C: …` or one line per invalid key, each prefixed with the file.
-pub fn preset_message(file: &str, e: &PresetError) -> String {
-    match e {
-        PresetError::Syntax { .. } => format!("{file}: {e}"),
-        PresetError::Invalid(list) => list
-            .iter()
-            .map(|i| format!("{file}: {i}"))
-            .collect::<Vec<_>>()
-            .join("\nerror: "),
-    }
+/// Loads `preset` with the `--set` overrides `set` applied and validated.
+pub fn load(preset: &str, set: &[String]) -> Result<presets::Loaded, String> {
+    let overrides = parse_overrides(set)?;
+    presets::load_with(preset, &overrides)
 }
 
 fn fail(msg: &str) -> ExitCode {
@@ -151,15 +110,23 @@ fn fail(msg: &str) -> ExitCode {
 }
 
 /// `armlab run`.
-pub fn run(preset: &str, json: bool, export: Option<&Path>, force: bool) -> ExitCode {
-    let loaded = match load_preset(preset) {
+pub fn run(
+    preset: &str,
+    set: &[String],
+    json: bool,
+    export: Option<&Path>,
+    force: bool,
+) -> ExitCode {
+    let loaded = match load(preset, set) {
         Ok(l) => l,
         Err(m) => return fail(&m),
     };
     let mut lab = Lab::new(loaded.scenario.clone());
     let exported = if let Some(dir) = export {
-        let plan = ExportPlan::new(dir, &loaded.stem);
-        let mut sink = match CsvSink::create(plan, force) {
+        let kinds: Vec<ControllerKind> = lab.kinds().collect();
+        let plan = ExportPlan::new(dir, &loaded.stem, &kinds);
+        let signals = signal_defs(&lab);
+        let mut sink = match CsvSink::create(plan, force, &signals) {
             Ok(s) => s,
             Err(e) => return fail(&e.to_string()),
         };
@@ -220,13 +187,20 @@ fn emit(text: &str, status: ExitCode) -> ExitCode {
     }
 }
 
-/// Runs the three tabled built-in presets.
+/// Each controller's signal definitions in `lab` (its CSV columns).
+pub fn signal_defs(lab: &Lab) -> ByController<&'static [crate::sim::controller::SignalDef]> {
+    lab.runs().map(|_, r| r.controller().signals())
+}
+
+/// Runs the three tabled built-in presets with every controller: the paper's two and the
+/// ones it does not have.
 pub fn paper_reports() -> Vec<Report> {
     preset::TABLED
         .iter()
         .map(|stem| {
             let text = preset::builtin(stem).expect("tabled presets are built in");
-            let scn = preset::parse(text).expect("built-in presets are valid");
+            let mut scn = preset::parse(text).expect("built-in presets are valid");
+            scn.lab.controllers = ControllerKind::ALL.to_vec();
             let mut lab = Lab::new(scn);
             lab.run_to_end(|_| {});
             Report::new(stem, &lab)

@@ -1,15 +1,18 @@
-//! CSV export: one file per controller with one typed row per step, plus a JSON sidecar with the
+//! CSV export: one file per controller with one row per step, plus a JSON sidecar with the
 //! resolved preset, the armlab version and the measures. Files are written to temporary files in
 //! the target folder and renamed into place; an existing file is never replaced unless forced.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::Serialize;
 use tempfile::{NamedTempFile, TempPath};
 
 use crate::report::Report;
-use crate::sim::{ControllerKind, LabStep, StepRecord};
+use crate::sim::controller::SignalDef;
+use crate::sim::{ByController, ControllerKind, LabStep, StepRecord};
 
 /// Why an export failed. Nothing partial is left behind in any case.
 #[derive(Debug, thiserror::Error)]
@@ -57,49 +60,264 @@ fn describe(e: &std::io::Error) -> String {
     }
 }
 
-/// One CSV row: the state at t_k, the reference, the error and the torque held over the step.
-/// The FNN columns exist only for the controller that has an FNN (fuzzy + FNN); each file has
-/// one controller, so its columns are the same on every row.
-#[derive(Debug, Serialize)]
-pub struct Row {
-    t_s: f64,
-    q1_rad: f64,
-    q2_rad: f64,
-    qd1_rad: f64,
-    qd2_rad: f64,
-    e1_rad: f64,
-    e2_rad: f64,
-    tau1_nm: f64,
-    tau2_nm: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    tau_fn1_rad: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    tau_fn2_rad: Option<f64>,
-    dq1_rad_s: f64,
-    dq2_rad_s: f64,
-    clamped1: u8,
-    clamped2: u8,
+/// The columns of one controller's CSV file: the state at t_k, the reference, the error, the
+/// torque held over the step, the controller's exported signals (fuzzy + FNN's `tau_fn1_rad`,
+/// `tau_fn2_rad`), the velocities and the clamp flags. Every row of a file has the same columns.
+pub fn columns(signals: &[SignalDef]) -> Vec<String> {
+    let mut c: Vec<String> = [
+        "t_s", "q1_rad", "q2_rad", "qd1_rad", "qd2_rad", "e1_rad", "e2_rad", "tau1_nm", "tau2_nm",
+    ]
+    .map(String::from)
+    .to_vec();
+    for s in signals.iter().filter(|s| s.csv) {
+        c.push(format!("{}1_{}", s.key, s.unit));
+        c.push(format!("{}2_{}", s.key, s.unit));
+    }
+    c.extend(
+        ["dq1_rad_s", "dq2_rad_s", "clamped1", "clamped2"]
+            .map(String::from)
+            .to_vec(),
+    );
+    c
 }
 
-impl From<&StepRecord> for Row {
-    fn from(r: &StepRecord) -> Self {
-        Row {
-            t_s: r.t_s,
-            q1_rad: r.q[0],
-            q2_rad: r.q[1],
-            qd1_rad: r.q_ref[0],
-            qd2_rad: r.q_ref[1],
-            e1_rad: r.e[0],
-            e2_rad: r.e[1],
-            tau1_nm: r.tau[0],
-            tau2_nm: r.tau[1],
-            tau_fn1_rad: r.tau_fn.map(|t| t[0]),
-            tau_fn2_rad: r.tau_fn.map(|t| t[1]),
-            dq1_rad_s: r.dq[0],
-            dq2_rad_s: r.dq[1],
-            clamped1: u8::from(r.clamped[0]),
-            clamped2: u8::from(r.clamped[1]),
+/// The values of one CSV row (see [`columns`]).
+struct RowValues<'a> {
+    t_s: f64,
+    q_ref: &'a [f64; 2],
+    q: &'a [f64; 2],
+    tau: &'a [f64; 2],
+    csv_signals: &'a [[f64; 2]],
+    dq: &'a [f64; 2],
+    clamped: [bool; 2],
+}
+
+/// Writes one row of [`columns`] (floats in their shortest round-trip form, as serde does;
+/// e = qd − q computed exactly as the Lab does).
+fn write_row<W: std::io::Write>(w: &mut csv::Writer<W>, r: &RowValues<'_>) -> csv::Result<()> {
+    let mut b = ryu::Buffer::new();
+    let mut f = |w: &mut csv::Writer<W>, v: f64| w.write_field(b.format(v));
+    f(w, r.t_s)?;
+    f(w, r.q[0])?;
+    f(w, r.q[1])?;
+    f(w, r.q_ref[0])?;
+    f(w, r.q_ref[1])?;
+    f(w, r.q_ref[0] - r.q[0])?;
+    f(w, r.q_ref[1] - r.q[1])?;
+    f(w, r.tau[0])?;
+    f(w, r.tau[1])?;
+    for s in r.csv_signals {
+        f(w, s[0])?;
+        f(w, s[1])?;
+    }
+    f(w, r.dq[0])?;
+    f(w, r.dq[1])?;
+    w.write_field(if r.clamped[0] { "1" } else { "0" })?;
+    w.write_field(if r.clamped[1] { "1" } else { "0" })?;
+    w.write_record(None::<&[u8]>)
+}
+
+/// The most signals of one controller a CSV file carries.
+pub const MAX_CSV_SIGNALS: usize = 2;
+
+/// One controller's step, as much of it as an export needs (the workbench keeps these, not
+/// whole records: a long run's history stays small).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogRecord {
+    /// q (rad).
+    pub q: [f64; 2],
+    /// q̇ (rad/s).
+    pub dq: [f64; 2],
+    /// Applied torque (N·m).
+    pub tau: [f64; 2],
+    /// Clamp flags.
+    pub clamped: [bool; 2],
+    /// The controller's CSV signals, in order.
+    pub csv: [[f64; 2]; MAX_CSV_SIGNALS],
+}
+
+impl LogRecord {
+    /// The part of `r` an export needs, with `signals` its controller's definitions.
+    pub fn of(r: &StepRecord, signals: &[SignalDef]) -> LogRecord {
+        let mut csv = [[0.0; 2]; MAX_CSV_SIGNALS];
+        for (slot, (i, _)) in signals
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.csv)
+            .take(MAX_CSV_SIGNALS)
+            .enumerate()
+        {
+            csv[slot] = r.signals[i];
         }
+        LogRecord {
+            q: r.q,
+            dq: r.dq,
+            tau: r.tau,
+            clamped: r.clamped,
+            csv,
+        }
+    }
+}
+
+const CHUNK: usize = 4096;
+
+/// An append-only sequence stored in chunks: full chunks are shared (`Arc`), so a snapshot for
+/// an export on another thread copies at most one chunk. Grows as needed, no reservation.
+#[derive(Clone, Debug)]
+pub struct Chunks<T> {
+    frozen: Vec<Arc<Vec<T>>>,
+    cur: Vec<T>,
+}
+
+impl<T> Default for Chunks<T> {
+    fn default() -> Self {
+        Chunks {
+            frozen: Vec::new(),
+            cur: Vec::new(),
+        }
+    }
+}
+
+impl<T: Clone> Chunks<T> {
+    /// Appends.
+    pub fn push(&mut self, v: T) {
+        if self.cur.capacity() == 0 {
+            self.cur.reserve_exact(CHUNK);
+        }
+        self.cur.push(v);
+        if self.cur.len() == CHUNK {
+            self.frozen.push(Arc::new(std::mem::take(&mut self.cur)));
+        }
+    }
+
+    /// Items held.
+    pub fn len(&self) -> usize {
+        self.frozen.len() * CHUNK + self.cur.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The items, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &T> + '_ {
+        self.frozen
+            .iter()
+            .flat_map(|c| c.iter())
+            .chain(self.cur.iter())
+    }
+
+    /// Drops everything.
+    pub fn clear(&mut self) {
+        self.frozen.clear();
+        self.cur = Vec::new();
+    }
+}
+
+/// Every step of a run so far, as an export needs it: the reference per step, and per
+/// controller its records (from k = 0 until it stopped). Holds at most `cap` steps.
+#[derive(Clone, Debug)]
+pub struct StepLog {
+    dt: f64,
+    cap: usize,
+    q_ref: Chunks<[f64; 2]>,
+    per: ByController<Chunks<LogRecord>>,
+    signals: ByController<&'static [SignalDef]>,
+}
+
+impl StepLog {
+    /// An empty log for `signals`' controllers at sample time `dt`, holding at most `cap` steps.
+    pub fn new(dt: f64, cap: usize, signals: ByController<&'static [SignalDef]>) -> Self {
+        StepLog {
+            dt,
+            cap,
+            q_ref: Chunks::default(),
+            per: signals.map(|_, _| Chunks::default()),
+            signals,
+        }
+    }
+
+    /// Appends one lockstep step (ignored once full).
+    pub fn push(&mut self, step: &LabStep) {
+        if self.q_ref.len() >= self.cap {
+            return;
+        }
+        self.q_ref.push(step.q_ref);
+        for (kind, r) in step.records.iter() {
+            if let (Some(c), Some(sig)) = (self.per.get_mut(kind), self.signals.get(kind)) {
+                c.push(LogRecord::of(r, sig));
+            }
+        }
+    }
+
+    /// Steps held.
+    pub fn len(&self) -> usize {
+        self.q_ref.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.q_ref.is_empty()
+    }
+
+    /// The most steps it holds.
+    pub fn capacity(&self) -> usize {
+        self.cap
+    }
+
+    /// t of the last step held (s).
+    pub fn t_last_s(&self) -> Option<f64> {
+        self.len().checked_sub(1).map(|k| k as f64 * self.dt)
+    }
+
+    /// Drops everything.
+    pub fn clear(&mut self) {
+        self.q_ref.clear();
+        for (_, c) in self.per.iter_mut() {
+            c.clear();
+        }
+    }
+
+    /// The controllers logged.
+    pub fn kinds(&self) -> Vec<ControllerKind> {
+        self.per.kinds().collect()
+    }
+
+    /// Writes the log as an export of `plan` (never replacing files unless `force`), counting
+    /// the rows written into `progress`.
+    pub fn export(
+        &self,
+        plan: ExportPlan,
+        force: bool,
+        report: &Report,
+        progress: &AtomicU64,
+    ) -> Result<Vec<PathBuf>, ExportError> {
+        let mut sink = CsvSink::create(plan, force, &self.signals)?;
+        for (kind, recs) in self.per.iter() {
+            for ((k, r), q_ref) in recs.iter().enumerate().zip(self.q_ref.iter()) {
+                let n_csv = self.signals.get(kind).map_or(0, |s| {
+                    s.iter().filter(|d| d.csv).count().min(MAX_CSV_SIGNALS)
+                });
+                let row = RowValues {
+                    t_s: k as f64 * self.dt,
+                    q_ref,
+                    q: &r.q,
+                    tau: &r.tau,
+                    csv_signals: &r.csv[..n_csv],
+                    dq: &r.dq,
+                    clamped: r.clamped,
+                };
+                sink.write(kind, &row)?;
+                progress.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+        sink.finish(report)
+    }
+
+    /// Rows an export of this log writes (for progress).
+    pub fn rows(&self) -> u64 {
+        self.per.values().map(|c| c.len() as u64).sum()
     }
 }
 
@@ -108,8 +326,8 @@ impl From<&StepRecord> for Row {
 pub struct Meta<'a> {
     /// armlab's version.
     pub armlab_version: &'a str,
-    /// The CSV files, by controller.
-    pub files: [String; 2],
+    /// The CSV files, in controller order.
+    pub files: Vec<String>,
     /// Simulated time covered (s).
     pub t_end_s: f64,
     /// Report with the resolved preset and measures.
@@ -117,27 +335,32 @@ pub struct Meta<'a> {
     pub report: &'a Report,
 }
 
-/// Where an export goes: `<dir>/<stem>-computed_torque.csv`, `<stem>-fuzzy_fnn.csv`,
-/// `<stem>.meta.json`.
+/// Where an export goes: `<dir>/<stem>-<controller>.csv` per controller, `<stem>.meta.json`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExportPlan {
     /// Target folder.
     pub dir: PathBuf,
     /// File stem.
     pub stem: String,
+    /// The controllers exported, in display order.
+    pub kinds: Vec<ControllerKind>,
 }
 
 impl ExportPlan {
     /// A plan for exactly these names.
-    pub fn new(dir: impl Into<PathBuf>, stem: &str) -> Self {
+    pub fn new(dir: impl Into<PathBuf>, stem: &str, kinds: &[ControllerKind]) -> Self {
+        let mut kinds = kinds.to_vec();
+        kinds.sort();
+        kinds.dedup();
         ExportPlan {
             dir: dir.into(),
             stem: stem.to_string(),
+            kinds,
         }
     }
 
     /// A plan whose files do not exist yet: `stem`, else `stem-2`, `stem-3`, …
-    pub fn unique(dir: impl Into<PathBuf>, stem: &str) -> Self {
+    pub fn unique(dir: impl Into<PathBuf>, stem: &str, kinds: &[ControllerKind]) -> Self {
         let dir = dir.into();
         let mut n = 1;
         loop {
@@ -146,8 +369,12 @@ impl ExportPlan {
             } else {
                 format!("{stem}-{n}")
             };
-            let plan = ExportPlan::new(dir.clone(), &s);
-            if plan.paths().iter().all(|p| !p.exists()) {
+            let plan = ExportPlan::new(dir.clone(), &s, kinds);
+            if plan
+                .paths()
+                .iter()
+                .all(|p| std::fs::symlink_metadata(p).is_err())
+            {
                 return plan;
             }
             n += 1;
@@ -164,47 +391,63 @@ impl ExportPlan {
         self.dir.join(format!("{}.meta.json", self.stem))
     }
 
-    /// All three paths.
-    pub fn paths(&self) -> [PathBuf; 3] {
-        [
-            self.csv_path(ControllerKind::ComputedTorque),
-            self.csv_path(ControllerKind::FuzzyFnn),
-            self.meta_path(),
-        ]
+    /// Every path: the CSV files in controller order, then the sidecar.
+    pub fn paths(&self) -> Vec<PathBuf> {
+        let mut p: Vec<PathBuf> = self.kinds.iter().map(|&k| self.csv_path(k)).collect();
+        p.push(self.meta_path());
+        p
     }
 
     /// Fails early when the folder is missing or a file would be overwritten without `force`.
     pub fn check(&self, force: bool) -> Result<(), ExportError> {
-        match std::fs::metadata(&self.dir) {
-            Err(_) => return Err(ExportError::MissingDir(self.dir.clone())),
-            Ok(m) if !m.is_dir() => return Err(ExportError::NotADir(self.dir.clone())),
-            Ok(_) => {}
-        }
-        for p in self.paths() {
-            match std::fs::symlink_metadata(&p) {
-                Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(p)),
-                Ok(_) if !force => return Err(ExportError::Exists(p)),
-                _ => {}
-            }
-        }
-        Ok(())
+        check_targets(&self.dir, &self.paths(), force)
     }
+}
+
+/// Fails early when `dir` is missing or not a folder, or one of `paths` would be overwritten
+/// without `force` (or is a folder, which is never replaced).
+pub fn check_targets(dir: &Path, paths: &[PathBuf], force: bool) -> Result<(), ExportError> {
+    match std::fs::metadata(dir) {
+        Err(_) => return Err(ExportError::MissingDir(dir.to_path_buf())),
+        Ok(m) if !m.is_dir() => return Err(ExportError::NotADir(dir.to_path_buf())),
+        Ok(_) => {}
+    }
+    for p in paths {
+        match std::fs::symlink_metadata(p) {
+            Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(p.clone())),
+            Ok(_) if !force => return Err(ExportError::Exists(p.clone())),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// One controller's open CSV file.
+struct CsvFile {
+    writer: csv::Writer<NamedTempFile>,
+    signals: &'static [SignalDef],
 }
 
 /// Streams rows into temporary files; [`CsvSink::finish`] renames them into place.
 pub struct CsvSink {
     plan: ExportPlan,
     force: bool,
-    ct: csv::Writer<NamedTempFile>,
-    ff: csv::Writer<NamedTempFile>,
+    files: ByController<CsvFile>,
     t_end_s: f64,
 }
 
-/// A temporary `.armlab-*.part` file in `dir`, created with the mode of an ordinary file
+/// The prefix of armlab's temporary files: `.armlab-<pid>-`, so that a later export can tell a
+/// stale one (its process is gone) from one being written.
+fn part_prefix() -> String {
+    format!(".armlab-{}-", std::process::id())
+}
+
+/// A temporary `.armlab-<pid>-*.part` file in `dir`, created with the mode of an ordinary file
 /// (0o666 less the umask, as the shell would create it; tempfile's default is owner-only).
 fn part_file(dir: &Path) -> Result<NamedTempFile, ExportError> {
     let mut b = tempfile::Builder::new();
-    b.prefix(".armlab-").suffix(".part");
+    let prefix = part_prefix();
+    b.prefix(&prefix).suffix(".part");
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
@@ -217,50 +460,121 @@ fn part_file(dir: &Path) -> Result<NamedTempFile, ExportError> {
         })
 }
 
+/// Removes the `.armlab-<pid>-*.part` and `.old` files in `dir` whose writing process no longer
+/// runs (left by a `kill -9`, or a power cut). Files of running processes are left alone. On
+/// systems without `/proc`, nothing is removed. Returns how many were removed.
+pub fn remove_stale_parts(dir: &Path) -> usize {
+    if !Path::new("/proc/self").exists() {
+        return 0;
+    }
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut n = 0;
+    for e in rd.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Some(rest) = name.strip_prefix(".armlab-") else {
+            continue;
+        };
+        if !(name.ends_with(".part") || name.ends_with(".old")) {
+            continue;
+        }
+        let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id()
+            && !Path::new(&format!("/proc/{pid}")).exists()
+            && std::fs::remove_file(e.path()).is_ok()
+        {
+            n += 1;
+        }
+    }
+    n
+}
+
 impl CsvSink {
-    /// Checks the plan and opens the temporary files in its folder.
-    pub fn create(plan: ExportPlan, force: bool) -> Result<Self, ExportError> {
+    /// Checks the plan and opens the temporary files in its folder; `signals` are each
+    /// controller's signal definitions (their CSV columns).
+    pub fn create(
+        plan: ExportPlan,
+        force: bool,
+        signals: &ByController<&'static [SignalDef]>,
+    ) -> Result<Self, ExportError> {
         plan.check(force)?;
-        let ct = csv::Writer::from_writer(part_file(&plan.dir)?);
-        let ff = csv::Writer::from_writer(part_file(&plan.dir)?);
+        remove_stale_parts(&plan.dir);
+        let mut files = ByController::new();
+        for &kind in &plan.kinds {
+            let sig = signals.get(kind).copied().unwrap_or(&[]);
+            let mut writer = csv::Writer::from_writer(part_file(&plan.dir)?);
+            writer
+                .write_record(columns(sig))
+                .map_err(|e| io_error(&plan, kind, e))?;
+            files.insert(
+                kind,
+                CsvFile {
+                    writer,
+                    signals: sig,
+                },
+            );
+        }
         Ok(CsvSink {
             plan,
             force,
-            ct,
-            ff,
+            files,
             t_end_s: 0.0,
         })
     }
 
-    fn io(&self, kind: ControllerKind, e: csv::Error) -> ExportError {
-        ExportError::Io {
-            path: self.plan.csv_path(kind),
-            source: std::io::Error::other(e),
-        }
-    }
-
-    /// Appends one record of one controller.
-    pub fn push_record(&mut self, kind: ControllerKind, r: &StepRecord) -> Result<(), ExportError> {
-        let res = match kind {
-            ControllerKind::ComputedTorque => self.ct.serialize(Row::from(r)),
-            ControllerKind::FuzzyFnn => self.ff.serialize(Row::from(r)),
-        };
-        self.t_end_s = self.t_end_s.max(r.t_s);
-        res.map_err(|e| self.io(kind, e))
-    }
-
     /// Appends one lockstep step.
     pub fn push(&mut self, step: &LabStep) -> Result<(), ExportError> {
-        for kind in ControllerKind::ALL {
-            if let Some(r) = step.get(kind) {
-                self.push_record(kind, r)?;
-            }
+        for (kind, r) in step.records.iter() {
+            self.push_record(kind, step.t_s, &step.q_ref, r)?;
         }
         Ok(())
     }
 
-    /// Writes the sidecar and moves all three files into place. Returns their paths.
-    pub fn finish(self, report: &Report) -> Result<[PathBuf; 3], ExportError> {
+    /// Appends one record of one controller at time `t_s` with reference `q_ref`.
+    pub fn push_record(
+        &mut self,
+        kind: ControllerKind,
+        t_s: f64,
+        q_ref: &[f64; 2],
+        r: &StepRecord,
+    ) -> Result<(), ExportError> {
+        let Some(sig) = self.files.get(kind).map(|f| f.signals) else {
+            return Ok(());
+        };
+        let mut csv = [[0.0; 2]; MAX_CSV_SIGNALS];
+        let mut n = 0;
+        for (i, _) in sig.iter().enumerate().filter(|(_, s)| s.csv) {
+            if n < MAX_CSV_SIGNALS {
+                csv[n] = r.signals[i];
+                n += 1;
+            }
+        }
+        let row = RowValues {
+            t_s,
+            q_ref,
+            q: &r.q,
+            tau: &r.tau,
+            csv_signals: &csv[..n],
+            dq: &r.dq,
+            clamped: r.clamped,
+        };
+        self.write(kind, &row)
+    }
+
+    fn write(&mut self, kind: ControllerKind, row: &RowValues<'_>) -> Result<(), ExportError> {
+        let Some(f) = self.files.get_mut(kind) else {
+            return Ok(());
+        };
+        self.t_end_s = self.t_end_s.max(row.t_s);
+        write_row(&mut f.writer, row).map_err(|e| io_error(&self.plan, kind, e))
+    }
+
+    /// Writes the sidecar and moves every file into place. Returns their paths.
+    pub fn finish(self, report: &Report) -> Result<Vec<PathBuf>, ExportError> {
         let paths = self.plan.paths();
         let name = |p: &PathBuf| {
             p.file_name()
@@ -269,55 +583,105 @@ impl CsvSink {
         };
         let meta = Meta {
             armlab_version: env!("CARGO_PKG_VERSION"),
-            files: [name(&paths[0]), name(&paths[1])],
+            files: paths[..paths.len() - 1].iter().map(name).collect(),
             t_end_s: self.t_end_s,
             report,
         };
         let dir = self.plan.dir.clone();
-        let io = |path: &Path| {
-            let path = path.to_path_buf();
-            move |source| ExportError::Io { path, source }
-        };
+        let meta_path = self.plan.meta_path();
         let mut meta_file = part_file(&dir)?;
         serde_json::to_writer_pretty(&mut meta_file, &meta).map_err(|e| ExportError::Io {
-            path: paths[2].clone(),
+            path: meta_path.clone(),
             source: std::io::Error::other(e),
         })?;
-        meta_file.write_all(b"\n").map_err(io(&paths[2]))?;
-        let ct = self
-            .ct
-            .into_inner()
-            .map_err(|e| io(&paths[0])(e.into_error()))?;
-        let ff = self
-            .ff
-            .into_inner()
-            .map_err(|e| io(&paths[1])(e.into_error()))?;
-        let files = [ct, ff, meta_file];
-        // Everything on disk before anything is put in place.
-        for (file, path) in files.iter().zip(paths.iter()) {
-            file.as_file().sync_all().map_err(io(path))?;
+        meta_file
+            .write_all(b"\n")
+            .map_err(|source| ExportError::Io {
+                path: meta_path.clone(),
+                source,
+            })?;
+        let mut files = self.files;
+        let mut out: Vec<(NamedTempFile, PathBuf)> = Vec::with_capacity(paths.len());
+        for &kind in &self.plan.kinds {
+            let path = self.plan.csv_path(kind);
+            let Some(f) = files.remove(kind) else {
+                continue;
+            };
+            let file = f.writer.into_inner().map_err(|e| ExportError::Io {
+                path: path.clone(),
+                source: e.into_error(),
+            })?;
+            out.push((file, path));
         }
-        let mut placed: Vec<(PathBuf, Option<TempPath>)> = Vec::new();
-        for (file, path) in files.into_iter().zip(paths.iter()) {
-            match place(file, path, self.force, &dir) {
-                Ok(backup) => placed.push((path.clone(), backup)),
-                Err(e) => {
-                    // Undo what this export already put in place, restoring what --force
-                    // moved aside, so nothing partial stays and nothing is lost.
-                    for (p, backup) in placed.into_iter().rev() {
-                        let _ = std::fs::remove_file(&p);
-                        if let Some(b) = backup {
-                            let _ = std::fs::rename(&b, &p);
-                        }
+        out.push((meta_file, meta_path));
+        commit(out, self.force, &dir)
+    }
+}
+
+fn io_error(plan: &ExportPlan, kind: ControllerKind, e: csv::Error) -> ExportError {
+    ExportError::Io {
+        path: plan.csv_path(kind),
+        source: std::io::Error::other(e),
+    }
+}
+
+/// Writes whole files (name, bytes) into `dir`, all or nothing: each into a temporary file,
+/// synced, then renamed into place, never replacing an existing file unless `force`.
+pub fn write_files(
+    dir: &Path,
+    files: &[(String, Vec<u8>)],
+    force: bool,
+) -> Result<Vec<PathBuf>, ExportError> {
+    let paths: Vec<PathBuf> = files.iter().map(|(n, _)| dir.join(n)).collect();
+    check_targets(dir, &paths, force)?;
+    remove_stale_parts(dir);
+    let mut staged = Vec::with_capacity(files.len());
+    for ((_, bytes), path) in files.iter().zip(paths) {
+        let mut f = part_file(dir)?;
+        f.write_all(bytes).map_err(|source| ExportError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        staged.push((f, path));
+    }
+    commit(staged, force, dir)
+}
+
+/// Syncs every staged file, then moves each into place; a failure undoes what was placed and
+/// restores what `force` moved aside, so nothing partial stays and nothing is lost.
+fn commit(
+    staged: Vec<(NamedTempFile, PathBuf)>,
+    force: bool,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, ExportError> {
+    // Everything on disk before anything is put in place.
+    for (file, path) in &staged {
+        file.as_file()
+            .sync_all()
+            .map_err(|source| ExportError::Io {
+                path: path.clone(),
+                source,
+            })?;
+    }
+    let paths: Vec<PathBuf> = staged.iter().map(|(_, p)| p.clone()).collect();
+    let mut placed: Vec<(PathBuf, Option<TempPath>)> = Vec::new();
+    for (file, path) in staged {
+        match place(file, &path, force, dir) {
+            Ok(backup) => placed.push((path, backup)),
+            Err(e) => {
+                for (p, backup) in placed.into_iter().rev() {
+                    let _ = std::fs::remove_file(&p);
+                    if let Some(b) = backup {
+                        let _ = std::fs::rename(&b, &p);
                     }
-                    return Err(e);
                 }
+                return Err(e);
             }
         }
-        // Success: the replaced files' backups go (dropping a TempPath deletes it).
-        drop(placed);
-        Ok(paths)
     }
+    // Success: the replaced files' backups go (dropping a TempPath deletes it).
+    drop(placed);
+    Ok(paths)
 }
 
 /// Moves `file` to `path` without ever replacing what is there: with `force`, an existing file is
@@ -337,7 +701,7 @@ fn place(
         Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(path.to_path_buf())),
         Ok(_) if force => {
             let b = tempfile::Builder::new()
-                .prefix(".armlab-")
+                .prefix(&part_prefix())
                 .suffix(".old")
                 .tempfile_in(dir)
                 .map_err(|source| ExportError::Unwritable {

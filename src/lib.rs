@@ -9,7 +9,9 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod params;
 pub mod preset;
+pub mod presets;
 pub mod report;
 pub mod sim;
 pub mod tui;

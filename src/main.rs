@@ -8,10 +8,11 @@ fn main() -> ExitCode {
     match cli.command {
         Some(Command::Run {
             preset,
+            set,
             json,
             export,
             force,
-        }) => cli::run(&preset, json, export.as_deref(), force),
+        }) => cli::run(&preset, &set, json, export.as_deref(), force),
         Some(Command::Paper { json }) => cli::paper(json),
         Some(Command::Tui { preset, args }) => armlab::tui::main(preset.as_deref(), &args),
         None => armlab::tui::main(None, &cli.tui),

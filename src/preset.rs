@@ -1,11 +1,15 @@
 //! Presets: TOML text → validated [`Scenario`]. Parsing and validation only; no file I/O here
-//! (the CLI reads files and hands their text in, so the same code serves tests and the TUI).
+//! ([`crate::presets`] finds and reads files, so the same code serves tests, the CLI and the
+//! workbench). The schema (keys, shapes, required keys, ranges) is the parameter registry's,
+//! [`crate::params`].
 
 use std::fmt;
 use std::ops::Range;
 
+use toml::de::{DeTable, DeValue};
+
+use crate::params::{self, KeyDefault, Param, Shape};
 use crate::sim::Scenario;
-use crate::sim::fnn::MAX_P;
 
 pub use crate::sim::scenario::MAX_STEPS;
 
@@ -152,26 +156,33 @@ impl std::error::Error for PresetError {}
 /// Parses and validates preset text. Never panics, whatever the text.
 pub fn parse(text: &str) -> Result<Scenario, PresetError> {
     // First the bare TOML, keeping every key's and value's place in the text.
-    let doc = toml::de::DeTable::parse(text).map_err(|e| syntax_error(text, &e, None))?;
+    let doc = DeTable::parse(text).map_err(|e| toml_error(text, &e))?;
     let spans = Spans::of(doc.get_ref());
-    // Then the schema.
-    let scn: Scenario = toml::from_str(text).map_err(|e| syntax_error(text, &e, Some(&spans)))?;
-    if let Some((key, n, offset)) = spans.long_array() {
-        let at = Location::of(text, offset);
-        return Err(PresetError::Syntax {
+    // Then the registry's schema: unknown and missing keys, tables, shapes, with their places.
+    schema(text, doc.get_ref(), "", None)?;
+    // Then serde; the schema check leaves it nothing to refuse, but should it, its error comes
+    // with the path serde_path_to_error tracked.
+    let de = toml::Deserializer::from(doc);
+    let scn: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let at = spans
+            .locate(&path)
+            .map_or_else(|| Location::of(text, 0), |o| Location::of(text, o));
+        PresetError::Syntax {
             line: at.line,
             column: at.column,
-            message: format!(
-                "{key}: invalid length {n}, expected an array of length 2 ([joint 1, joint 2])"
-            ),
+            message: format!("{path}: {}", humanise(e.inner().message().trim())),
             snippet: at.snippet,
-        });
-    }
+        }
+    })?;
     let mut problems = validate(&scn);
     if problems.is_empty() {
         // Resolved: what the computed-torque model leaves out is the plant's, said explicitly.
         let mut scn = scn;
         scn.computed_torque.model = scn.computed_torque.model.filled(&scn.plant);
+        if let Some(m) = &mut scn.pid.model {
+            *m = m.filled(&scn.plant);
+        }
         return Ok(scn);
     }
     for p in &mut problems {
@@ -180,6 +191,199 @@ pub fn parse(text: &str) -> Result<Scenario, PresetError> {
     // File order; keys without a place (defaults) last, in schema order.
     problems.sort_by_key(|p| p.at.as_ref().map_or(usize::MAX, |a| a.line));
     Err(PresetError::Invalid(problems))
+}
+
+fn syntax(text: &str, offset: usize, message: String) -> PresetError {
+    let at = Location::of(text, offset);
+    PresetError::Syntax {
+        line: at.line,
+        column: at.column,
+        message,
+        snippet: at.snippet,
+    }
+}
+
+fn join_key(table: &str, key: &str) -> String {
+    if table.is_empty() {
+        key.to_string()
+    } else {
+        format!("{table}.{key}")
+    }
+}
+
+/// Checks one table of the document against the registry: every key known (else the nearest
+/// one suggested), every table a table, every value of its key's shape, every required key and
+/// table present. `header` is the offset of the table's header, for a missing key.
+fn schema(
+    text: &str,
+    t: &DeTable<'_>,
+    prefix: &str,
+    header: Option<usize>,
+) -> Result<(), PresetError> {
+    let tables = params::tables();
+    let child_tables = |parent: &str| -> Vec<&'static str> {
+        tables
+            .iter()
+            .copied()
+            .filter(|c| c.rsplit_once('.').map_or("", |(a, _)| a) == parent)
+            .collect()
+    };
+    for (k, v) in t.iter() {
+        let path = join_key(prefix, k.get_ref());
+        if let Some(p) = params::find(&path) {
+            shape(text, p, v.get_ref(), v.span())?;
+        } else if tables.contains(&path.as_str()) {
+            match v.get_ref() {
+                DeValue::Table(sub) => schema(text, sub, &path, Some(v.span().start))?,
+                other => {
+                    return Err(syntax(
+                        text,
+                        v.span().start,
+                        format!(
+                            "{path}: expected a table ([{path}]), found {}",
+                            found(other)
+                        ),
+                    ));
+                }
+            }
+        } else {
+            let mut names: Vec<&str> = params::all()
+                .iter()
+                .filter(|p| p.table() == prefix)
+                .map(|p| p.leaf())
+                .collect();
+            let subs = child_tables(prefix);
+            names.extend(subs.iter().map(|c| c.rsplit('.').next().unwrap_or(c)));
+            let place = if prefix.is_empty() {
+                "at the top level".to_string()
+            } else {
+                format!("in [{prefix}]")
+            };
+            let mut m = format!("{path}: unknown key {place} (known: {})", names.join(", "));
+            if let Some(s) = params::suggest(k.get_ref(), names.iter().copied()) {
+                m.push_str(&format!("; did you mean `{}`?", join_key(prefix, s)));
+            }
+            return Err(syntax(text, k.span().start, m));
+        }
+    }
+    let missing = |leaf: &str| {
+        let (at, place) = match header {
+            Some(h) => (h, format!("in [{prefix}]")),
+            None => (0, "at the top level".to_string()),
+        };
+        let full = join_key(prefix, leaf);
+        let mut e = syntax(
+            text,
+            at,
+            format!("{full}: missing required key `{leaf}` {place}"),
+        );
+        if header.is_none() {
+            // Missing from the top level: no line of the file is the offending one.
+            if let PresetError::Syntax { snippet, .. } = &mut e {
+                snippet.clear();
+            }
+        }
+        e
+    };
+    for p in params::all().iter().filter(|p| p.table() == prefix) {
+        if p.default == KeyDefault::Required && t.get(p.leaf()).is_none() {
+            return Err(missing(p.leaf()));
+        }
+    }
+    for sub in child_tables(prefix) {
+        let leaf = sub.rsplit('.').next().unwrap_or(sub);
+        if !params::table_optional(sub) && t.get(leaf).is_none() {
+            return Err(missing(leaf));
+        }
+    }
+    Ok(())
+}
+
+/// A TOML value in words, for type errors (`string "heavy"`, `an array`).
+fn found(v: &DeValue<'_>) -> String {
+    match v {
+        DeValue::String(s) => {
+            let s: &str = s;
+            let cut: String = s.chars().take(40).collect();
+            if cut.len() < s.len() {
+                format!("string \"{cut}…\"")
+            } else {
+                format!("string {s:?}")
+            }
+        }
+        DeValue::Integer(i) => format!("integer {}", i.as_str()),
+        DeValue::Float(x) => format!("float {}", x.as_str()),
+        DeValue::Boolean(b) => format!("boolean {b}"),
+        DeValue::Datetime(d) => format!("date-time {d}"),
+        DeValue::Array(_) => "an array".into(),
+        DeValue::Table(_) => "a table".into(),
+    }
+}
+
+fn is_number(v: &DeValue<'_>) -> bool {
+    matches!(v, DeValue::Integer(_) | DeValue::Float(_))
+}
+
+/// The value of key `p` has its shape.
+fn shape(text: &str, p: &Param, v: &DeValue<'_>, span: Range<usize>) -> Result<(), PresetError> {
+    let wrong = |v: &DeValue<'_>, offset: usize, path: &str| {
+        syntax(
+            text,
+            offset,
+            format!(
+                "{path}: invalid type: {}, expected {}",
+                found(v),
+                p.shape.expected()
+            ),
+        )
+    };
+    match (p.shape, v) {
+        (Shape::Number, v) if is_number(v) => Ok(()),
+        (Shape::Count, DeValue::Integer(i)) if !i.as_str().starts_with('-') => Ok(()),
+        (Shape::Text, DeValue::String(_)) => Ok(()),
+        (Shape::Pair, DeValue::Array(a)) => {
+            if a.len() != 2 {
+                let at = a.get(2).map_or(span.start, |e| e.span().start);
+                return Err(syntax(
+                    text,
+                    at,
+                    format!(
+                        "{}: invalid length {}, expected an array of length 2 ([joint 1, joint 2])",
+                        p.path,
+                        a.len()
+                    ),
+                ));
+            }
+            for (i, e) in a.iter().enumerate() {
+                if !is_number(e.get_ref()) {
+                    let path = format!("{}[{}]", p.path, i + 1);
+                    return Err(wrong(e.get_ref(), e.span().start, &path));
+                }
+            }
+            Ok(())
+        }
+        (Shape::Controllers, DeValue::Array(a)) => {
+            for e in a.iter() {
+                let DeValue::String(name) = e.get_ref() else {
+                    return Err(wrong(e.get_ref(), e.span().start, &p.path));
+                };
+                let name: &str = name;
+                if crate::sim::ControllerKind::from_key(name).is_none() {
+                    return Err(syntax(
+                        text,
+                        e.span().start,
+                        format!(
+                            "{}: unknown controller `{name}` (known: {})",
+                            p.path,
+                            crate::sim::ControllerKind::keys()
+                        ),
+                    ));
+                }
+            }
+            Ok(())
+        }
+        (_, v) => Err(wrong(v, span.start, &p.path)),
+    }
 }
 
 /// Where each key path of a TOML document sits: `(path, key span, value span)`. Array elements
@@ -204,49 +408,6 @@ impl Spans {
             let cut = p.rfind(['.', '['])?;
             p = &p[..cut];
         }
-    }
-
-    /// The table whose value is exactly `span` (what serde points at for a missing key).
-    fn table_at(&self, span: &Range<usize>) -> Option<&str> {
-        self.0
-            .iter()
-            .find(|(_, _, v)| v == span)
-            .map(|(p, _, _)| p.as_str())
-    }
-
-    /// The first array with more than two elements: every array of the schema is a
-    /// `[joint 1, joint 2]` pair, and serde would silently drop the rest.
-    fn long_array(&self) -> Option<(&str, usize, usize)> {
-        let (base, at) = self
-            .0
-            .iter()
-            .find_map(|(p, k, _)| p.strip_suffix("[3]").map(|b| (b, k.start)))?;
-        // One pass: the elements of `base` are the entries `base[i]` (not their sub-keys).
-        let n = self
-            .0
-            .iter()
-            .filter(|(q, _, _)| {
-                q.strip_prefix(base)
-                    .and_then(|r| r.strip_prefix('['))
-                    .and_then(|r| r.strip_suffix(']'))
-                    .is_some_and(|i| i.bytes().all(|b| b.is_ascii_digit()))
-            })
-            .count();
-        Some((base, n, at))
-    }
-
-    /// The innermost entry whose key or value contains byte `offset`.
-    fn at(&self, offset: usize) -> Option<&(String, Range<usize>, Range<usize>)> {
-        self.0
-            .iter()
-            .filter(|(_, k, v)| k.contains(&offset) || v.contains(&offset))
-            .min_by_key(|(_, k, v)| {
-                if k.contains(&offset) {
-                    k.len()
-                } else {
-                    v.len()
-                }
-            })
     }
 }
 
@@ -284,68 +445,10 @@ fn collect_value(
     }
 }
 
-fn syntax_error(text: &str, e: &toml::de::Error, spans: Option<&Spans>) -> PresetError {
-    let span = e.span();
-    let offset = span.as_ref().map_or(0, |s| s.start);
-    let raw = e.message().trim();
-    // The entry the error points at, if any: for a missing key that is the table it is
-    // missing from.
-    let path = match (&span, spans) {
-        (Some(s), Some(sp)) if raw.starts_with("missing field") => sp.table_at(s).unwrap_or(""),
-        (Some(s), Some(sp)) => sp.at(s.start).map_or("", |(p, _, _)| p.as_str()),
-        _ => "",
-    };
-    let message = if let Some(field) = backticked(raw, "missing field `") {
-        let full = join_key(path, field);
-        let place = if path.is_empty() {
-            "at the top level".to_string()
-        } else {
-            format!("in [{path}]")
-        };
-        format!("{full}: missing required key `{field}` {place}")
-    } else if let Some(field) = backticked(raw, "unknown field `") {
-        // serde names the unknown key; the entry found is that key.
-        let table = path
-            .strip_suffix(field)
-            .map(|p| p.trim_end_matches('.'))
-            .unwrap_or("");
-        let full = join_key(table, field);
-        let rest = raw.split_once('`').and_then(|(_, r)| r.split_once('`'));
-        let rest = rest.map_or("", |(_, r)| r);
-        let mut m = format!("{full}: unknown key{rest}");
-        if let Some(hint) = suggest_field(raw) {
-            m.push_str(&format!("; did you mean `{}`?", join_key(table, &hint)));
-        }
-        m
-    } else if path.is_empty() {
-        humanise(raw)
-    } else {
-        format!("{path}: {}", humanise(raw))
-    };
-    let mut at = Location::of(text, offset);
-    if raw.starts_with("missing field") && path.is_empty() {
-        // Missing from the top level: no line of the file is the offending one.
-        at.snippet.clear();
-    }
-    PresetError::Syntax {
-        line: at.line,
-        column: at.column,
-        message,
-        snippet: at.snippet,
-    }
-}
-
-/// `x` when `s` starts with `prefix` followed by `x` and a closing backtick.
-fn backticked<'a>(s: &'a str, prefix: &str) -> Option<&'a str> {
-    s.strip_prefix(prefix)?.split_once('`').map(|(x, _)| x)
-}
-
-fn join_key(table: &str, key: &str) -> String {
-    if table.is_empty() {
-        key.to_string()
-    } else {
-        format!("{table}.{key}")
-    }
+/// A TOML syntax error, located.
+fn toml_error(text: &str, e: &toml::de::Error) -> PresetError {
+    let offset = e.span().map_or(0, |s| s.start);
+    syntax(text, offset, humanise(e.message().trim()))
 }
 
 /// serde's Rust type names in words a preset author knows.
@@ -357,257 +460,16 @@ fn humanise(message: &str) -> String {
         .replace("unknown field", "unknown key")
 }
 
-/// For serde's "unknown field `x`, expected one of `a`, `b`" message, the nearest expected name.
-fn suggest_field(message: &str) -> Option<String> {
-    let rest = message.strip_prefix("unknown field `")?;
-    let (got, rest) = rest.split_once('`')?;
-    let candidates: Vec<&str> = rest.split('`').skip(1).step_by(2).collect();
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(got, c), c))
-        .filter(|&(d, c)| d <= (c.len().max(got.len()) / 2).max(2))
-        .min()
-        .map(|(_, c)| c.to_string())
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// Every out-of-range value of a parsed scenario, in schema order.
+/// Every out-of-range value of a parsed scenario, in schema order (the registry's ranges).
 pub fn validate(s: &Scenario) -> Vec<Invalid> {
-    let mut out = Vec::new();
-    let mut check =
-        |key: &str, v: f64, ok: bool, allowed: &str| push_check(&mut out, key, v, ok, allowed);
-    let pos = "> 0";
-    let nonneg = ">= 0";
-    let any = "any finite number";
-    check(
-        "sim.dt_s",
-        s.sim.dt_s,
-        s.sim.dt_s > 0.0 && s.sim.dt_s <= 0.01,
-        "0 < dt_s <= 0.01",
-    );
-    check(
-        "sim.duration_s",
-        s.sim.duration_s,
-        s.sim.duration_s > 0.0 && s.sim.duration_s <= 3600.0,
-        "0 < duration_s <= 3600",
-    );
-    if s.sim.dt_s > 0.0 && s.sim.duration_s > 0.0 && s.sim.dt_s.is_finite() {
-        // Both in range on their own; together they must make a run of sane length.
-        let n = s.sim.duration_s / s.sim.dt_s;
-        let allowed = format!("1 <= duration_s / dt_s <= {MAX_STEPS}");
-        if !(0.5..=MAX_STEPS as f64).contains(&n) {
-            out.push(Invalid {
-                key: "sim.duration_s".to_string(),
-                message: format!(
-                    "{} s at dt_s = {} s is {n:.3e} steps (allowed: {allowed})",
-                    s.sim.duration_s, s.sim.dt_s
-                ),
-                at: None,
-            });
-        }
-    }
-    let mut check =
-        |key: &str, v: f64, ok: bool, allowed: &str| push_check(&mut out, key, v, ok, allowed);
-    let p = &s.plant;
-    for (k, v) in [("m1", p.m1), ("m2", p.m2), ("r1", p.r1), ("r2", p.r2)] {
-        check(&format!("plant.{k}"), v, v > 0.0, pos);
-    }
-    for (k, v) in [("j1", p.j1), ("j2", p.j2), ("g", p.g)] {
-        check(&format!("plant.{k}"), v, v >= 0.0, nonneg);
-    }
-    check("plant.tau_max", p.tau_max, p.tau_max > 0.0, pos);
-    for i in 0..2 {
-        check(
-            &format!("initial.q_rad[{}]", i + 1),
-            s.initial.q_rad[i],
-            true,
-            any,
-        );
-        check(
-            &format!("initial.dq_rad_s[{}]", i + 1),
-            s.initial.dq_rad_s[i],
-            true,
-            any,
-        );
-        let t = &s.trajectory;
-        check(
-            &format!("trajectory.amplitude_rad[{}]", i + 1),
-            t.amplitude_rad[i],
-            true,
-            any,
-        );
-        check(
-            &format!("trajectory.omega_rad_s[{}]", i + 1),
-            t.omega_rad_s[i],
-            true,
-            any,
-        );
-        check(
-            &format!("trajectory.phase_rad[{}]", i + 1),
-            t.phase_rad[i],
-            true,
-            any,
-        );
-        check(
-            &format!("trajectory.offset_rad[{}]", i + 1),
-            t.offset_rad[i],
-            true,
-            any,
-        );
-    }
-    check("disturbance.b", s.disturbance.b, true, any);
-    let ct = &s.computed_torque;
-    for i in 0..2 {
-        check(
-            &format!("computed_torque.kp[{}]", i + 1),
-            ct.kp[i],
-            ct.kp[i] >= 0.0,
-            nonneg,
-        );
-        check(
-            &format!("computed_torque.kv[{}]", i + 1),
-            ct.kv[i],
-            ct.kv[i] >= 0.0,
-            nonneg,
-        );
-    }
-    let m = &ct.model;
-    check("computed_torque.model.m1", m.m1, m.m1 > 0.0, pos);
-    check("computed_torque.model.m2", m.m2, m.m2 > 0.0, pos);
-    for (k, v, strict) in [
-        ("r1", m.r1, true),
-        ("r2", m.r2, true),
-        ("j1", m.j1, false),
-        ("j2", m.j2, false),
-        ("g", m.g, false),
-    ] {
-        if let Some(v) = v {
-            let ok = if strict { v > 0.0 } else { v >= 0.0 };
-            check(
-                &format!("computed_torque.model.{k}"),
-                v,
-                ok,
-                if strict { pos } else { nonneg },
-            );
-        }
-    }
-    let f = &s.fuzzy;
-    check("fuzzy.ge", f.ge, f.ge > 0.0, pos);
-    check("fuzzy.gde", f.gde, f.gde > 0.0, pos);
-    check("fuzzy.gu", f.gu, f.gu > 0.0, pos);
-    let labels_ok = f.labels >= 3 && f.labels % 2 == 1 && f.labels <= 99;
-    check(
-        "fuzzy.labels",
-        f.labels as f64,
-        labels_ok,
-        "odd, 3 <= labels <= 99",
-    );
-    let n = &s.fnn;
-    let p_allowed = format!("2 <= p <= {MAX_P}");
-    check("fnn.p", n.p as f64, (2..=MAX_P).contains(&n.p), &p_allowed);
-    for i in 0..2 {
-        check(
-            &format!("fnn.input_scale[{}]", i + 1),
-            n.input_scale[i],
-            n.input_scale[i] > 0.0,
-            pos,
-        );
-        check(
-            &format!("fnn.centre_span[{}]", i + 1),
-            n.centre_span[i],
-            n.centre_span[i] >= 0.0,
-            nonneg,
-        );
-        check(
-            &format!("fnn.width[{}]", i + 1),
-            n.width[i],
-            n.width[i] > 0.0,
-            "σ > 0",
-        );
-    }
-    check("fnn.weight0", n.weight0, true, any);
-    check("fnn.eta_w", n.eta_w, n.eta_w >= 0.0, nonneg);
-    check("fnn.eta_m", n.eta_m, n.eta_m >= 0.0, nonneg);
-    check("fnn.eta_sigma", n.eta_sigma, n.eta_sigma >= 0.0, nonneg);
-    check("fnn.sigma_min", n.sigma_min, n.sigma_min > 0.0, "σ > 0");
-    let ms = &s.measures;
-    check(
-        "measures.steady_window_s",
-        ms.steady_window_s,
-        ms.steady_window_s > 0.0,
-        pos,
-    );
-    check("measures.band_rel", ms.band_rel, ms.band_rel >= 0.0, nonneg);
-    check(
-        "measures.band_msse",
-        ms.band_msse,
-        ms.band_msse >= 0.0,
-        nonneg,
-    );
-    check(
-        "limits.max_dq_rad_s",
-        s.limits.max_dq_rad_s,
-        s.limits.max_dq_rad_s > 0.0,
-        pos,
-    );
-    check(
-        "limits.max_q_rad",
-        s.limits.max_q_rad,
-        s.limits.max_q_rad > 0.0,
-        pos,
-    );
-    if let Some(paper) = &s.paper {
-        let mut check =
-            |key: &str, v: f64, ok: bool, allowed: &str| push_check(&mut out, key, v, ok, allowed);
-        for (name, row) in [
-            ("computed_torque", &paper.computed_torque),
-            ("fuzzy_fnn", &paper.fuzzy_fnn),
-        ] {
-            let Some(row) = row else { continue };
-            for (k, v) in [("msse", row.msse), ("mse", row.mse), ("msat", row.msat)] {
-                for i in 0..2 {
-                    check(
-                        &format!("paper.{name}.{k}[{}]", i + 1),
-                        v[i],
-                        v[i] >= 0.0,
-                        nonneg,
-                    );
-                }
-            }
-            check(&format!("paper.{name}.ts"), row.ts, row.ts >= 0.0, nonneg);
-        }
-    }
-    out
-}
-
-fn push_check(out: &mut Vec<Invalid>, key: &str, v: f64, ok: bool, allowed: &str) {
-    if !v.is_finite() {
-        out.push(Invalid {
-            key: key.to_string(),
-            message: format!("{v} is not a finite number (allowed: {allowed})"),
+    params::check(s)
+        .into_iter()
+        .map(|(key, message)| Invalid {
+            key,
+            message,
             at: None,
-        });
-    } else if !ok {
-        out.push(Invalid {
-            key: key.to_string(),
-            message: format!("{v} is out of range (allowed: {allowed})"),
-            at: None,
-        });
-    }
+        })
+        .collect()
 }
 
 #[cfg(test)]

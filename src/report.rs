@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::sim::metrics::JointMeasures;
 use crate::sim::scenario::PaperRow;
-use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
+use crate::sim::{ByController, ControllerKind, Lab, RunStatus, Scenario};
 
 /// One controller's measures, in SI units; `None` (JSON null) is "n/a".
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -32,25 +32,6 @@ pub struct ControllerReport {
     pub paper: Option<PaperRow>,
 }
 
-/// Both controllers of one preset.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Controllers {
-    /// The baseline.
-    pub computed_torque: ControllerReport,
-    /// The proposed structure.
-    pub fuzzy_fnn: ControllerReport,
-}
-
-impl Controllers {
-    /// One controller's report.
-    pub fn get(&self, kind: ControllerKind) -> &ControllerReport {
-        match kind {
-            ControllerKind::ComputedTorque => &self.computed_torque,
-            ControllerKind::FuzzyFnn => &self.fuzzy_fnn,
-        }
-    }
-}
-
 /// The report of one preset's run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Report {
@@ -58,30 +39,25 @@ pub struct Report {
     pub preset: String,
     /// The fully resolved preset.
     pub params: Scenario,
-    /// The measures per controller.
-    pub controllers: Controllers,
+    /// The measures per controller, in display order.
+    pub controllers: ByController<ControllerReport>,
 }
 
 impl Report {
     /// The report of `lab` as it stands.
     pub fn new(preset: &str, lab: &Lab) -> Self {
-        let scn = lab.scenario();
-        let one = |kind| controller_report(lab, kind);
         Report {
             preset: preset.to_string(),
-            params: scn.clone(),
-            controllers: Controllers {
-                computed_torque: one(ControllerKind::ComputedTorque),
-                fuzzy_fnn: one(ControllerKind::FuzzyFnn),
-            },
+            params: lab.scenario().clone(),
+            controllers: ByController::from_kinds(lab.kinds(), |k| controller_report(lab, k)),
         }
     }
 
-    /// True when either controller diverged.
+    /// True when any controller diverged.
     pub fn any_diverged(&self) -> bool {
-        ControllerKind::ALL
-            .iter()
-            .any(|&k| matches!(self.controllers.get(k).status, RunStatus::Diverged { .. }))
+        self.controllers
+            .values()
+            .any(|c| matches!(c.status, RunStatus::Diverged { .. }))
     }
 }
 
@@ -92,10 +68,6 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         [Some(a), Some(b)] => Some(a.max(b)),
         _ => None,
     };
-    let run_steps = match kind {
-        ControllerKind::ComputedTorque => lab.ct.metrics[0].samples(),
-        ControllerKind::FuzzyFnn => lab.ff.metrics[0].samples(),
-    };
     ControllerReport {
         msse: [m[0].msse, m[1].msse],
         mse: [m[0].mse, m[1].mse],
@@ -103,7 +75,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         ts,
         ts_max,
         clamped_steps: lab.clamped_steps(kind),
-        steps: run_steps,
+        steps: lab.run(kind).map_or(0, |r| r.samples()),
         status: lab.status(kind),
         paper: paper_row(lab.scenario(), kind),
     }
@@ -111,11 +83,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
 
 /// The paper's row of one controller in `scn`, if the preset has one.
 pub fn paper_row(scn: &Scenario, kind: ControllerKind) -> Option<PaperRow> {
-    let p = scn.paper.as_ref()?;
-    match kind {
-        ControllerKind::ComputedTorque => p.computed_torque,
-        ControllerKind::FuzzyFnn => p.fuzzy_fnn,
-    }
+    scn.paper.as_ref()?.rows.get(kind).copied()
 }
 
 /// Formats an optional value with `f`, or "n/a".
@@ -147,8 +115,7 @@ pub fn run_table(r: &Report) -> String {
         "paper",
         "clamped"
     );
-    for kind in ControllerKind::ALL {
-        let c = r.controllers.get(kind);
+    for (kind, c) in r.controllers.iter() {
         for j in 0..2 {
             let p = c.paper;
             let e = |v: Option<f64>| or_na(v, |x| format!("{x:.3e}"));
@@ -205,8 +172,7 @@ pub fn paper_table(r: &Report) -> String {
         "{:<24} {:>17}  {:>15}  {:>19}  {:>5}",
         "", "(1e-4 rad)", "(1e-3 rad²)", "(N²m²)", "(s)"
     );
-    for kind in [ControllerKind::ComputedTorque, ControllerKind::FuzzyFnn] {
-        let c = r.controllers.get(kind);
+    for (kind, c) in r.controllers.iter() {
         if let Some(p) = c.paper {
             let _ = writeln!(
                 s,
@@ -224,7 +190,7 @@ pub fn paper_table(r: &Report) -> String {
         let na = |v: Option<f64>, k: f64| or_na(v, |x| fmt_sig(x * k));
         let _ = writeln!(
             s,
-            "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}",
+            "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}{}",
             format!("armlab  {}", kind.label()),
             na(c.msse[0], 1e4),
             na(c.msse[1], 1e4),
@@ -233,6 +199,11 @@ pub fn paper_table(r: &Report) -> String {
             na(c.msat[0], 1.0),
             na(c.msat[1], 1.0),
             na(c.ts_max, 1.0),
+            if c.paper.is_none() {
+                "  (not in the paper)"
+            } else {
+                ""
+            },
         );
     }
     s

@@ -11,6 +11,6 @@ pub mod plant;
 pub mod scenario;
 pub mod trajectory;
 
-pub use controller::Controller;
-pub use lab::{ControllerKind, Lab, LabStep, RunStatus, StepRecord, Tunable};
+pub use controller::{ByController, Controller, ControllerKind};
+pub use lab::{DivergenceCause, Lab, LabStep, Run, RunStatus, StepRecord};
 pub use scenario::Scenario;

@@ -5,6 +5,7 @@
 
 use std::io;
 use std::process::ExitCode;
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use ratatui::DefaultTerminal;
@@ -12,9 +13,9 @@ use ratatui::crossterm::event::{self, DisableBracketedPaste, EnableBracketedPast
 use ratatui::symbols::Marker;
 
 use crate::app::keymap::action_for;
-use crate::app::{Action, App, Config, update};
-use crate::cli::{self, Loaded, MarkerArg, TuiArgs};
-use crate::preset;
+use crate::app::{Action, App, Config, Effect, update};
+use crate::cli::{self, MarkerArg, TuiArgs};
+use crate::presets::{self, Loaded};
 use crate::ui::{self, Cache, ColorMode, Theme};
 
 /// The marker of a `--marker` choice.
@@ -37,25 +38,45 @@ pub fn theme_from_env(m: MarkerArg) -> Theme {
     Theme::new(mode, marker(m))
 }
 
-/// The preset to open: the named one, or the built-in default.
-pub fn load(preset: Option<&str>) -> Result<Loaded, String> {
+/// The preset to open: the named one, or the built-in default, with `--set` overrides.
+pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
     match preset {
-        Some(p) => cli::load_preset(p),
+        Some(p) => cli::load(p, set),
         None => {
-            let (stem, text) = preset::BUILTIN[0];
-            let scenario = preset::parse(text).map_err(|e| cli::preset_message(stem, &e))?;
-            Ok(Loaded {
-                source: format!("{stem} (built-in)"),
-                stem: stem.to_string(),
-                scenario,
-            })
+            let mut l = presets::default_preset();
+            let overrides = cli::parse_overrides(set)?;
+            presets::apply_overrides(&mut l.scenario, &overrides)?;
+            Ok(l)
+        }
+    }
+}
+
+/// Carries out one effect, blocking, and returns the action that reports its result. The
+/// event loop runs exports on a worker thread instead; tests call this directly.
+pub fn perform(effect: Effect) -> Action {
+    match effect {
+        Effect::Export(job) => Action::ExportDone(job.run()),
+        Effect::ListPresets { dir } => Action::PresetsListed(presets::list(dir.as_deref())),
+        Effect::LoadPreset(source) => {
+            let arg = source.label();
+            Action::PresetLoaded(Box::new(presets::load_source(&source, &arg)))
+        }
+    }
+}
+
+/// Applies `action` and carries out the effects it asks for, blocking, until none is left.
+pub fn update_and_perform(app: &mut App, action: Action) {
+    let mut queue = vec![action];
+    while let Some(a) = queue.pop() {
+        for e in update(app, a) {
+            queue.push(perform(e));
         }
     }
 }
 
 /// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
 pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
-    let loaded = match load(preset) {
+    let loaded = match load(preset, &args.set) {
         Ok(l) => l,
         Err(m) => {
             eprintln!("error: {m}");
@@ -103,18 +124,38 @@ fn disable_paste() {
     let _ = crossterm::execute!(io::stdout(), DisableBracketedPaste);
 }
 
-fn handle(app: &mut App, ev: &Event) {
+/// Applies an action; effects go to a worker thread (exports) or are carried out at once
+/// (listing and reading presets: small), their results queued on `done`.
+fn dispatch(app: &mut App, action: Action, done: &mpsc::Sender<Action>) {
+    let mut queue = vec![action];
+    while let Some(a) = queue.pop() {
+        for e in update(app, a) {
+            match e {
+                Effect::Export(job) => {
+                    let tx = done.clone();
+                    std::thread::spawn(move || {
+                        let _ = tx.send(Action::ExportDone(job.run()));
+                    });
+                }
+                other => queue.push(perform(other)),
+            }
+        }
+    }
+}
+
+fn handle(app: &mut App, ev: &Event, done: &mpsc::Sender<Action>) {
     match ev {
         Event::Key(k) => {
             if let Some(a) = action_for(k) {
-                update(app, a);
+                dispatch(app, a, done);
             }
         }
-        Event::Paste(text) => update(
+        Event::Paste(text) => dispatch(
             app,
             Action::Pasted {
                 chars: text.chars().count(),
             },
+            done,
         ),
         // Resize (and anything else) only needs a redraw, which follows.
         _ => {}
@@ -131,9 +172,13 @@ pub fn run(
     let frame = Duration::from_secs_f64(1.0 / f64::from(fps.max(1)));
     let mut cache = Cache::default();
     let mut last_tick = Instant::now();
+    let (done_tx, done_rx) = mpsc::channel::<Action>();
     // Steps one tick may take: adapted to this machine so that a tick costs about half a frame.
     let mut max_steps: u64 = 20_000;
     loop {
+        while let Ok(a) = done_rx.try_recv() {
+            dispatch(app, a, &done_tx);
+        }
         terminal.draw(|f| {
             let area = f.area();
             ui::render(app, theme, &mut cache, area, f.buffer_mut());
@@ -142,11 +187,15 @@ pub fn run(
             return Ok(());
         }
         if !app.running() {
-            // Paused or finished: sleep until the user does something.
+            // Paused or finished: sleep until the user does something (or, while an export is
+            // written, redraw its progress a few times a second).
+            if app.exporting().is_some() && !event::poll(Duration::from_millis(100))? {
+                continue;
+            }
             let ev = event::read()?;
-            handle(app, &ev);
+            handle(app, &ev, &done_tx);
             while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?);
+                handle(app, &event::read()?, &done_tx);
             }
             last_tick = Instant::now();
             continue;
@@ -155,7 +204,7 @@ pub fn run(
         let timeout = deadline.saturating_duration_since(Instant::now());
         if event::poll(timeout)? {
             while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?);
+                handle(app, &event::read()?, &done_tx);
             }
             if Instant::now() < deadline || !app.running() {
                 // Redraw at once for the key; the clock ticks on at the next deadline.
@@ -170,17 +219,18 @@ pub fn run(
             .duration_since(last_tick)
             .min(Duration::from_millis(250));
         last_tick = now;
-        let before = app.lab.steps_taken();
+        let before = app.lab().steps_taken();
         let t0 = Instant::now();
-        update(
+        dispatch(
             app,
             Action::Tick {
                 dt_wall_s: dt.as_secs_f64(),
                 max_steps,
             },
+            &done_tx,
         );
         let took = t0.elapsed().as_secs_f64();
-        let taken = app.lab.steps_taken() - before;
+        let taken = app.lab().steps_taken() - before;
         if taken >= 100 && took > 0.0 {
             let rate = taken as f64 / took;
             let target = (rate * frame.as_secs_f64() * 0.5) as u64;

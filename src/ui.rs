@@ -30,10 +30,9 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Tabs, Widget};
 
-use crate::app::history::FF;
 use crate::app::{App, Overlay, Panel};
-use crate::sim::ControllerKind;
 use crate::sim::metrics::JointMeasures;
+use crate::sim::{ByController, ControllerKind};
 pub use theme::{ColorMode, Theme};
 
 /// The smallest usable terminal.
@@ -47,10 +46,12 @@ pub struct View<'a> {
     pub app: &'a App,
     /// The theme.
     pub theme: &'a Theme,
-    /// Measures so far, `[controller slot][joint]`.
-    pub measures: [[JointMeasures; 2]; 2],
-    /// Clamped steps, `[controller slot][joint]`.
-    pub clamped: [[u64; 2]; 2],
+    /// Measures so far, by controller, per joint.
+    pub measures: ByController<[JointMeasures; 2]>,
+    /// Clamped steps, by controller, per joint.
+    pub clamped: ByController<[u64; 2]>,
+    /// The controllers the plots show, in display order.
+    pub shown: Vec<ControllerKind>,
     /// True while the run is shorter than the steady-state window: msse and ts (defined over
     /// that window) are shown as pending, not as the transient's maximum.
     pub steady_pending: bool,
@@ -59,15 +60,15 @@ pub struct View<'a> {
 impl<'a> View<'a> {
     /// The view of `app` now.
     pub fn new(app: &'a App, theme: &'a Theme) -> Self {
-        let kinds = [ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque];
-        let lab = &app.lab;
+        let lab = app.lab();
         let steady_pending =
             lab.time_s() < lab.scenario().measures.steady_window_s && !lab.finished();
         View {
             app,
             theme,
-            measures: kinds.map(|k| lab.measures(k)),
-            clamped: kinds.map(|k| lab.clamped_steps(k)),
+            measures: ByController::from_kinds(lab.kinds(), |k| lab.measures(k)),
+            clamped: ByController::from_kinds(lab.kinds(), |k| lab.clamped_steps(k)),
+            shown: app.shown(),
             steady_pending,
         }
     }
@@ -81,13 +82,31 @@ impl<'a> View<'a> {
         }
     }
 
-    /// The controller kind of slot `c`.
-    pub fn kind(c: usize) -> ControllerKind {
-        if c == FF {
-            ControllerKind::FuzzyFnn
-        } else {
-            ControllerKind::ComputedTorque
-        }
+    /// The measures of `kind` (all n/a when it does not run).
+    pub fn measures_of(&self, kind: ControllerKind) -> [JointMeasures; 2] {
+        self.measures
+            .get(kind)
+            .copied()
+            .unwrap_or([JointMeasures::default(); 2])
+    }
+
+    /// The clamp counts of `kind`.
+    pub fn clamped_of(&self, kind: ControllerKind) -> [u64; 2] {
+        self.clamped.get(kind).copied().unwrap_or([0; 2])
+    }
+
+    /// The controller whose fuzzy inputs the surface panel marks: fuzzy + FNN, else the fuzzy
+    /// controller alone; with the slots of its em, ėm and τf signals.
+    pub fn fuzzy_source(&self) -> Option<(ControllerKind, [usize; 3])> {
+        let lab = self.app.lab();
+        [ControllerKind::FuzzyFnn, ControllerKind::Fuzzy]
+            .into_iter()
+            .find(|k| lab.has(*k))
+            .and_then(|k| {
+                let defs = lab.run(k)?.controller().signals();
+                let slot = |key: &str| defs.iter().position(|d| d.key == key);
+                Some((k, [slot("em")?, slot("dem")?, slot("tau_f")?]))
+            })
     }
 }
 
@@ -131,18 +150,35 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
         Overlay::None => {}
         Overlay::Help => overlay::help(&view, area, buf),
         Overlay::Picker { entries, cursor } => overlay::picker(&view, entries, *cursor, area, buf),
+        Overlay::Controllers { cursor } => overlay::controllers(&view, *cursor, area, buf),
     }
 }
 
 fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
-    let [top, bottom] = Layout::vertical([Constraint::Min(0), Constraint::Length(9)]).areas(body);
+    // The measures table: a header, two rows per controller and a note, inside a border.
+    let n = view.app.lab().kinds().count() as u16;
+    let bottom_h = (2 * n + 4).max(9);
+    let [top, bottom] =
+        Layout::vertical([Constraint::Min(0), Constraint::Length(bottom_h)]).areas(body);
     let [left, right] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
     errors_column(view, cache, left, buf);
-    let [surf, fnn] =
-        Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(right);
-    panel(view, Panel::Surface, cache, surf, buf);
-    panel(view, Panel::Fnn, cache, fnn, buf);
+    let panels = view.app.panels();
+    match (
+        panels.contains(&Panel::Surface),
+        panels.contains(&Panel::Fnn),
+    ) {
+        (true, true) => {
+            let [surf, fnn] =
+                Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)])
+                    .areas(right);
+            panel(view, Panel::Surface, cache, surf, buf);
+            panel(view, Panel::Fnn, cache, fnn, buf);
+        }
+        (true, false) => panel(view, Panel::Surface, cache, right, buf),
+        // No fuzzy controller runs: the torques get the room.
+        _ => plots::torque_chart(view, &mut cache.plots, false, right, buf),
+    }
     let [metrics, tuning] =
         Layout::horizontal([Constraint::Min(0), Constraint::Length(40)]).areas(bottom);
     panel(view, Panel::Metrics, cache, metrics, buf);
@@ -181,8 +217,9 @@ fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
     ])
     .areas(body);
     let t = view.theme;
-    let titles = Panel::ALL.iter().map(|p| p.title());
-    let sel = Panel::ALL
+    let panels = view.app.panels();
+    let titles = panels.iter().map(|p| p.title());
+    let sel = panels
         .iter()
         .position(|&p| p == view.app.focus)
         .unwrap_or(0);

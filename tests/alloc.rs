@@ -6,7 +6,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use armlab::preset;
-use armlab::sim::Lab;
+use armlab::sim::{ControllerKind, Lab};
 
 struct Counting;
 
@@ -35,26 +35,36 @@ fn allocations() -> u64 {
     ALLOCS.with(Cell::get)
 }
 
+fn count(stem: &str, kinds: &[ControllerKind]) {
+    let mut scn = preset::parse(preset::builtin(stem).unwrap()).unwrap();
+    scn.lab.controllers = kinds.to_vec();
+    let mut lab = Lab::new(scn);
+    let before = allocations();
+    let mut steps = 0u64;
+    let mut sum = 0.0f64;
+    lab.run_to_end(|s| {
+        steps += 1;
+        sum += s.records.values().map(|r| r.e[0]).sum::<f64>();
+    });
+    let after = allocations();
+    assert_eq!(steps, 30_000, "{stem}");
+    assert!(sum.is_finite());
+    assert_eq!(
+        after - before,
+        0,
+        "{stem} with {kinds:?}: {} allocations in {steps} steps",
+        after - before
+    );
+}
+
 #[test]
 fn stepping_allocates_nothing() {
     for stem in preset::TABLED {
-        let scn = preset::parse(preset::builtin(stem).unwrap()).unwrap();
-        let mut lab = Lab::new(scn);
-        let before = allocations();
-        let mut steps = 0u64;
-        let mut sum = 0.0;
-        lab.run_to_end(|s| {
-            steps += 1;
-            sum += s.fuzzy_fnn.map_or(0.0, |r| r.e[0]);
-        });
-        let after = allocations();
-        assert_eq!(steps, 30_000, "{stem}");
-        assert!(sum.is_finite());
-        assert_eq!(
-            after - before,
-            0,
-            "{stem}: {} allocations in {steps} steps",
-            after - before
-        );
+        count(stem, &ControllerKind::PAPER);
     }
+}
+
+#[test]
+fn stepping_four_controllers_allocates_nothing() {
+    count("case2-b100", ControllerKind::ALL);
 }

@@ -216,7 +216,7 @@ fn every_out_of_range_value_is_reported_together_with_its_line() {
             "p = 16",
             "fnn.p: 16 is out of range (allowed: 2 <= p <= 15)",
         ),
-        ("width", "fnn.width[2]: 0 is out of range (allowed: σ > 0)"),
+        ("width", "fnn.width[2]: 0 is out of range (allowed: > 0)"),
     ];
     assert_eq!(lines.len(), expect.len(), "{err}");
     for (start, msg) in expect {
@@ -272,7 +272,10 @@ fn binary_garbage_is_refused_not_panicked_on() {
     let path = dir.path().join("garbage.toml");
     std::fs::write(&path, [0xff, 0xfe, 0x00, 0x5b, 0x80]).unwrap();
     let err = refused(&path);
-    assert!(err.contains("cannot read"), "{err}");
+    assert!(
+        err.contains("line 1, column 1: not UTF-8 text (byte 0 is 0xff)"),
+        "{err}"
+    );
     let (_d, path) = preset_file("empty.toml", "");
     let err = refused(&path);
     assert!(err.contains("missing required key `name`"), "{err}");

@@ -8,7 +8,10 @@ use armlab::sim::{ControllerKind, Lab};
 fn export(dir: &std::path::Path) -> Vec<Vec<u8>> {
     let scn = preset::parse(preset::builtin("case2-b100").unwrap()).unwrap();
     let mut lab = Lab::new(scn);
-    let mut sink = CsvSink::create(ExportPlan::new(dir, "case2-b100"), false).unwrap();
+    let kinds: Vec<ControllerKind> = lab.kinds().collect();
+    let signals = armlab::cli::signal_defs(&lab);
+    let plan = ExportPlan::new(dir, "case2-b100", &kinds);
+    let mut sink = CsvSink::create(plan, false, &signals).unwrap();
     lab.run_to_end(|s| sink.push(s).unwrap());
     let paths = sink.finish(&Report::new("case2-b100", &lab)).unwrap();
     paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
@@ -22,7 +25,7 @@ fn two_runs_give_identical_csv() {
     // One header row and N = 30 000 rows per controller.
     for (bytes, kind) in x
         .iter()
-        .zip([ControllerKind::ComputedTorque, ControllerKind::FuzzyFnn])
+        .zip([ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque])
     {
         let text = std::str::from_utf8(bytes).unwrap();
         let mut lines = text.lines();

@@ -20,7 +20,9 @@ fn filled_sink(dir: &Path, force: bool) -> (CsvSink, Report) {
     let mut scn = preset::parse(preset::builtin("nominal").unwrap()).unwrap();
     scn.sim.duration_s = 0.05;
     let mut lab = Lab::new(scn);
-    let mut sink = CsvSink::create(ExportPlan::new(dir, "nominal"), force).unwrap();
+    let kinds: Vec<_> = lab.kinds().collect();
+    let plan = ExportPlan::new(dir, "nominal", &kinds);
+    let mut sink = CsvSink::create(plan, force, &armlab::cli::signal_defs(&lab)).unwrap();
     let mut err = None;
     lab.run_to_end(|s| {
         if err.is_none() {

@@ -133,8 +133,18 @@ fn the_disturbance_loads_the_plant() {
     let load = d.load(0.0, &s.q, &s.dq);
     assert_eq!(load[0], 0.0);
     assert!((load[1] - 100.0 * 0.5 * 1.0).abs() < 1e-12);
-    let a0 = p.acceleration(&s.q, &s.dq, &Vector2::zeros(), &Vector2::zeros());
-    let a1 = p.acceleration(&s.q, &s.dq, &Vector2::zeros(), &load);
+    let a0 = p.acceleration(
+        &armlab::sim::plant::Trig::of(&s.q),
+        &s.dq,
+        &Vector2::zeros(),
+        &Vector2::zeros(),
+    );
+    let a1 = p.acceleration(
+        &armlab::sim::plant::Trig::of(&s.q),
+        &s.dq,
+        &Vector2::zeros(),
+        &load,
+    );
     let m = p.mass_matrix(&s.q);
     assert!(((m * (a0 - a1)) - load).norm() < 1e-9);
 }

@@ -2,6 +2,7 @@
 //! fuzzy output stays within ±Gu; the FNN stays finite for bounded inputs; the applied torque
 //! never exceeds tau_max. Case counts are modest so the suite stays fast in debug builds.
 
+use armlab::params::{self, Key, Shape};
 use armlab::preset::{self, PresetError};
 use armlab::sim::Scenario;
 use armlab::sim::fnn::{Fnn, FnnParams, Teach};
@@ -13,63 +14,30 @@ fn nominal() -> Scenario {
     preset::parse(preset::builtin("nominal").unwrap()).unwrap()
 }
 
-type Slot = fn(&mut Scenario) -> &mut f64;
-
-/// Every number of a preset that `validate` must check, with its key path.
-const SLOTS: &[(&str, Slot)] = &[
-    ("sim.dt_s", |s| &mut s.sim.dt_s),
-    ("sim.duration_s", |s| &mut s.sim.duration_s),
-    ("plant.m1", |s| &mut s.plant.m1),
-    ("plant.m2", |s| &mut s.plant.m2),
-    ("plant.r1", |s| &mut s.plant.r1),
-    ("plant.r2", |s| &mut s.plant.r2),
-    ("plant.j1", |s| &mut s.plant.j1),
-    ("plant.j2", |s| &mut s.plant.j2),
-    ("plant.g", |s| &mut s.plant.g),
-    ("plant.tau_max", |s| &mut s.plant.tau_max),
-    ("initial.q_rad[1]", |s| &mut s.initial.q_rad[0]),
-    ("initial.dq_rad_s[2]", |s| &mut s.initial.dq_rad_s[1]),
-    ("trajectory.amplitude_rad[1]", |s| {
-        &mut s.trajectory.amplitude_rad[0]
-    }),
-    ("trajectory.omega_rad_s[2]", |s| {
-        &mut s.trajectory.omega_rad_s[1]
-    }),
-    ("trajectory.phase_rad[1]", |s| {
-        &mut s.trajectory.phase_rad[0]
-    }),
-    ("trajectory.offset_rad[2]", |s| {
-        &mut s.trajectory.offset_rad[1]
-    }),
-    ("disturbance.b", |s| &mut s.disturbance.b),
-    ("computed_torque.kp[1]", |s| &mut s.computed_torque.kp[0]),
-    ("computed_torque.kv[2]", |s| &mut s.computed_torque.kv[1]),
-    ("computed_torque.model.m1", |s| {
-        &mut s.computed_torque.model.m1
-    }),
-    ("computed_torque.model.m2", |s| {
-        &mut s.computed_torque.model.m2
-    }),
-    ("fuzzy.ge", |s| &mut s.fuzzy.ge),
-    ("fuzzy.gde", |s| &mut s.fuzzy.gde),
-    ("fuzzy.gu", |s| &mut s.fuzzy.gu),
-    ("fnn.input_scale[1]", |s| &mut s.fnn.input_scale[0]),
-    ("fnn.centre_span[2]", |s| &mut s.fnn.centre_span[1]),
-    ("fnn.width[1]", |s| &mut s.fnn.width[0]),
-    ("fnn.width[2]", |s| &mut s.fnn.width[1]),
-    ("fnn.weight0", |s| &mut s.fnn.weight0),
-    ("fnn.eta_w", |s| &mut s.fnn.eta_w),
-    ("fnn.eta_m", |s| &mut s.fnn.eta_m),
-    ("fnn.eta_sigma", |s| &mut s.fnn.eta_sigma),
-    ("fnn.sigma_min", |s| &mut s.fnn.sigma_min),
-    ("measures.steady_window_s", |s| {
-        &mut s.measures.steady_window_s
-    }),
-    ("measures.band_rel", |s| &mut s.measures.band_rel),
-    ("measures.band_msse", |s| &mut s.measures.band_msse),
-    ("limits.max_dq_rad_s", |s| &mut s.limits.max_dq_rad_s),
-    ("limits.max_q_rad", |s| &mut s.limits.max_q_rad),
-];
+/// Every number of a preset that `validate` must check, from the parameter registry: each
+/// scalar key and each element of a pair (the nominal preset has no paper rows, so theirs are
+/// left out).
+fn slots() -> &'static [Key] {
+    static SLOTS: std::sync::LazyLock<Vec<Key>> = std::sync::LazyLock::new(|| {
+        let s = nominal();
+        let mut out = Vec::new();
+        for p in params::all() {
+            let elems: Vec<Option<usize>> = match p.shape {
+                Shape::Number => vec![None],
+                Shape::Pair => vec![Some(0), Some(1)],
+                _ => continue,
+            };
+            for elem in elems {
+                let k = Key { param: p, elem };
+                if k.number(&s).is_some() || p.path.contains(".model.") {
+                    out.push(k);
+                }
+            }
+        }
+        out
+    });
+    &SLOTS
+}
 
 /// Any f64, weighted towards the awkward ones.
 fn nasty_f64() -> impl Strategy<Value = f64> {
@@ -88,18 +56,23 @@ fn nasty_f64() -> impl Strategy<Value = f64> {
 
 /// Up to six (slot, value) edits; a later edit of the same slot wins.
 fn edits() -> impl Strategy<Value = Vec<(usize, f64)>> {
-    prop::collection::vec((0..SLOTS.len(), nasty_f64()), 1..6)
+    prop::collection::vec((0..slots().len(), nasty_f64()), 1..6)
 }
 
-fn apply(edits: &[(usize, f64)]) -> (Scenario, Vec<(&'static str, f64)>) {
+fn apply(edits: &[(usize, f64)]) -> (Scenario, Vec<(String, f64)>) {
     let mut s = nominal();
     let mut last: Vec<(usize, f64)> = Vec::new();
     for &(i, v) in edits {
-        *(SLOTS[i].1)(&mut s) = v;
+        slots()[i].set_number(&mut s, v).unwrap();
         last.retain(|&(j, _)| j != i);
         last.push((i, v));
     }
-    (s, last.into_iter().map(|(i, v)| (SLOTS[i].0, v)).collect())
+    (
+        s,
+        last.into_iter()
+            .map(|(i, v)| (slots()[i].path(), v))
+            .collect(),
+    )
 }
 
 proptest! {
@@ -251,17 +224,20 @@ proptest! {
         s.fuzzy.gde = gde;
         s.fuzzy.gu = gu;
         s.fnn.eta_w = eta_w;
+        s.pid.kp = [kp.0, kp.1];
+        s.pid.kd = [kv.0, kv.1];
+        s.lab.controllers = ControllerKind::ALL.to_vec();
         prop_assert!(preset::validate(&s).is_empty());
         let mut lab = Lab::new(s);
         let mut records = 0;
         while let Some(step) = lab.step() {
-            for kind in ControllerKind::ALL {
-                if let Some(r) = step.get(kind) {
+            for (kind, r) in step.records.iter() {
+                {
                     records += 1;
                     for j in 0..2 {
                         prop_assert!(
                             r.tau[j].abs() <= tau_max,
-                            "{kind:?} joint {} at t = {}: |{}| > {tau_max}", j + 1, r.t_s, r.tau[j]
+                            "{kind:?} joint {} at t = {}: |{}| > {tau_max}", j + 1, step.t_s, r.tau[j]
                         );
                         if r.clamped[j] {
                             prop_assert_eq!(r.tau[j].abs(), tau_max);

@@ -3,15 +3,16 @@
 
 use armlab::cli::paper_reports;
 use armlab::preset;
+use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
 use armlab::sim::fnn::Fnn;
-use armlab::sim::{Lab, RunStatus};
+use armlab::sim::{ControllerKind, Lab, RunStatus};
 
 #[test]
 fn tables_2_to_4_are_reproduced() {
     for r in paper_reports() {
         let table = r.params.paper.as_ref().and_then(|p| p.table).unwrap();
-        let ct = &r.controllers.computed_torque;
-        let ff = &r.controllers.fuzzy_fnn;
+        let ct = r.controllers.get(ControllerKind::ComputedTorque).unwrap();
+        let ff = r.controllers.get(ControllerKind::FuzzyFnn).unwrap();
         let pct = ct.paper.expect("computed-torque row");
         let pff = ff.paper.expect("fuzzy + FNN row");
         let within = |got: f64, want: f64, rel: f64| (got / want - 1.0).abs() <= rel;
@@ -77,8 +78,15 @@ fn memberships_learn_in_every_preset() {
         let fresh = Fnn::new(&scn.fnn);
         let mut lab = Lab::new(scn);
         lab.run_to_end(|_| {});
-        assert_eq!(lab.ff.status, RunStatus::Ok, "{stem}");
-        for (j, f) in lab.ff.controller.fnn.iter().enumerate() {
+        assert_eq!(
+            lab.status(ControllerKind::FuzzyFnn),
+            RunStatus::Ok,
+            "{stem}"
+        );
+        let ff = lab
+            .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
+            .expect("fuzzy + FNN runs");
+        for (j, f) in ff.fnn().iter().enumerate() {
             let mut dm: f64 = 0.0;
             let mut ds: f64 = 0.0;
             for i in 0..2 {

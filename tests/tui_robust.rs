@@ -2,7 +2,8 @@
 //! not), pasted text, ticks of any length, and resize storms down to 0×0, all while rendering.
 
 use armlab::app::keymap::action_for;
-use armlab::app::{Action, App, Config, update};
+use armlab::app::{Action, App, Config};
+use armlab::tui::update_and_perform as update;
 use armlab::ui::theme::{ColorMode, Theme};
 use armlab::ui::{self, Cache};
 use proptest::prelude::*;
@@ -101,9 +102,9 @@ fn fuzz(text: &str, inputs: &[Input], mode: ColorMode) {
         let mut buf = Buffer::empty(area);
         ui::render(&app, &theme, &mut cache, area, &mut buf);
         // Whatever happened, simulated time stays within the run.
-        let t = app.lab.time_s();
+        let t = app.lab().time_s();
         assert!(
-            t.is_finite() && t <= app.lab.scenario().sim.duration_s + 1e-9,
+            t.is_finite() && t <= app.lab().scenario().sim.duration_s + 1e-9,
             "t = {t}"
         );
     }

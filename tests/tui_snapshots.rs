@@ -3,8 +3,14 @@
 //! pinned version string. Snapshot text carries no colour, so the heatmap's colours are asserted
 //! cell by cell below.
 
-use armlab::app::{Action, App, Config, update};
-use armlab::sim::Tunable;
+use armlab::app::{Action, App, Config};
+use armlab::sim::ControllerKind::FuzzyFnn as FF;
+use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
+
+/// Applies an action and carries out its effects, as the workbench's loop does.
+fn update(app: &mut App, action: Action) {
+    armlab::tui::update_and_perform(app, action);
+}
 use armlab::ui::heatmap::cell_of;
 use armlab::ui::theme::{ColorMode, Theme, diverging};
 use armlab::ui::{self, Cache};
@@ -80,7 +86,7 @@ fn start_frame_120x40() {
 fn after_two_seconds_paused_120x40() {
     let mut a = app();
     run_paused(&mut a, 2.0);
-    assert_eq!(a.lab.steps_taken(), 2000);
+    assert_eq!(a.lab().steps_taken(), 2000);
     insta::assert_snapshot!(frame(&a, &colour(), 120, 40));
 }
 
@@ -137,7 +143,7 @@ fn tuning_panel_after_nudging_gu() {
     update(&mut a, Action::FocusTuning);
     update(&mut a, Action::Down);
     update(&mut a, Action::Down);
-    assert_eq!(a.tunable(), Tunable::Gu);
+    assert_eq!(a.tunable().path(), "fuzzy.gu");
     update(
         &mut a,
         Action::Nudge {
@@ -252,13 +258,19 @@ fn operating_points_are_not_transposed() {
 fn rendering_never_steps_the_simulation() {
     let mut a = app();
     run_paused(&mut a, 0.3);
-    let before = (a.lab.steps_taken(), a.lab.ff.controller.signals().em);
+    let before = (
+        a.lab().steps_taken(),
+        a.lab().controller::<FuzzyFnn>(FF).unwrap().outputs().em,
+    );
     for (w, h) in [(120, 40), (80, 24), (200, 50), (30, 10)] {
         frame(&a, &colour(), w, h);
     }
     assert_eq!(
         before,
-        (a.lab.steps_taken(), a.lab.ff.controller.signals().em)
+        (
+            a.lab().steps_taken(),
+            a.lab().controller::<FuzzyFnn>(FF).unwrap().outputs().em
+        )
     );
 }
 

@@ -1,8 +1,20 @@
 //! The workbench's one update function: each action's effect on the state.
 
-use armlab::app::history::{CT, FF};
-use armlab::app::{Action, App, Config, DEFAULT_SPEED, Overlay, Panel, SPEEDS, update};
-use armlab::sim::Tunable;
+use armlab::app::{Action, App, Config, DEFAULT_SPEED, Overlay, Panel, SPEEDS};
+use armlab::params::Key;
+use armlab::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
+use armlab::sim::controller::computed_torque::ComputedTorque;
+use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
+
+/// Applies an action and carries out the effects it returns, as the workbench's loop does
+/// (blocking here: the loop runs exports on a worker thread).
+fn update(app: &mut App, action: Action) {
+    armlab::tui::update_and_perform(app, action);
+}
+
+fn key(path: &str) -> Key {
+    Key::parse(path).unwrap()
+}
 
 const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
 
@@ -36,7 +48,7 @@ fn starts_running_at_one_times_real_time() {
     assert!(a.running() && !a.paused && !a.quit);
     assert_eq!(a.speed(), Some(1.0));
     assert_eq!(a.speed_idx, DEFAULT_SPEED);
-    assert_eq!(a.lab.steps_taken(), 0);
+    assert_eq!(a.lab().steps_taken(), 0);
     assert_eq!(a.focus, Panel::Errors);
     assert_eq!(a.overlay, Overlay::None);
 }
@@ -45,18 +57,18 @@ fn starts_running_at_one_times_real_time() {
 fn ticks_advance_simulated_time_by_wall_time_times_speed() {
     let mut a = app();
     tick(&mut a, 0.5);
-    assert_eq!(a.lab.steps_taken(), 500);
+    assert_eq!(a.lab().steps_taken(), 500);
     update(&mut a, Action::Slower);
     update(&mut a, Action::Slower);
     update(&mut a, Action::Slower);
     assert_eq!(a.speed(), Some(0.1));
     tick(&mut a, 1.0);
-    assert_eq!(a.lab.steps_taken(), 600);
+    assert_eq!(a.lab().steps_taken(), 600);
     // Fractions of a step carry over from tick to tick.
     for _ in 0..20 {
         tick(&mut a, 0.001);
     }
-    assert_eq!(a.lab.steps_taken(), 602);
+    assert_eq!(a.lab().steps_taken(), 602);
     // The step budget caps a tick; the backlog is dropped, not piled up.
     update(
         &mut a,
@@ -65,8 +77,8 @@ fn ticks_advance_simulated_time_by_wall_time_times_speed() {
             max_steps: 7,
         },
     );
-    assert_eq!(a.lab.steps_taken(), 609);
-    assert!(!a.history.is_empty());
+    assert_eq!(a.lab().steps_taken(), 609);
+    assert!(!a.history().is_empty());
 }
 
 #[test]
@@ -84,7 +96,7 @@ fn max_speed_takes_the_whole_budget_each_tick() {
             max_steps: 1234,
         },
     );
-    assert_eq!(a.lab.steps_taken(), 1234);
+    assert_eq!(a.lab().steps_taken(), 1234);
     assert!(a.achieved_speed > 100.0);
     for _ in 0..20 {
         update(&mut a, Action::Slower);
@@ -98,10 +110,10 @@ fn pause_stops_the_clock_and_resumes() {
     update(&mut a, Action::TogglePause);
     assert!(a.paused && !a.running());
     tick(&mut a, 1.0);
-    assert_eq!(a.lab.steps_taken(), 0);
+    assert_eq!(a.lab().steps_taken(), 0);
     update(&mut a, Action::TogglePause);
     tick(&mut a, 0.01);
-    assert_eq!(a.lab.steps_taken(), 10);
+    assert_eq!(a.lab().steps_taken(), 10);
 }
 
 #[test]
@@ -109,10 +121,10 @@ fn single_steps_pause_and_step_exactly() {
     let mut a = app();
     update(&mut a, Action::Step { ms: 1 });
     assert!(a.paused);
-    assert_eq!(a.lab.steps_taken(), 1);
+    assert_eq!(a.lab().steps_taken(), 1);
     update(&mut a, Action::Step { ms: 100 });
-    assert_eq!(a.lab.steps_taken(), 101);
-    assert!((a.lab.time_s() - 0.101).abs() < 1e-12);
+    assert_eq!(a.lab().steps_taken(), 101);
+    assert!((a.lab().time_s() - 0.101).abs() < 1e-12);
 }
 
 #[test]
@@ -122,22 +134,22 @@ fn runs_to_the_end_and_stops() {
     for _ in 0..10 {
         tick(&mut a, 10.0);
     }
-    assert!(a.lab.finished() && !a.running());
-    assert_eq!(a.lab.steps_taken(), a.lab.total_steps());
-    assert_eq!(a.records.len() as u64, a.lab.total_steps());
+    assert!(a.lab().finished() && !a.running());
+    assert_eq!(a.lab().steps_taken(), a.lab().total_steps());
+    assert_eq!(a.log().len() as u64, a.lab().total_steps());
     // On m2 = 3 the measures of a whole run are those of the headless replay.
     let mut lab = armlab::sim::Lab::new(armlab::preset::parse(CASE).unwrap());
     lab.run_to_end(|_| {});
-    for k in armlab::sim::ControllerKind::ALL {
-        assert_eq!(a.lab.measures(k), lab.measures(k));
+    for &k in armlab::sim::ControllerKind::ALL {
+        assert_eq!(a.lab().measures(k), lab.measures(k));
     }
     // Four full trajectory periods in 30 s; fuzzy + FNN learns: its last period beats its first.
-    assert_eq!(a.periods.count, 4);
-    let first = a.periods.done.iter().next().unwrap();
-    let last = a.periods.done.last().unwrap();
-    assert!(last[FF][0] < first[FF][0]);
+    assert_eq!(a.periods().count, 4);
+    let first = a.periods().done.iter().next().unwrap();
+    let last = a.periods().done.last().unwrap();
+    assert!(last.get(FF).unwrap()[0] < first.get(FF).unwrap()[0]);
     // And it tracks better than computed torque in steady state.
-    assert!(last[FF][0] < last[CT][0]);
+    assert!(last.get(FF).unwrap()[0] < last.get(CT).unwrap()[0]);
 }
 
 #[test]
@@ -151,12 +163,12 @@ fn reset_goes_back_to_zero_and_keeps_tuning() {
             big: true,
         },
     );
-    let ge = Tunable::Ge.get(a.lab.scenario());
+    let ge = key("fuzzy.ge").number(a.lab().scenario()).unwrap();
     tick(&mut a, 0.3);
     update(&mut a, Action::Reset);
-    assert_eq!(a.lab.steps_taken(), 0);
-    assert!(a.history.is_empty() && a.records.is_empty());
-    assert_eq!(Tunable::Ge.get(a.lab.scenario()), ge);
+    assert_eq!(a.lab().steps_taken(), 0);
+    assert!(a.history().is_empty() && a.log().is_empty());
+    assert_eq!(key("fuzzy.ge").number(a.lab().scenario()).unwrap(), ge);
     assert!(a.tuned());
 }
 
@@ -206,13 +218,13 @@ fn tuning_selects_nudges_and_restores() {
     );
     assert!(!a.tuned());
     update(&mut a, Action::FocusTuning);
+    // Up from the first wraps to the last offered key; Down wraps back.
     update(&mut a, Action::Up);
-    assert_eq!(a.tunable(), Tunable::B);
+    assert_eq!(a.tunable(), *a.tunables().last().unwrap());
     update(&mut a, Action::Down);
-    update(&mut a, Action::Down);
-    update(&mut a, Action::Down);
-    assert_eq!(a.tunable(), Tunable::Gu);
-    let gu = a.preset.fuzzy.gu;
+    assert_eq!(a.tunable(), a.tunables()[0]);
+    select(&mut a, "fuzzy.gu");
+    let gu = a.preset().fuzzy.gu;
     update(
         &mut a,
         Action::Nudge {
@@ -220,9 +232,9 @@ fn tuning_selects_nudges_and_restores() {
             big: false,
         },
     );
-    assert!((a.lab.scenario().fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    assert!((a.lab().scenario().fuzzy.gu - gu * 1.1).abs() < 1e-9);
     // The controller sees it at once.
-    assert!((a.lab.ff.controller.fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    assert!((a.lab().controller::<FuzzyFnn>(FF).unwrap().fuzzy().gu - gu * 1.1).abs() < 1e-9);
     assert!(a.tuned());
     assert!(a.status.as_ref().unwrap().text.contains("fuzzy.gu"));
     update(
@@ -232,14 +244,12 @@ fn tuning_selects_nudges_and_restores() {
             big: true,
         },
     );
-    assert!((a.lab.scenario().fuzzy.gu - gu * 0.55).abs() < 1e-9);
+    assert!((a.lab().scenario().fuzzy.gu - gu * 0.55).abs() < 1e-9);
     update(&mut a, Action::RestoreParam);
-    assert_eq!(a.lab.scenario().fuzzy.gu, gu);
+    assert_eq!(a.lab().scenario().fuzzy.gu, gu);
     assert!(!a.tuned());
     // b starts at 0: up gives a first step, down goes back to 0.
-    while a.tunable() != Tunable::B {
-        update(&mut a, Action::Down);
-    }
+    select(&mut a, "disturbance.b");
     update(
         &mut a,
         Action::Nudge {
@@ -247,7 +257,7 @@ fn tuning_selects_nudges_and_restores() {
             big: false,
         },
     );
-    assert_eq!(a.lab.scenario().disturbance.b, 10.0);
+    assert_eq!(a.lab().scenario().disturbance.b, 10.0);
     for _ in 0..30 {
         update(
             &mut a,
@@ -257,9 +267,9 @@ fn tuning_selects_nudges_and_restores() {
             },
         );
     }
-    assert_eq!(a.lab.scenario().disturbance.b, 0.0);
+    assert_eq!(a.lab().scenario().disturbance.b, 0.0);
     // The preset itself is never touched.
-    assert_eq!(a.preset.fuzzy.gu, gu);
+    assert_eq!(a.preset().fuzzy.gu, gu);
 }
 
 #[test]
@@ -304,8 +314,8 @@ fn picker_lists_builtins_moves_and_opens() {
     update(&mut a, Action::Confirm);
     assert_eq!(a.overlay, Overlay::None);
     assert_eq!(a.stem, "case1-m2-7");
-    assert_eq!(a.lab.steps_taken(), 0);
-    assert_eq!(a.lab.scenario().plant.m2, 7.0);
+    assert_eq!(a.lab().steps_taken(), 0);
+    assert_eq!(a.lab().scenario().plant.m2, 7.0);
     // Esc closes it without loading.
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Down);
@@ -401,45 +411,56 @@ fn nudge(app: &mut App, up: bool, big: bool) {
     update(app, Action::Nudge { up, big });
 }
 
-fn select(app: &mut App, p: Tunable) {
+fn select(app: &mut App, path: &str) {
     update(app, Action::FocusTuning);
-    while app.tunable() != p {
+    for _ in 0..=app.tunables().len() {
+        if app.tunable().path() == path {
+            return;
+        }
         update(app, Action::Down);
     }
+    panic!("{path} is not offered");
 }
 
 #[test]
 fn doubling_or_halving_forever_never_leaves_the_valid_finite_range() {
-    for p in Tunable::ALL {
+    for p in app().tunables() {
         for up in [true, false] {
             let mut a = app();
-            select(&mut a, p);
+            select(&mut a, &p.path());
             for _ in 0..2000 {
-                let before = p.get(a.lab.scenario());
+                let before = p.number(a.lab().scenario()).unwrap();
                 nudge(&mut a, up, true);
-                let v = p.get(a.lab.scenario());
-                assert!(v.is_finite(), "{p:?} {up}: {v}");
-                assert!(v.abs() <= armlab::app::TUNE_CEILING, "{p:?}: {v}");
+                let v = p.number(a.lab().scenario()).unwrap();
+                assert!(v.is_finite(), "{} {up}: {v}", p.path());
+                assert!(v.abs() <= armlab::app::TUNE_CEILING, "{}: {v}", p.path());
                 assert!(
                     v == 0.0 || v.abs() >= armlab::app::TUNE_FLOOR.min(before.abs()),
-                    "{p:?}: {v}"
+                    "{}: {v}",
+                    p.path()
                 );
-                let problems = armlab::preset::validate(a.lab.scenario());
-                assert!(problems.is_empty(), "{p:?} = {v}: {problems:?}");
+                let problems = armlab::preset::validate(a.lab().scenario());
+                assert!(problems.is_empty(), "{} = {v}: {problems:?}", p.path());
             }
         }
     }
     // fuzzy.ge doubled to the ceiling: the run goes on, finite.
     let mut a = app();
-    select(&mut a, Tunable::Ge);
+    select(&mut a, "fuzzy.ge");
     for _ in 0..100 {
         nudge(&mut a, true, true);
     }
-    assert!(a.lab.scenario().fuzzy.ge > 1e11);
+    assert!(a.lab().scenario().fuzzy.ge > 1e11);
     update(&mut a, Action::Step { ms: 200 });
-    assert_eq!(a.lab.steps_taken(), 200);
+    assert_eq!(a.lab().steps_taken(), 200);
     assert!(
-        a.history.last().unwrap().e[FF]
+        a.history()
+            .last()
+            .unwrap()
+            .ctl
+            .get(FF)
+            .unwrap()
+            .e
             .iter()
             .all(|e| e.is_finite())
     );
@@ -448,16 +469,19 @@ fn doubling_or_halving_forever_never_leaves_the_valid_finite_range() {
 #[test]
 fn a_refused_nudge_keeps_the_value_and_says_why() {
     let mut a = app();
-    select(&mut a, Tunable::Kp1);
+    select(&mut a, "computed_torque.kp[1]");
     for _ in 0..200 {
         nudge(&mut a, false, true);
     }
-    let floor = a.lab.scenario().computed_torque.kp[0];
+    let floor = a.lab().scenario().computed_torque.kp[0];
     assert!((armlab::app::TUNE_FLOOR..2.0 * armlab::app::TUNE_FLOOR).contains(&floor));
     a.status = None;
     nudge(&mut a, false, true);
-    assert_eq!(a.lab.scenario().computed_torque.kp[0], floor);
-    assert_eq!(a.lab.ct.controller.kp[0], floor);
+    assert_eq!(a.lab().scenario().computed_torque.kp[0], floor);
+    assert_eq!(
+        a.lab().controller::<ComputedTorque>(CT).unwrap().kp()[0],
+        floor
+    );
     let st = a.status.clone().expect("a status");
     assert!(st.error, "{}", st.text);
     assert!(
@@ -467,27 +491,27 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     );
     // Upwards it still moves; at the ceiling it stops the same way.
     nudge(&mut a, true, true);
-    assert_eq!(a.lab.scenario().computed_torque.kp[0], 2.0 * floor);
+    assert_eq!(a.lab().scenario().computed_torque.kp[0], 2.0 * floor);
     assert!(!a.status.as_ref().unwrap().error);
-    select(&mut a, Tunable::M2);
+    select(&mut a, "plant.m2");
     for _ in 0..200 {
         nudge(&mut a, true, true);
     }
-    let top = a.lab.scenario().plant.m2;
+    let top = a.lab().scenario().plant.m2;
     nudge(&mut a, true, true);
-    assert_eq!(a.lab.scenario().plant.m2, top);
+    assert_eq!(a.lab().scenario().plant.m2, top);
     let st = a.status.clone().unwrap();
     assert!(st.error && st.text.contains("above"), "{}", st.text);
     // u still restores the preset's value.
     update(&mut a, Action::RestoreParam);
-    assert_eq!(a.lab.scenario().plant.m2, a.preset.plant.m2);
+    assert_eq!(a.lab().scenario().plant.m2, a.preset().plant.m2);
 }
 
 #[test]
 fn the_tuned_mark_sticks_while_the_run_used_tuned_values() {
     let dir = tempfile::tempdir().unwrap();
     let mut a = app_in(dir.path());
-    select(&mut a, Tunable::Gu);
+    select(&mut a, "fuzzy.gu");
     // Tuned and restored before any step ran: nothing ran tuned.
     nudge(&mut a, true, false);
     assert!(a.tuned());
@@ -522,7 +546,7 @@ fn pasted_text_is_ignored_not_run_as_keys() {
     let mut a = app();
     update(&mut a, Action::Pasted { chars: 12 });
     assert!(!a.quit && a.running());
-    assert_eq!(a.lab.steps_taken(), 0);
+    assert_eq!(a.lab().steps_taken(), 0);
     let st = a.status.clone().unwrap();
     assert!(st.text.starts_with("paste ignored"), "{}", st.text);
 }

@@ -1,58 +1,57 @@
 //! Fixed-capacity history for the plots: a ring of decimated samples, allocated once.
 
-use crate::sim::LabStep;
-use crate::sim::controller::fuzzy_fnn::FuzzyFnnSignals;
+use crate::sim::controller::Signals;
+use crate::sim::{ByController, LabStep};
 
-/// Controller slots in every per-controller array of the workbench: fuzzy + FNN first.
-pub const FF: usize = 0;
-/// The computed-torque slot.
-pub const CT: usize = 1;
-
-/// One plotted sample of both controllers. `NaN` marks a controller with no record (diverged).
+/// One plotted sample of one controller. `NaN` marks a value that was not finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CtlSample {
+    /// Tracking error e = qd − q per joint (rad).
+    pub e: [f64; 2],
+    /// Applied torque per joint (N·m).
+    pub tau: [f64; 2],
+    /// The controller's named signals (see [`crate::sim::Controller::signals`]).
+    pub signals: Signals,
+}
+
+/// One plotted sample of every controller still running.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Sample {
     /// Simulated time (s).
     pub t_s: f64,
-    /// Tracking error e = qd − q, `[controller][joint]` (rad).
-    pub e: [[f64; 2]; 2],
-    /// Applied torque, `[controller][joint]` (N·m).
-    pub tau: [[f64; 2]; 2],
-    /// Fuzzy + FNN's modified error em per joint (rad).
-    pub em: [f64; 2],
-    /// Its derivative ėm per joint (rad/s).
-    pub dem: [f64; 2],
-    /// The learning signal L per joint (N·m).
-    pub l: [f64; 2],
+    /// By controller; a stopped (diverged) controller has none.
+    pub ctl: ByController<CtlSample>,
 }
 
 impl Sample {
-    /// The sample of one lockstep step, with fuzzy + FNN's signals of the same step.
-    pub fn from_step(step: &LabStep, signals: &FuzzyFnnSignals) -> Option<Self> {
-        let t_s = step
-            .fuzzy_fnn
-            .as_ref()
-            .or(step.computed_torque.as_ref())?
-            .t_s;
-        let mut s = Sample {
-            t_s,
-            e: [[f64::NAN; 2]; 2],
-            tau: [[f64::NAN; 2]; 2],
-            em: [f64::NAN; 2],
-            dem: [f64::NAN; 2],
-            l: [f64::NAN; 2],
-        };
-        for (slot, rec) in [(FF, &step.fuzzy_fnn), (CT, &step.computed_torque)] {
-            if let Some(r) = rec {
-                s.e[slot] = finite(r.e);
-                s.tau[slot] = finite(r.tau);
-            }
+    /// The sample of one lockstep step.
+    pub fn from_step(step: &LabStep) -> Self {
+        Sample {
+            t_s: step.t_s,
+            ctl: step.records.map(|_, r| CtlSample {
+                e: finite(r.e),
+                tau: finite(r.tau),
+                signals: r.signals.map(finite),
+            }),
         }
-        if step.fuzzy_fnn.is_some() {
-            s.em = finite(signals.em);
-            s.dem = finite(signals.dem);
-            s.l = finite(signals.l);
-        }
-        Some(s)
+    }
+
+    /// Joint `j`'s error of `kind`, NaN when it has none.
+    pub fn e(&self, kind: crate::sim::ControllerKind, j: usize) -> f64 {
+        self.ctl.get(kind).map_or(f64::NAN, |c| c.e[j])
+    }
+
+    /// Joint `j`'s torque of `kind`, NaN when it has none.
+    pub fn tau(&self, kind: crate::sim::ControllerKind, j: usize) -> f64 {
+        self.ctl.get(kind).map_or(f64::NAN, |c| c.tau[j])
+    }
+
+    /// Joint `j`'s value of signal slot `slot` of `kind`, NaN when it has none.
+    pub fn signal(&self, kind: crate::sim::ControllerKind, slot: usize, j: usize) -> f64 {
+        self.ctl
+            .get(kind)
+            .and_then(|c| c.signals.get(slot))
+            .map_or(f64::NAN, |v| v[j])
     }
 }
 
@@ -68,7 +67,7 @@ pub struct Ring<T> {
     head: usize,
 }
 
-impl<T: Copy> Ring<T> {
+impl<T: Clone> Ring<T> {
     /// An empty ring holding at most `cap` (≥ 1) items.
     pub fn new(cap: usize) -> Self {
         let cap = cap.max(1);
@@ -128,47 +127,61 @@ impl<T: Copy> Ring<T> {
     }
 }
 
-/// Root-mean-square tracking error per trajectory period (2π s), per controller and joint: the
+/// Root-mean-square tracking error per trajectory period, per controller and joint: the
 /// learning signal over a run (the FNN's should fall period by period).
 #[derive(Clone, Debug)]
 pub struct PeriodRms {
     period_s: f64,
-    sum: [[f64; 2]; 2],
+    sum: ByController<[f64; 2]>,
     n: u64,
     start_s: f64,
-    /// Finished periods, oldest first: `[controller][joint]` RMS e (rad); NaN for a controller
-    /// that diverged during the period.
-    pub done: Ring<[[f64; 2]; 2]>,
+    /// Finished periods, oldest first: by controller, RMS e per joint (rad); NaN for a
+    /// controller that diverged during the period.
+    pub done: Ring<ByController<[f64; 2]>>,
+    /// The first finished period, kept when the ring drops it.
+    pub first: Option<ByController<[f64; 2]>>,
     /// How many periods finished in all (the ring keeps the last ones).
     pub count: u64,
 }
 
 impl PeriodRms {
-    /// Accumulates periods of `period_s`, keeping the last `cap`.
-    pub fn new(period_s: f64, cap: usize) -> Self {
+    /// Accumulates periods of `period_s` for `kinds`, keeping the last `cap`.
+    pub fn new(
+        period_s: f64,
+        cap: usize,
+        kinds: impl IntoIterator<Item = crate::sim::ControllerKind>,
+    ) -> Self {
         PeriodRms {
             period_s,
-            sum: [[0.0; 2]; 2],
+            sum: ByController::from_kinds(kinds, |_| [0.0; 2]),
             n: 0,
             start_s: 0.0,
             done: Ring::new(cap),
+            first: None,
             count: 0,
         }
     }
 
-    /// Adds one sample of both controllers' errors at time `t_s`.
-    pub fn push(&mut self, t_s: f64, e: &[[f64; 2]; 2]) {
-        if t_s >= self.start_s + self.period_s && self.n > 0 {
+    /// Adds one sample at time `t_s`.
+    pub fn push(&mut self, s: &Sample) {
+        if s.t_s >= self.start_s + self.period_s && self.n > 0 {
             let n = self.n as f64;
-            self.done.push(self.sum.map(|c| c.map(|s| (s / n).sqrt())));
+            let rms = self.sum.map(|_, v| v.map(|x| (x / n).sqrt()));
+            if self.first.is_none() {
+                self.first = Some(rms.clone());
+            }
+            self.done.push(rms);
             self.count += 1;
-            self.sum = [[0.0; 2]; 2];
+            for (_, v) in self.sum.iter_mut() {
+                *v = [0.0; 2];
+            }
             self.n = 0;
             self.start_s += self.period_s;
         }
-        for c in 0..2 {
+        for (k, v) in self.sum.iter_mut() {
             for j in 0..2 {
-                self.sum[c][j] += e[c][j] * e[c][j];
+                let e = s.e(k, j);
+                v[j] += e * e;
             }
         }
         self.n += 1;
@@ -181,10 +194,13 @@ impl PeriodRms {
 
     /// Forgets everything.
     pub fn clear(&mut self) {
-        self.sum = [[0.0; 2]; 2];
+        for (_, v) in self.sum.iter_mut() {
+            *v = [0.0; 2];
+        }
         self.n = 0;
         self.start_s = 0.0;
         self.done.clear();
+        self.first = None;
         self.count = 0;
     }
 }
@@ -211,13 +227,27 @@ mod tests {
 
     #[test]
     fn period_rms_of_a_constant_is_the_constant() {
-        let mut p = PeriodRms::new(1.0, 8);
+        use crate::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
+        let mut p = PeriodRms::new(1.0, 8, [FF, CT]);
+        let ctl = |e: [f64; 2]| CtlSample {
+            e,
+            tau: [0.0; 2],
+            signals: Default::default(),
+        };
         for k in 0..3000 {
-            p.push(k as f64 * 1e-3, &[[0.5, -0.25], [2.0, 0.0]]);
+            let mut s = Sample {
+                t_s: k as f64 * 1e-3,
+                ctl: ByController::new(),
+            };
+            s.ctl.insert(FF, ctl([0.5, -0.25]));
+            s.ctl.insert(CT, ctl([2.0, 0.0]));
+            p.push(&s);
         }
         assert_eq!(p.done.len(), 2);
         let last = p.done.last().unwrap();
-        assert!((last[0][0] - 0.5).abs() < 1e-12 && (last[0][1] - 0.25).abs() < 1e-12);
-        assert!((last[1][0] - 2.0).abs() < 1e-12);
+        let ff = last.get(FF).unwrap();
+        assert!((ff[0] - 0.5).abs() < 1e-12 && (ff[1] - 0.25).abs() < 1e-12);
+        assert!((last.get(CT).unwrap()[0] - 2.0).abs() < 1e-12);
+        assert_eq!(p.first.as_ref(), p.done.iter().next());
     }
 }

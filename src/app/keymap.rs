@@ -33,7 +33,7 @@ const fn ctrl(c: char) -> Key {
 }
 
 /// A group of keys doing one thing.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Binding {
     /// The keys, the first one shown first.
     pub keys: &'static [Key],
@@ -68,7 +68,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[ch('+'), ch('=')],
         action: Action::Faster,
-        help: "faster (0.1× real time … max)",
+        help: "faster (0.1× … max)",
         footer: Some("speed"),
     },
     Binding {
@@ -80,7 +80,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[ch('r')],
         action: Action::Reset,
-        help: "reset to t = 0 (keeps tuned parameters)",
+        help: "reset to t = 0, keeping tuned values",
         footer: Some("reset"),
     },
     Binding {
@@ -110,13 +110,13 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[code(KeyCode::Up), ch('k')],
         action: Action::Up,
-        help: "previous joint / parameter (tuning) / entry (picker)",
+        help: "previous joint / parameter / entry",
         footer: None,
     },
     Binding {
         keys: &[code(KeyCode::Down), ch('j')],
         action: Action::Down,
-        help: "next joint / parameter (tuning) / entry (picker)",
+        help: "next joint / parameter / entry",
         footer: None,
     },
     Binding {
@@ -125,7 +125,7 @@ pub const KEYMAP: &[Binding] = &[
             up: true,
             big: false,
         },
-        help: "tuning: raise the parameter by 10 %",
+        help: "tuning: +10 %",
         footer: None,
     },
     Binding {
@@ -134,7 +134,7 @@ pub const KEYMAP: &[Binding] = &[
             up: false,
             big: false,
         },
-        help: "tuning: lower the parameter by 10 %",
+        help: "tuning: −10 %",
         footer: None,
     },
     Binding {
@@ -143,7 +143,7 @@ pub const KEYMAP: &[Binding] = &[
             up: true,
             big: true,
         },
-        help: "tuning: double the parameter",
+        help: "tuning: ×2",
         footer: None,
     },
     Binding {
@@ -152,13 +152,13 @@ pub const KEYMAP: &[Binding] = &[
             up: false,
             big: true,
         },
-        help: "tuning: halve the parameter",
+        help: "tuning: ÷2",
         footer: None,
     },
     Binding {
         keys: &[ch('u')],
         action: Action::RestoreParam,
-        help: "tuning: the parameter back to the preset's value",
+        help: "tuning: back to the preset's value",
         footer: None,
     },
     Binding {
@@ -170,14 +170,20 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[ch('i')],
         action: Action::ToggleInput,
-        help: "FNN panel: show input em / ėm",
+        help: "FNN panel: input em / ėm",
         footer: None,
     },
     Binding {
         keys: &[ch('e')],
         action: Action::Export,
-        help: "export the run so far as CSV into exports/",
+        help: "export the run so far (CSV) to exports/",
         footer: Some("export"),
+    },
+    Binding {
+        keys: &[ch('c')],
+        action: Action::OpenControllers,
+        help: "controllers shown in the plots",
+        footer: Some("ctrls"),
     },
     Binding {
         keys: &[ch('p')],
@@ -188,7 +194,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[code(KeyCode::Enter)],
         action: Action::Confirm,
-        help: "picker: open the selected preset",
+        help: "open the preset / show or hide",
         footer: None,
     },
     Binding {
@@ -200,7 +206,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         keys: &[code(KeyCode::Esc)],
         action: Action::Back,
-        help: "close the open overlay, otherwise quit",
+        help: "close the overlay, else quit",
         footer: None,
     },
     Binding {
@@ -225,7 +231,7 @@ pub fn action_for(ev: &KeyEvent) -> Option<Action> {
     KEYMAP
         .iter()
         .find(|b| b.keys.iter().any(|k| k.code == code && k.ctrl == ctrl))
-        .map(|b| b.action)
+        .map(|b| b.action.clone())
 }
 
 /// How a key is written in help and footer.
@@ -285,10 +291,10 @@ mod tests {
             action_for(&key(KeyCode::Char('c'), KeyModifiers::CONTROL)),
             Some(Action::Quit)
         );
-        // Plain c is not bound; Ctrl-k is not Up.
+        // Plain c is the controllers overlay, not quit; Ctrl-k is not Up.
         assert_eq!(
             action_for(&key(KeyCode::Char('c'), KeyModifiers::NONE)),
-            None
+            Some(Action::OpenControllers)
         );
         assert_eq!(
             action_for(&key(KeyCode::Char('k'), KeyModifiers::CONTROL)),

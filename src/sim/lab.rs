@@ -1,75 +1,39 @@
-//! The Lab: both controllers stepped in lockstep on identical plants, one record per controller
-//! per step. A controller that diverges stops at that step and is marked; the other runs on.
+//! The Lab: a set of controllers stepped in lockstep on identical plants, one record per
+//! controller per step. A controller that diverges stops at that step and is marked; the others
+//! run on. Per sample, the reference, the disturbance's time terms and each state's
+//! trigonometry are computed once and shared by the controller and its plant's RK4 stages.
 
 use std::fmt;
 
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use super::controller::Controller;
-use super::controller::computed_torque::ComputedTorque;
-use super::controller::fuzzy_fnn::FuzzyFnn;
-use super::integrator::{ArmState, rk4_step};
+use super::controller::{ByController, Controller, ControllerKind, Sample, Signals};
+use super::integrator::{ArmState, rk4_step_with};
 use super::metrics::{JointAccumulator, JointMeasures};
-use super::plant::clamp_torque;
+use super::plant::{Trig, clamp_torque};
 use super::scenario::Scenario;
-use super::trajectory::Reference;
 
 /// Samples reserved up front in each measure accumulator.
 const RESERVED_SAMPLES: u64 = 1 << 16;
 
-/// Which controller.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ControllerKind {
-    /// The computed-torque baseline.
-    ComputedTorque,
-    /// The proposed fuzzy + FNN structure.
-    FuzzyFnn,
-}
-
-impl ControllerKind {
-    /// Both, in display order.
-    pub const ALL: [ControllerKind; 2] = [ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque];
-
-    /// The machine name used in files and JSON (`computed_torque`, `fuzzy_fnn`).
-    pub fn key(self) -> &'static str {
-        match self {
-            ControllerKind::ComputedTorque => "computed_torque",
-            ControllerKind::FuzzyFnn => "fuzzy_fnn",
-        }
-    }
-
-    /// The human name.
-    pub fn label(self) -> &'static str {
-        match self {
-            ControllerKind::ComputedTorque => "computed torque",
-            ControllerKind::FuzzyFnn => "fuzzy + FNN",
-        }
-    }
-}
-
 /// One sample of one controller: the state at t_k and the torque held over [t_k, t_k + dt].
+/// The sample index and time are the [`LabStep`]'s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepRecord {
-    /// Sample index k.
-    pub k: u64,
-    /// t_k = k·dt (s).
-    pub t_s: f64,
     /// q (rad).
     pub q: [f64; 2],
     /// q̇ (rad/s).
     pub dq: [f64; 2],
-    /// qd, the desired position (rad).
-    pub q_ref: [f64; 2],
     /// e = qd − q (rad).
     pub e: [f64; 2],
     /// Applied (clamped) torque (N·m).
     pub tau: [f64; 2],
     /// Whether each joint's torque was clamped this step.
     pub clamped: [bool; 2],
-    /// The FNN output added to the reference (rad), fuzzy + FNN only.
-    pub tau_fn: Option<[f64; 2]>,
+    /// The controller's named signals at this sample, in the order of its
+    /// [`Controller::signals`]; unused slots are 0.
+    pub signals: Signals,
 }
 
 /// Why a run was stopped.
@@ -149,30 +113,23 @@ pub enum RunStatus {
 }
 
 /// One controller on its own copy of the plant, with its measures.
-#[derive(Clone, Debug)]
-pub struct Run<C> {
-    /// The controller.
-    pub controller: C,
-    /// The plant state at the current time.
-    pub state: ArmState,
-    /// Measures per joint.
-    pub metrics: [JointAccumulator; 2],
-    /// Steps in which each joint's torque was clamped.
-    pub clamped_steps: [u64; 2],
-    /// Ok or diverged.
-    pub status: RunStatus,
-    /// The last record produced.
-    pub last: Option<StepRecord>,
+#[derive(Debug)]
+pub struct Run {
+    controller: Box<dyn Controller>,
+    state: ArmState,
+    metrics: [JointAccumulator; 2],
+    clamped_steps: [u64; 2],
+    status: RunStatus,
 }
 
-impl<C: Controller> Run<C> {
-    fn new(controller: C, scn: &Scenario) -> Self {
+impl Run {
+    fn new(kind: ControllerKind, scn: &Scenario) -> Self {
         // Enough for every paper case (30 000 samples) so stepping never allocates there; longer
         // runs grow the staircases as they need (rarely: they hold only falling records).
         let cap = (scn.sim.steps() + 1).min(RESERVED_SAMPLES) as usize;
         let dt = scn.sim.dt_s;
         Run {
-            controller,
+            controller: kind.build(scn),
             state: initial_state(scn),
             metrics: [
                 JointAccumulator::new(dt, cap),
@@ -180,13 +137,47 @@ impl<C: Controller> Run<C> {
             ],
             clamped_steps: [0; 2],
             status: RunStatus::Ok,
-            last: None,
         }
+    }
+
+    fn reset(&mut self, scn: &Scenario) {
+        self.controller.reset();
+        self.state = initial_state(scn);
+        for m in &mut self.metrics {
+            m.clear();
+        }
+        self.clamped_steps = [0; 2];
+        self.status = RunStatus::Ok;
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.as_ref()
+    }
+
+    /// The plant state at the current time.
+    pub fn state(&self) -> &ArmState {
+        &self.state
+    }
+
+    /// Ok or diverged.
+    pub fn status(&self) -> RunStatus {
+        self.status
     }
 
     /// True once diverged.
     pub fn diverged(&self) -> bool {
         matches!(self.status, RunStatus::Diverged { .. })
+    }
+
+    /// Steps in which each joint's torque was clamped.
+    pub fn clamped_steps(&self) -> [u64; 2] {
+        self.clamped_steps
+    }
+
+    /// Samples taken (up to the divergence, for a diverged run).
+    pub fn samples(&self) -> u64 {
+        self.metrics[0].samples()
     }
 
     /// The measures so far; all "n/a" for a diverged run.
@@ -200,40 +191,49 @@ impl<C: Controller> Run<C> {
         ]
     }
 
-    fn step(&mut self, k: u64, r: &Reference, scn: &Scenario) -> Option<StepRecord> {
+    /// One joint's measure accumulator (for live displays that ask it more than the measures).
+    pub fn accumulator(&self, joint: usize) -> &JointAccumulator {
+        &self.metrics[joint.min(1)]
+    }
+
+    /// One sample; writes the record into `out` and returns false once stopped.
+    #[inline]
+    fn step(&mut self, ctx: &StepContext<'_>, out: &mut StepRecord) -> bool {
         if self.diverged() {
-            return None;
+            return false;
         }
-        let dt = scn.sim.dt_s;
-        let t = k as f64 * dt;
-        let requested = self.controller.torque(t, &self.state, r);
+        let scn = ctx.scenario;
+        let t = ctx.t;
+        let trig = Trig::of(&self.state.q);
+        let sample = Sample {
+            t,
+            state: &self.state,
+            trig: &trig,
+            reference: ctx.reference,
+        };
+        let requested = self.controller.torque(&sample);
         if let Some(i) = (0..2).find(|&i| !requested[i].is_finite()) {
             self.diverge(t, DivergenceCause::NonFiniteTorque { joint: i + 1 });
-            return None;
+            return false;
         }
         let (tau, clamped) = clamp_torque(&requested, scn.plant.tau_max);
-        let e: Vector2<f64> = r.q - self.state.q;
-        let rec = StepRecord {
-            k,
-            t_s: t,
-            q: self.state.q.into(),
-            dq: self.state.dq.into(),
-            q_ref: r.q.into(),
-            e: e.into(),
-            tau: tau.into(),
-            clamped,
-            tau_fn: self.controller.tau_fn(),
-        };
+        self.controller.applied(&tau, clamped);
+        let e: Vector2<f64> = ctx.reference.q - self.state.q;
+        out.q = self.state.q.into();
+        out.dq = self.state.dq.into();
+        out.e = e.into();
+        out.tau = tau.into();
+        out.clamped = clamped;
+        self.controller.signal_values(&mut out.signals);
         for i in 0..2 {
             self.metrics[i].push(e[i], tau[i]);
             self.clamped_steps[i] += u64::from(clamped[i]);
         }
-        self.last = Some(rec);
-        self.state = rk4_step(&scn.plant, &scn.disturbance, t, dt, &self.state, &tau);
+        self.state = rk4_step_with(&scn.plant, ctx.load, scn.sim.dt_s, &self.state, &trig, &tau);
         if let Some(cause) = self.check(scn) {
-            self.diverge(t + dt, cause);
+            self.diverge(t + scn.sim.dt_s, cause);
         }
-        Some(rec)
+        true
     }
 
     fn check(&self, scn: &Scenario) -> Option<DivergenceCause> {
@@ -270,6 +270,14 @@ impl<C: Controller> Run<C> {
     }
 }
 
+/// What every controller shares at one sample.
+struct StepContext<'a> {
+    scenario: &'a Scenario,
+    t: f64,
+    reference: &'a super::trajectory::Reference,
+    load: &'a super::disturbance::StepLoad,
+}
+
 fn initial_state(scn: &Scenario) -> ArmState {
     ArmState {
         q: Vector2::from(scn.initial.q_rad),
@@ -277,47 +285,66 @@ fn initial_state(scn: &Scenario) -> ArmState {
     }
 }
 
-/// The records of one lockstep step; `None` for a controller that has stopped.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The records of one lockstep sample: its index and time, the reference, and one record per
+/// controller still running (a stopped controller has none).
+#[derive(Clone, Debug, PartialEq)]
 pub struct LabStep {
-    /// Computed torque's record.
-    pub computed_torque: Option<StepRecord>,
-    /// Fuzzy + FNN's record.
-    pub fuzzy_fnn: Option<StepRecord>,
+    /// Sample index k.
+    pub k: u64,
+    /// t_k = k·dt (s).
+    pub t_s: f64,
+    /// qd, the desired position (rad).
+    pub q_ref: [f64; 2],
+    /// The records, by controller.
+    pub records: ByController<StepRecord>,
 }
 
 impl LabStep {
     /// The record of one controller.
     pub fn get(&self, kind: ControllerKind) -> Option<&StepRecord> {
-        match kind {
-            ControllerKind::ComputedTorque => self.computed_torque.as_ref(),
-            ControllerKind::FuzzyFnn => self.fuzzy_fnn.as_ref(),
-        }
+        self.records.get(kind)
     }
 }
 
-/// Both controllers on identical plants, stepped together.
-#[derive(Clone, Debug)]
+const EMPTY_RECORD: StepRecord = StepRecord {
+    q: [0.0; 2],
+    dq: [0.0; 2],
+    e: [0.0; 2],
+    tau: [0.0; 2],
+    clamped: [false; 2],
+    signals: [[0.0; 2]; super::controller::MAX_SIGNALS],
+};
+
+/// A set of controllers on identical plants, stepped together.
+#[derive(Debug)]
 pub struct Lab {
     scenario: Scenario,
     k: u64,
     n: u64,
-    /// The baseline.
-    pub ct: Run<ComputedTorque>,
-    /// The proposed structure.
-    pub ff: Run<FuzzyFnn>,
+    runs: ByController<Run>,
+    last: LabStep,
 }
 
 impl Lab {
-    /// A lab at t = 0 for `scenario` (taken as given; validate presets before).
+    /// A lab at t = 0 for `scenario` (taken as given; validate presets before), running the
+    /// controllers its `[lab]` names (at least one: an empty set runs the paper's two).
     pub fn new(scenario: Scenario) -> Self {
-        let ct = ComputedTorque::new(&scenario.computed_torque, &scenario.plant);
-        let ff = FuzzyFnn::new(&scenario.fuzzy, &scenario.fnn, scenario.sim.dt_s);
+        let mut kinds = scenario.lab.controllers.clone();
+        if kinds.is_empty() {
+            kinds = ControllerKind::PAPER.to_vec();
+        }
+        let runs = ByController::from_kinds(kinds.iter().copied(), |k| Run::new(k, &scenario));
+        let last = LabStep {
+            k: 0,
+            t_s: 0.0,
+            q_ref: [0.0; 2],
+            records: runs.map(|_, _| EMPTY_RECORD),
+        };
         Lab {
-            ct: Run::new(ct, &scenario),
-            ff: Run::new(ff, &scenario),
             k: 0,
             n: scenario.sim.steps(),
+            runs,
+            last,
             scenario,
         }
     }
@@ -325,6 +352,33 @@ impl Lab {
     /// The scenario being run, with any tuning applied.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
+    }
+
+    /// The controllers run, in display order.
+    pub fn kinds(&self) -> impl Iterator<Item = ControllerKind> + '_ {
+        self.runs.kinds()
+    }
+
+    /// True when `kind` runs here.
+    pub fn has(&self, kind: ControllerKind) -> bool {
+        self.runs.contains(kind)
+    }
+
+    /// The run of one controller.
+    pub fn run(&self, kind: ControllerKind) -> Option<&Run> {
+        self.runs.get(kind)
+    }
+
+    /// Every run, by controller.
+    pub fn runs(&self) -> &ByController<Run> {
+        &self.runs
+    }
+
+    /// The controller of `kind` as its concrete type `C`, when it runs here.
+    pub fn controller<C: Controller>(&self, kind: ControllerKind) -> Option<&C> {
+        self.runs
+            .get(kind)
+            .and_then(|r| r.controller.as_any().downcast_ref::<C>())
     }
 
     /// Steps taken so far (the next sample index).
@@ -342,191 +396,102 @@ impl Lab {
         self.k as f64 * self.scenario.sim.dt_s
     }
 
-    /// True when all N samples were taken, or both controllers diverged.
+    /// The records of the last sample taken (`None` before the first).
+    pub fn last_step(&self) -> Option<&LabStep> {
+        (self.k > 0).then_some(&self.last)
+    }
+
+    /// True when all N samples were taken, or every controller diverged.
     pub fn finished(&self) -> bool {
-        self.k >= self.n || (self.ct.diverged() && self.ff.diverged())
+        self.k >= self.n || self.runs.values().all(Run::diverged)
+    }
+
+    /// True when any controller diverged.
+    pub fn any_diverged(&self) -> bool {
+        self.runs.values().any(Run::diverged)
     }
 
     /// One lockstep sample; `None` once finished.
-    pub fn step(&mut self) -> Option<LabStep> {
+    pub fn step(&mut self) -> Option<&LabStep> {
         if self.finished() {
             return None;
         }
         let k = self.k;
-        let r = self
-            .scenario
-            .trajectory
-            .at(k as f64 * self.scenario.sim.dt_s);
-        let out = LabStep {
-            computed_torque: self.ct.step(k, &r, &self.scenario),
-            fuzzy_fnn: self.ff.step(k, &r, &self.scenario),
+        let dt = self.scenario.sim.dt_s;
+        let t = k as f64 * dt;
+        let reference = self.scenario.trajectory.at(t);
+        let load = self.scenario.disturbance.over_step(t, dt);
+        let ctx = StepContext {
+            scenario: &self.scenario,
+            t,
+            reference: &reference,
+            load: &load,
         };
+        self.last.k = k;
+        self.last.t_s = t;
+        self.last.q_ref = reference.q.into();
+        for (kind, run) in self.runs.iter_mut() {
+            // A stopped controller's record is gone for good.
+            let Some(rec) = self.last.records.get_mut(kind) else {
+                continue;
+            };
+            if !run.step(&ctx, rec) {
+                self.last.records.remove(kind);
+            }
+        }
         self.k += 1;
-        Some(out)
+        Some(&self.last)
     }
 
     /// Steps to the end, handing every lockstep sample to `sink`.
     pub fn run_to_end(&mut self, mut sink: impl FnMut(&LabStep)) {
         while let Some(s) = self.step() {
-            sink(&s);
+            sink(s);
         }
     }
 
-    /// Status of one controller.
+    /// Status of one controller (Ok for one that does not run here).
     pub fn status(&self, kind: ControllerKind) -> RunStatus {
-        match kind {
-            ControllerKind::ComputedTorque => self.ct.status,
-            ControllerKind::FuzzyFnn => self.ff.status,
-        }
+        self.runs.get(kind).map_or(RunStatus::Ok, Run::status)
     }
 
-    /// Measures of one controller so far.
+    /// Measures of one controller so far (all n/a for one that does not run here).
     pub fn measures(&self, kind: ControllerKind) -> [JointMeasures; 2] {
-        match kind {
-            ControllerKind::ComputedTorque => self.ct.measures(&self.scenario),
-            ControllerKind::FuzzyFnn => self.ff.measures(&self.scenario),
-        }
+        self.runs
+            .get(kind)
+            .map_or([JointMeasures::default(); 2], |r| {
+                r.measures(&self.scenario)
+            })
     }
 
     /// Clamped-step counts of one controller.
     pub fn clamped_steps(&self, kind: ControllerKind) -> [u64; 2] {
-        match kind {
-            ControllerKind::ComputedTorque => self.ct.clamped_steps,
-            ControllerKind::FuzzyFnn => self.ff.clamped_steps,
+        self.runs.get(kind).map_or([0; 2], Run::clamped_steps)
+    }
+
+    /// Takes the parameters of `scenario` from the next step on: the plant, the disturbance,
+    /// the limits and every controller's gains and rates. What the controllers learned, the
+    /// states and the measures so far are kept. The sample time, the length of the run, the
+    /// initial state and the controller set are the running ones (they need a new Lab).
+    pub fn retune(&mut self, scenario: &Scenario) {
+        let keep = (
+            self.scenario.sim,
+            self.scenario.initial,
+            self.scenario.lab.clone(),
+        );
+        self.scenario = scenario.clone();
+        (self.scenario.sim, self.scenario.initial, self.scenario.lab) = keep;
+        for (_, run) in self.runs.iter_mut() {
+            run.controller.retune(&self.scenario);
         }
     }
 
-    /// Last record of one controller.
-    pub fn last(&self, kind: ControllerKind) -> Option<&StepRecord> {
-        match kind {
-            ControllerKind::ComputedTorque => self.ct.last.as_ref(),
-            ControllerKind::FuzzyFnn => self.ff.last.as_ref(),
+    /// Back to t = 0 with the current parameters (every controller's [`Controller::reset`]).
+    pub fn reset(&mut self) {
+        self.k = 0;
+        for (kind, run) in self.runs.iter_mut() {
+            run.reset(&self.scenario);
+            self.last.records.insert(kind, EMPTY_RECORD);
         }
-    }
-
-    /// Changes one parameter while running; the controllers and plants see it from the next step.
-    pub fn tune(&mut self, param: Tunable, value: f64) {
-        param.set(&mut self.scenario, value);
-        let s = &self.scenario;
-        self.ct.controller.kp = Vector2::from(s.computed_torque.kp);
-        self.ct.controller.kv = Vector2::from(s.computed_torque.kv);
-        self.ff.controller.fuzzy = s.fuzzy;
-        self.ff.controller.fnn_params = s.fnn;
-    }
-}
-
-/// The parameters that can be tuned while a run goes on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Tunable {
-    /// Fuzzy input scaling of em.
-    Ge,
-    /// Fuzzy input scaling of ėm.
-    Gde,
-    /// Fuzzy output scaling.
-    Gu,
-    /// Normalised FNN rate of the weights.
-    EtaW,
-    /// Normalised FNN rate of the centres.
-    EtaM,
-    /// Normalised FNN rate of the widths.
-    EtaSigma,
-    /// Computed-torque kp, joint 1.
-    Kp1,
-    /// Computed-torque kp, joint 2.
-    Kp2,
-    /// Computed-torque kv, joint 1.
-    Kv1,
-    /// Computed-torque kv, joint 2.
-    Kv2,
-    /// True payload mass m2 (both plants).
-    M2,
-    /// Disturbance gain b.
-    B,
-}
-
-impl Tunable {
-    /// Every tunable, in display order.
-    pub const ALL: [Tunable; 12] = [
-        Tunable::Ge,
-        Tunable::Gde,
-        Tunable::Gu,
-        Tunable::EtaW,
-        Tunable::EtaM,
-        Tunable::EtaSigma,
-        Tunable::Kp1,
-        Tunable::Kp2,
-        Tunable::Kv1,
-        Tunable::Kv2,
-        Tunable::M2,
-        Tunable::B,
-    ];
-
-    /// The preset key path.
-    pub fn key(self) -> &'static str {
-        match self {
-            Tunable::Ge => "fuzzy.ge",
-            Tunable::Gde => "fuzzy.gde",
-            Tunable::Gu => "fuzzy.gu",
-            Tunable::EtaW => "fnn.eta_w",
-            Tunable::EtaM => "fnn.eta_m",
-            Tunable::EtaSigma => "fnn.eta_sigma",
-            Tunable::Kp1 => "computed_torque.kp[1]",
-            Tunable::Kp2 => "computed_torque.kp[2]",
-            Tunable::Kv1 => "computed_torque.kv[1]",
-            Tunable::Kv2 => "computed_torque.kv[2]",
-            Tunable::M2 => "plant.m2",
-            Tunable::B => "disturbance.b",
-        }
-    }
-
-    /// The unit, for display.
-    pub fn unit(self) -> &'static str {
-        match self {
-            Tunable::Ge => "1/rad",
-            Tunable::Gde => "s/rad",
-            Tunable::Gu => "N·m",
-            Tunable::EtaW | Tunable::EtaM | Tunable::EtaSigma => "",
-            Tunable::Kp1 | Tunable::Kp2 => "1/s²",
-            Tunable::Kv1 | Tunable::Kv2 => "1/s",
-            Tunable::M2 => "kg",
-            Tunable::B => "N·m·s/rad²",
-        }
-    }
-
-    /// Its value in `s`.
-    pub fn get(self, s: &Scenario) -> f64 {
-        match self {
-            Tunable::Ge => s.fuzzy.ge,
-            Tunable::Gde => s.fuzzy.gde,
-            Tunable::Gu => s.fuzzy.gu,
-            Tunable::EtaW => s.fnn.eta_w,
-            Tunable::EtaM => s.fnn.eta_m,
-            Tunable::EtaSigma => s.fnn.eta_sigma,
-            Tunable::Kp1 => s.computed_torque.kp[0],
-            Tunable::Kp2 => s.computed_torque.kp[1],
-            Tunable::Kv1 => s.computed_torque.kv[0],
-            Tunable::Kv2 => s.computed_torque.kv[1],
-            Tunable::M2 => s.plant.m2,
-            Tunable::B => s.disturbance.b,
-        }
-    }
-
-    /// Sets its value in `s`.
-    pub fn set(self, s: &mut Scenario, v: f64) {
-        let slot = match self {
-            Tunable::Ge => &mut s.fuzzy.ge,
-            Tunable::Gde => &mut s.fuzzy.gde,
-            Tunable::Gu => &mut s.fuzzy.gu,
-            Tunable::EtaW => &mut s.fnn.eta_w,
-            Tunable::EtaM => &mut s.fnn.eta_m,
-            Tunable::EtaSigma => &mut s.fnn.eta_sigma,
-            Tunable::Kp1 => &mut s.computed_torque.kp[0],
-            Tunable::Kp2 => &mut s.computed_torque.kp[1],
-            Tunable::Kv1 => &mut s.computed_torque.kv[0],
-            Tunable::Kv2 => &mut s.computed_torque.kv[1],
-            Tunable::M2 => &mut s.plant.m2,
-            Tunable::B => &mut s.disturbance.b,
-        };
-        *slot = v;
     }
 }

@@ -108,6 +108,15 @@ impl JointAccumulator {
         self.n += 1;
     }
 
+    /// Forgets every sample (keeps the allocation).
+    pub fn clear(&mut self) {
+        self.n = 0;
+        self.sum_e2 = 0.0;
+        self.sum_tau2 = 0.0;
+        self.e0 = 0.0;
+        self.stair.clear();
+    }
+
     /// Number of samples pushed.
     pub fn samples(&self) -> u64 {
         self.n

@@ -64,9 +64,14 @@ impl PlantParams {
     /// Inertia matrix M(q).
     #[inline]
     pub fn mass_matrix(&self, q: &Vector2<f64>) -> Matrix2<f64> {
-        let c2 = q[1].cos();
+        self.mass_matrix_at(&Trig::of(q))
+    }
+
+    /// Inertia matrix from the trigonometry of q.
+    #[inline]
+    pub fn mass_matrix_at(&self, t: &Trig) -> Matrix2<f64> {
         let a = self.m2 * self.r2 * self.r2;
-        let b = self.m2 * self.r1 * self.r2 * c2;
+        let b = self.m2 * self.r1 * self.r2 * t.c2;
         let m11 = (self.m1 + self.m2) * self.r1 * self.r1 + a + 2.0 * b + self.j1;
         let m12 = a + b;
         let m22 = a + self.j2;
@@ -76,7 +81,13 @@ impl PlantParams {
     /// Coriolis and centrifugal torques C(q, q̇) q̇.
     #[inline]
     pub fn coriolis(&self, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {
-        let b12 = self.m2 * self.r1 * self.r2 * q[1].sin();
+        self.coriolis_at(&Trig::of(q), dq)
+    }
+
+    /// Coriolis and centrifugal torques from the trigonometry of q.
+    #[inline]
+    pub fn coriolis_at(&self, t: &Trig, dq: &Vector2<f64>) -> Vector2<f64> {
+        let b12 = self.m2 * self.r1 * self.r2 * t.s2;
         Vector2::new(
             -b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]),
             b12 * dq[0] * dq[0],
@@ -86,9 +97,14 @@ impl PlantParams {
     /// Gravity torques g(q).
     #[inline]
     pub fn gravity(&self, q: &Vector2<f64>) -> Vector2<f64> {
-        let c12 = (q[0] + q[1]).cos();
-        let g2 = self.g * self.m2 * self.r2 * c12;
-        Vector2::new(self.g * (self.m1 + self.m2) * self.r1 * q[0].cos() + g2, g2)
+        self.gravity_at(&Trig::of(q))
+    }
+
+    /// Gravity torques from the trigonometry of q.
+    #[inline]
+    pub fn gravity_at(&self, t: &Trig) -> Vector2<f64> {
+        let g2 = self.g * self.m2 * self.r2 * t.c12;
+        Vector2::new(self.g * (self.m1 + self.m2) * self.r1 * t.c1 + g2, g2)
     }
 
     /// Kinetic energy ½ q̇ᵀ M q̇ (J).
@@ -102,33 +118,66 @@ impl PlantParams {
             * ((self.m1 + self.m2) * self.r1 * q[0].sin() + self.m2 * self.r2 * (q[0] + q[1]).sin())
     }
 
-    /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D).
-    /// The same formulas as [`Self::mass_matrix`], [`Self::coriolis`] and [`Self::gravity`], with
-    /// the trigonometry shared (the integrator calls this four times a step).
+    /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D), from
+    /// the trigonometry of q: the same formulas as [`Self::mass_matrix_at`],
+    /// [`Self::coriolis_at`] and [`Self::gravity_at`] in one pass (the integrator calls this four
+    /// times a step).
     #[inline]
     pub fn acceleration(
         &self,
-        q: &Vector2<f64>,
+        t: &Trig,
         dq: &Vector2<f64>,
         tau: &Vector2<f64>,
         load: &Vector2<f64>,
     ) -> Vector2<f64> {
-        let (s2, c2) = q[1].sin_cos();
-        let c1 = q[0].cos();
-        let c12 = (q[0] + q[1]).cos();
         let a = self.m2 * self.r2 * self.r2;
         let m2r1r2 = self.m2 * self.r1 * self.r2;
-        let b = m2r1r2 * c2;
+        let b = m2r1r2 * t.c2;
         let m11 = (self.m1 + self.m2) * self.r1 * self.r1 + a + 2.0 * b + self.j1;
         let m12 = a + b;
         let m22 = a + self.j2;
-        let b12 = m2r1r2 * s2;
-        let g2 = self.g * self.m2 * self.r2 * c12;
-        let g1 = self.g * (self.m1 + self.m2) * self.r1 * c1 + g2;
+        let b12 = m2r1r2 * t.s2;
+        let g2 = self.g * self.m2 * self.r2 * t.c12;
+        let g1 = self.g * (self.m1 + self.m2) * self.r1 * t.c1 + g2;
         let r0 = tau[0] + b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]) - g1 - load[0];
         let r1 = tau[1] - b12 * dq[0] * dq[0] - g2 - load[1];
         let det = m11 * m22 - m12 * m12;
         Vector2::new((m22 * r0 - m12 * r1) / det, (m11 * r1 - m12 * r0) / det)
+    }
+}
+
+/// sin and cos of both joint angles and of their sum: one `sin_cos` per angle, the sum by the
+/// addition theorems. Computed once per state and shared by every term that needs it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trig {
+    /// sin q1.
+    pub s1: f64,
+    /// cos q1.
+    pub c1: f64,
+    /// sin q2.
+    pub s2: f64,
+    /// cos q2.
+    pub c2: f64,
+    /// sin(q1 + q2).
+    pub s12: f64,
+    /// cos(q1 + q2).
+    pub c12: f64,
+}
+
+impl Trig {
+    /// The trigonometry of `q`.
+    #[inline]
+    pub fn of(q: &Vector2<f64>) -> Trig {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        Trig {
+            s1,
+            c1,
+            s2,
+            c2,
+            s12: s1 * c2 + c1 * s2,
+            c12: c1 * c2 - s1 * s2,
+        }
     }
 }
 
@@ -193,7 +242,16 @@ mod tests {
         let (tau, load) = (Vector2::new(30.0, -12.0), Vector2::new(1.5, 4.0));
         let rhs = tau - p.coriolis(&q, &dq) - p.gravity(&q) - load;
         let expect = solve2(&p.mass_matrix(&q), &rhs);
-        assert!((p.acceleration(&q, &dq, &tau, &load) - expect).norm() < 1e-12);
+        assert!((p.acceleration(&Trig::of(&q), &dq, &tau, &load) - expect).norm() < 1e-12);
+    }
+
+    #[test]
+    fn trig_of_the_sum_matches_the_direct_functions() {
+        for (a, b) in [(0.2, 0.2), (-2.9, 1.7), (3.1, 3.1), (1e-9, -0.5)] {
+            let t = Trig::of(&Vector2::new(a, b));
+            assert!((t.c12 - (a + b).cos()).abs() < 1e-15);
+            assert!((t.s12 - (a + b).sin()).abs() < 1e-15);
+        }
     }
 
     #[test]

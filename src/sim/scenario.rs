@@ -1,8 +1,14 @@
 //! Everything one run needs, as plain data: what a preset resolves to.
 
-use serde::{Deserialize, Serialize};
+use std::fmt;
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::controller::computed_torque::ComputedTorqueParams;
+use super::controller::pid::PidParams;
+use super::controller::{ByController, ControllerKind};
 use super::disturbance::Disturbance;
 use super::fnn::FnnParams;
 use super::fuzzy::FuzzyParams;
@@ -84,21 +90,84 @@ pub struct PaperRow {
     pub ts: f64,
 }
 
-/// Where a preset's reference numbers come from, and the numbers.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Where a preset's reference numbers come from, and the numbers: in TOML `[paper]` with
+/// `source`, `table` and one `[paper.<controller>]` table per controller the paper reports.
+#[derive(Clone, Debug, PartialEq)]
 pub struct PaperRef {
     /// Bibliographic source of the figures.
     pub source: String,
     /// The paper's table number, when the case is tabled.
-    #[serde(default)]
     pub table: Option<u32>,
-    /// The paper's computed-torque row.
-    #[serde(default)]
-    pub computed_torque: Option<PaperRow>,
-    /// The paper's fuzzy + FNN row.
-    #[serde(default)]
-    pub fuzzy_fnn: Option<PaperRow>,
+    /// The paper's rows, by controller (the paper has computed torque and fuzzy + FNN).
+    pub rows: ByController<PaperRow>,
+}
+
+impl Serialize for PaperRef {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(2 + self.rows.len()))?;
+        m.serialize_entry("source", &self.source)?;
+        m.serialize_entry("table", &self.table)?;
+        for (k, row) in self.rows.iter() {
+            m.serialize_entry(k.key(), row)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for PaperRef {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = PaperRef;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a [paper] table")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<PaperRef, A::Error> {
+                let (mut source, mut table, mut rows) = (None, None, ByController::new());
+                while let Some(key) = map.next_key::<String>()? {
+                    if key == "source" {
+                        source = Some(map.next_value()?);
+                    } else if key == "table" {
+                        table = Some(map.next_value()?);
+                    } else if let Some(kind) = ControllerKind::from_key(&key) {
+                        rows.insert(kind, map.next_value()?);
+                    } else {
+                        return Err(de::Error::custom(format!(
+                            "unknown field `{key}`, expected `source`, `table` or a controller"
+                        )));
+                    }
+                }
+                Ok(PaperRef {
+                    source: source.ok_or_else(|| de::Error::missing_field("source"))?,
+                    table,
+                    rows,
+                })
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// Which controllers a run steps, in lockstep on identical plants.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabParams {
+    /// The controllers, a non-empty set (listed everywhere in [`ControllerKind::ALL`] order);
+    /// the paper's two when absent.
+    #[serde(default = "default_controllers")]
+    pub controllers: Vec<ControllerKind>,
+}
+
+fn default_controllers() -> Vec<ControllerKind> {
+    ControllerKind::PAPER.to_vec()
+}
+
+impl Default for LabParams {
+    fn default() -> Self {
+        LabParams {
+            controllers: default_controllers(),
+        }
+    }
 }
 
 /// A complete, resolved run description.
@@ -114,6 +183,9 @@ pub struct Scenario {
     pub sim: SimParams,
     /// The true plant.
     pub plant: PlantParams,
+    /// Which controllers run.
+    #[serde(default)]
+    pub lab: LabParams,
     /// Initial state.
     pub initial: InitialState,
     /// Desired trajectory.
@@ -123,7 +195,10 @@ pub struct Scenario {
     pub disturbance: Disturbance,
     /// The baseline controller.
     pub computed_torque: ComputedTorqueParams,
-    /// The fuzzy controller of the proposed structure.
+    /// The PID baseline.
+    #[serde(default)]
+    pub pid: PidParams,
+    /// The fuzzy controller of the proposed structure (and of the fuzzy-only ablation).
     pub fuzzy: FuzzyParams,
     /// The FNN compensators of the proposed structure.
     pub fnn: FnnParams,

@@ -60,7 +60,7 @@ pub fn surface_panel(
 ) {
     let t = view.theme;
     let app = view.app;
-    let fuzzy = app.lab.scenario().fuzzy;
+    let fuzzy = app.lab().scenario().fuzzy;
     let title = Line::from(vec![Span::styled(
         "Rule surface τf(em, ėm) · x = em, y = ėm",
         t.strong(),
@@ -138,13 +138,18 @@ pub fn surface_panel(
         t.faint(),
     );
 
-    // Trails, then the points (the selected joint last, on top).
-    let hist = &app.history;
+    // Trails, then the points (the selected joint last, on top), of fuzzy + FNN (or of the
+    // fuzzy controller alone when fuzzy + FNN does not run).
+    let Some((kind, [em_i, dem_i, tau_i])) = view.fuzzy_source() else {
+        return;
+    };
+    let hist = app.history();
     let order = if app.joint == 0 { [1, 0] } else { [0, 1] };
     for j in order {
         let skip = hist.len().saturating_sub(TRAIL_STRIDE * TRAIL_LEN);
         for smp in hist.iter().skip(skip).step_by(TRAIL_STRIDE) {
-            if let Some((c, r)) = cell_of(s, smp.em[j], smp.dem[j], nx, ny) {
+            let (em, dem) = (smp.signal(kind, em_i, j), smp.signal(kind, dem_i, j));
+            if let Some((c, r)) = cell_of(s, em, dem, nx, ny) {
                 let v = s.at(c, ny - 1 - r) / gu;
                 buf[(plot.x + c as u16, plot.y + r as u16)]
                     .set_char('·')
@@ -152,13 +157,11 @@ pub fn surface_panel(
             }
         }
     }
-    let sig = app.lab.ff.controller.signals();
-    let has_run = !hist.is_empty();
+    // The operating point now: the last sample taken, not the last one plotted.
+    let last = app.lab().last_step().and_then(|s| s.get(kind));
+    let sig = |slot: usize, j: usize| last.map_or(f64::NAN, |r| r.signals[slot][j]);
     for j in order {
-        if !has_run {
-            break;
-        }
-        if let Some((c, r)) = cell_of(s, sig.em[j], sig.dem[j], nx, ny) {
+        if let Some((c, r)) = cell_of(s, sig(em_i, j), sig(dem_i, j), nx, ny) {
             let v = s.at(c, ny - 1 - r) / gu;
             buf[(plot.x + c as u16, plot.y + r as u16)]
                 .set_char(if j == 0 { '1' } else { '2' })
@@ -173,9 +176,9 @@ pub fn surface_panel(
             "{}{} em {} ėm {} τf {}",
             j + 1,
             if app.joint == j { "●" } else { " " },
-            sci(sig.em[j]),
-            sci(sig.dem[j]),
-            compact(sig.tau_f[j])
+            sci(sig(em_i, j)),
+            sci(sig(dem_i, j)),
+            compact(sig(tau_i, j))
         )
     };
     let w = inner.width as usize;
@@ -190,7 +193,9 @@ pub fn surface_panel(
 
 /// A signed torque: `+55.5`, or `+1.0e8` when large.
 pub fn compact(v: f64) -> String {
-    if v.abs() >= 1e4 {
+    if !v.is_finite() {
+        "n/a".into()
+    } else if v.abs() >= 1e4 {
         format!("{v:+.1e}")
     } else {
         format!("{v:+.1}")

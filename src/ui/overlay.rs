@@ -8,8 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
 use super::{MIN_SIZE, View};
-use crate::app::PickerEntry;
 use crate::app::keymap::{KEYMAP, keys_label};
+use crate::presets::{Entry, Source};
 
 /// A rectangle of at most `w × h` centred in `area`.
 pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
@@ -42,13 +42,23 @@ pub fn too_small(area: Rect, buf: &mut Buffer) {
 }
 
 /// The help's closing line.
-const HELP_NOTE: &str = " FF = fuzzy + FNN, CT = computed torque. Esc or ? closes this help.";
+/// The legend of the short controller names that run, and how to close the help.
+fn help_note(view: &View) -> String {
+    let names: Vec<String> = view
+        .app
+        .lab()
+        .kinds()
+        .map(|k| format!("{} = {}", k.short(), k.label()))
+        .collect();
+    format!(" {}. Esc or ? closes this help.", names.join(", "))
+}
 
 /// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
 /// (help texts wrapped, or at worst cut with `…`), so that every key, above all `?`, `Esc` and
 /// `q`, stays visible down to the smallest usable terminal.
 pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
+    let note_text = help_note(view);
     let entries: Vec<(String, &str)> = KEYMAP.iter().map(|b| (keys_label(b), b.help)).collect();
     let key_w = entries
         .iter()
@@ -71,7 +81,7 @@ pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
         .map(|(_, h)| h.chars().count())
         .max()
         .unwrap_or(0);
-    let one_w = (key_w + 3 + help_w).max(HELP_NOTE.chars().count()) + 3;
+    let one_w = (key_w + 3 + help_w).max(note_text.chars().count()) + 3;
     let one_h = entries.len() + 4;
     if one_w <= area.width as usize && one_h <= area.height as usize {
         let mut lines: Vec<Line> = entries
@@ -79,7 +89,7 @@ pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
             .map(|(k, h)| entry(k, (*h).to_string()))
             .collect();
         lines.push(Line::from(""));
-        lines.push(Line::from(Span::styled(HELP_NOTE, t.faint())));
+        lines.push(Line::from(Span::styled(note_text.clone(), t.faint())));
         let r = centred(area, one_w as u16, one_h as u16);
         Clear.render(r, buf);
         Paragraph::new(lines).block(block).render(r, buf);
@@ -94,7 +104,7 @@ pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
     let split = (1..entries.len())
         .min_by_key(|&i| rows(&wrapped[..i]).max(rows(&wrapped[i..])))
         .unwrap_or(entries.len());
-    let note = wrap(HELP_NOTE.trim_start(), inner_w.saturating_sub(1).max(1));
+    let note = wrap(note_text.trim_start(), inner_w.saturating_sub(1).max(1));
     let avail = (area.height as usize).saturating_sub(2);
     let tall = rows(&wrapped[..split]).max(rows(&wrapped[split..]));
     let half = entries.len().div_ceil(2);
@@ -190,7 +200,7 @@ fn clip(text: &str, width: usize) -> String {
 }
 
 /// The preset picker.
-pub fn picker(view: &View, entries: &[PickerEntry], cursor: usize, area: Rect, buf: &mut Buffer) {
+pub fn picker(view: &View, entries: &[Entry], cursor: usize, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let w = entries
         .iter()
@@ -226,8 +236,8 @@ pub fn picker(view: &View, entries: &[PickerEntry], cursor: usize, area: Rect, b
         .enumerate()
     {
         let current = match &e.source {
-            crate::app::PresetSource::Builtin(s) => *s == view.app.stem,
-            crate::app::PresetSource::File(_) => false,
+            Source::Builtin(s) => *s == view.app.stem,
+            Source::File(p) => p.display().to_string() == view.app.source,
         };
         let text = format!(
             "{} {}{}",
@@ -246,6 +256,44 @@ pub fn picker(view: &View, entries: &[PickerEntry], cursor: usize, area: Rect, b
             text,
             inner.width as usize,
             style,
+        );
+    }
+}
+
+/// The overlay that chooses which controllers the plots show.
+pub fn controllers(view: &View, cursor: usize, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let kinds: Vec<crate::sim::ControllerKind> = view.app.lab().kinds().collect();
+    let h = (kinds.len() as u16 + 2).min(area.height.saturating_sub(2));
+    let r = centred(area, 44, h);
+    Clear.render(r, buf);
+    let b = Block::default()
+        .borders(Borders::ALL)
+        .border_style(t.focused())
+        .title(Span::styled(" Controllers shown ", t.strong()))
+        .title_bottom(Span::styled(
+            " ↑↓ choose · Enter show/hide · Esc ",
+            t.faint(),
+        ));
+    let inner = b.inner(r);
+    b.render(r, buf);
+    for (row, &k) in kinds.iter().enumerate().take(inner.height as usize) {
+        let mark = if view.app.is_shown(k) { "[x]" } else { "[ ]" };
+        let sel = if row == cursor { "▸" } else { " " };
+        let y = inner.y + row as u16;
+        let style = if row == cursor {
+            t.selected()
+        } else {
+            Style::new()
+        };
+        buf.set_stringn(inner.x, y, format!("{sel} {mark} "), 7, style);
+        let glyph = super::plots::marker_glyph(t.series_marker(k));
+        buf.set_stringn(
+            inner.x + 7,
+            y,
+            format!("{glyph} {} ({})", k.label(), k.key()),
+            inner.width.saturating_sub(7) as usize,
+            t.series(k),
         );
     }
 }

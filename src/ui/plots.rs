@@ -1,4 +1,4 @@
-//! The line plots: tracking errors and torques (both controllers on one scale), the FNN
+//! The line plots: tracking errors and torques (every shown controller on one scale), the FNN
 //! memberships now over the initial ones. Point buffers are reused from frame to frame.
 
 use ratatui::buffer::Buffer;
@@ -9,16 +9,30 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 
 use super::{View, block};
 use crate::app::WINDOW_S;
-use crate::app::history::{CT, FF};
+use crate::sim::ControllerKind;
+use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fnn::Fnn;
 
-/// Reusable point buffers.
+/// Reusable point buffers: one per controller kind (indexed in [`ControllerKind::ALL`] order).
 #[derive(Default)]
 pub struct PlotCache {
-    err: [[Vec<(f64, f64)>; 2]; 2],
-    tau: [Vec<(f64, f64)>; 2],
+    err: [Vec<Vec<(f64, f64)>>; 2],
+    tau: Vec<Vec<(f64, f64)>>,
     fnn_now: Vec<Vec<(f64, f64)>>,
     fnn_init: Vec<Vec<(f64, f64)>>,
+}
+
+fn slot(kind: ControllerKind) -> usize {
+    ControllerKind::ALL
+        .iter()
+        .position(|&k| k == kind)
+        .unwrap_or(0)
+}
+
+fn ensure(bufs: &mut Vec<Vec<(f64, f64)>>) {
+    if bufs.len() < ControllerKind::ALL.len() {
+        bufs.resize_with(ControllerKind::ALL.len(), Vec::new);
+    }
 }
 
 /// Points per membership curve.
@@ -53,22 +67,18 @@ pub fn marker_glyph(m: Marker) -> &'static str {
     }
 }
 
-/// The short name of controller slot `c`.
-pub fn short(c: usize) -> &'static str {
-    if c == FF { "FF" } else { "CT" }
-}
-
-fn legend<'a>(view: &View, c: usize, text: String) -> Span<'a> {
+/// A legend entry: the controller's marker glyph and `text`, in its style.
+pub fn legend<'a>(view: &View, kind: ControllerKind, text: String) -> Span<'a> {
     let t = view.theme;
     Span::styled(
-        format!("{} {text}", marker_glyph(t.series_marker(c))),
-        t.series(c),
+        format!("{} {text}", marker_glyph(t.series_marker(kind))),
+        t.series(kind),
     )
 }
 
 /// The plotted time window [x0, x1] (s).
 fn window(view: &View) -> (f64, f64) {
-    let last = view.app.history.last().map(|s| s.t_s).unwrap_or(0.0);
+    let last = view.app.history().last().map(|s| s.t_s).unwrap_or(0.0);
     let x1 = last.max(WINDOW_S);
     (x1 - WINDOW_S, x1)
 }
@@ -85,11 +95,11 @@ fn fill(buf: &mut Vec<(f64, f64)>, pts: impl Iterator<Item = (f64, f64)>) -> f64
     max
 }
 
-/// Both controllers' series (slot `FF`, `CT`) as lines on x in `x`, y in ±`ymax`; CT drawn
-/// first, so FF lies on top.
-fn both_series(
+/// The shown controllers' series as lines on x in `x`, y in ±`ymax`; drawn in reverse display
+/// order, so fuzzy + FNN lies on top.
+fn all_series(
     view: &View,
-    series: &[Vec<(f64, f64)>; 2],
+    series: &[Vec<(f64, f64)>],
     x: [f64; 2],
     ymax: f64,
     labels: [String; 3],
@@ -97,14 +107,16 @@ fn both_series(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let datasets = [CT, FF]
-        .into_iter()
-        .map(|c| {
+    let datasets = view
+        .shown
+        .iter()
+        .rev()
+        .map(|&k| {
             Dataset::default()
-                .marker(t.series_marker(c))
+                .marker(t.series_marker(k))
                 .graph_type(GraphType::Line)
-                .style(t.series(c))
-                .data(&series[c])
+                .style(t.series(k))
+                .data(&series[slot(k)])
         })
         .collect();
     Chart::new(datasets)
@@ -144,29 +156,23 @@ pub fn error_chart(
     let [plot, side] =
         Layout::horizontal([Constraint::Min(0), Constraint::Length(27)]).areas(inner);
     let mut ymax = 0.0f64;
-    for c in [FF, CT] {
-        let pts = view.app.history.iter().map(|s| (s.t_s, s.e[c][j]));
-        ymax = ymax.max(fill(&mut cache.err[j][c], pts));
+    let bufs = &mut cache.err[j];
+    ensure(bufs);
+    for &k in &view.shown {
+        let pts = view.app.history().iter().map(|s| (s.t_s, s.e(k, j)));
+        ymax = ymax.max(fill(&mut bufs[slot(k)], pts));
     }
     let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1e-3 };
     let labels = [sci(-ymax), "0".into(), sci(ymax)];
-    both_series(view, &cache.err[j], [x0, x1], ymax, labels, plot, buf);
-    let mut lines = Vec::with_capacity(6);
-    for c in [FF, CT] {
-        let e = view
-            .app
-            .history
-            .last()
-            .map(|s| s.e[c][j])
-            .unwrap_or(f64::NAN);
-        let m = &view.measures[c][j];
-        if side.height >= 6 {
-            let name = if c == FF {
-                "fuzzy + FNN"
-            } else {
-                "computed torque"
-            };
-            lines.push(Line::from(legend(view, c, name.into())));
+    all_series(view, &cache.err[j], [x0, x1], ymax, labels, plot, buf);
+    let n = view.shown.len();
+    let mut lines = Vec::with_capacity(3 * n);
+    let last = view.app.history().last();
+    for &k in &view.shown {
+        let e = last.map_or(f64::NAN, |s| s.e(k, j));
+        let m = &view.measures_of(k)[j];
+        if side.height as usize >= 3 * n {
+            lines.push(Line::from(legend(view, k, k.label().into())));
             lines.push(Line::from(format!("  e    {}", sci(e))));
             lines.push(Line::from(format!(
                 "  msse {} mse {}",
@@ -175,7 +181,7 @@ pub fn error_chart(
             )));
         } else {
             lines.push(Line::from(vec![
-                legend(view, c, short(c).into()),
+                legend(view, k, k.short().into()),
                 Span::raw(format!(" {} ms {}", sci(e), view.steady_text(m.msse))),
             ]));
         }
@@ -193,7 +199,7 @@ pub fn torque_chart(
 ) {
     let t = view.theme;
     let j = view.app.joint;
-    let tau_max = view.app.lab.scenario().plant.tau_max;
+    let tau_max = view.app.lab().scenario().plant.tau_max;
     let (x0, x1) = window(view);
     let title = Line::from(vec![
         Span::styled(
@@ -207,9 +213,10 @@ pub fn torque_chart(
     b.render(area, buf);
     let [plot, side] =
         Layout::horizontal([Constraint::Min(0), Constraint::Length(27)]).areas(inner);
-    for c in [FF, CT] {
-        let pts = view.app.history.iter().map(|s| (s.t_s, s.tau[c][j]));
-        fill(&mut cache.tau[c], pts);
+    ensure(&mut cache.tau);
+    for &k in &view.shown {
+        let pts = view.app.history().iter().map(|s| (s.t_s, s.tau(k, j)));
+        fill(&mut cache.tau[slot(k)], pts);
     }
     // Applied torques never pass the limit, so the limit is the top and bottom row: drawn first,
     // the samples that sit on it draw over it.
@@ -226,26 +233,31 @@ pub fn torque_chart(
             }
         }
     }
-    both_series(view, &cache.tau, [x0, x1], tau_max, labels, plot, buf);
-    let mut lines = Vec::with_capacity(6);
-    for c in [FF, CT] {
-        let tau = view
-            .app
-            .history
-            .last()
-            .map(|s| s.tau[c][j])
-            .unwrap_or(f64::NAN);
+    all_series(view, &cache.tau, [x0, x1], tau_max, labels, plot, buf);
+    let n = view.shown.len();
+    let two_lines = side.height as usize > 2 * n;
+    let mut lines = Vec::with_capacity(2 * n + 1);
+    let last = view.app.history().last();
+    for &k in &view.shown {
+        let tau = last.map_or(f64::NAN, |s| s.tau(k, j));
         let tau = if tau.is_finite() {
             format!("{tau:+.1}")
         } else {
             "n/a".into()
         };
-        lines.push(Line::from(vec![
-            legend(view, c, short(c).into()),
-            Span::raw(format!(" τ {tau}")),
-        ]));
-        let k = view.clamped[c];
-        lines.push(Line::from(format!("   clamped j1 {} j2 {}", k[0], k[1])));
+        let c = view.clamped_of(k);
+        if two_lines {
+            lines.push(Line::from(vec![
+                legend(view, k, k.short().into()),
+                Span::raw(format!(" τ {tau}")),
+            ]));
+            lines.push(Line::from(format!("   clamped j1 {} j2 {}", c[0], c[1])));
+        } else {
+            lines.push(Line::from(vec![
+                legend(view, k, k.short().into()),
+                Span::raw(format!(" τ {tau} ✂ {}/{}", c[0], c[1])),
+            ]));
+        }
     }
     lines.push(Line::from(Span::styled(
         format!("┄┄ limit ±{tau_max:.0} N·m"),
@@ -260,9 +272,14 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let t = view.theme;
     let app = view.app;
     let (j, i) = (app.joint, app.fnn_input.min(1));
-    let fnn = &app.lab.ff.controller.fnn[j];
-    let init = &app.fnn_initial;
-    let sig = app.lab.ff.controller.signals();
+    let (Some(ff), Some(init)) = (
+        app.lab().controller::<FuzzyFnn>(ControllerKind::FuzzyFnn),
+        app.fnn_initial(),
+    ) else {
+        return;
+    };
+    let fnn = &ff.fnn()[j];
+    let sig = ff.outputs();
     let raw = if i == 0 { sig.em[j] } else { sig.dem[j] };
     let x_now = fnn.input_scale[i] * raw;
     let input = if i == 0 { "em" } else { "ėm" };
@@ -392,18 +409,20 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
             i + 1,
             x_now
         )));
-        let mut s = format!("RMS e/2π s j{} FF|CT", j + 1);
-        let done = &app.periods.done;
-        let fit = (text.width as usize).saturating_sub(s.chars().count()) / 19;
+        let kinds: Vec<ControllerKind> = app.lab().kinds().collect();
+        let names: Vec<&str> = kinds.iter().map(|k| k.short()).collect();
+        let mut s = format!("RMS e/2π s j{} {}", j + 1, names.join("|"));
+        let done = &app.periods().done;
+        let per = 4 + 8 * kinds.len();
+        let fit = (text.width as usize).saturating_sub(s.chars().count()) / per;
         let skip = done.len().saturating_sub(fit.max(1));
-        let first = app.periods.count - done.len() as u64;
+        let first = app.periods().count - done.len() as u64;
         for (n, r) in done.iter().enumerate().skip(skip) {
-            s.push_str(&format!(
-                " #{} {:.1e}|{:.1e}",
-                first + n as u64 + 1,
-                r[FF][j],
-                r[CT][j]
-            ));
+            let vals: Vec<String> = kinds
+                .iter()
+                .map(|&k| format!("{:.1e}", r.get(k).map_or(f64::NAN, |v| v[j])))
+                .collect();
+            s.push_str(&format!(" #{} {}", first + n as u64 + 1, vals.join("|")));
         }
         if done.is_empty() {
             s.push_str(": after the first period");

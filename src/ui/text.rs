@@ -6,13 +6,13 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget, Wrap};
 
-use super::plots::{sci, sci_opt, short};
+use super::plots::{sci, sci_opt};
 use super::{View, block};
-use crate::app::history::{CT, FF};
 use crate::app::keymap::{KEYMAP, key_label};
 use crate::app::{Action, SPEEDS, fmt_value};
+use crate::params::Key;
 use crate::report::{fmt_sig, paper_row};
-use crate::sim::{RunStatus, Tunable};
+use crate::sim::RunStatus;
 
 /// The speed setting as shown.
 pub fn speed_label(view: &View) -> String {
@@ -40,7 +40,7 @@ fn fmt_speed(s: f64) -> String {
 pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let lab = &app.lab;
+    let lab = app.lab();
     let state = if lab.finished() {
         "■ finished"
     } else if app.paused {
@@ -50,10 +50,13 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     };
     let sep = || Span::styled(" │ ", t.faint());
     let mut tail = Vec::new();
-    for (c, kind) in [(FF, View::kind(FF)), (CT, View::kind(CT))] {
+    for kind in lab.kinds() {
         if matches!(lab.status(kind), RunStatus::Diverged { .. }) {
             tail.push(sep());
-            tail.push(Span::styled(format!("✗ {} diverged", short(c)), t.alarm()));
+            tail.push(Span::styled(
+                format!("✗ {} diverged", kind.short()),
+                t.alarm(),
+            ));
         }
     }
     if app.tuned() {
@@ -115,10 +118,9 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
 /// count).
 pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    let lab = &view.app.lab;
+    let lab = view.app.lab();
     let mut parts = Vec::new();
-    for c in [FF, CT] {
-        let kind = View::kind(c);
+    for kind in lab.kinds() {
         if let RunStatus::Diverged { t_s, cause } = lab.status(kind) {
             parts.push(format!(
                 "{} DIVERGED at t = {t_s:.3} s: {cause}",
@@ -135,64 +137,95 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
     buf.set_stringn(area.x, area.y, text, area.width as usize, t.banner());
 }
 
-/// Three lines of every panel's key numbers (compact layout).
+/// Three lines of every panel's key numbers (compact layout). Sections that do not fit whole
+/// are left out rather than cut.
 pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let last = app.history.last();
+    let last = app.history().last();
+    let width = area.width as usize;
+    let fits = |spans: &[Span]| spans.iter().map(Span::width).sum::<usize>() <= width;
     let mut lines = Vec::with_capacity(3);
     for j in 0..2 {
-        let mut spans = vec![Span::styled(format!("j{} ", j + 1), t.strong())];
-        for c in [FF, CT] {
-            let e = last.map(|s| s.e[c][j]).unwrap_or(f64::NAN);
-            spans.push(Span::styled(short(c), t.series(c)));
-            spans.push(Span::raw(format!(" e {} ", sci(e))));
-        }
-        spans.push(Span::styled("│ msse ", t.faint()));
-        for c in [FF, CT] {
-            spans.push(Span::styled(short(c), t.series(c)));
-            spans.push(Span::raw(format!(
+        let head = vec![Span::styled(format!("j{} ", j + 1), t.strong())];
+        let mut e_part = Vec::new();
+        let mut msse_part = vec![Span::styled("│ msse ", t.faint())];
+        let mut tau_part = vec![Span::styled("│ τ ", t.faint())];
+        for &k in &view.shown {
+            let e = last.map_or(f64::NAN, |s| s.e(k, j));
+            e_part.push(Span::styled(k.short(), t.series(k)));
+            e_part.push(Span::raw(format!(" e {} ", sci(e))));
+            msse_part.push(Span::styled(k.short(), t.series(k)));
+            msse_part.push(Span::raw(format!(
                 " {} ",
-                view.steady_text(view.measures[c][j].msse)
+                view.steady_text(view.measures_of(k)[j].msse)
             )));
-        }
-        spans.push(Span::styled("│ τ ", t.faint()));
-        for c in [FF, CT] {
-            let tau = last.map(|s| s.tau[c][j]).unwrap_or(f64::NAN);
-            spans.push(Span::styled(short(c), t.series(c)));
-            let tau = if tau.is_finite() {
+            let tau = last.map_or(f64::NAN, |s| s.tau(k, j));
+            tau_part.push(Span::styled(k.short(), t.series(k)));
+            tau_part.push(Span::raw(if tau.is_finite() {
                 format!(" {tau:+.0} ")
             } else {
                 " n/a ".into()
-            };
-            spans.push(Span::raw(tau));
+            }));
+        }
+        let mut spans = head;
+        for part in [e_part, msse_part, tau_part] {
+            let mut next = spans.clone();
+            next.extend(part);
+            if fits(&next) {
+                spans = next;
+            }
         }
         lines.push(Line::from(spans));
     }
-    let sig = app.lab.ff.controller.signals();
+    let mut spans = vec![Span::styled("clamped ", t.faint())];
+    for &k in &view.shown {
+        let c = view.clamped_of(k);
+        spans.push(Span::styled(k.short(), t.series(k)));
+        spans.push(Span::raw(format!(" {}/{} ", c[0], c[1])));
+    }
     let j = app.joint;
-    let p = app.tunable();
-    lines.push(Line::from(vec![
-        Span::styled("clamped ", t.faint()),
-        Span::styled("FF", t.ff()),
-        Span::raw(format!(" {}/{} ", view.clamped[FF][0], view.clamped[FF][1])),
-        Span::styled("CT", t.ct()),
-        Span::raw(format!(" {}/{} ", view.clamped[CT][0], view.clamped[CT][1])),
-        Span::styled("│ |L| ", t.faint()),
-        Span::raw(format!(
+    if let Some((kind, [em, dem, _])) = view.fuzzy_source() {
+        let mut part = Vec::new();
+        let now = app.lab().last_step().and_then(|s| s.get(kind));
+        let sig = |slot: usize, jj: usize| now.map_or(f64::NAN, |r| r.signals[slot][jj]);
+        if let Some(l) = app
+            .lab()
+            .run(kind)
+            .and_then(|r| r.controller().signals().iter().position(|d| d.key == "l"))
+        {
+            let v = |jj| sig(l, jj).abs();
+            part.push(Span::styled("│ |L| ", t.faint()));
+            part.push(Span::raw(format!(
+                "{} {} ",
+                sci_opt(Some(v(0))),
+                sci_opt(Some(v(1)))
+            )));
+        }
+        part.push(Span::styled(format!("│ j{} em,ėm ", j + 1), t.faint()));
+        part.push(Span::raw(format!(
             "{} {} ",
-            sci_opt(Some(sig.l[0].abs())),
-            sci_opt(Some(sig.l[1].abs()))
-        )),
-        Span::styled(format!("│ j{} em,ėm ", j + 1), t.faint()),
-        Span::raw(format!("{} {} ", sci(sig.em[j]), sci(sig.dem[j]))),
-        Span::styled("│ ", t.faint()),
-        Span::raw(format!(
-            "{} {}",
-            p.key(),
-            fmt_value(p.get(app.lab.scenario()))
-        )),
-    ]));
+            sci(sig(em, j)),
+            sci(sig(dem, j))
+        )));
+        let mut next = spans.clone();
+        next.extend(part);
+        if fits(&next) {
+            spans = next;
+        }
+    }
+    let p = app.tunable();
+    let mut next = spans.clone();
+    next.push(Span::styled("│ ", t.faint()));
+    next.push(Span::raw(format!(
+        "{} {}",
+        short_key(&p),
+        fmt_value(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
+    )));
+    if fits(&next) {
+        spans = next;
+    }
+    lines.push(Line::from(spans));
     Paragraph::new(lines).render(area, buf);
 }
 
@@ -200,7 +233,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
 pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let scn = app.lab.scenario();
+    let scn = app.lab().scenario();
     let title = Line::from(vec![
         Span::styled("Measures so far", t.strong()),
         Span::styled(" live (paper) ", t.faint()),
@@ -224,12 +257,13 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             None => l,
         }
     };
-    for c in [FF, CT] {
-        let kind = View::kind(c);
+    for kind in app.lab().kinds() {
         let paper = paper_row(scn, kind);
-        let diverged = matches!(app.lab.status(kind), RunStatus::Diverged { .. });
+        let diverged = matches!(app.lab().status(kind), RunStatus::Diverged { .. });
+        let ms = view.measures_of(kind);
+        let clamped = view.clamped_of(kind);
         for j in 0..2 {
-            let m = &view.measures[c][j];
+            let m = &ms[j];
             let name = if j == 0 { kind.label() } else { "" };
             let paper_ts = if j == 0 { paper.map(|p| p.ts) } else { None };
             let row = format!(
@@ -240,7 +274,7 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
                 pair(m.mse, paper.map(|p| p.mse[j]), 1e3, false),
                 pair(m.msat, paper.map(|p| p.msat[j]), 1.0, false),
                 pair(m.ts, paper_ts, 1.0, true),
-                view.clamped[c][j],
+                clamped[j],
             );
             let style = if diverged { t.faint() } else { Style::new() };
             let mut spans = vec![Span::styled(row, style)];
@@ -284,29 +318,28 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     if rows == 0 {
         return;
     }
-    let n = Tunable::ALL.len();
-    let first = if app.tune_sel >= rows {
-        app.tune_sel + 1 - rows
-    } else {
-        0
-    };
-    let scn = app.lab.scenario();
+    let keys = app.tunables();
+    let n = keys.len();
+    let sel = app.tune_sel.min(n.saturating_sub(1));
+    let first = if sel >= rows { sel + 1 - rows } else { 0 };
+    let scn = app.lab().scenario();
     for (row, idx) in (first..n).take(rows).enumerate() {
-        let p = Tunable::ALL[idx];
-        let (now, was) = (p.get(scn), p.get(&app.preset));
+        let k = keys[idx];
+        let (now, was) = (k.number(scn), k.number(app.preset()));
         let changed = now != was;
         let mark = if changed { '✎' } else { ' ' };
-        let sel = if idx == app.tune_sel { '▸' } else { ' ' };
+        let arrow = if idx == sel { '▸' } else { ' ' };
+        let fmt = |v: Option<f64>| v.map_or("n/a".into(), fmt_value);
         let mut text = format!(
-            "{sel}{mark}{:<14}{:>10} {}",
-            short_key(p),
-            fmt_value(now),
-            p.unit()
+            "{arrow}{mark}{:<14}{:>10} {}",
+            short_key(&k),
+            fmt(now),
+            k.param.unit
         );
         if changed && inner.width as usize > text.chars().count() + 8 {
-            text.push_str(&format!(" ({})", fmt_value(was)));
+            text.push_str(&format!(" ({})", fmt(was)));
         }
-        let style = if idx == app.tune_sel && focused {
+        let style = if idx == sel && focused {
             t.selected()
         } else if changed {
             t.marker_style()
@@ -369,15 +402,10 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
 }
 
 /// The tunable's key, shortened for the narrow tuning panel (`ct.kp[1]`).
-pub fn short_key(p: Tunable) -> &'static str {
-    let k = p.key();
-    match k.strip_prefix("computed_torque.") {
-        Some(rest) => match rest {
-            "kp[1]" => "ct.kp[1]",
-            "kp[2]" => "ct.kp[2]",
-            "kv[1]" => "ct.kv[1]",
-            _ => "ct.kv[2]",
-        },
-        None => k,
+pub fn short_key(k: &Key) -> String {
+    let p = k.path();
+    match p.strip_prefix("computed_torque.") {
+        Some(rest) => format!("ct.{rest}"),
+        None => p,
     }
 }

@@ -5,6 +5,8 @@
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 
+use crate::sim::ControllerKind;
+
 /// What the terminal can show.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorMode {
@@ -67,30 +69,36 @@ impl Theme {
         }
     }
 
-    /// Fuzzy + FNN series.
+    /// The series style of one controller: a colour of its own in every colour mode but none.
+    pub fn series(&self, kind: ControllerKind) -> Style {
+        match kind {
+            ControllerKind::FuzzyFnn => self.color((80, 220, 100), Color::Green),
+            ControllerKind::ComputedTorque => self.color((240, 120, 220), Color::Magenta),
+            ControllerKind::Fuzzy => self.color((100, 160, 255), Color::LightBlue),
+            ControllerKind::Pid => self.color((255, 150, 50), Color::Yellow),
+        }
+    }
+
+    /// Fuzzy + FNN's series style.
     pub fn ff(&self) -> Style {
-        self.color((80, 220, 100), Color::Green)
+        self.series(ControllerKind::FuzzyFnn)
     }
 
-    /// Computed-torque series.
-    pub fn ct(&self) -> Style {
-        self.color((240, 120, 220), Color::Magenta)
-    }
-
-    /// The style of controller slot `c` (0 fuzzy + FNN, 1 computed torque).
-    pub fn series(&self, c: usize) -> Style {
-        if c == 0 { self.ff() } else { self.ct() }
-    }
-
-    /// The marker of controller slot `c`: without a full palette the two differ in shape too.
-    pub fn series_marker(&self, c: usize) -> Marker {
-        if c == 0 || self.mode.smooth() {
+    /// The plot marker of one controller. With a full palette every series uses the chosen
+    /// marker; without one (16 colours, none) each controller has a marker shape of its own.
+    pub fn series_marker(&self, kind: ControllerKind) -> Marker {
+        if self.mode.smooth() {
             return self.marker;
         }
-        match self.marker {
-            Marker::Bar => Marker::Dot,
-            _ => Marker::Bar,
-        }
+        const SHAPES: [Marker; 4] = [Marker::Braille, Marker::Bar, Marker::Dot, Marker::HalfBlock];
+        let i = ControllerKind::ALL
+            .iter()
+            .position(|&k| k == kind)
+            .unwrap_or(0);
+        // The chosen marker first, then the other shapes in order.
+        let mut order = vec![self.marker];
+        order.extend(SHAPES.iter().copied().filter(|m| *m != self.marker));
+        order[i.min(order.len() - 1)]
     }
 
     /// Secondary text, axes, the initial memberships.
@@ -271,6 +279,29 @@ mod tests {
             ColorMode::detect(None, None, Some("xterm")),
             ColorMode::Ansi16
         );
+    }
+
+    #[test]
+    fn every_controller_has_its_own_marker_without_a_palette() {
+        for mode in [ColorMode::Mono, ColorMode::Ansi16] {
+            for m in [Marker::Braille, Marker::Dot, Marker::Bar, Marker::HalfBlock] {
+                let t = Theme::new(mode, m);
+                let mut seen: Vec<Marker> = ControllerKind::ALL
+                    .iter()
+                    .map(|&k| t.series_marker(k))
+                    .collect();
+                assert_eq!(seen[0], m, "fuzzy + FNN keeps the chosen marker");
+                seen.dedup();
+                assert_eq!(seen.len(), ControllerKind::ALL.len(), "{mode:?} {m:?}");
+            }
+        }
+        let t = Theme::new(ColorMode::Ansi16, Marker::Braille);
+        let mut colours: Vec<_> = ControllerKind::ALL
+            .iter()
+            .map(|&k| t.series(k).fg)
+            .collect();
+        colours.dedup();
+        assert_eq!(colours.len(), ControllerKind::ALL.len());
     }
 
     #[test]

@@ -9,10 +9,11 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::Controller;
-use crate::sim::integrator::ArmState;
+use std::any::Any;
+
+use super::{Controller, Sample};
 use crate::sim::plant::PlantParams;
-use crate::sim::trajectory::Reference;
+use crate::sim::scenario::Scenario;
 
 /// What the controller believes of the arm. Masses are required; the rest default to the plant's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -84,12 +85,9 @@ pub struct ComputedTorqueParams {
 /// The computed-torque controller: gains plus the resolved nominal model; it keeps no state.
 #[derive(Clone, Debug)]
 pub struct ComputedTorque {
-    /// Gains per joint.
-    pub kp: Vector2<f64>,
-    /// Velocity gains per joint.
-    pub kv: Vector2<f64>,
-    /// M̂, Ĉ, ĝ are computed from this.
-    pub model: PlantParams,
+    kp: Vector2<f64>,
+    kv: Vector2<f64>,
+    model: PlantParams,
 }
 
 impl ComputedTorque {
@@ -101,16 +99,48 @@ impl ComputedTorque {
             model: params.model.resolve(plant),
         }
     }
+
+    /// The controller of `scn`.
+    pub fn from_scenario(scn: &Scenario) -> Self {
+        Self::new(&scn.computed_torque, &scn.plant)
+    }
+
+    /// Position gains per joint (1/s²).
+    pub fn kp(&self) -> [f64; 2] {
+        self.kp.into()
+    }
+
+    /// Velocity gains per joint (1/s).
+    pub fn kv(&self) -> [f64; 2] {
+        self.kv.into()
+    }
+
+    /// The nominal model M̂, Ĉ, ĝ are computed from.
+    pub fn model(&self) -> &PlantParams {
+        &self.model
+    }
 }
 
 impl Controller for ComputedTorque {
     #[inline]
-    fn torque(&mut self, _t: f64, s: &ArmState, r: &Reference) -> Vector2<f64> {
-        let e = r.q - s.q;
-        let de = r.dq - s.dq;
+    fn torque(&mut self, s: &Sample<'_>) -> Vector2<f64> {
+        let (r, x) = (s.reference, s.state);
+        let e = r.q - x.q;
+        let de = r.dq - x.dq;
         let u = r.ddq + self.kv.component_mul(&de) + self.kp.component_mul(&e);
-        self.model.mass_matrix(&s.q) * u
-            + self.model.coriolis(&s.q, &s.dq)
-            + self.model.gravity(&s.q)
+        // The controller's model sees the same angles as the plant: one trigonometry for both.
+        self.model.mass_matrix_at(s.trig) * u
+            + self.model.coriolis_at(s.trig, &x.dq)
+            + self.model.gravity_at(s.trig)
+    }
+
+    fn reset(&mut self) {}
+
+    fn retune(&mut self, scn: &Scenario) {
+        *self = Self::from_scenario(scn);
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }

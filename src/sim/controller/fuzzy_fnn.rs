@@ -8,13 +8,14 @@
 //! The loop em → τf → … → τfn → em is algebraic within one sample, so em uses the FNN output of
 //! the previous sample (a one-step delay), and ėm = ė + (τfn[k−1] − τfn[k−2]) / dt.
 
+use std::any::Any;
+
 use nalgebra::Vector2;
 
-use super::Controller;
+use super::{Controller, Sample, SignalDef, Signals};
 use crate::sim::fnn::{Fnn, FnnParams, Teach};
 use crate::sim::fuzzy::FuzzyParams;
-use crate::sim::integrator::ArmState;
-use crate::sim::trajectory::Reference;
+use crate::sim::scenario::Scenario;
 
 /// Per-joint signals of the last sample, for display.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -31,15 +32,47 @@ pub struct FuzzyFnnSignals {
     pub l: [f64; 2],
 }
 
+/// The signals fuzzy + FNN exposes, in [`Controller::signal_values`] order. τfn is exported per
+/// step (`tau_fn1_rad`, `tau_fn2_rad`).
+pub const SIGNALS: &[SignalDef] = &[
+    SignalDef {
+        key: "em",
+        label: "em",
+        unit: "rad",
+        csv: false,
+    },
+    SignalDef {
+        key: "dem",
+        label: "ėm",
+        unit: "rad_s",
+        csv: false,
+    },
+    SignalDef {
+        key: "tau_f",
+        label: "τf",
+        unit: "nm",
+        csv: false,
+    },
+    SignalDef {
+        key: "tau_fn",
+        label: "τfn",
+        unit: "rad",
+        csv: true,
+    },
+    SignalDef {
+        key: "l",
+        label: "L",
+        unit: "nm",
+        csv: false,
+    },
+];
+
 /// Fuzzy controller plus one FNN per joint.
 #[derive(Clone, Debug)]
 pub struct FuzzyFnn {
-    /// Fuzzy gains (tunable while running).
-    pub fuzzy: FuzzyParams,
-    /// FNN rates and floor (tunable while running).
-    pub fnn_params: FnnParams,
-    /// The two networks, joint 1 and joint 2.
-    pub fnn: [Fnn; 2],
+    fuzzy: FuzzyParams,
+    fnn_params: FnnParams,
+    fnn: [Fnn; 2],
     dt: f64,
     tfn_prev: [f64; 2],
     tfn_prev2: [f64; 2],
@@ -60,20 +93,36 @@ impl FuzzyFnn {
         }
     }
 
+    /// The controller of `scn`.
+    pub fn from_scenario(scn: &Scenario) -> Self {
+        Self::new(&scn.fuzzy, &scn.fnn, scn.sim.dt_s)
+    }
+
     /// The last sample's signals.
-    pub fn signals(&self) -> &FuzzyFnnSignals {
+    pub fn outputs(&self) -> &FuzzyFnnSignals {
         &self.signals
+    }
+
+    /// The two networks, joint 1 and joint 2.
+    pub fn fnn(&self) -> &[Fnn; 2] {
+        &self.fnn
+    }
+
+    /// The fuzzy gains in use.
+    pub fn fuzzy(&self) -> &FuzzyParams {
+        &self.fuzzy
     }
 }
 
 impl Controller for FuzzyFnn {
     #[inline]
-    fn torque(&mut self, _t: f64, s: &ArmState, r: &Reference) -> Vector2<f64> {
+    fn torque(&mut self, s: &Sample<'_>) -> Vector2<f64> {
+        let (r, x) = (s.reference, s.state);
         let (k1, k2) = (self.fuzzy.k1(), self.fuzzy.k2());
         let mut tau = Vector2::zeros();
         for i in 0..2 {
-            let e = r.q[i] - s.q[i];
-            let de = r.dq[i] - s.dq[i];
+            let e = r.q[i] - x.q[i];
+            let de = r.dq[i] - x.dq[i];
             let tfn = self.tfn_prev[i];
             let em = e + tfn;
             let dem = de + (tfn - self.tfn_prev2[i]) / self.dt;
@@ -98,11 +147,33 @@ impl Controller for FuzzyFnn {
         tau
     }
 
-    fn tau_fn(&self) -> Option<[f64; 2]> {
-        Some(self.signals.tau_fn)
+    fn reset(&mut self) {
+        *self = FuzzyFnn::new(&self.fuzzy, &self.fnn_params, self.dt);
+    }
+
+    fn retune(&mut self, scn: &Scenario) {
+        self.fuzzy = scn.fuzzy;
+        self.fnn_params = scn.fnn;
+    }
+
+    fn signals(&self) -> &'static [SignalDef] {
+        SIGNALS
+    }
+
+    fn signal_values(&self, out: &mut Signals) {
+        let s = &self.signals;
+        out[0] = s.em;
+        out[1] = s.dem;
+        out[2] = s.tau_f;
+        out[3] = s.tau_fn;
+        out[4] = s.l;
     }
 
     fn is_finite(&self) -> bool {
         self.fnn.iter().all(Fnn::is_finite) && self.tfn_prev.iter().all(|v| v.is_finite())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }

@@ -1,0 +1,99 @@
+//! The fuzzy controller alone (SPEC §10, the ablation): the PD-like Sugeno controller of the
+//! proposed structure with no FNN, so em = e and τ = τf = F(e, ė). It shares the `[fuzzy]`
+//! parameters with fuzzy + FNN; the gap between the two is what the online compensator adds.
+
+use std::any::Any;
+
+use nalgebra::Vector2;
+
+use super::{Controller, Sample, SignalDef, Signals};
+use crate::sim::fuzzy::FuzzyParams;
+use crate::sim::scenario::Scenario;
+
+/// The signals the fuzzy controller exposes: its inputs and output.
+pub const SIGNALS: &[SignalDef] = &[
+    SignalDef {
+        key: "em",
+        label: "em",
+        unit: "rad",
+        csv: false,
+    },
+    SignalDef {
+        key: "dem",
+        label: "ėm",
+        unit: "rad_s",
+        csv: false,
+    },
+    SignalDef {
+        key: "tau_f",
+        label: "τf",
+        unit: "nm",
+        csv: false,
+    },
+];
+
+/// The PD-like fuzzy controller with τfn ≡ 0.
+#[derive(Clone, Debug)]
+pub struct FuzzyOnly {
+    fuzzy: FuzzyParams,
+    /// Last sample: e, ė and τf per joint.
+    last: [[f64; 2]; 3],
+}
+
+impl FuzzyOnly {
+    /// The controller of `scn`.
+    pub fn from_scenario(scn: &Scenario) -> Self {
+        FuzzyOnly {
+            fuzzy: scn.fuzzy,
+            last: [[0.0; 2]; 3],
+        }
+    }
+
+    /// The fuzzy gains in use.
+    pub fn fuzzy(&self) -> &FuzzyParams {
+        &self.fuzzy
+    }
+
+    /// The last sample's inputs em = e, ėm = ė (rad, rad/s) and output τf (N·m), per joint.
+    pub fn last(&self) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        (self.last[0], self.last[1], self.last[2])
+    }
+}
+
+impl Controller for FuzzyOnly {
+    #[inline]
+    fn torque(&mut self, s: &Sample<'_>) -> Vector2<f64> {
+        let (r, x) = (s.reference, s.state);
+        let mut tau = Vector2::zeros();
+        for i in 0..2 {
+            let e = r.q[i] - x.q[i];
+            let de = r.dq[i] - x.dq[i];
+            let tau_f = self.fuzzy.eval(e, de);
+            self.last[0][i] = e;
+            self.last[1][i] = de;
+            self.last[2][i] = tau_f;
+            tau[i] = tau_f;
+        }
+        tau
+    }
+
+    fn reset(&mut self) {
+        self.last = [[0.0; 2]; 3];
+    }
+
+    fn retune(&mut self, scn: &Scenario) {
+        self.fuzzy = scn.fuzzy;
+    }
+
+    fn signals(&self) -> &'static [SignalDef] {
+        SIGNALS
+    }
+
+    fn signal_values(&self, out: &mut Signals) {
+        out[..3].copy_from_slice(&self.last);
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
