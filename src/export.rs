@@ -213,6 +213,11 @@ impl<T: Clone> Chunks<T> {
         self.frozen.clear();
         self.cur = Vec::new();
     }
+
+    /// Item slots allocated (held or reserved): grows with the items, a chunk at a time.
+    pub fn allocated(&self) -> usize {
+        self.frozen.len() * CHUNK + self.cur.capacity()
+    }
 }
 
 /// Every step of a run so far, as an export needs it: the reference per step, and per
@@ -313,6 +318,12 @@ impl StepLog {
             }
         }
         sink.finish(report)
+    }
+
+    /// Record slots allocated over every controller: a new log allocates none, and it grows a
+    /// chunk at a time as steps arrive, whatever the length of the run.
+    pub fn allocated(&self) -> usize {
+        self.q_ref.allocated() + self.per.values().map(Chunks::allocated).sum::<usize>()
     }
 
     /// Rows an export of this log writes (for progress).

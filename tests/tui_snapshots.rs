@@ -290,3 +290,42 @@ fn help_overlay_80x24_shows_every_key() {
         assert!(f.contains(&format!(" {keys} ")), "{keys} missing:\n{f}");
     }
 }
+
+fn four_controllers() -> App {
+    let mut scn = armlab::preset::parse(CASE).expect("fixture parses");
+    scn.lab.controllers = armlab::sim::ControllerKind::ALL.to_vec();
+    let config = Config {
+        export_dir: std::env::temp_dir().join("armlab-tui-snapshots-unused"),
+        preset_dir: None,
+        version: "test",
+    };
+    App::new(scn, "case1-m2-3", "case1-m2-3", config)
+}
+
+#[test]
+fn four_controllers_in_no_colour_and_16_colours() {
+    let mut a = four_controllers();
+    run_paused(&mut a, 3.0);
+    let mono = frame(&a, &mono(), 120, 40);
+    // Every controller has a legend of its own, with its own marker glyph without colour.
+    for (glyph, name) in [("⣿", "FF"), ("▄", "CT"), ("•", "FZ"), ("▀", "PID")] {
+        assert!(
+            mono.contains(&format!("{glyph} {name}")),
+            "{glyph} {name}:\n{mono}"
+        );
+    }
+    insta::assert_snapshot!("four_controllers_120x40_no_color", mono);
+    let ansi = Theme::new(ColorMode::Ansi16, Marker::Braille);
+    insta::assert_snapshot!(
+        "four_controllers_80x24_16_colours",
+        frame(&a, &ansi, 80, 24)
+    );
+    // The measures table has a row pair per controller.
+    update(&mut a, Action::FocusNext);
+    update(&mut a, Action::FocusNext);
+    update(&mut a, Action::FocusNext);
+    let f = frame(&a, &ansi, 80, 24);
+    for name in ["fuzzy + FNN", "computed torque", "fuzzy ", "PID"] {
+        assert!(f.contains(name), "{name}:\n{f}");
+    }
+}

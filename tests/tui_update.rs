@@ -550,3 +550,152 @@ fn pasted_text_is_ignored_not_run_as_keys() {
     let st = a.status.clone().unwrap();
     assert!(st.text.starts_with("paste ignored"), "{}", st.text);
 }
+
+#[test]
+fn export_is_an_effect_carried_out_by_the_edge() {
+    use armlab::app::{Effect, update as pure};
+    let mut a = app();
+    pure(&mut a, Action::Step { ms: 50 });
+    let effects = pure(&mut a, Action::Export);
+    let [Effect::Export(job)] = effects.as_slice() else {
+        panic!("expected one export effect, got {effects:?}");
+    };
+    assert_eq!(job.log.len(), 50);
+    assert_eq!(job.stem, "case1-m2-3");
+    assert!(a.exporting().is_some());
+    // The run goes on while the file is written; a second e is refused, not queued.
+    pure(&mut a, Action::Step { ms: 10 });
+    assert_eq!(job.log.len(), 50, "the job holds a snapshot");
+    assert!(pure(&mut a, Action::Export).is_empty());
+    assert!(
+        a.status
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("still being written")
+    );
+    pure(
+        &mut a,
+        Action::ExportDone(Ok(vec![std::path::PathBuf::from(
+            "x/case1-m2-3-fuzzy_fnn.csv",
+        )])),
+    );
+    assert!(a.exporting().is_none());
+    let st = a.status.clone().unwrap();
+    assert!(
+        !st.error && st.text.starts_with("exported 50 steps"),
+        "{}",
+        st.text
+    );
+    pure(&mut a, Action::Export);
+    pure(&mut a, Action::ExportDone(Err("disk full".into())));
+    let st = a.status.clone().unwrap();
+    assert!(
+        st.error && st.text == "export failed: disk full",
+        "{}",
+        st.text
+    );
+}
+
+#[test]
+fn the_picker_and_preset_loading_are_effects() {
+    use armlab::app::{Effect, update as pure};
+    use armlab::presets::Source;
+    let mut a = app();
+    let effects = pure(&mut a, Action::OpenPicker);
+    assert!(matches!(
+        effects.as_slice(),
+        [Effect::ListPresets { dir: None }]
+    ));
+    assert_eq!(a.overlay, Overlay::None, "open once the list arrives");
+    pure(&mut a, Action::PresetsListed(armlab::presets::list(None)));
+    assert!(matches!(a.overlay, Overlay::Picker { .. }));
+    pure(&mut a, Action::Down);
+    let effects = pure(&mut a, Action::Confirm);
+    let [Effect::LoadPreset(Source::Builtin(stem))] = effects.as_slice() else {
+        panic!("expected a load, got {effects:?}");
+    };
+    assert_eq!(*stem, "case1-m2-2");
+    assert_eq!(
+        a.stem, "case1-m2-3",
+        "nothing changes until the preset arrives"
+    );
+    pure(
+        &mut a,
+        Action::PresetLoaded(Box::new(armlab::presets::load("case1-m2-2"))),
+    );
+    assert_eq!(a.stem, "case1-m2-2");
+    pure(
+        &mut a,
+        Action::PresetLoaded(Box::new(Err("x.toml: line 3, column 1: bad\nmore".into()))),
+    );
+    let st = a.status.clone().unwrap();
+    assert!(st.error && st.text == "cannot open: x.toml: line 3, column 1: bad");
+    assert_eq!(a.stem, "case1-m2-2");
+}
+
+#[test]
+fn the_history_grows_as_needed_even_for_an_hour_long_preset() {
+    let mut scn = armlab::preset::parse(CASE).unwrap();
+    scn.sim.duration_s = 3600.0;
+    let mut a = App::new(scn, "long", "long", Config::default());
+    assert_eq!(a.log().allocated(), 0, "nothing reserved up front");
+    update(&mut a, Action::Step { ms: 10 });
+    let after = a.log().allocated();
+    assert!(after > 0 && after <= 3 * 4096, "{after}");
+}
+
+fn app_with(kinds: &[armlab::sim::ControllerKind]) -> App {
+    let mut scn = armlab::preset::parse(CASE).unwrap();
+    scn.lab.controllers = kinds.to_vec();
+    App::new(scn, "case1-m2-3", "case1-m2-3", Config::default())
+}
+
+#[test]
+fn panels_and_tunables_follow_the_controllers_that_run() {
+    use armlab::sim::ControllerKind::{Fuzzy, Pid};
+    let a = app_with(&[CT, Pid]);
+    assert_eq!(a.panels(), [Panel::Errors, Panel::Metrics, Panel::Tuning]);
+    let keys: Vec<String> = a.tunables().iter().map(|k| k.path()).collect();
+    assert!(
+        keys.iter()
+            .all(|k| !k.starts_with("fuzzy.") && !k.starts_with("fnn."))
+    );
+    assert!(keys.contains(&"pid.ki[2]".to_string()));
+    assert!(keys.contains(&"computed_torque.kv[1]".to_string()));
+    let mut a = app_with(&[Fuzzy]);
+    assert_eq!(
+        a.panels(),
+        [Panel::Errors, Panel::Surface, Panel::Metrics, Panel::Tuning]
+    );
+    for _ in 0..4 {
+        update(&mut a, Action::FocusNext);
+        assert_ne!(a.focus, Panel::Fnn);
+    }
+    let a = app_with(armlab::sim::ControllerKind::ALL);
+    assert_eq!(a.panels(), Panel::ALL);
+}
+
+#[test]
+fn the_controllers_overlay_shows_and_hides_but_never_the_last() {
+    use armlab::sim::ControllerKind::{Fuzzy, Pid};
+    let mut a = app_with(armlab::sim::ControllerKind::ALL);
+    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
+    update(&mut a, Action::OpenControllers);
+    assert_eq!(a.overlay, Overlay::Controllers { cursor: 0 });
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Confirm);
+    assert_eq!(a.shown(), [FF, Fuzzy, Pid]);
+    // Space toggles too while the overlay is open (it does not pause the run).
+    update(&mut a, Action::TogglePause);
+    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
+    assert!(!a.paused);
+    for _ in 0..4 {
+        update(&mut a, Action::Confirm);
+        update(&mut a, Action::Down);
+    }
+    assert_eq!(a.shown().len(), 1, "the last one stays: {:?}", a.shown());
+    update(&mut a, Action::Back);
+    assert_eq!(a.overlay, Overlay::None);
+    assert!(!a.quit);
+}

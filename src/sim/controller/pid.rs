@@ -37,9 +37,9 @@ impl Default for PidParams {
     /// The calibration armlab uses for every preset (README, "Choices where the paper is silent").
     fn default() -> Self {
         PidParams {
-            kp: [6000.0, 3000.0],
-            ki: [12000.0, 6000.0],
-            kd: [600.0, 300.0],
+            kp: [20000.0, 20000.0],
+            ki: [200000.0, 200000.0],
+            kd: [4000.0, 4000.0],
             model: None,
         }
     }
