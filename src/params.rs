@@ -794,6 +794,7 @@ fn build() -> Vec<Param> {
         )
         .doc("bibliographic source of the paper's numbers"),
         B::new("paper.table", Shape::Count, Access::PaperTable)
+            .range(Range::Whole(1, 99))
             .default_is(KeyDefault::Absent)
             .doc("the paper's table number, when the case is tabled"),
     ];
@@ -1167,9 +1168,15 @@ pub fn markdown_table() -> String {
             _ => p.allowed(),
         };
         let live = if p.live { " (tunable live)" } else { "" };
+        let cell = |t: &str| t.replace('|', "\\|");
         s.push_str(&format!(
             "| `{}` | {} | {} | {} | {}{} |\n",
-            p.path, p.unit, allowed, default, p.doc, live
+            p.path,
+            cell(p.unit),
+            cell(&allowed),
+            cell(&default),
+            cell(p.doc),
+            live
         ));
     }
     s
