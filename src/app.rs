@@ -10,17 +10,19 @@
 pub mod history;
 pub mod keymap;
 
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::export::{ExportPlan, StepLog};
+use crate::journal::{self, Event};
 use crate::params::Key;
 use crate::presets::{Entry, Loaded, Source};
 use crate::report::Report;
 use crate::sim::fnn::Fnn;
 use crate::sim::{ByController, ControllerKind, Lab, LabStep, Scenario};
-use history::{PeriodRms, Ring, Sample};
+use history::{PeriodRms, Sample, Trace};
 
 /// Speed settings (× real time); one past the last index is "max".
 pub const SPEEDS: [f64; 11] = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0];
@@ -28,8 +30,12 @@ pub const SPEEDS: [f64; 11] = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 1
 pub const DEFAULT_SPEED: usize = 3;
 /// Plot samples are taken every this many seconds of simulated time.
 pub const SAMPLE_EVERY_S: f64 = 0.01;
-/// The plot window (s of simulated time).
+/// The plot window (s of simulated time), until zoomed.
 pub const WINDOW_S: f64 = 10.0;
+/// The narrowest plot window (s).
+pub const MIN_WINDOW_S: f64 = 1.0;
+/// Samples the plot history keeps before it halves its resolution (the whole run stays).
+pub const TRACE_CAP: usize = 8192;
 /// The export history holds at most this many steps (the first ones of a very long run).
 pub const MAX_RECORDS: usize = 400_000;
 /// A nudge that would take a parameter below this magnitude (other than to exactly 0, which
@@ -45,8 +51,10 @@ pub const MAX_STEPS_PER_TICK: u64 = 2_000_000;
 /// Everything a key, the clock or a finished effect can ask for.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Action {
-    /// Quit.
+    /// Quit (asks first when there is unsaved tuning).
     Quit,
+    /// Ctrl-C: quit (asks first when there is unsaved tuning; a second one quits at once).
+    Interrupt,
     /// Close the open overlay, otherwise quit.
     Back,
     /// Pause or resume.
@@ -82,6 +90,28 @@ pub enum Action {
     Up,
     /// Next joint, parameter or overlay entry.
     Down,
+    /// `←`: tuning: lower the selected parameter by 10 %; elsewhere (paused): back in time.
+    Left,
+    /// `→`: tuning: raise the selected parameter by 10 %; elsewhere (paused): forward in time.
+    Right,
+    /// Zoom the plot window in (half as long, down to 1 s).
+    ZoomIn,
+    /// Zoom the plot window out (twice as long, up to the whole run).
+    ZoomOut,
+    /// Errors: own scales → shared scale → log10 |e| → own scales.
+    CycleErrorView,
+    /// Switch fuzzy + FNN's compensator off or on (`fnn.enabled`).
+    ToggleCompensator,
+    /// FNN panel: the membership axis over the visited inputs, or the whole range.
+    ToggleFnnRange,
+    /// Save the current parameters as a preset (`presets/<stem>-tuned.toml`).
+    Save,
+    /// Show the focused panel alone, full screen, or back.
+    ZoomPanel,
+    /// A character typed into the open input line or dialog.
+    TextKey(char),
+    /// Backspace in the open input line.
+    TextBackspace,
     /// Tuning: raise (`up`) or lower the selected parameter by 10 % (`big`: ×2 or ÷2).
     Nudge {
         /// Raise rather than lower.
@@ -116,6 +146,15 @@ pub enum Action {
     PresetsListed(Vec<Entry>),
     /// An [`Effect::LoadPreset`] finished: the preset, or the whole message of its failure.
     PresetLoaded(Box<Result<Loaded, String>>),
+    /// An [`Effect::SavePreset`] finished: the file written, or the whole message of its failure.
+    PresetSaved(Result<PathBuf, String>),
+    /// Something the edge has to say (a journal that cannot be written).
+    Notice {
+        /// The message.
+        text: String,
+        /// True for a failure.
+        error: bool,
+    },
 }
 
 /// What `update` asks the edge to do.
@@ -131,6 +170,18 @@ pub enum Effect {
     },
     /// Read and validate a preset, then [`Action::PresetLoaded`].
     LoadPreset(Source),
+    /// Write preset text as `<dir>/<stem>.toml` (else `<stem>-2.toml`, …), never replacing a
+    /// file, then [`Action::PresetSaved`].
+    SavePreset {
+        /// The folder (created when missing).
+        dir: PathBuf,
+        /// The file stem wanted.
+        stem: String,
+        /// The TOML text.
+        text: String,
+    },
+    /// Append one line to the session journal (`--record`), if one is open.
+    Record(String),
 }
 
 /// An export, as data: the log snapshot, where it goes, and what the sidecar says.
@@ -144,6 +195,10 @@ pub struct ExportJob {
     pub log: StepLog,
     /// The sidecar's report.
     pub report: Report,
+    /// The parameter changes of this run, with their steps, and the values it started with.
+    pub changes: Vec<journal::Entry>,
+    /// The parameters at t = 0 of this run.
+    pub initial: Scenario,
     /// Rows written so far, for the status line.
     pub progress: Arc<AtomicU64>,
 }
@@ -153,8 +208,12 @@ impl ExportJob {
     pub fn run(&self) -> Result<Vec<PathBuf>, String> {
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let plan = ExportPlan::unique(&self.dir, &self.stem, &self.log.kinds());
+        let session = crate::export::Session {
+            initial_params: &self.initial,
+            changes: &self.changes,
+        };
         self.log
-            .export(plan, false, &self.report, &self.progress)
+            .export(plan, false, &self.report, Some(&session), &self.progress)
             .map_err(|e| e.to_string())
     }
 }
@@ -201,8 +260,11 @@ impl Panel {
 pub enum Overlay {
     /// None open.
     None,
-    /// The help, generated from the keymap.
-    Help,
+    /// The help, generated from the keymap, scrolled to this binding.
+    Help {
+        /// The first binding shown when not all fit.
+        scroll: usize,
+    },
     /// The preset picker.
     Picker {
         /// Entries: the folder's files first, then the built-ins they do not replace.
@@ -215,6 +277,38 @@ pub enum Overlay {
         /// The selected controller (an index into the lab's controllers).
         cursor: usize,
     },
+    /// The tuning panel's input line for an exact value.
+    Input {
+        /// The key being set.
+        key: Key,
+        /// What has been typed.
+        text: String,
+    },
+    /// Unsaved tuning: save, discard or cancel before leaving.
+    Leave {
+        /// What leaving does once answered.
+        then: Leave,
+    },
+}
+
+/// What the workbench was about to do when it asked about unsaved tuning.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Leave {
+    /// Quit.
+    Quit,
+    /// Open another preset.
+    Open(Source),
+}
+
+/// How the error charts scale their traces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorView {
+    /// Each controller's trace in a strip of its own, on its own fitted scale.
+    Own,
+    /// Every trace on one fitted scale.
+    Shared,
+    /// log10 |e| of every trace on one axis.
+    Log,
 }
 
 /// A message on the status line.
@@ -235,6 +329,9 @@ pub struct Config {
     pub preset_dir: Option<PathBuf>,
     /// The version shown in the header (pinned in snapshot tests).
     pub version: &'static str,
+    /// Whether changes go to a session journal (`--record`): then update returns
+    /// [`Effect::Record`] lines.
+    pub recording: bool,
 }
 
 impl Default for Config {
@@ -243,6 +340,7 @@ impl Default for Config {
             export_dir: PathBuf::from("exports"),
             preset_dir: Some(PathBuf::from("presets")),
             version: env!("CARGO_PKG_VERSION"),
+            recording: false,
         }
     }
 }
@@ -278,7 +376,7 @@ pub struct App {
     /// How the preset was named (path or built-in stem).
     pub source: String,
     fnn_initial: Option<Fnn>,
-    history: Ring<Sample>,
+    history: Trace,
     periods: PeriodRms,
     log: StepLog,
     /// Paused by the user.
@@ -289,46 +387,61 @@ pub struct App {
     pub achieved_speed: f64,
     /// The focused panel (the visible tab in the compact layout).
     pub focus: Panel,
+    /// The focused panel alone on the whole screen (`z`).
+    pub zoomed: bool,
     /// The selected joint, 0 or 1.
     pub joint: usize,
     /// The FNN input shown, 0 (em) or 1 (ėm).
     pub fnn_input: usize,
+    /// FNN panel: memberships over their whole range rather than the inputs visited.
+    pub fnn_full_range: bool,
+    /// How the error charts scale.
+    pub error_view: ErrorView,
+    /// Length of the plot window (s).
+    pub window_s: f64,
+    /// End of the plot window when scrolled back (s); `None` follows the run.
+    pub pan_end_s: Option<f64>,
     /// Index into [`App::tunables`].
     pub tune_sel: usize,
     /// The open overlay.
     pub overlay: Overlay,
     /// The status line.
     pub status: Option<Status>,
-    /// Set when the user asked to quit.
+    /// Set when the workbench should end.
     pub quit: bool,
     /// Session settings.
     pub config: Config,
     hidden: ByController<()>,
     exporting: Option<Exporting>,
+    /// The values at the last save (`w`); unsaved tuning is a difference from these.
+    saved: Option<Scenario>,
+    /// What to do once the pending save has succeeded.
+    after_save: Option<Leave>,
+    /// This run's parameter changes since t = 0, and its values at t = 0.
+    changes: Vec<journal::Entry>,
+    initial: Scenario,
+    /// Recorded events still to apply (`tui --replay`), in order.
+    replay: VecDeque<journal::Entry>,
     /// Set once the run since t = 0 has used a parameter that differs from the preset; only a
     /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
     tuned_since_reset: bool,
     step_debt: f64,
-    sample_every: u64,
 }
 
 impl App {
     /// A running workbench at t = 0 on `scenario`.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
         let dt = scenario.sim.dt_s;
-        // Saturates for absurdly small dt; the ring's size is what matters and is bounded.
+        // Saturates for absurdly small dt; the trace's size is what matters and is bounded.
         let every = (SAMPLE_EVERY_S / dt).round();
         let sample_every = if every.is_finite() && every >= 1.0 {
             (every as u64).min(1 << 40)
         } else {
             1
         };
-        let cap = (WINDOW_S / (sample_every as f64 * dt))
-            .round()
-            .clamp(2.0, 4096.0) as usize;
         let lab = Lab::new(scenario.clone());
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
-        let periods = PeriodRms::new(std::f64::consts::TAU, 64, kinds.iter().copied());
+        let periods = PeriodRms::new(period_of(&scenario), 64, kinds.iter().copied());
         let signals = lab.runs().map(|_, r| r.controller().signals());
         App {
             log: StepLog::new(dt, MAX_RECORDS, signals),
@@ -336,17 +449,23 @@ impl App {
                 .has(ControllerKind::FuzzyFnn)
                 .then(|| Fnn::new(&scenario.fnn)),
             lab,
+            initial: scenario.clone(),
             preset: scenario,
             stem: stem.to_string(),
             source: source.to_string(),
-            history: Ring::new(cap),
+            history: Trace::new(sample_every, TRACE_CAP),
             periods,
             paused: false,
             speed_idx: DEFAULT_SPEED,
             achieved_speed: 0.0,
             focus: Panel::Errors,
+            zoomed: false,
             joint: 0,
             fnn_input: 0,
+            fnn_full_range: false,
+            error_view: ErrorView::Own,
+            window_s: WINDOW_S,
+            pan_end_s: None,
             tune_sel: 0,
             overlay: Overlay::None,
             status: None,
@@ -354,10 +473,24 @@ impl App {
             config,
             hidden: ByController::new(),
             exporting: None,
+            saved: None,
+            after_save: None,
+            changes: Vec::new(),
+            replay: VecDeque::new(),
             tuned_since_reset: false,
             step_debt: 0.0,
-            sample_every,
         }
+    }
+
+    /// Queues a recorded session's events to be applied at their steps as the run goes on
+    /// (`armlab tui --replay`).
+    pub fn play(&mut self, entries: Vec<journal::Entry>) {
+        self.replay = entries.into();
+    }
+
+    /// Events of a replay still to come.
+    pub fn replay_pending(&self) -> usize {
+        self.replay.len()
     }
 
     /// The lab being run (stepped only by [`update`]).
@@ -375,8 +508,8 @@ impl App {
         self.fnn_initial.as_ref()
     }
 
-    /// Decimated samples for the plots (the last [`WINDOW_S`]).
-    pub fn history(&self) -> &Ring<Sample> {
+    /// The plot history: the whole run so far, decimated.
+    pub fn history(&self) -> &Trace {
         &self.history
     }
 
@@ -393,6 +526,25 @@ impl App {
     /// The export under way, if any.
     pub fn exporting(&self) -> Option<&Exporting> {
         self.exporting.as_ref()
+    }
+
+    /// This run's parameter changes since t = 0, with their steps.
+    pub fn changes(&self) -> &[journal::Entry] {
+        &self.changes
+    }
+
+    /// The plot window now: [t0, t1] (s), following the run unless scrolled back.
+    pub fn window(&self) -> (f64, f64) {
+        let now = self.history.last().map_or(0.0, |s| s.t_s);
+        let end = self.pan_end_s.unwrap_or(now).min(now.max(self.window_s));
+        let t1 = end.max(self.window_s.min(self.lab.scenario().sim.duration_s));
+        (t1 - self.window_s, t1)
+    }
+
+    /// True when the open overlay takes typed characters (the input line, the leave dialog):
+    /// the edge then sends them as [`Action::TextKey`].
+    pub fn wants_text(&self) -> bool {
+        matches!(self.overlay, Overlay::Input { .. } | Overlay::Leave { .. })
     }
 
     /// The controllers the plots show, in display order (every one that runs, unless hidden).
@@ -462,11 +614,37 @@ impl App {
         self.tuned_since_reset || self.values_tuned()
     }
 
-    /// True when any parameter differs from the preset's now.
+    /// True when any live parameter (the compensator switch included) differs from the
+    /// preset's now.
     pub fn values_tuned(&self) -> bool {
-        Key::tunables()
+        differs(self.lab.scenario(), &self.preset)
+    }
+
+    /// True when the values now differ from the preset's and from what was last saved: leaving
+    /// would lose them, so the workbench asks first.
+    pub fn unsaved(&self) -> bool {
+        self.values_tuned()
+            && self
+                .saved
+                .as_ref()
+                .is_none_or(|s| differs(self.lab.scenario(), s))
+    }
+
+    /// The plant and disturbance keys whose values differ from the preset's, as
+    /// `m2 = 6 kg`: when any does, the paper's numbers are not this run's case.
+    pub fn plant_changes(&self) -> Vec<String> {
+        crate::params::all()
             .iter()
-            .any(|k| k.number(self.lab.scenario()) != k.number(&self.preset))
+            .filter(|p| p.path.starts_with("plant.") || p.path.starts_with("disturbance."))
+            .filter_map(|p| {
+                let (now, was) = (p.get(self.lab.scenario()), p.get(&self.preset));
+                (now != was).then(|| {
+                    format!("{} = {now} {}", p.leaf(), p.unit)
+                        .trim_end()
+                        .to_string()
+                })
+            })
+            .collect()
     }
 
     /// The selected tunable.
@@ -480,21 +658,68 @@ impl App {
         self.lab.any_diverged()
     }
 
-    /// Takes up to `n` lockstep steps, recording each.
+    /// Takes up to `n` lockstep steps, recording each, and applying a replay's events at their
+    /// steps.
     pub fn advance(&mut self, n: u64) -> u64 {
         let mut taken = 0;
         while taken < n {
+            if self.replay_due() {
+                continue;
+            }
             let Some(step) = self.lab.step() else { break };
-            record(
-                &mut self.log,
-                &mut self.history,
-                &mut self.periods,
-                self.sample_every,
-                step,
-            );
+            record(&mut self.log, &mut self.history, &mut self.periods, step);
             taken += 1;
         }
         taken
+    }
+
+    /// Applies the replay's next event when it is due at this step; true when one was.
+    fn replay_due(&mut self) -> bool {
+        let k = self.lab.steps_taken();
+        if self.replay.front().is_none_or(|e| e.k != k) || self.paused && self.replay_ended() {
+            return false;
+        }
+        let Some(e) = self.replay.pop_front() else {
+            return false;
+        };
+        match e.event {
+            Event::Set(set) => {
+                if let Err(m) = self.apply_set(&set, false) {
+                    self.say(format!("replay: {m}"), true);
+                }
+            }
+            Event::Reset(_) => self.restart(),
+            Event::Open(scn) => {
+                let replay = std::mem::take(&mut self.replay);
+                self.load(Loaded {
+                    source: self.source.clone(),
+                    stem: self.stem.clone(),
+                    scenario: *scn,
+                    path: None,
+                });
+                self.replay = replay;
+            }
+            Event::Export(_) => {}
+            Event::End(_) => {
+                self.paused = true;
+                self.say(
+                    format!("replay: the recorded session ended here (k = {k})"),
+                    false,
+                );
+                return false;
+            }
+        }
+        true
+    }
+
+    fn replay_ended(&self) -> bool {
+        matches!(
+            self.replay.front(),
+            Some(journal::Entry {
+                event: Event::End(_),
+                ..
+            })
+        )
     }
 
     fn restart(&mut self) {
@@ -503,21 +728,50 @@ impl App {
         self.periods.clear();
         self.log.clear();
         self.step_debt = 0.0;
+        self.pan_end_s = None;
+        self.changes.clear();
+        self.initial = self.lab.scenario().clone();
         self.tuned_since_reset = self.values_tuned();
     }
 
     fn load(&mut self, l: Loaded) {
         let fresh = App::new(l.scenario, &l.stem, &l.source, self.config.clone());
-        let keep = (self.paused, self.speed_idx, self.focus, self.joint);
+        let keep = (
+            self.paused,
+            self.speed_idx,
+            self.focus,
+            self.joint,
+            self.error_view,
+        );
         *self = fresh;
-        (self.paused, self.speed_idx, self.focus, self.joint) = keep;
+        (
+            self.paused,
+            self.speed_idx,
+            self.focus,
+            self.joint,
+            self.error_view,
+        ) = keep;
+        if !self.panels().contains(&self.focus) {
+            self.focus = Panel::Errors;
+        }
     }
 
     fn say(&mut self, text: impl Into<String>, error: bool) {
         self.status = Some(Status {
-            text: text.into(),
+            text: crate::text::printable(&text.into()),
             error,
         });
+    }
+
+    fn record_effect(&self, event: Event) -> Vec<Effect> {
+        if !self.config.recording {
+            return Vec::new();
+        }
+        let e = journal::Entry {
+            k: self.lab.steps_taken(),
+            event,
+        };
+        vec![Effect::Record(journal::entry_line(&e))]
     }
 
     fn tick(&mut self, dt_wall_s: f64, max_steps: u64) {
@@ -553,10 +807,10 @@ impl App {
         };
     }
 
-    fn nudge(&mut self, up: bool, big: bool) {
+    fn nudge(&mut self, up: bool, big: bool) -> Vec<Effect> {
         let key = self.tunable();
         let Some(v) = key.number(self.lab.scenario()) else {
-            return;
+            return Vec::new();
         };
         let f = if big { 2.0 } else { 1.1 };
         // Only the disturbance gain is at home at 0 (no disturbance); it reaches 0 from below a
@@ -584,45 +838,65 @@ impl App {
             None
         };
         match why {
-            Some(why) => self.refuse(key, &format!("{} is {why}", fmt_value(new))),
+            Some(why) => {
+                self.refuse(key, &format!("{} is {why}", fmt_value(new)));
+                Vec::new()
+            }
             None => self.set_param(key, new),
         }
     }
 
     /// Applies `v` to `key` if the scenario stays valid; otherwise keeps the old value and says
     /// why.
-    fn set_param(&mut self, key: Key, v: f64) {
+    fn set_param(&mut self, key: Key, v: f64) -> Vec<Effect> {
         if !v.is_finite() {
             self.refuse(key, &format!("{v} is not a finite number"));
-            return;
+            return Vec::new();
         }
-        let mut copy = self.lab.scenario().clone();
-        if let Err(e) = key.set_number(&mut copy, v) {
-            self.refuse(key, &e);
-            return;
+        // `{}` prints the shortest text that reads back as the same f64: journals and replays
+        // carry the exact value.
+        let set = format!("{}={v}", key.path());
+        match self.apply_set(&set, true) {
+            Ok(()) => {
+                let preset = key.number(&self.preset).unwrap_or(f64::NAN);
+                self.say(
+                    format!(
+                        "{} = {} {} (preset {})",
+                        key.path(),
+                        fmt_value(v),
+                        key.param.unit,
+                        fmt_value(preset)
+                    ),
+                    false,
+                );
+                self.record_effect(Event::Set(set))
+            }
+            Err(why) => {
+                let why = why
+                    .split_once(": ")
+                    .map_or(why.as_str(), |(_, w)| w)
+                    .to_string();
+                self.refuse(key, &why);
+                Vec::new()
+            }
         }
-        if let Some(problem) = crate::preset::validate(&copy).into_iter().next() {
-            self.refuse(key, &problem.to_string());
-            return;
-        }
-        self.lab.retune(&copy);
+    }
+
+    /// Applies a `KEY=VALUE` change through the journal's own path (so a replay computes the
+    /// same), notes it among this run's changes, and keeps the tuned mark right.
+    fn apply_set(&mut self, set: &str, _user: bool) -> Result<(), String> {
+        journal::apply_set(&mut self.lab, set)?;
+        self.changes.push(journal::Entry {
+            k: self.lab.steps_taken(),
+            event: Event::Set(set.to_string()),
+        });
         if self.values_tuned() {
             self.tuned_since_reset = true;
         } else if self.lab.steps_taken() == 0 {
             // Back at the preset before any step ran: nothing ran tuned.
             self.tuned_since_reset = false;
         }
-        let preset = key.number(&self.preset).unwrap_or(f64::NAN);
-        self.say(
-            format!(
-                "{} = {} {} (preset {})",
-                key.path(),
-                fmt_value(v),
-                key.param.unit,
-                fmt_value(preset)
-            ),
-            false,
-        );
+        Ok(())
     }
 
     fn refuse(&mut self, key: Key, why: &str) {
@@ -636,6 +910,32 @@ impl App {
             ),
             true,
         );
+    }
+
+    fn toggle_compensator(&mut self) -> Vec<Effect> {
+        if !self.lab.has(ControllerKind::FuzzyFnn) {
+            self.say("f: fuzzy + FNN does not run in this preset", false);
+            return Vec::new();
+        }
+        let on = !self.lab.scenario().fnn.enabled;
+        let set = format!("fnn.enabled={on}");
+        match self.apply_set(&set, true) {
+            Ok(()) => {
+                self.say(
+                    if on {
+                        "FNN compensator on: τfn added to the reference, learning again"
+                    } else {
+                        "FNN compensator off: τfn = 0, nothing learns (the fuzzy controller alone)"
+                    },
+                    false,
+                );
+                self.record_effect(Event::Set(set))
+            }
+            Err(e) => {
+                self.say(e, true);
+                Vec::new()
+            }
+        }
     }
 
     fn export(&mut self) -> Vec<Effect> {
@@ -659,13 +959,17 @@ impl App {
             steps: (self.log.len(), self.lab.steps_taken()),
         });
         self.say("exporting…", false);
-        vec![Effect::Export(Box::new(ExportJob {
+        let mut out = self.record_effect(Event::Export(stem.clone()));
+        out.push(Effect::Export(Box::new(ExportJob {
             dir: self.config.export_dir.clone(),
             stem,
             log: self.log.clone(),
             report: Report::new(&self.source, &self.lab),
+            changes: self.changes.clone(),
+            initial: self.initial.clone(),
             progress,
-        }))]
+        })));
+        out
     }
 
     fn export_done(&mut self, result: Result<Vec<PathBuf>, String>) {
@@ -704,6 +1008,103 @@ impl App {
         }
     }
 
+    /// The preset file `w` writes: the current parameters in the preset schema, with comments
+    /// naming the origin, armlab's version and every changed key (old → new). The paper's
+    /// numbers go when the plant or the disturbance differ from the origin's case.
+    pub fn preset_text(&self) -> String {
+        let mut scn = self.lab.scenario().clone();
+        let plant = self.plant_changes();
+        let mut head = vec![
+            "# armlab preset, saved from the workbench".to_string(),
+            format!("# origin: {}", crate::text::printable(&self.source)),
+            format!("# armlab {}", self.config.version),
+        ];
+        let changed: Vec<String> = crate::params::all()
+            .iter()
+            .filter_map(|p| {
+                let (now, was) = (p.get(&scn), p.get(&self.preset));
+                (now != was).then(|| format!("#   {}: {was} -> {now}", p.path))
+            })
+            .collect();
+        if changed.is_empty() {
+            head.push("# changed: nothing (the origin's values)".into());
+        } else {
+            head.push("# changed:".into());
+            head.extend(changed);
+        }
+        if !plant.is_empty() && scn.paper.is_some() {
+            head.push(format!(
+                "# the origin's [paper] numbers are left out: they are of its own case, not of {}",
+                plant.join(", ")
+            ));
+            scn.paper = None;
+        }
+        scn.name = format!("{} (tuned)", scn.name.trim_end_matches(" (tuned)"));
+        let body = toml::to_string(&scn).unwrap_or_else(|e| format!("# cannot write: {e}\n"));
+        format!("{}\n\n{body}", head.join("\n"))
+    }
+
+    fn save(&mut self) -> Vec<Effect> {
+        let stem = format!("{}-tuned", self.stem.trim_end_matches("-tuned"));
+        self.say("saving…", false);
+        vec![Effect::SavePreset {
+            dir: self
+                .config
+                .preset_dir
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("presets")),
+            stem,
+            text: self.preset_text(),
+        }]
+    }
+
+    fn saved_as(&mut self, r: Result<PathBuf, String>) -> Vec<Effect> {
+        match r {
+            Ok(path) => {
+                self.saved = Some(self.lab.scenario().clone());
+                self.say(
+                    format!(
+                        "saved the current parameters as {} (armlab run {} replays them from t = 0)",
+                        path.display(),
+                        path.display()
+                    ),
+                    false,
+                );
+                match self.after_save.take() {
+                    Some(then) => self.leave(then),
+                    None => Vec::new(),
+                }
+            }
+            Err(e) => {
+                self.after_save = None;
+                self.say(format!("save failed: {e}"), true);
+                Vec::new()
+            }
+        }
+    }
+
+    /// Quits or opens another preset, asking first when there is unsaved tuning.
+    fn leave_or_ask(&mut self, then: Leave) -> Vec<Effect> {
+        if self.unsaved() {
+            self.overlay = Overlay::Leave { then };
+            Vec::new()
+        } else {
+            self.leave(then)
+        }
+    }
+
+    fn leave(&mut self, then: Leave) -> Vec<Effect> {
+        self.overlay = Overlay::None;
+        match then {
+            Leave::Quit => {
+                let out = self.record_effect(Event::End(true));
+                self.quit = true;
+                out
+            }
+            Leave::Open(source) => vec![Effect::LoadPreset(source)],
+        }
+    }
+
     fn open_picker(&mut self, entries: Vec<Entry>) {
         let cursor = entries
             .iter()
@@ -723,19 +1124,22 @@ impl App {
             return Vec::new();
         };
         self.overlay = Overlay::None;
-        vec![Effect::LoadPreset(entry.source)]
+        self.leave_or_ask(Leave::Open(entry.source))
     }
 
-    fn preset_loaded(&mut self, result: Result<Loaded, String>) {
+    fn preset_loaded(&mut self, result: Result<Loaded, String>) -> Vec<Effect> {
         match result {
             Ok(l) => {
                 let source = l.source.clone();
+                let scn = l.scenario.clone();
                 self.load(l);
                 self.say(format!("opened {source}"), false);
+                self.record_effect(Event::Open(Box::new(scn)))
             }
             Err(msg) => {
                 let first = msg.lines().next().unwrap_or("").to_string();
                 self.say(format!("cannot open: {first}"), true);
+                Vec::new()
             }
         }
     }
@@ -753,23 +1157,91 @@ impl App {
             self.say("at least one controller stays shown", false);
         }
     }
+
+    fn pan(&mut self, forward: bool) {
+        if self.running() {
+            self.say("←/→ scroll back through the run when paused (Space)", false);
+            return;
+        }
+        let now = self.history.last().map_or(0.0, |s| s.t_s);
+        let end = self.pan_end_s.unwrap_or(now);
+        let step = self.window_s / 4.0;
+        let next = if forward { end + step } else { end - step };
+        self.pan_end_s = if next >= now {
+            None
+        } else {
+            Some(next.max(self.window_s.min(now)))
+        };
+    }
+
+    fn zoom(&mut self, inward: bool) {
+        let whole = self.lab.scenario().sim.duration_s.max(MIN_WINDOW_S);
+        self.window_s = if inward {
+            (self.window_s / 2.0).max(MIN_WINDOW_S)
+        } else {
+            (self.window_s * 2.0).min(whole)
+        };
+    }
+
+    fn confirm_input(&mut self) -> Vec<Effect> {
+        let Overlay::Input { key, text } = &self.overlay else {
+            return Vec::new();
+        };
+        let (key, text) = (*key, text.trim().to_string());
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => {
+                let before = key.number(self.lab.scenario());
+                let out = self.set_param(key, v);
+                if key.number(self.lab.scenario()) != before || Some(v) == before {
+                    self.overlay = Overlay::None;
+                }
+                out
+            }
+            _ => {
+                self.say(
+                    format!(
+                        "{} = {} refused: expected a number (allowed: {}); Esc cancels",
+                        key.path(),
+                        crate::text::printable(&text),
+                        key.param.allowed()
+                    ),
+                    true,
+                );
+                Vec::new()
+            }
+        }
+    }
 }
 
-/// One lockstep step into the export log, the period RMS and (every `sample_every` steps) the
-/// plot history.
-fn record(
-    log: &mut StepLog,
-    history: &mut Ring<Sample>,
-    periods: &mut PeriodRms,
-    sample_every: u64,
-    step: &LabStep,
-) {
+/// True when any live key differs between `a` and `b`.
+fn differs(a: &Scenario, b: &Scenario) -> bool {
+    crate::params::all()
+        .iter()
+        .filter(|p| p.live)
+        .any(|p| p.get(a) != p.get(b))
+}
+
+/// The trajectory's period: 2π/ω of joint 1 (of joint 2 when joint 1 is still), else 2π s.
+pub fn period_of(s: &Scenario) -> f64 {
+    let w = s.trajectory.omega_rad_s;
+    let w = if w[0].abs() > 0.0 {
+        w[0].abs()
+    } else {
+        w[1].abs()
+    };
+    if w > 0.0 && (std::f64::consts::TAU / w).is_finite() {
+        std::f64::consts::TAU / w
+    } else {
+        std::f64::consts::TAU
+    }
+}
+
+/// One lockstep step into the export log, the period RMS and the plot history.
+fn record(log: &mut StepLog, history: &mut Trace, periods: &mut PeriodRms, step: &LabStep) {
     log.push(step);
     let sample = Sample::from_step(step);
     periods.push(&sample);
-    if step.k.is_multiple_of(sample_every) {
-        history.push(sample);
-    }
+    history.offer(step.k, || sample);
 }
 
 /// The step a nudge takes from 0.
@@ -819,49 +1291,111 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             app.open_picker(entries);
             return Vec::new();
         }
-        Action::PresetLoaded(r) => {
-            app.preset_loaded(*r);
+        Action::PresetLoaded(r) => return app.preset_loaded(*r),
+        Action::PresetSaved(r) => return app.saved_as(r),
+        Action::Notice { text, error } => {
+            app.say(text, error);
+            return Vec::new();
+        }
+        // The clock runs whatever is open.
+        Action::Tick {
+            dt_wall_s,
+            max_steps,
+        } => {
+            app.tick(dt_wall_s, max_steps);
             return Vec::new();
         }
         _ => {}
     }
-    // Overlays take the keys they understand first.
+    // While an overlay is open, keys act on the overlay only.
     let n_kinds = app.lab.kinds().count();
-    match (&mut app.overlay, &action) {
-        (Overlay::Help, Action::ToggleHelp | Action::Back) => {
-            app.overlay = Overlay::None;
+    match &mut app.overlay {
+        Overlay::None => {}
+        Overlay::Help { scroll } => {
+            match action {
+                Action::ToggleHelp | Action::Back | Action::Quit => app.overlay = Overlay::None,
+                Action::Up => *scroll = scroll.saturating_sub(1),
+                Action::Down => *scroll = (*scroll + 1).min(keymap::KEYMAP.len() - 1),
+                Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+                _ => {}
+            }
             return Vec::new();
         }
-        (Overlay::Picker { .. } | Overlay::Controllers { .. }, Action::Back)
-        | (Overlay::Picker { .. }, Action::OpenPicker)
-        | (Overlay::Controllers { .. }, Action::OpenControllers) => {
-            app.overlay = Overlay::None;
+        Overlay::Picker { entries, cursor } => {
+            match action {
+                Action::Back | Action::OpenPicker | Action::Quit => app.overlay = Overlay::None,
+                Action::Up | Action::Down => {
+                    *cursor = wrap(*cursor, entries.len(), action == Action::Up)
+                }
+                Action::Confirm => return app.confirm_picker(),
+                Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+                _ => {}
+            }
             return Vec::new();
         }
-        (Overlay::Picker { entries, cursor }, Action::Up | Action::Down) => {
-            *cursor = wrap(*cursor, entries.len(), action == Action::Up);
+        Overlay::Controllers { cursor } => {
+            match action {
+                Action::Back | Action::OpenControllers | Action::Quit => {
+                    app.overlay = Overlay::None
+                }
+                Action::Up | Action::Down => *cursor = wrap(*cursor, n_kinds, action == Action::Up),
+                Action::Confirm | Action::ToggleShown | Action::TogglePause => {
+                    let c = *cursor;
+                    app.toggle_shown(c);
+                }
+                Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+                _ => {}
+            }
             return Vec::new();
         }
-        (Overlay::Controllers { cursor }, Action::Up | Action::Down) => {
-            *cursor = wrap(*cursor, n_kinds, action == Action::Up);
+        Overlay::Input { text, .. } => {
+            match action {
+                Action::TextKey(c) if text.chars().count() < 40 => text.push(c),
+                Action::TextBackspace => {
+                    text.pop();
+                }
+                Action::Confirm => return app.confirm_input(),
+                Action::Back => {
+                    app.overlay = Overlay::None;
+                    app.say("input cancelled", false);
+                }
+                Action::Interrupt => {
+                    app.overlay = Overlay::None;
+                    return app.leave_or_ask(Leave::Quit);
+                }
+                _ => {}
+            }
             return Vec::new();
         }
-        (Overlay::Picker { .. }, Action::Confirm) => return app.confirm_picker(),
-        (
-            Overlay::Controllers { cursor },
-            Action::Confirm | Action::ToggleShown | Action::TogglePause,
-        ) => {
-            let c = *cursor;
-            app.toggle_shown(c);
-            return Vec::new();
+        Overlay::Leave { then } => {
+            let then = then.clone();
+            return match action {
+                Action::TextKey('s' | 'S') => {
+                    app.after_save = Some(then);
+                    app.overlay = Overlay::None;
+                    app.save()
+                }
+                Action::TextKey('d' | 'D') => app.leave(then),
+                // A second Ctrl-C quits at once.
+                Action::Interrupt => app.leave(Leave::Quit),
+                Action::TextKey('c' | 'C') | Action::Back => {
+                    app.overlay = Overlay::None;
+                    app.say("cancelled: still here, tuning kept", false);
+                    Vec::new()
+                }
+                _ => Vec::new(),
+            };
         }
-        _ => {}
     }
+    let tuning = app.focus == Panel::Tuning;
     match action {
-        Action::Quit | Action::Back => app.quit = true,
+        Action::Quit | Action::Back | Action::Interrupt => return app.leave_or_ask(Leave::Quit),
         Action::TogglePause => {
             app.paused = !app.paused;
             app.step_debt = 0.0;
+            if !app.paused {
+                app.pan_end_s = None;
+            }
         }
         Action::Step { ms } => {
             let dt = app.lab.scenario().sim.dt_s;
@@ -872,8 +1406,10 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
         Action::Faster => app.speed_idx = (app.speed_idx + 1).min(SPEEDS.len()),
         Action::Slower => app.speed_idx = app.speed_idx.saturating_sub(1),
         Action::Reset => {
+            let out = app.record_effect(Event::Reset(true));
             app.restart();
             app.say("reset to t = 0", false);
+            return out;
         }
         Action::OpenPicker => {
             return vec![Effect::ListPresets {
@@ -881,8 +1417,7 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             }];
         }
         Action::OpenControllers => app.overlay = Overlay::Controllers { cursor: 0 },
-        Action::ToggleShown => {}
-        Action::ToggleHelp => app.overlay = Overlay::Help,
+        Action::ToggleHelp => app.overlay = Overlay::Help { scroll: 0 },
         Action::FocusNext | Action::FocusPrev => {
             let panels = app.panels();
             let n = panels.len();
@@ -897,40 +1432,66 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
         Action::FocusTuning => app.focus = Panel::Tuning,
         Action::Joint(j) => app.joint = j.min(1),
         Action::Up | Action::Down => {
-            if app.focus == Panel::Tuning {
+            if tuning {
                 let n = app.tunables().len();
                 app.tune_sel = wrap(app.tune_sel.min(n - 1), n, action == Action::Up);
             } else {
                 app.joint = usize::from(action == Action::Down);
             }
         }
+        Action::Left | Action::Right if tuning => {
+            return app.nudge(action == Action::Right, false);
+        }
+        Action::Left | Action::Right => app.pan(action == Action::Right),
         Action::Nudge { up, big } => {
-            if app.focus == Panel::Tuning {
-                app.nudge(up, big);
-            } else {
-                app.say("tuning: press t (or Tab to the tuning panel) first", false);
+            if tuning {
+                return app.nudge(up, big);
             }
+            app.say("tuning: press t (or Tab to the tuning panel) first", false);
         }
         Action::RestoreParam => {
-            if app.focus == Panel::Tuning {
+            if tuning {
                 let key = app.tunable();
                 if let Some(v) = key.number(&app.preset) {
-                    app.set_param(key, v);
+                    return app.set_param(key, v);
                 }
             }
         }
+        Action::ZoomIn | Action::ZoomOut => app.zoom(action == Action::ZoomIn),
+        Action::CycleErrorView => {
+            app.error_view = match app.error_view {
+                ErrorView::Own => ErrorView::Shared,
+                ErrorView::Shared => ErrorView::Log,
+                ErrorView::Log => ErrorView::Own,
+            }
+        }
+        Action::ToggleCompensator => return app.toggle_compensator(),
+        Action::ToggleFnnRange => app.fnn_full_range = !app.fnn_full_range,
         Action::ToggleInput => app.fnn_input = 1 - app.fnn_input.min(1),
+        Action::Save => return app.save(),
+        Action::ZoomPanel => app.zoomed = !app.zoomed,
         Action::Export => return app.export(),
-        Action::Confirm => {}
+        Action::Confirm => {
+            if tuning {
+                let key = app.tunable();
+                let now = key.number(app.lab.scenario()).unwrap_or(0.0);
+                app.overlay = Overlay::Input {
+                    key,
+                    text: format!("{now}"),
+                };
+            }
+        }
         Action::Pasted { chars } => app.say(
             format!("paste ignored ({chars} characters): the workbench takes keys only"),
             false,
         ),
-        Action::Tick {
-            dt_wall_s,
-            max_steps,
-        } => app.tick(dt_wall_s, max_steps),
-        Action::ExportDone(_) | Action::PresetsListed(_) | Action::PresetLoaded(_) => {}
+        Action::ToggleShown | Action::TextKey(_) | Action::TextBackspace => {}
+        Action::Tick { .. }
+        | Action::ExportDone(_)
+        | Action::PresetsListed(_)
+        | Action::PresetLoaded(_)
+        | Action::PresetSaved(_)
+        | Action::Notice { .. } => {}
     }
     Vec::new()
 }

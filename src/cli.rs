@@ -42,6 +42,13 @@ pub struct TuiArgs {
     /// Override a preset key (repeatable): `--set plant.m2=6`, `--set computed_torque.kp=[300, 280]`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Journal every parameter change, compensator switch and reset, with its step, into FILE
+    /// (JSON lines; `armlab replay FILE` reproduces the run). FILE must not exist.
+    #[arg(long, value_name = "FILE", conflicts_with = "replay")]
+    pub record: Option<PathBuf>,
+    /// Play a recorded session back live, each change at its step.
+    #[arg(long, value_name = "FILE")]
+    pub replay: Option<PathBuf>,
 }
 
 /// Plot markers offered on the command line.
@@ -89,6 +96,53 @@ pub enum Command {
         #[command(flatten)]
         args: TuiArgs,
     },
+    /// Replay a recorded session (`tui --record`) or an export's sidecar headless: the same
+    /// changes at the same steps, the same measures bit for bit.
+    Replay {
+        /// A journal (`tui --record FILE`) or an export sidecar (`*.meta.json`).
+        file: PathBuf,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Also write the CSV files and sidecar an `e` export at the session's last step writes.
+        #[arg(long, value_name = "DIR")]
+        export: Option<PathBuf>,
+        /// Replace existing export files.
+        #[arg(long, requires = "export")]
+        force: bool,
+    },
+    /// Print the workbench as it looks, paused, at simulated time T: plain text, or ANSI colours.
+    Frame {
+        /// A preset file or built-in stem.
+        preset: String,
+        /// Override a preset key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Simulated time of the frame (s).
+        #[arg(long, value_name = "T", default_value_t = 0.0)]
+        at: f64,
+        /// Terminal size, columns x rows (60x20 … 400x200).
+        #[arg(long, value_name = "WxH", default_value = "120x40")]
+        size: String,
+        /// Colours: none (plain text), 16, 256 or truecolor (ANSI escapes).
+        #[arg(long, value_enum, default_value_t = ColorArg::None)]
+        color: ColorArg,
+    },
+}
+
+/// Colour modes offered on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// Plain text, no escapes.
+    None,
+    /// The 16 ANSI colours.
+    #[value(name = "16")]
+    Ansi16,
+    /// The xterm 256-colour palette.
+    #[value(name = "256")]
+    Indexed256,
+    /// 24-bit colour.
+    Truecolor,
 }
 
 /// Parses `--set` arguments; the error names the flag: `--set plant.m2=abc: expected a number`.
@@ -117,6 +171,15 @@ pub fn run(
     export: Option<&Path>,
     force: bool,
 ) -> ExitCode {
+    if preset.ends_with(".json") || preset.ends_with(".jsonl") {
+        // An export sidecar or a recorded session: replayed, changes at their steps.
+        if !set.is_empty() {
+            return fail(&format!(
+                "{preset}: a recorded run replays as recorded; --set does not apply (use `armlab replay`)"
+            ));
+        }
+        return replay(Path::new(preset), json, export, force);
+    }
     let loaded = match load(preset, set) {
         Ok(l) => l,
         Err(m) => return fail(&m),
@@ -231,4 +294,214 @@ pub fn paper(json: bool) -> ExitCode {
         ExitCode::SUCCESS
     };
     emit(&out, status)
+}
+
+/// A journal or an export sidecar, read and parsed; `name` for messages.
+pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
+    use crate::journal::{Entry, Event, Header, Journal, VERSION};
+    let name = file.display();
+    let text = presets::read_text_limited(file, 64 << 20).map_err(|e| format!("{name}: {e}"))?;
+    let first = text.trim_start();
+    if first.starts_with('{')
+        && !first
+            .lines()
+            .next()
+            .unwrap_or("")
+            .contains("armlab_journal")
+    {
+        // An export sidecar: the run's initial parameters and its changes.
+        #[derive(serde::Deserialize)]
+        struct Sidecar {
+            preset: String,
+            initial_params: crate::sim::Scenario,
+            changes: Vec<Entry>,
+            steps: u64,
+        }
+        let s: Sidecar = serde_json::from_str(&text)
+            .map_err(|e| format!("{name}: not a journal nor an export sidecar: {e}"))?;
+        if let Some(p) = preset::validate(&s.initial_params).into_iter().next() {
+            return Err(format!("{name}: initial_params: {p}"));
+        }
+        let mut entries = s.changes;
+        entries.push(Entry {
+            k: s.steps,
+            event: Event::End(true),
+        });
+        let stem = Path::new(&s.preset)
+            .file_stem()
+            .map_or_else(|| s.preset.clone(), |x| x.to_string_lossy().into_owned());
+        return Ok(Journal {
+            header: Header {
+                armlab_journal: VERSION,
+                armlab_version: env!("CARGO_PKG_VERSION").into(),
+                source: s.preset,
+                stem,
+                preset: s.initial_params,
+            },
+            entries,
+        });
+    }
+    Journal::parse(&text).map_err(|e| format!("{name}: {e}"))
+}
+
+/// `armlab replay`.
+pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> ExitCode {
+    use crate::journal::{self, Event, Replayed};
+    let j = match read_session(file) {
+        Ok(j) => j,
+        Err(m) => return fail(&m),
+    };
+    if let Some(dir) = export {
+        // Refuse a bad target before the run, as `run --export` does.
+        let kinds: Vec<ControllerKind> = crate::sim::Lab::new(j.header.preset.clone())
+            .kinds()
+            .collect();
+        let plan = ExportPlan::new(dir, &j.header.stem, &kinds);
+        if let Err(e) = plan.check(force) {
+            return fail(&e.to_string());
+        }
+    }
+    let mut log: Option<crate::export::StepLog> = None;
+    let lab = journal::replay(&j, |lab, r| {
+        if export.is_none() {
+            return;
+        }
+        match r {
+            Replayed::Step(step) => log
+                .get_or_insert_with(|| {
+                    crate::export::StepLog::new(
+                        lab.scenario().sim.dt_s,
+                        crate::app::MAX_RECORDS,
+                        signal_defs(lab),
+                    )
+                })
+                .push(step),
+            Replayed::Restart => log = None,
+        }
+    });
+    let lab = match lab {
+        Ok(l) => l,
+        Err(m) => return fail(&format!("{}: {m}", file.display())),
+    };
+    let rep = Report::new(&j.header.source, &lab);
+    let mut out = String::new();
+    if let (Some(dir), Some(log)) = (export, &log) {
+        // The run's values at its last t = 0 and its changes since, for the sidecar.
+        let mut initial = j.header.preset.clone();
+        let mut cur = initial.clone();
+        let mut changes = Vec::new();
+        for e in &j.entries {
+            match &e.event {
+                Event::Set(s) => {
+                    if let Ok(o) = crate::params::Override::parse(s) {
+                        let _ = o.apply(&mut cur);
+                    }
+                    changes.push(e.clone());
+                }
+                Event::Reset(_) => {
+                    initial = cur.clone();
+                    changes.clear();
+                }
+                Event::Open(s) => {
+                    cur = (**s).clone();
+                    initial = cur.clone();
+                    changes.clear();
+                }
+                Event::End(_) => break,
+                Event::Export(_) => {}
+            }
+        }
+        let session = crate::export::Session {
+            initial_params: &initial,
+            changes: &changes,
+        };
+        let plan = ExportPlan::new(dir, &j.header.stem, &log.kinds());
+        let progress = std::sync::atomic::AtomicU64::new(0);
+        match log.export(plan, force, &rep, Some(&session), &progress) {
+            Ok(paths) if !json => {
+                for p in paths {
+                    out.push_str(&format!("wrote {}\n", p.display()));
+                }
+            }
+            Ok(_) => {}
+            Err(e) => return fail(&e.to_string()),
+        }
+    }
+    let mut text = if json {
+        let mut t = serde_json::to_string_pretty(&rep).expect("a report serialises");
+        t.push('\n');
+        t
+    } else {
+        report::run_table(&rep)
+    };
+    text.push_str(&out);
+    let status = if rep.any_diverged() {
+        ExitCode::from(EXIT_DIVERGED)
+    } else {
+        ExitCode::SUCCESS
+    };
+    emit(&text, status)
+}
+
+/// Parses `WxH` within 60x20 … 400x200.
+pub fn parse_size(s: &str) -> Result<(u16, u16), String> {
+    let bad = || format!("--size {s}: expected WxH, e.g. 120x40 (60x20 … 400x200)");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u16, u16) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !(60..=400).contains(&w) || !(20..=200).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// `armlab frame`.
+pub fn frame(preset: &str, set: &[String], at: f64, size: &str, color: ColorArg) -> ExitCode {
+    let (w, h) = match parse_size(size) {
+        Ok(s) => s,
+        Err(m) => return fail(&m),
+    };
+    let loaded = match load(preset, set) {
+        Ok(l) => l,
+        Err(m) => return fail(&m),
+    };
+    let duration = loaded.scenario.sim.duration_s;
+    if !at.is_finite() || at < 0.0 || at > duration {
+        return fail(&format!("--at {at}: outside the run (0 … {duration} s)"));
+    }
+    let text = render_frame(&loaded, at, w, h, color);
+    emit(&text, ExitCode::SUCCESS)
+}
+
+/// The workbench on `loaded`, paused at simulated time `at`, drawn `w` × `h`: plain lines for
+/// [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
+pub fn render_frame(loaded: &presets::Loaded, at: f64, w: u16, h: u16, color: ColorArg) -> String {
+    use crate::app::{App, Config};
+    use crate::ui::{self, Cache, ColorMode, Theme};
+    let mut app = App::new(
+        loaded.scenario.clone(),
+        &loaded.stem,
+        &loaded.source,
+        Config::default(),
+    );
+    let n = (at / loaded.scenario.sim.dt_s).round() as u64;
+    app.paused = true;
+    app.advance(n);
+    let mode = match color {
+        ColorArg::None => ColorMode::Mono,
+        ColorArg::Ansi16 => ColorMode::Ansi16,
+        ColorArg::Indexed256 => ColorMode::Indexed256,
+        ColorArg::Truecolor => ColorMode::TrueColor,
+    };
+    let theme = Theme::new(mode, ratatui::symbols::Marker::Braille);
+    let area = ratatui::layout::Rect::new(0, 0, w, h);
+    let mut buf = ratatui::buffer::Buffer::empty(area);
+    ui::render(&app, &theme, &mut Cache::default(), area, &mut buf);
+    if color == ColorArg::None {
+        crate::ui::ansi::plain(&buf)
+    } else {
+        crate::ui::ansi::sgr(&buf)
+    }
 }

@@ -10,7 +10,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use serde::Serialize;
 use tempfile::{NamedTempFile, TempPath};
 
+use crate::journal::Entry;
 use crate::report::Report;
+use crate::sim::Scenario;
 use crate::sim::controller::SignalDef;
 use crate::sim::{ByController, ControllerKind, LabStep, StepRecord};
 
@@ -296,6 +298,7 @@ impl StepLog {
         plan: ExportPlan,
         force: bool,
         report: &Report,
+        session: Option<&Session<'_>>,
         progress: &AtomicU64,
     ) -> Result<Vec<PathBuf>, ExportError> {
         let mut sink = CsvSink::create(plan, force, &self.signals)?;
@@ -317,7 +320,8 @@ impl StepLog {
                 progress.fetch_add(1, Ordering::Relaxed);
             }
         }
-        sink.finish(report)
+        sink.steps = self.len();
+        sink.finish_with(report, session)
     }
 
     /// Record slots allocated over every controller: a new log allocates none, and it grows a
@@ -332,6 +336,16 @@ impl StepLog {
     }
 }
 
+/// How the exported run got its parameters: those it started with at t = 0 and every change
+/// since, with the step it took effect at (a journal's events: `armlab replay` reads them).
+#[derive(Clone, Copy, Debug)]
+pub struct Session<'a> {
+    /// The parameters at t = 0.
+    pub initial_params: &'a Scenario,
+    /// The changes since, in order.
+    pub changes: &'a [Entry],
+}
+
 /// The sidecar written beside the CSV files.
 #[derive(Debug, Serialize)]
 pub struct Meta<'a> {
@@ -341,9 +355,15 @@ pub struct Meta<'a> {
     pub files: Vec<String>,
     /// Simulated time covered (s).
     pub t_end_s: f64,
-    /// Report with the resolved preset and measures.
+    /// Steps in the files.
+    pub steps: usize,
+    /// Report with the resolved preset (as it stood at the export) and measures.
     #[serde(flatten)]
     pub report: &'a Report,
+    /// The parameters at t = 0 of the exported run.
+    pub initial_params: &'a Scenario,
+    /// The parameter changes since t = 0, each with the step it took effect at.
+    pub changes: &'a [Entry],
 }
 
 /// Where an export goes: `<dir>/<stem>-<controller>.csv` per controller, `<stem>.meta.json`.
@@ -445,6 +465,7 @@ pub struct CsvSink {
     force: bool,
     files: ByController<CsvFile>,
     t_end_s: f64,
+    steps: usize,
 }
 
 /// The prefix of armlab's temporary files: `.armlab-<pid>-`, so that a later export can tell a
@@ -534,6 +555,7 @@ impl CsvSink {
             force,
             files,
             t_end_s: 0.0,
+            steps: 0,
         })
     }
 
@@ -542,6 +564,7 @@ impl CsvSink {
         for (kind, r) in step.records.iter() {
             self.push_record(kind, step.t_s, &step.q_ref, r)?;
         }
+        self.steps += 1;
         Ok(())
     }
 
@@ -586,6 +609,16 @@ impl CsvSink {
 
     /// Writes the sidecar and moves every file into place. Returns their paths.
     pub fn finish(self, report: &Report) -> Result<Vec<PathBuf>, ExportError> {
+        self.finish_with(report, None)
+    }
+
+    /// [`CsvSink::finish`] with the run's initial parameters and changes for the sidecar
+    /// (without, the run started with the report's parameters and nothing changed).
+    pub fn finish_with(
+        self,
+        report: &Report,
+        session: Option<&Session<'_>>,
+    ) -> Result<Vec<PathBuf>, ExportError> {
         let paths = self.plan.paths();
         let name = |p: &PathBuf| {
             p.file_name()
@@ -596,7 +629,10 @@ impl CsvSink {
             armlab_version: env!("CARGO_PKG_VERSION"),
             files: paths[..paths.len() - 1].iter().map(name).collect(),
             t_end_s: self.t_end_s,
+            steps: self.steps,
             report,
+            initial_params: session.map_or(&report.params, |s| s.initial_params),
+            changes: session.map_or(&[], |s| s.changes),
         };
         let dir = self.plan.dir.clone();
         let meta_path = self.plan.meta_path();

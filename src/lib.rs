@@ -9,10 +9,12 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod journal;
 pub mod params;
 pub mod preset;
 pub mod presets;
 pub mod report;
 pub mod sim;
+pub mod text;
 pub mod tui;
 pub mod ui;

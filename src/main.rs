@@ -15,6 +15,19 @@ fn main() -> ExitCode {
         }) => cli::run(&preset, &set, json, export.as_deref(), force),
         Some(Command::Paper { json }) => cli::paper(json),
         Some(Command::Tui { preset, args }) => armlab::tui::main(preset.as_deref(), &args),
+        Some(Command::Replay {
+            file,
+            json,
+            export,
+            force,
+        }) => cli::replay(&file, json, export.as_deref(), force),
+        Some(Command::Frame {
+            preset,
+            set,
+            at,
+            size,
+            color,
+        }) => cli::frame(&preset, &set, at, &size, color),
         None => armlab::tui::main(None, &cli.tui),
     }
 }

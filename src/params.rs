@@ -28,6 +28,8 @@ pub enum Shape {
     Text,
     /// A list of controller names.
     Controllers,
+    /// `true` or `false`.
+    Bool,
 }
 
 impl Shape {
@@ -39,6 +41,7 @@ impl Shape {
             Shape::Count => "a whole number >= 0",
             Shape::Text => "a string",
             Shape::Controllers => "an array of controller names",
+            Shape::Bool => "true or false",
         }
     }
 }
@@ -104,6 +107,8 @@ pub enum Value {
     Text(String),
     /// Controller kinds.
     Controllers(Vec<ControllerKind>),
+    /// A switch.
+    Bool(bool),
     /// An optional key that is absent.
     Absent,
 }
@@ -119,6 +124,7 @@ impl fmt::Display for Value {
                 let names: Vec<_> = k.iter().map(|k| format!("{:?}", k.key())).collect();
                 write!(f, "[{}]", names.join(", "))
             }
+            Value::Bool(b) => write!(f, "{b}"),
             Value::Absent => f.write_str("(absent)"),
         }
     }
@@ -170,6 +176,7 @@ enum Access {
     Count(fn(&Scenario) -> usize, fn(&mut Scenario) -> &mut usize),
     Text(fn(&Scenario) -> &str, fn(&mut Scenario) -> &mut String),
     Controllers,
+    Bool(fn(&Scenario) -> bool, fn(&mut Scenario) -> &mut bool),
     CtModel(ModelField),
     PidModel(ModelField),
     PaperTable,
@@ -245,6 +252,7 @@ impl Param {
             Access::Count(g, _) => Value::Count(g(s)),
             Access::Text(g, _) => Value::Text(g(s).to_string()),
             Access::Controllers => Value::Controllers(s.lab.controllers.clone()),
+            Access::Bool(g, _) => Value::Bool(g(s)),
             Access::CtModel(f) => model_get(&s.computed_torque.model, f),
             Access::PidModel(f) => s
                 .pid
@@ -276,6 +284,7 @@ impl Param {
             }
             (Access::Text(_, set), Value::Text(x)) => *set(s) = x,
             (Access::Controllers, Value::Controllers(k)) => s.lab.controllers = k,
+            (Access::Bool(_, set), Value::Bool(b)) => *set(s) = b,
             (Access::CtModel(f), Value::Number(x)) => model_set(&mut s.computed_torque.model, f, x),
             (Access::PidModel(f), Value::Number(x)) => {
                 let base = s.computed_torque.model;
@@ -373,7 +382,7 @@ impl B {
             path: path.to_string(),
             shape,
             unit: "",
-            range: if matches!(shape, Shape::Text | Shape::Controllers) {
+            range: if matches!(shape, Shape::Text | Shape::Controllers | Shape::Bool) {
                 Range::None
             } else {
                 Range::Any
@@ -732,6 +741,15 @@ fn build() -> Vec<Param> {
         .live()
         .of(FF)
         .doc("floor of the widths (scaled units)"),
+        B::new(
+            "fnn.enabled",
+            Shape::Bool,
+            Access::Bool(|s| s.fnn.enabled, |s| &mut s.fnn.enabled),
+        )
+        .default(Value::Bool(true))
+        .live()
+        .of(FF)
+        .doc("the compensator on; off, τfn = 0 and nothing learns (the workbench's f key)"),
         B::num(
             "measures.steady_window_s",
             |s| s.measures.steady_window_s,
@@ -916,7 +934,10 @@ impl Key {
     /// Every live-tunable number: scalars, and each element of pairs.
     pub fn tunables() -> Vec<Key> {
         let mut out = Vec::new();
-        for p in all().iter().filter(|p| p.live) {
+        for p in all()
+            .iter()
+            .filter(|p| p.live && matches!(p.shape, Shape::Number | Shape::Pair))
+        {
             match p.shape {
                 Shape::Pair => {
                     for i in 0..2 {
@@ -1063,6 +1084,11 @@ fn parse_value(key: Key, v: &str) -> Result<Value, String> {
             Some(toml::Value::String(s)) => Ok(Value::Text(s)),
             _ => Ok(Value::Text(v.to_string())),
         },
+        Shape::Bool => match v {
+            "true" | "on" | "1" => Ok(Value::Bool(true)),
+            "false" | "off" | "0" => Ok(Value::Bool(false)),
+            _ => Err(expected()),
+        },
         Shape::Controllers => {
             let names: Vec<String> = match toml_value() {
                 Some(toml::Value::Array(a)) => a
@@ -1165,6 +1191,7 @@ pub fn markdown_table() -> String {
                 .collect::<Vec<_>>()
                 .join(" "),
             Shape::Pair => format!("[j1, j2], each {}", p.allowed()),
+            Shape::Bool => "true, false".to_string(),
             _ => p.allowed(),
         };
         let live = if p.live { " (tunable live)" } else { "" };

@@ -341,6 +341,7 @@ fn shape(text: &str, p: &Param, v: &DeValue<'_>, span: Range<usize>) -> Result<(
         (Shape::Number, v) if is_number(v) => Ok(()),
         (Shape::Count, DeValue::Integer(i)) if !i.as_str().starts_with('-') => Ok(()),
         (Shape::Text, DeValue::String(_)) => Ok(()),
+        (Shape::Bool, DeValue::Boolean(_)) => Ok(()),
         (Shape::Pair, DeValue::Array(a)) => {
             if a.len() != 2 {
                 let at = a.get(2).map_or(span.start, |e| e.span().start);

@@ -128,16 +128,24 @@ pub fn default_preset() -> Loaded {
 /// The text of a preset file: refused above [`MAX_PRESET_BYTES`] before it is read whole, and
 /// refused when it is not UTF-8 (with the line and column of the first bad byte).
 pub fn read_text(path: &Path) -> Result<String, String> {
+    read_text_limited(path, MAX_PRESET_BYTES)
+}
+
+/// [`read_text`] with another size limit (journals and sidecars hold a preset and more).
+pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
-    if len > MAX_PRESET_BYTES {
+    let too_big = |len: u64| {
+        format!("{len} bytes is too large (at most {limit} bytes; a preset is about 3 KB)")
+    };
+    if len > limit {
         return Err(too_big(len));
     }
-    let mut bytes = Vec::with_capacity(len as usize);
-    file.take(MAX_PRESET_BYTES + 1)
+    let mut bytes = Vec::with_capacity(len.min(limit) as usize);
+    file.take(limit + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| format!("cannot read: {e}"))?;
-    if bytes.len() as u64 > MAX_PRESET_BYTES {
+    if bytes.len() as u64 > limit {
         // It grew while being read, or its size was not known (a pipe).
         return Err(too_big(bytes.len() as u64));
     }
@@ -151,12 +159,6 @@ pub fn read_text(path: &Path) -> Result<String, String> {
             at.line, at.column, bytes[good]
         )
     })
-}
-
-fn too_big(len: u64) -> String {
-    format!(
-        "{len} bytes is too large for a preset (at most {MAX_PRESET_BYTES} bytes; a preset is about 3 KB)"
-    )
 }
 
 /// The built-in stem `arg` names, when it is a bare name (`case1-m2-3`, `case1-m2-3.toml`).

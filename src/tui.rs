@@ -51,17 +51,49 @@ pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
     }
 }
 
-/// Carries out one effect, blocking, and returns the action that reports its result. The
-/// event loop runs exports on a worker thread instead; tests call this directly.
-pub fn perform(effect: Effect) -> Action {
-    match effect {
+/// Carries out one effect, blocking, and returns the action that reports its result (none for
+/// a journal line, which only the event loop, holding the journal, writes). The event loop runs
+/// exports on a worker thread instead; tests call this directly.
+pub fn perform(effect: Effect) -> Option<Action> {
+    Some(match effect {
         Effect::Export(job) => Action::ExportDone(job.run()),
         Effect::ListPresets { dir } => Action::PresetsListed(presets::list(dir.as_deref())),
         Effect::LoadPreset(source) => {
             let arg = source.label();
             Action::PresetLoaded(Box::new(presets::load_source(&source, &arg)))
         }
+        Effect::SavePreset { dir, stem, text } => {
+            Action::PresetSaved(save_preset(&dir, &stem, &text))
+        }
+        Effect::Record(_) => return None,
+    })
+}
+
+/// Writes `text` as `<dir>/<stem>.toml`, else `<stem>-2.toml`, `<stem>-3.toml`, …: atomic, and
+/// never replacing a file.
+pub fn save_preset(
+    dir: &std::path::Path,
+    stem: &str,
+    text: &str,
+) -> Result<std::path::PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for n in 1..10_000 {
+        let name = if n == 1 {
+            format!("{stem}.toml")
+        } else {
+            format!("{stem}-{n}.toml")
+        };
+        if std::fs::symlink_metadata(dir.join(&name)).is_ok() {
+            continue;
+        }
+        match crate::export::write_files(dir, &[(name, text.as_bytes().to_vec())], false) {
+            Ok(mut paths) => return Ok(paths.remove(0)),
+            // Taken between the look and the rename: try the next name.
+            Err(crate::export::ExportError::Exists(_)) => continue,
+            Err(e) => return Err(e.to_string()),
+        }
     }
+    Err(format!("{}: no free name for {stem}", dir.display()))
 }
 
 /// Applies `action` and carries out the effects it asks for, blocking, until none is left.
@@ -69,27 +101,51 @@ pub fn update_and_perform(app: &mut App, action: Action) {
     let mut queue = vec![action];
     while let Some(a) = queue.pop() {
         for e in update(app, a) {
-            queue.push(perform(e));
+            queue.extend(perform(e));
         }
     }
 }
 
 /// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
 pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
-    let loaded = match load(preset, &args.set) {
-        Ok(l) => l,
-        Err(m) => {
-            eprintln!("error: {m}");
-            return ExitCode::from(cli::EXIT_BAD_INPUT);
-        }
+    let fail = |m: &str| {
+        eprintln!("error: {m}");
+        ExitCode::from(cli::EXIT_BAD_INPUT)
     };
+    let config = Config {
+        recording: args.record.is_some(),
+        ..Config::default()
+    };
+    let mut app = if let Some(file) = &args.replay {
+        if preset.is_some() || !args.set.is_empty() {
+            return fail("--replay plays the recorded preset: give no PRESET and no --set");
+        }
+        let j = match std::fs::read_to_string(file)
+            .map_err(|e| e.to_string())
+            .and_then(|t| crate::journal::Journal::parse(&t))
+        {
+            Ok(j) => j,
+            Err(e) => return fail(&format!("--replay {}: {e}", file.display())),
+        };
+        let h = &j.header;
+        let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
+        app.play(j.entries);
+        app
+    } else {
+        let loaded = match load(preset, &args.set) {
+            Ok(l) => l,
+            Err(m) => return fail(&m),
+        };
+        App::new(loaded.scenario, &loaded.stem, &loaded.source, config)
+    };
+    let mut journal = None;
+    if let Some(file) = &args.record {
+        match open_journal(file, &app) {
+            Ok(w) => journal = Some((file.clone(), w)),
+            Err(e) => return fail(&format!("--record {}: {e}", file.display())),
+        }
+    }
     let theme = theme_from_env(args.marker);
-    let mut app = App::new(
-        loaded.scenario,
-        &loaded.stem,
-        &loaded.source,
-        Config::default(),
-    );
     let mut terminal = match ratatui::try_init() {
         Ok(t) => t,
         Err(e) => {
@@ -107,7 +163,7 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
         previous(info);
     }));
     let result = crossterm::execute!(io::stdout(), EnableBracketedPaste)
-        .and_then(|()| run(&mut terminal, &mut app, &theme, args.fps));
+        .and_then(|()| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
     disable_paste();
     ratatui::restore();
     match result {
@@ -119,35 +175,83 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
     }
 }
 
+/// Creates the session journal (never over an existing file) and writes its header.
+fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::fs::File>, String> {
+    use std::io::Write as _;
+    let f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(file)
+        .map_err(|e| match e.kind() {
+            io::ErrorKind::AlreadyExists => "already exists (not replacing it)".to_string(),
+            _ => e.to_string(),
+        })?;
+    let mut w = io::BufWriter::new(f);
+    let header = crate::journal::Header {
+        armlab_journal: crate::journal::VERSION,
+        armlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        source: app.source.clone(),
+        stem: app.stem.clone(),
+        preset: app.lab().scenario().clone(),
+    };
+    writeln!(w, "{}", crate::journal::header_line(&header))
+        .and_then(|()| w.flush())
+        .map_err(|e| e.to_string())?;
+    Ok(w)
+}
+
 fn disable_paste() {
     // Best effort: on a terminal that never enabled it this is a no-op escape sequence.
     let _ = crossterm::execute!(io::stdout(), DisableBracketedPaste);
 }
 
-/// Applies an action; effects go to a worker thread (exports) or are carried out at once
-/// (listing and reading presets: small), their results queued on `done`.
-fn dispatch(app: &mut App, action: Action, done: &mpsc::Sender<Action>) {
+/// What the event loop holds for the effects: the channel results come back on, and the
+/// session journal (`--record`), if one is open.
+pub struct Edge {
+    done: mpsc::Sender<Action>,
+    journal: Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
+}
+
+/// Applies an action; effects go to a worker thread (exports), to the journal, or are carried
+/// out at once (listing, reading and saving presets: small), their results queued on `done`.
+fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
     let mut queue = vec![action];
     while let Some(a) = queue.pop() {
         for e in update(app, a) {
             match e {
                 Effect::Export(job) => {
-                    let tx = done.clone();
+                    let tx = edge.done.clone();
                     std::thread::spawn(move || {
                         let _ = tx.send(Action::ExportDone(job.run()));
                     });
                 }
-                other => queue.push(perform(other)),
+                Effect::Record(line) => {
+                    if let Some((path, w)) = &mut edge.journal {
+                        use std::io::Write as _;
+                        if let Err(e) = writeln!(w, "{line}").and_then(|()| w.flush()) {
+                            queue.push(Action::Notice {
+                                text: format!("journal {}: cannot write: {e}", path.display()),
+                                error: true,
+                            });
+                        }
+                    }
+                }
+                other => queue.extend(perform(other)),
             }
         }
     }
 }
 
-fn handle(app: &mut App, ev: &Event, done: &mpsc::Sender<Action>) {
+fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
     match ev {
         Event::Key(k) => {
-            if let Some(a) = action_for(k) {
-                dispatch(app, a, done);
+            let a = if app.wants_text() {
+                text_action(k)
+            } else {
+                action_for(k)
+            };
+            if let Some(a) = a {
+                dispatch(app, a, edge);
             }
         }
         Event::Paste(text) => dispatch(
@@ -155,11 +259,29 @@ fn handle(app: &mut App, ev: &Event, done: &mpsc::Sender<Action>) {
             Action::Pasted {
                 chars: text.chars().count(),
             },
-            done,
+            edge,
         ),
         // Resize (and anything else) only needs a redraw, which follows.
         _ => {}
     }
+}
+
+/// A key while an input line or dialog is open: characters are typed, not bound.
+pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
+    use ratatui::crossterm::event::{KeyCode, KeyEventKind, KeyModifiers};
+    if k.kind == KeyEventKind::Release {
+        return None;
+    }
+    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+    Some(match k.code {
+        KeyCode::Char('c') if ctrl => Action::Interrupt,
+        KeyCode::Char(_) if ctrl => return None,
+        KeyCode::Char(c) => Action::TextKey(c),
+        KeyCode::Backspace => Action::TextBackspace,
+        KeyCode::Enter => Action::Confirm,
+        KeyCode::Esc => Action::Back,
+        _ => return None,
+    })
 }
 
 /// The event loop.
@@ -168,16 +290,21 @@ pub fn run(
     app: &mut App,
     theme: &Theme,
     fps: u32,
+    journal: &mut Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
 ) -> io::Result<()> {
     let frame = Duration::from_secs_f64(1.0 / f64::from(fps.max(1)));
     let mut cache = Cache::default();
     let mut last_tick = Instant::now();
     let (done_tx, done_rx) = mpsc::channel::<Action>();
+    let mut edge = Edge {
+        done: done_tx,
+        journal: journal.take(),
+    };
     // Steps one tick may take: adapted to this machine so that a tick costs about half a frame.
     let mut max_steps: u64 = 20_000;
     loop {
         while let Ok(a) = done_rx.try_recv() {
-            dispatch(app, a, &done_tx);
+            dispatch(app, a, &mut edge);
         }
         terminal.draw(|f| {
             let area = f.area();
@@ -193,9 +320,9 @@ pub fn run(
                 continue;
             }
             let ev = event::read()?;
-            handle(app, &ev, &done_tx);
+            handle(app, &ev, &mut edge);
             while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?, &done_tx);
+                handle(app, &event::read()?, &mut edge);
             }
             last_tick = Instant::now();
             continue;
@@ -204,7 +331,7 @@ pub fn run(
         let timeout = deadline.saturating_duration_since(Instant::now());
         if event::poll(timeout)? {
             while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?, &done_tx);
+                handle(app, &event::read()?, &mut edge);
             }
             if Instant::now() < deadline || !app.running() {
                 // Redraw at once for the key; the clock ticks on at the next deadline.
@@ -227,7 +354,7 @@ pub fn run(
                 dt_wall_s: dt.as_secs_f64(),
                 max_steps,
             },
-            &done_tx,
+            &mut edge,
         );
         let took = t0.elapsed().as_secs_f64();
         let taken = app.lab().steps_taken() - before;

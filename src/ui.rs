@@ -18,6 +18,7 @@
 //! The compact layout (≥ 60×20): header, [banner], one tab per panel, a three-line summary of
 //! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
 
+pub mod ansi;
 pub mod heatmap;
 pub mod overlay;
 pub mod plots;
@@ -50,36 +51,43 @@ pub struct View<'a> {
     pub measures: ByController<[JointMeasures; 2]>,
     /// Clamped steps, by controller, per joint.
     pub clamped: ByController<[u64; 2]>,
+    /// Whether msse and ts of a controller's joint are still settling (see [`View::settling`]).
+    pub settling: ByController<[bool; 2]>,
     /// The controllers the plots show, in display order.
     pub shown: Vec<ControllerKind>,
-    /// True while the run is shorter than the steady-state window: msse and ts (defined over
-    /// that window) are shown as pending, not as the transient's maximum.
-    pub steady_pending: bool,
+    /// The plot window [t0, t1] (s).
+    pub window: (f64, f64),
 }
 
 impl<'a> View<'a> {
     /// The view of `app` now.
     pub fn new(app: &'a App, theme: &'a Theme) -> Self {
         let lab = app.lab();
-        let steady_pending =
-            lab.time_s() < lab.scenario().measures.steady_window_s && !lab.finished();
         View {
             app,
             theme,
             measures: ByController::from_kinds(lab.kinds(), |k| lab.measures(k)),
             clamped: ByController::from_kinds(lab.kinds(), |k| lab.clamped_steps(k)),
+            settling: ByController::from_kinds(lab.kinds(), |k| {
+                [settling(app, k, 0), settling(app, k, 1)]
+            }),
             shown: app.shown(),
-            steady_pending,
+            window: app.window(),
         }
     }
 
-    /// msse or ts as text: `…` while the steady window is not yet full, `n/a` when undefined.
-    pub fn steady_text(&self, v: Option<f64>) -> String {
-        if self.steady_pending && v.is_some() {
+    /// msse or ts as text: `…` while settling, `n/a` when undefined.
+    pub fn steady(&self, kind: ControllerKind, j: usize, v: Option<f64>) -> String {
+        if self.is_settling(kind, j) && v.is_some() {
             "…".into()
         } else {
             crate::ui::plots::sci_opt(v)
         }
+    }
+
+    /// True while `kind`'s joint `j` is settling: its msse and ts are not shown yet.
+    pub fn is_settling(&self, kind: ControllerKind, j: usize) -> bool {
+        self.settling.get(kind).is_some_and(|s| s[j.min(1)])
     }
 
     /// The measures of `kind` (all n/a when it does not run).
@@ -95,6 +103,20 @@ impl<'a> View<'a> {
         self.clamped.get(kind).copied().unwrap_or([0; 2])
     }
 
+    /// The running-msse ratio of joint `j`, computed torque over fuzzy + FNN, once both are
+    /// settled.
+    pub fn ratio(&self, j: usize) -> Option<f64> {
+        use ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
+        if self.is_settling(CT, j) || self.is_settling(FF, j) {
+            return None;
+        }
+        let (a, b) = (
+            self.measures.get(CT)?[j].msse?,
+            self.measures.get(FF)?[j].msse?,
+        );
+        (b > 0.0).then(|| a / b).filter(|r| r.is_finite())
+    }
+
     /// The controller whose fuzzy inputs the surface panel marks: fuzzy + FNN, else the fuzzy
     /// controller alone; with the slots of its em, ėm and τf signals.
     pub fn fuzzy_source(&self) -> Option<(ControllerKind, [usize; 3])> {
@@ -107,6 +129,37 @@ impl<'a> View<'a> {
                 let slot = |key: &str| defs.iter().position(|d| d.key == key);
                 Some((k, [slot("em")?, slot("dem")?, slot("tau_f")?]))
             })
+    }
+}
+
+/// Whether `kind`'s joint `j` is still settling: until the run is finished, its msse (the
+/// largest |e| over the steady window [t − W, t]) is shown only once that window is steady,
+/// that is, once the window's largest error is not more than `band_msse` (1.1×) above the
+/// largest error of the window without its first trajectory period. While the opening
+/// transient is still in the window, its maximum sits at the window's start and is far above
+/// the rest: the msse would be the transient's, not the steady state's. (Asking for t − W ≥ ts
+/// instead would not help: ts, taken against that same window's msse, always lies before it.)
+pub fn settling(app: &App, kind: ControllerKind, j: usize) -> bool {
+    let lab = app.lab();
+    if lab.finished() {
+        return false;
+    }
+    let Some(run) = lab.run(kind) else {
+        return false;
+    };
+    let scn = lab.scenario();
+    let dt = scn.sim.dt_s;
+    let n = lab.steps_taken();
+    let w = (scn.measures.steady_window_s / dt).round() as u64;
+    if n < w {
+        return true;
+    }
+    let p = ((crate::app::period_of(scn) / dt).round() as u64).min(w / 2);
+    let acc = run.accumulator(j);
+    let k0 = n - w;
+    match (acc.suffix_max(k0), acc.suffix_max(k0 + p)) {
+        (Some(all), Some(rest)) => all > scn.measures.band_msse.max(1.0) * rest,
+        _ => true,
     }
 }
 
@@ -139,7 +192,10 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     if banner > 0 {
         text::banner(&view, banner_area, buf);
     }
-    if area.width >= FULL_SIZE.0 && area.height >= FULL_SIZE.1 {
+    if app.zoomed {
+        // The focused panel alone, on the whole body.
+        panel(&view, app.focus, cache, body, buf);
+    } else if area.width >= FULL_SIZE.0 && area.height >= FULL_SIZE.1 {
         full(&view, cache, body, buf);
     } else {
         compact(&view, cache, body, buf);
@@ -148,9 +204,11 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     text::footer(&view, footer, buf);
     match &app.overlay {
         Overlay::None => {}
-        Overlay::Help => overlay::help(&view, area, buf),
+        Overlay::Help { scroll } => overlay::help(&view, *scroll, area, buf),
         Overlay::Picker { entries, cursor } => overlay::picker(&view, entries, *cursor, area, buf),
         Overlay::Controllers { cursor } => overlay::controllers(&view, *cursor, area, buf),
+        Overlay::Input { key, text } => overlay::input(&view, key, text, area, buf),
+        Overlay::Leave { then } => overlay::leave(&view, then, area, buf),
     }
 }
 
@@ -186,10 +244,11 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
 }
 
 fn errors_column(view: &View, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
+    // The errors get the room (each controller a strip of its own); the torque a little less.
     let [j1, j2, tau] = Layout::vertical([
-        Constraint::Ratio(1, 3),
-        Constraint::Ratio(1, 3),
-        Constraint::Ratio(1, 3),
+        Constraint::Ratio(3, 8),
+        Constraint::Ratio(3, 8),
+        Constraint::Ratio(2, 8),
     ])
     .areas(area);
     let focused = view.app.focus == Panel::Errors;

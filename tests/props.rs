@@ -193,6 +193,7 @@ proptest! {
             eta_m,
             eta_sigma,
             sigma_min: 0.05,
+            enabled: true,
         };
         let (k1, k2) = (gu * ge, gu * gde);
         let mut fnn = Fnn::new(&params);

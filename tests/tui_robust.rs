@@ -87,6 +87,7 @@ fn fuzz(text: &str, inputs: &[Input], mode: ColorMode) {
         export_dir: dir.path().to_path_buf(),
         preset_dir: None,
         version: "test",
+        recording: false,
     };
     let scn = armlab::preset::parse(text).unwrap();
     let mut app = App::new(scn, "fuzz", "fuzz", config);

@@ -29,6 +29,7 @@ fn app_of(text: &str, stem: &str) -> App {
         export_dir: std::env::temp_dir().join("armlab-tui-snapshots-unused"),
         preset_dir: None,
         version: "test",
+        recording: false,
     };
     App::new(scn, stem, stem, config)
 }
@@ -276,18 +277,46 @@ fn rendering_never_steps_the_simulation() {
 
 #[test]
 fn help_overlay_80x24_shows_every_key() {
-    let mut a = app();
-    update(&mut a, Action::ToggleHelp);
-    let f = frame(&a, &colour(), 80, 24);
-    for b in armlab::app::keymap::KEYMAP {
-        let keys = armlab::app::keymap::keys_label(b);
-        assert!(f.contains(&format!(" {keys} ")), "{keys} missing:\n{f}");
-    }
-    insta::assert_snapshot!("help_overlay_80x24", f);
-    // The smallest usable terminal still shows the closing and quitting keys.
-    let f = frame(&a, &colour(), 60, 20);
-    for keys in ["?", "Esc", "q Ctrl-C"] {
-        assert!(f.contains(&format!(" {keys} ")), "{keys} missing:\n{f}");
+    // At 80×24 (and at 60×20) the help does not fit whole: scrolling through it shows every
+    // key with its whole text (never cut), and the title says which part is shown.
+    for (w, h) in [(80, 24), (60, 20)] {
+        let mut a = app();
+        update(&mut a, Action::ToggleHelp);
+        let mut seen = String::new();
+        for _ in 0..armlab::app::keymap::KEYMAP.len() {
+            let f = frame(&a, &colour(), w, h);
+            assert!(f.contains(" Keys ") && f.contains(" of "), "{f}");
+            for line in f.lines() {
+                // A help text cut would end its column with `…`.
+                for col in line.split('│') {
+                    assert!(!col.trim_end().ends_with('…'), "cut: {line}\n{f}");
+                }
+            }
+            if seen.is_empty() {
+                insta::assert_snapshot!(format!("help_overlay_{w}x{h}"), f.clone());
+            }
+            seen.push_str(&f);
+            update(&mut a, Action::Down);
+        }
+        for b in armlab::app::keymap::KEYMAP {
+            let keys = armlab::app::keymap::keys_label(b);
+            assert!(
+                seen.contains(&format!(" {keys} ")),
+                "{keys} missing at {w}x{h}"
+            );
+        }
+        // Keys act on the help only: r does not reset the run behind it.
+        update(
+            &mut a,
+            Action::Tick {
+                dt_wall_s: 0.5,
+                max_steps: u64::MAX,
+            },
+        );
+        let k = a.lab().steps_taken();
+        update(&mut a, Action::Reset);
+        assert_eq!(a.lab().steps_taken(), k);
+        assert!(matches!(a.overlay, armlab::app::Overlay::Help { .. }));
     }
 }
 
@@ -298,6 +327,7 @@ fn four_controllers() -> App {
         export_dir: std::env::temp_dir().join("armlab-tui-snapshots-unused"),
         preset_dir: None,
         version: "test",
+        recording: false,
     };
     App::new(scn, "case1-m2-3", "case1-m2-3", config)
 }

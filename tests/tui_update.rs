@@ -24,6 +24,7 @@ fn app_in(export_dir: &std::path::Path) -> App {
         export_dir: export_dir.to_path_buf(),
         preset_dir: None,
         version: "test",
+        recording: false,
     };
     App::new(scn, "case1-m2-3", "case1-m2-3", config)
 }
@@ -276,7 +277,7 @@ fn tuning_selects_nudges_and_restores() {
 fn help_opens_and_esc_closes_it_before_quitting() {
     let mut a = app();
     update(&mut a, Action::ToggleHelp);
-    assert_eq!(a.overlay, Overlay::Help);
+    assert_eq!(a.overlay, Overlay::Help { scroll: 0 });
     update(&mut a, Action::Back);
     assert_eq!(a.overlay, Overlay::None);
     assert!(!a.quit);
@@ -535,9 +536,11 @@ fn the_tuned_mark_sticks_while_the_run_used_tuned_values() {
     nudge(&mut a, false, false);
     update(&mut a, Action::Reset);
     assert!(a.tuned());
-    // Opening a preset starts clean.
+    // Opening a preset asks first (the tuning is not saved), then starts clean.
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Confirm);
+    assert!(matches!(a.overlay, Overlay::Leave { .. }));
+    update(&mut a, Action::TextKey('d'));
     assert!(!a.tuned());
 }
 

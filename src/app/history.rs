@@ -1,4 +1,5 @@
-//! Fixed-capacity history for the plots: a ring of decimated samples, allocated once.
+//! History for the plots: the whole run so far as decimated samples ([`Trace`], which halves its
+//! resolution when full, so a run of any length fits), and the RMS error per trajectory period.
 
 use crate::sim::controller::Signals;
 use crate::sim::{ByController, LabStep};
@@ -57,6 +58,86 @@ impl Sample {
 
 fn finite(v: [f64; 2]) -> [f64; 2] {
     v.map(|x| if x.is_finite() { x } else { f64::NAN })
+}
+
+/// The whole run so far, decimated: a sample every `every` steps, at most `cap` samples. When
+/// full, every other sample goes and `every` doubles, so the trace always spans t = 0 to now.
+#[derive(Clone, Debug)]
+pub struct Trace {
+    samples: Vec<Sample>,
+    every: u64,
+    base: u64,
+    cap: usize,
+}
+
+impl Trace {
+    /// An empty trace sampling every `every` (≥ 1) steps, holding at most `cap` (≥ 4) samples.
+    pub fn new(every: u64, cap: usize) -> Self {
+        let every = every.max(1);
+        Trace {
+            samples: Vec::new(),
+            every,
+            base: every,
+            cap: cap.max(4),
+        }
+    }
+
+    /// Offers the sample of step `k`; kept when `k` falls on the current decimation.
+    pub fn offer(&mut self, k: u64, sample: impl FnOnce() -> Sample) {
+        if !k.is_multiple_of(self.every) {
+            return;
+        }
+        if self.samples.len() >= self.cap {
+            let mut i = 0;
+            self.samples.retain(|_| {
+                i += 1;
+                i % 2 == 1
+            });
+            self.every = self.every.saturating_mul(2);
+            if !k.is_multiple_of(self.every) {
+                return;
+            }
+        }
+        self.samples.push(sample());
+    }
+
+    /// Steps between samples now.
+    pub fn every(&self) -> u64 {
+        self.every
+    }
+
+    /// Samples held.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Samples oldest first.
+    pub fn iter(&self) -> std::slice::Iter<'_, Sample> {
+        self.samples.iter()
+    }
+
+    /// The samples with t in [t0, t1].
+    pub fn between(&self, t0: f64, t1: f64) -> &[Sample] {
+        let a = self.samples.partition_point(|s| s.t_s < t0);
+        let b = self.samples.partition_point(|s| s.t_s <= t1);
+        &self.samples[a..b.max(a)]
+    }
+
+    /// The newest sample.
+    pub fn last(&self) -> Option<&Sample> {
+        self.samples.last()
+    }
+
+    /// Forgets everything (back to the first decimation).
+    pub fn clear(&mut self) {
+        self.samples.clear();
+        self.every = self.base;
+    }
 }
 
 /// A ring buffer of fixed capacity: pushing past it drops the oldest item. Never reallocates.
@@ -208,6 +289,35 @@ impl PeriodRms {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn sample(t: f64) -> Sample {
+        Sample {
+            t_s: t,
+            ctl: ByController::new(),
+        }
+    }
+
+    #[test]
+    fn the_trace_spans_the_whole_run_at_any_length() {
+        let mut tr = Trace::new(10, 8);
+        for k in 0..1000u64 {
+            tr.offer(k, || sample(k as f64));
+        }
+        assert!(tr.len() <= 8);
+        assert_eq!(tr.iter().next().unwrap().t_s, 0.0, "t = 0 is kept");
+        let ts: Vec<f64> = tr.iter().map(|s| s.t_s).collect();
+        assert!(
+            ts.windows(2).all(|w| w[1] - w[0] == tr.every() as f64),
+            "{ts:?}"
+        );
+        assert!(tr.last().unwrap().t_s > 800.0);
+        assert_eq!(
+            tr.between(100.0, 500.0).len(),
+            ts.iter().filter(|t| (100.0..=500.0).contains(*t)).count()
+        );
+        tr.clear();
+        assert_eq!(tr.every(), 10);
+    }
 
     #[test]
     fn ring_drops_the_oldest_and_iterates_in_order() {

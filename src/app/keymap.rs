@@ -3,7 +3,7 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
-use super::Action;
+use super::{Action, Panel};
 
 /// One key (with Ctrl when `ctrl`; Shift is implied by the character itself, e.g. `>`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,180 +41,268 @@ pub struct Binding {
     pub action: Action,
     /// The help text.
     pub help: &'static str,
-    /// Shown in the footer (the main keys), with this short label.
+    /// Shown in the footer, with this short label: always for a global binding (no
+    /// `panels`), otherwise while one of its panels has focus.
     pub footer: Option<&'static str>,
+    /// The panels the keys belong to (empty: everywhere).
+    pub panels: &'static [Panel],
+}
+
+const ALL: &[Panel] = &[];
+const PLOTS: &[Panel] = &[Panel::Errors, Panel::Fnn];
+const TUNE: &[Panel] = &[Panel::Tuning];
+const ARROWS: &[Panel] = &[Panel::Errors, Panel::Fnn, Panel::Tuning];
+
+const fn bind(
+    keys: &'static [Key],
+    action: Action,
+    help: &'static str,
+    footer: Option<&'static str>,
+    panels: &'static [Panel],
+) -> Binding {
+    Binding {
+        keys,
+        action,
+        help,
+        footer,
+        panels,
+    }
 }
 
 /// The keymap, in help order.
 pub const KEYMAP: &[Binding] = &[
-    Binding {
-        keys: &[ch(' ')],
-        action: Action::TogglePause,
-        help: "pause / resume",
-        footer: Some("pause"),
-    },
-    Binding {
-        keys: &[ch('.')],
-        action: Action::Step { ms: 1 },
-        help: "step 1 ms of simulated time",
-        footer: Some("step"),
-    },
-    Binding {
-        keys: &[ch('>')],
-        action: Action::Step { ms: 100 },
-        help: "step 100 ms of simulated time",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('+'), ch('=')],
-        action: Action::Faster,
-        help: "faster (0.1× … max)",
-        footer: Some("speed"),
-    },
-    Binding {
-        keys: &[ch('-'), ch('_')],
-        action: Action::Slower,
-        help: "slower",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('r')],
-        action: Action::Reset,
-        help: "reset to t = 0, keeping tuned values",
-        footer: Some("reset"),
-    },
-    Binding {
-        keys: &[code(KeyCode::Tab)],
-        action: Action::FocusNext,
-        help: "focus the next panel",
-        footer: Some("panel"),
-    },
-    Binding {
-        keys: &[code(KeyCode::BackTab)],
-        action: Action::FocusPrev,
-        help: "focus the previous panel",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('1')],
-        action: Action::Joint(0),
-        help: "select joint 1",
-        footer: Some("/2 joint"),
-    },
-    Binding {
-        keys: &[ch('2')],
-        action: Action::Joint(1),
-        help: "select joint 2",
-        footer: None,
-    },
-    Binding {
-        keys: &[code(KeyCode::Up), ch('k')],
-        action: Action::Up,
-        help: "previous joint / parameter / entry",
-        footer: None,
-    },
-    Binding {
-        keys: &[code(KeyCode::Down), ch('j')],
-        action: Action::Down,
-        help: "next joint / parameter / entry",
-        footer: None,
-    },
-    Binding {
-        keys: &[code(KeyCode::Right), ch('l')],
-        action: Action::Nudge {
-            up: true,
-            big: false,
-        },
-        help: "tuning: +10 %",
-        footer: None,
-    },
-    Binding {
-        keys: &[code(KeyCode::Left), ch('h')],
-        action: Action::Nudge {
-            up: false,
-            big: false,
-        },
-        help: "tuning: −10 %",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('L')],
-        action: Action::Nudge {
+    bind(
+        &[ch(' ')],
+        Action::TogglePause,
+        "pause / resume",
+        Some("pause"),
+        ALL,
+    ),
+    bind(
+        &[ch('.')],
+        Action::Step { ms: 1 },
+        "step 1 ms of simulated time",
+        Some("step"),
+        ALL,
+    ),
+    bind(
+        &[ch('>')],
+        Action::Step { ms: 100 },
+        "step 100 ms",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('+'), ch('=')],
+        Action::Faster,
+        "faster (0.1× … max)",
+        Some("speed"),
+        ALL,
+    ),
+    bind(&[ch('-'), ch('_')], Action::Slower, "slower", None, ALL),
+    bind(
+        &[ch('r')],
+        Action::Reset,
+        "reset to t = 0, keeping tuned values",
+        Some("reset"),
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::Tab)],
+        Action::FocusNext,
+        "focus the next panel",
+        Some("panel"),
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::BackTab)],
+        Action::FocusPrev,
+        "focus the previous panel",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('z')],
+        Action::ZoomPanel,
+        "the focused panel full screen / back",
+        Some("zoom"),
+        ALL,
+    ),
+    bind(
+        &[ch('1')],
+        Action::Joint(0),
+        "select joint 1",
+        Some("/2 joint"),
+        ALL,
+    ),
+    bind(&[ch('2')], Action::Joint(1), "select joint 2", None, ALL),
+    bind(
+        &[code(KeyCode::Up), ch('k')],
+        Action::Up,
+        "previous joint / parameter / entry",
+        None,
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::Down), ch('j')],
+        Action::Down,
+        "next joint / parameter / entry",
+        None,
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::Left), ch('h')],
+        Action::Left,
+        "tuning: −10 %; plots (paused): back in time",
+        Some("back"),
+        ARROWS,
+    ),
+    bind(
+        &[code(KeyCode::Right), ch('l')],
+        Action::Right,
+        "tuning: +10 %; plots (paused): forward",
+        Some("fwd"),
+        ARROWS,
+    ),
+    bind(
+        &[ch('[')],
+        Action::ZoomIn,
+        "plots: shorter window (to 1 s)",
+        Some("narrow"),
+        PLOTS,
+    ),
+    bind(
+        &[ch(']')],
+        Action::ZoomOut,
+        "plots: longer window (to the run)",
+        Some("wide"),
+        PLOTS,
+    ),
+    bind(
+        &[ch('v')],
+        Action::CycleErrorView,
+        "errors: own scales / one scale / log10 |e|",
+        Some("view"),
+        &[Panel::Errors],
+    ),
+    bind(
+        &[ch('L')],
+        Action::Nudge {
             up: true,
             big: true,
         },
-        help: "tuning: ×2",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('H')],
-        action: Action::Nudge {
+        "tuning: ×2",
+        Some("×2"),
+        TUNE,
+    ),
+    bind(
+        &[ch('H')],
+        Action::Nudge {
             up: false,
             big: true,
         },
-        help: "tuning: ÷2",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('u')],
-        action: Action::RestoreParam,
-        help: "tuning: back to the preset's value",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('t')],
-        action: Action::FocusTuning,
-        help: "focus the tuning panel",
-        footer: Some("tune"),
-    },
-    Binding {
-        keys: &[ch('i')],
-        action: Action::ToggleInput,
-        help: "FNN panel: input em / ėm",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('e')],
-        action: Action::Export,
-        help: "export the run so far (CSV) to exports/",
-        footer: Some("export"),
-    },
-    Binding {
-        keys: &[ch('c')],
-        action: Action::OpenControllers,
-        help: "controllers shown in the plots",
-        footer: Some("ctrls"),
-    },
-    Binding {
-        keys: &[ch('p')],
-        action: Action::OpenPicker,
-        help: "open the preset picker",
-        footer: Some("presets"),
-    },
-    Binding {
-        keys: &[code(KeyCode::Enter)],
-        action: Action::Confirm,
-        help: "open the preset / show or hide",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('?')],
-        action: Action::ToggleHelp,
-        help: "this help",
-        footer: Some("help"),
-    },
-    Binding {
-        keys: &[code(KeyCode::Esc)],
-        action: Action::Back,
-        help: "close the overlay, else quit",
-        footer: None,
-    },
-    Binding {
-        keys: &[ch('q'), ctrl('c')],
-        action: Action::Quit,
-        help: "quit",
-        footer: Some("quit"),
-    },
+        "tuning: ÷2",
+        Some("÷2"),
+        TUNE,
+    ),
+    bind(
+        &[ch('u')],
+        Action::RestoreParam,
+        "tuning: back to the preset's value",
+        Some("undo"),
+        TUNE,
+    ),
+    bind(
+        &[ch('t')],
+        Action::FocusTuning,
+        "focus the tuning panel",
+        Some("tune"),
+        ALL,
+    ),
+    bind(
+        &[ch('i')],
+        Action::ToggleInput,
+        "FNN: input em / ėm",
+        Some("input"),
+        &[Panel::Fnn],
+    ),
+    bind(
+        &[ch('x')],
+        Action::ToggleFnnRange,
+        "FNN: axis over the visited inputs / all",
+        Some("range"),
+        &[Panel::Fnn],
+    ),
+    bind(
+        &[ch('f')],
+        Action::ToggleCompensator,
+        "FNN compensator off / on (τfn = 0, no learning)",
+        Some("FNN on/off"),
+        ALL,
+    ),
+    bind(
+        &[ch('c')],
+        Action::OpenControllers,
+        "controllers shown in the plots",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('e')],
+        Action::Export,
+        "export the run so far (CSV) to exports/",
+        Some("export"),
+        ALL,
+    ),
+    bind(
+        &[ch('w')],
+        Action::Save,
+        "save the parameters as a preset",
+        Some("save"),
+        ALL,
+    ),
+    bind(
+        &[ch('p')],
+        Action::OpenPicker,
+        "open the preset picker",
+        None,
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::Enter)],
+        Action::Confirm,
+        "tuning: type a value; overlays: choose",
+        Some("type"),
+        TUNE,
+    ),
+    bind(
+        &[ch('?')],
+        Action::ToggleHelp,
+        "this help",
+        Some("help"),
+        ALL,
+    ),
+    bind(
+        &[code(KeyCode::Esc)],
+        Action::Back,
+        "close the overlay, else quit",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('q')],
+        Action::Quit,
+        "quit (asks when tuning is unsaved)",
+        Some("quit"),
+        ALL,
+    ),
+    bind(
+        &[ctrl('c')],
+        Action::Interrupt,
+        "quit; a second Ctrl-C at once",
+        None,
+        ALL,
+    ),
 ];
 
 /// The action of a key event, if the keymap has one. Key releases and repeats of other kinds are
@@ -287,14 +375,15 @@ mod tests {
             action_for(&key(KeyCode::Char('>'), KeyModifiers::SHIFT)),
             Some(Action::Step { ms: 100 })
         );
-        assert_eq!(
-            action_for(&key(KeyCode::Char('c'), KeyModifiers::CONTROL)),
-            Some(Action::Quit)
-        );
+
         // Plain c is the controllers overlay, not quit; Ctrl-k is not Up.
         assert_eq!(
             action_for(&key(KeyCode::Char('c'), KeyModifiers::NONE)),
             Some(Action::OpenControllers)
+        );
+        assert_eq!(
+            action_for(&key(KeyCode::Char('c'), KeyModifiers::CONTROL)),
+            Some(Action::Interrupt)
         );
         assert_eq!(
             action_for(&key(KeyCode::Char('k'), KeyModifiers::CONTROL)),

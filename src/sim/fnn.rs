@@ -47,6 +47,14 @@ pub struct FnnParams {
     pub eta_sigma: f64,
     /// The widths never fall below this floor (scaled units).
     pub sigma_min: f64,
+    /// The compensator on: off, τfn = 0 and nothing learns (the fuzzy controller alone, with
+    /// the networks kept as they are until it is switched back on).
+    #[serde(default = "on")]
+    pub enabled: bool,
+}
+
+fn on() -> bool {
+    true
 }
 
 /// Derivatives of τfn with respect to each parameter, at one sample.
@@ -203,6 +211,12 @@ impl Fnn {
         out
     }
 
+    /// Forgets the previous sample's gradients, so the next step's backward differences start
+    /// afresh (after the compensator was off for a while).
+    pub fn forget_previous(&mut self) {
+        self.has_prev = false;
+    }
+
     /// True when every learned parameter is finite.
     pub fn is_finite(&self) -> bool {
         let p = self.p;
@@ -276,6 +290,7 @@ mod tests {
             eta_m: 0.01,
             eta_sigma: 0.01,
             sigma_min: 0.05,
+            enabled: true,
         }
     }
 

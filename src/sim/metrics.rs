@@ -123,7 +123,7 @@ impl JointAccumulator {
     }
 
     /// Max |e| over samples with index ≥ `k0` (None when there are none).
-    fn suffix_max(&self, k0: u64) -> Option<f64> {
+    pub fn suffix_max(&self, k0: u64) -> Option<f64> {
         // The first staircase entry at or after k0 is the largest of the suffix.
         let i = self.stair.partition_point(|&(k, _)| k < k0);
         self.stair.get(i).map(|&(_, v)| v)

@@ -104,9 +104,11 @@ pub struct PaperRef {
 
 impl Serialize for PaperRef {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(2 + self.rows.len()))?;
+        let mut m = s.serialize_map(None)?;
         m.serialize_entry("source", &self.source)?;
-        m.serialize_entry("table", &self.table)?;
+        if let Some(t) = self.table {
+            m.serialize_entry("table", &t)?;
+        }
         for (k, row) in self.rows.iter() {
             m.serialize_entry(k.key(), row)?;
         }
@@ -128,7 +130,7 @@ impl<'de> Deserialize<'de> for PaperRef {
                     if key == "source" {
                         source = Some(map.next_value()?);
                     } else if key == "table" {
-                        table = Some(map.next_value()?);
+                        table = map.next_value::<Option<u32>>()?;
                     } else if let Some(kind) = ControllerKind::from_key(&key) {
                         rows.insert(kind, map.next_value()?);
                     } else {

@@ -54,9 +54,9 @@ fn help_note(view: &View) -> String {
 }
 
 /// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
-/// (help texts wrapped, or at worst cut with `…`), so that every key, above all `?`, `Esc` and
-/// `q`, stays visible down to the smallest usable terminal.
-pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
+/// (help texts wrapped, never cut); when even two columns do not fit, the bindings from
+/// `scroll` on, as many as fit, with `↑↓` to scroll and the title saying which are shown.
+pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let note_text = help_note(view);
     let entries: Vec<(String, &str)> = KEYMAP.iter().map(|b| (keys_label(b), b.help)).collect();
@@ -107,7 +107,6 @@ pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
     let note = wrap(note_text.trim_start(), inner_w.saturating_sub(1).max(1));
     let avail = (area.height as usize).saturating_sub(2);
     let tall = rows(&wrapped[..split]).max(rows(&wrapped[split..]));
-    let half = entries.len().div_ceil(2);
     let (cols, body_h): ([Vec<Line>; 2], usize) = if tall + 1 + note.len() <= avail {
         let col = |range: std::ops::Range<usize>| {
             let mut lines = Vec::new();
@@ -121,13 +120,43 @@ pub fn help(view: &View, area: Rect, buf: &mut Buffer) {
         };
         ([col(0..split), col(split..entries.len())], tall)
     } else {
-        // Still too tall: one row per key, the help text cut.
-        let col = |range: std::ops::Range<usize>| {
-            range
-                .map(|i| entry(&entries[i].0, clip(entries[i].1, text_w)))
-                .collect::<Vec<_>>()
-        };
-        ([col(0..half), col(half..entries.len())], half)
+        // Too tall: from `scroll` on, left column then right, whole entries only.
+        let first = scroll.min(entries.len().saturating_sub(1));
+        let mut cols: [Vec<Line>; 2] = [Vec::new(), Vec::new()];
+        let mut i = first;
+        for col in &mut cols {
+            while i < entries.len() && col.len() + wrapped[i].len() <= avail {
+                for (n, part) in wrapped[i].iter().enumerate() {
+                    let key = if n == 0 { entries[i].0.as_str() } else { "" };
+                    col.push(entry(key, part.clone()));
+                }
+                i += 1;
+            }
+        }
+        let title = format!(
+            " Keys {}–{} of {} · ↑↓ scroll · Esc closes ",
+            first + 1,
+            i,
+            entries.len()
+        );
+        let block = Block::default()
+            .borders(Borders::ALL)
+            .border_style(t.focused())
+            .title(Span::styled(title, t.strong()));
+        let r = centred(area, area.width, area.height);
+        Clear.render(r, buf);
+        let inner = block.inner(r);
+        block.render(r, buf);
+        let [left, _, right] = Layout::horizontal([
+            Constraint::Length(col_w as u16),
+            Constraint::Length(1),
+            Constraint::Length(col_w as u16),
+        ])
+        .areas(inner);
+        let [l, r2] = cols;
+        Paragraph::new(l).render(left, buf);
+        Paragraph::new(r2).render(right, buf);
+        return;
     };
     let show_note = body_h + 1 + note.len() <= avail;
     let h = body_h + 2 + if show_note { 1 + note.len() } else { 0 };
@@ -186,17 +215,6 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
         lines.push(line);
     }
     lines
-}
-
-/// `text` cut to `width` characters, with `…` when cut.
-fn clip(text: &str, width: usize) -> String {
-    if text.chars().count() <= width {
-        text.to_string()
-    } else {
-        let mut s: String = text.chars().take(width.saturating_sub(1)).collect();
-        s.push('…');
-        s
-    }
 }
 
 /// The preset picker.
@@ -296,4 +314,94 @@ pub fn controllers(view: &View, cursor: usize, area: Rect, buf: &mut Buffer) {
             t.series(k),
         );
     }
+}
+
+/// The tuning panel's input line for an exact value.
+pub fn input(view: &View, key: &crate::params::Key, text: &str, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let w = area.width.saturating_sub(4).min(76);
+    let r = centred(area, w, 5);
+    Clear.render(r, buf);
+    let b = Block::default()
+        .borders(Borders::ALL)
+        .border_style(t.focused())
+        .title(Span::styled(format!(" Set {} ", key.path()), t.strong()))
+        .title_bottom(Span::styled(" Enter set · Esc cancel ", t.faint()));
+    let inner = b.inner(r);
+    b.render(r, buf);
+    let allowed = format!("allowed: {} {}", key.param.allowed(), key.param.unit);
+    let line = format!("{} = {}▏", key.path(), crate::text::printable(text));
+    buf.set_stringn(
+        inner.x + 1,
+        inner.y,
+        line,
+        inner.width as usize - 1,
+        Style::new(),
+    );
+    buf.set_stringn(
+        inner.x + 1,
+        inner.y + 1,
+        allowed,
+        inner.width as usize - 1,
+        t.faint(),
+    );
+    let preset = key
+        .number(view.app.preset())
+        .map_or("n/a".into(), crate::app::fmt_value);
+    buf.set_stringn(
+        inner.x + 1,
+        inner.y + 2,
+        format!("preset: {preset}"),
+        inner.width as usize - 1,
+        t.faint(),
+    );
+}
+
+/// Unsaved tuning before leaving: save, discard or cancel.
+pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let app = view.app;
+    let changed: Vec<String> = crate::params::all()
+        .iter()
+        .filter(|p| p.live)
+        .filter_map(|p| {
+            let (now, was) = (p.get(app.lab().scenario()), p.get(app.preset()));
+            (now != was).then(|| format!("  {}: {was} → {now}", p.path))
+        })
+        .collect();
+    let what = match then {
+        crate::app::Leave::Quit => "Quit".to_string(),
+        crate::app::Leave::Open(s) => format!("Open {}", crate::text::printable(&s.label())),
+    };
+    let w = area.width.saturating_sub(4).min(72);
+    let shown = changed.len().min(area.height.saturating_sub(8) as usize);
+    let h = (shown as u16 + 5).min(area.height);
+    let r = centred(area, w, h);
+    Clear.render(r, buf);
+    let b = Block::default()
+        .borders(Borders::ALL)
+        .border_style(t.alarm())
+        .title(Span::styled(
+            format!(" {what}: the tuning is not saved "),
+            t.strong(),
+        ))
+        .title_bottom(Span::styled(
+            " s save as preset · d discard · c cancel (Esc) · Ctrl-C quit ",
+            t.faint(),
+        ));
+    let inner = b.inner(r);
+    b.render(r, buf);
+    let mut lines: Vec<Line> = vec![Line::from("Changed from the preset:")];
+    lines.extend(changed.iter().take(shown).map(|c| Line::from(c.clone())));
+    if changed.len() > shown {
+        lines.push(Line::from(Span::styled(
+            format!("  +{} more", changed.len() - shown),
+            t.faint(),
+        )));
+    }
+    lines.push(Line::from(Span::styled(
+        "s writes presets/<stem>-tuned.toml, then goes on",
+        t.faint(),
+    )));
+    ratatui::widgets::Paragraph::new(lines).render(inner, buf);
 }

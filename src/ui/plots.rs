@@ -1,14 +1,18 @@
-//! The line plots: tracking errors and torques (every shown controller on one scale), the FNN
-//! memberships now over the initial ones. Point buffers are reused from frame to frame.
+//! The line plots: tracking errors (each controller on its own fitted scale, on one shared
+//! scale, or as log10 |e|), torques with the limit, and the FNN: memberships now and at t = 0,
+//! the weights, τfn and the learning signal over time. Point buffers are reused from frame to
+//! frame. Every number drawn is whole: what does not fit is left out with a visible mark.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::Style;
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 
 use super::{View, block};
-use crate::app::WINDOW_S;
+use crate::app::ErrorView;
+use crate::app::history::Sample;
 use crate::sim::ControllerKind;
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fnn::Fnn;
@@ -20,6 +24,7 @@ pub struct PlotCache {
     tau: Vec<Vec<(f64, f64)>>,
     fnn_now: Vec<Vec<(f64, f64)>>,
     fnn_init: Vec<Vec<(f64, f64)>>,
+    fnn_series: [Vec<(f64, f64)>; 2],
 }
 
 fn slot(kind: ControllerKind) -> usize {
@@ -37,6 +42,8 @@ fn ensure(bufs: &mut Vec<Vec<(f64, f64)>>) {
 
 /// Points per membership curve.
 const CURVE_POINTS: usize = 64;
+/// Columns of the readouts beside a chart.
+const SIDE_W: u16 = 27;
 
 /// A number in compact scientific notation, signed: `+1.23e-4`.
 pub fn sci(v: f64) -> String {
@@ -76,54 +83,88 @@ pub fn legend<'a>(view: &View, kind: ControllerKind, text: String) -> Span<'a> {
     )
 }
 
-/// The plotted time window [x0, x1] (s).
-fn window(view: &View) -> (f64, f64) {
-    let last = view.app.history().last().map(|s| s.t_s).unwrap_or(0.0);
-    let x1 = last.max(WINDOW_S);
-    (x1 - WINDOW_S, x1)
+/// The part of `lines` that fits `rows`; when some do not, the last row says how many were
+/// left out (`+2 more`), so nothing reads as if it were all.
+pub fn fit_lines<'a>(mut lines: Vec<Line<'a>>, rows: usize, style: Style) -> Vec<Line<'a>> {
+    if lines.len() > rows && rows > 0 {
+        let kept = rows - 1;
+        let more = lines.len() - kept;
+        lines.truncate(kept);
+        lines.push(Line::from(Span::styled(
+            format!("+{more} more (z zooms)"),
+            style,
+        )));
+    } else if rows == 0 {
+        lines.clear();
+    }
+    lines
 }
 
-fn fill(buf: &mut Vec<(f64, f64)>, pts: impl Iterator<Item = (f64, f64)>) -> f64 {
+fn fill(buf: &mut Vec<(f64, f64)>, pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
     buf.clear();
-    let mut max = 0.0f64;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (x, y) in pts {
         if y.is_finite() {
             buf.push((x, y));
-            max = max.max(y.abs());
+            lo = lo.min(y);
+            hi = hi.max(y);
         }
     }
-    max
+    (lo, hi)
 }
 
-/// The shown controllers' series as lines on x in `x`, y in ±`ymax`; drawn in reverse display
-/// order, so fuzzy + FNN lies on top.
-fn all_series(
+/// A y-range that holds [lo, hi] with a margin, never empty.
+fn fitted(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1e-3, 1e-3);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.08 * span
+    } else {
+        (lo.abs() * 0.1).max(1e-12)
+    };
+    (lo - pad, hi + pad)
+}
+
+/// y labels for [lo, hi]: top, middle (when `rows` ≥ 5) and bottom, formatted by `f`; the
+/// chart places them apart, one per row band, so they never merge.
+fn y_labels(lo: f64, hi: f64, rows: u16, f: impl Fn(f64) -> String) -> Vec<String> {
+    if rows >= 5 {
+        vec![f(lo), f(0.5 * (lo + hi)), f(hi)]
+    } else {
+        vec![f(lo), f(hi)]
+    }
+}
+
+/// A chart of `series` (kind, points) on x in `x`, y in `y`, drawn in reverse display order so
+/// fuzzy + FNN lies on top.
+fn chart(
     view: &View,
-    series: &[Vec<(f64, f64)>],
-    x: [f64; 2],
-    ymax: f64,
-    labels: [String; 3],
+    series: &[(ControllerKind, &[(f64, f64)])],
+    x: (f64, f64),
+    y: (f64, f64),
+    labels: Vec<String>,
     plot: Rect,
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let datasets = view
-        .shown
+    let datasets = series
         .iter()
         .rev()
-        .map(|&k| {
+        .map(|(k, pts)| {
             Dataset::default()
-                .marker(t.series_marker(k))
+                .marker(t.series_marker(*k))
                 .graph_type(GraphType::Line)
-                .style(t.series(k))
-                .data(&series[slot(k)])
+                .style(t.series(*k))
+                .data(pts)
         })
         .collect();
     Chart::new(datasets)
-        .x_axis(Axis::default().bounds(x).style(t.faint()))
+        .x_axis(Axis::default().bounds([x.0, x.1]).style(t.faint()))
         .y_axis(
             Axis::default()
-                .bounds([-ymax, ymax])
+                .bounds([y.0, y.1])
                 .labels(labels)
                 .style(t.faint()),
         )
@@ -131,7 +172,12 @@ fn all_series(
         .render(plot, buf);
 }
 
-/// Joint `j`'s tracking error, both controllers on one scale, with the numbers beside.
+fn samples<'v>(view: &'v View) -> &'v [Sample] {
+    let (t0, t1) = view.window;
+    view.app.history().between(t0, t1)
+}
+
+/// Joint `j`'s tracking error of every shown controller, in the view chosen with `v`.
 pub fn error_chart(
     view: &View,
     cache: &mut PlotCache,
@@ -141,52 +187,146 @@ pub fn error_chart(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let (x0, x1) = window(view);
-    let sel = if view.app.joint == j { " ●" } else { "" };
+    let app = view.app;
+    let (x0, x1) = view.window;
+    let sel = if app.joint == j { " ●" } else { "" };
+    let mode = match app.error_view {
+        ErrorView::Own => "own scales",
+        ErrorView::Shared => "one scale",
+        ErrorView::Log => "log10 |e|",
+    };
+    let ratio = match view.ratio(j) {
+        Some(r) => format!(" CT/FF {} ", ratio_text(r)),
+        None if app.lab().has(ControllerKind::ComputedTorque)
+            && app.lab().has(ControllerKind::FuzzyFnn) =>
+        {
+            " CT/FF … ".into()
+        }
+        None => String::new(),
+    };
+    let follow = if app.pan_end_s.is_some() {
+        " ◀ back"
+    } else {
+        ""
+    };
     let title = Line::from(vec![
         Span::styled(
-            format!("Joint {}{sel} · e = qd − q (rad)", j + 1),
+            format!("Joint {}{sel} · e (rad) · {mode}", j + 1),
             t.strong(),
         ),
-        Span::styled(format!(" t {x0:.1}–{x1:.1} s "), t.faint()),
+        Span::styled(ratio, t.marker_style()),
+        Span::styled(format!("t {x0:.1}–{x1:.1} s{follow} "), t.faint()),
     ]);
     let b = block(view, title, focused);
     let inner = b.inner(area);
     b.render(area, buf);
+    if inner.width < SIDE_W + 12 || inner.height == 0 {
+        return;
+    }
     let [plot, side] =
-        Layout::horizontal([Constraint::Min(0), Constraint::Length(27)]).areas(inner);
-    let mut ymax = 0.0f64;
+        Layout::horizontal([Constraint::Min(0), Constraint::Length(SIDE_W)]).areas(inner);
     let bufs = &mut cache.err[j];
     ensure(bufs);
+    let pts = samples(view);
+    let log = app.error_view == ErrorView::Log;
+    let mut ranges = Vec::new();
     for &k in &view.shown {
-        let pts = view.app.history().iter().map(|s| (s.t_s, s.e(k, j)));
-        ymax = ymax.max(fill(&mut bufs[slot(k)], pts));
+        let r = fill(
+            &mut bufs[slot(k)],
+            pts.iter().map(|s| {
+                let e = s.e(k, j);
+                (s.t_s, if log { e.abs().log10() } else { e })
+            }),
+        );
+        ranges.push((k, r));
     }
-    let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1e-3 };
-    let labels = [sci(-ymax), "0".into(), sci(ymax)];
-    all_series(view, &cache.err[j], [x0, x1], ymax, labels, plot, buf);
-    let n = view.shown.len();
-    let mut lines = Vec::with_capacity(3 * n);
-    let last = view.app.history().last();
-    for &k in &view.shown {
-        let e = last.map_or(f64::NAN, |s| s.e(k, j));
-        let m = &view.measures_of(k)[j];
-        if side.height as usize >= 3 * n {
-            lines.push(Line::from(legend(view, k, k.label().into())));
-            lines.push(Line::from(format!("  e    {}", sci(e))));
-            lines.push(Line::from(format!(
-                "  msse {} mse {}",
-                view.steady_text(m.msse),
-                sci_opt(m.mse)
-            )));
-        } else {
-            lines.push(Line::from(vec![
-                legend(view, k, k.short().into()),
-                Span::raw(format!(" {} ms {}", sci(e), view.steady_text(m.msse))),
-            ]));
+    let n = view.shown.len().max(1);
+    match app.error_view {
+        ErrorView::Own if plot.height as usize >= 2 * n => {
+            // One strip per controller, each on its own fitted scale.
+            let strips = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(plot);
+            let sides = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(side);
+            for (i, &(k, (lo, hi))) in ranges.iter().enumerate() {
+                let (lo, hi) = fitted(lo, hi);
+                let labels = y_labels(lo, hi, strips[i].height, sci);
+                let series = [(k, bufs[slot(k)].as_slice())];
+                chart(view, &series, (x0, x1), (lo, hi), labels, strips[i], buf);
+                let lines = readout(view, k, j, sides[i].height);
+                Paragraph::new(lines).render(sides[i], buf);
+            }
+        }
+        _ => {
+            let (lo, hi) = ranges
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, (_, r)| {
+                    (a.0.min(r.0), a.1.max(r.1))
+                });
+            let (lo, hi) = fitted(lo, hi);
+            let labels = if log {
+                y_labels(lo, hi, plot.height, |v| format!("{v:+.1}"))
+            } else {
+                y_labels(lo, hi, plot.height, sci)
+            };
+            let series: Vec<(ControllerKind, &[(f64, f64)])> = view
+                .shown
+                .iter()
+                .map(|&k| (k, bufs[slot(k)].as_slice()))
+                .collect();
+            chart(view, &series, (x0, x1), (lo, hi), labels, plot, buf);
+            let mut lines = Vec::new();
+            let rows_each = (side.height as usize / n).max(1);
+            for &k in &view.shown {
+                lines.extend(readout(view, k, j, rows_each as u16));
+            }
+            Paragraph::new(fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
         }
     }
-    Paragraph::new(lines).render(side, buf);
+}
+
+/// `101×`, `1.2×`.
+pub fn ratio_text(r: f64) -> String {
+    if r >= 100.0 {
+        format!("{r:.0}×")
+    } else if r >= 10.0 {
+        format!("{r:.1}×")
+    } else {
+        format!("{r:.2}×")
+    }
+}
+
+/// The readout of one controller's joint-`j` error in `rows` lines (1 to 3): legend and e now,
+/// then msse and mse (or "settling").
+fn readout<'a>(view: &View, k: ControllerKind, j: usize, rows: u16) -> Vec<Line<'a>> {
+    let app = view.app;
+    let e = app.history().last().map_or(f64::NAN, |s| s.e(k, j));
+    let m = &view.measures_of(k)[j];
+    let msse = if view.is_settling(k, j) && m.msse.is_some() {
+        "… settling".to_string()
+    } else {
+        sci_opt(m.msse)
+    };
+    match rows {
+        0 => Vec::new(),
+        1 => vec![Line::from(vec![
+            legend(view, k, k.short().into()),
+            Span::raw(format!(" {}", sci(e))),
+        ])],
+        2 => vec![
+            Line::from(vec![
+                legend(view, k, k.short().into()),
+                Span::raw(format!(" e {}", sci(e))),
+            ]),
+            Line::from(format!("  msse {msse}")),
+        ],
+        _ => vec![
+            Line::from(vec![
+                legend(view, k, k.label().into()),
+                Span::raw(format!(" {}", sci(e))),
+            ]),
+            Line::from(format!("  msse {msse}")),
+            Line::from(format!("  mse  {}", sci_opt(m.mse))),
+        ],
+    }
 }
 
 /// The applied torques of the selected joint with the ±τmax limit, and the clamp counts.
@@ -200,7 +340,7 @@ pub fn torque_chart(
     let t = view.theme;
     let j = view.app.joint;
     let tau_max = view.app.lab().scenario().plant.tau_max;
-    let (x0, x1) = window(view);
+    let (x0, x1) = view.window;
     let title = Line::from(vec![
         Span::styled(
             format!("Joint {} · applied torque τ (N·m)", j + 1),
@@ -211,20 +351,22 @@ pub fn torque_chart(
     let b = block(view, title, focused);
     let inner = b.inner(area);
     b.render(area, buf);
+    if inner.width < SIDE_W + 12 || inner.height == 0 {
+        return;
+    }
     let [plot, side] =
-        Layout::horizontal([Constraint::Min(0), Constraint::Length(27)]).areas(inner);
+        Layout::horizontal([Constraint::Min(0), Constraint::Length(SIDE_W)]).areas(inner);
     ensure(&mut cache.tau);
+    let pts = samples(view);
     for &k in &view.shown {
-        let pts = view.app.history().iter().map(|s| (s.t_s, s.tau(k, j)));
-        fill(&mut cache.tau[slot(k)], pts);
+        fill(
+            &mut cache.tau[slot(k)],
+            pts.iter().map(|s| (s.t_s, s.tau(k, j))),
+        );
     }
     // Applied torques never pass the limit, so the limit is the top and bottom row: drawn first,
     // the samples that sit on it draw over it.
-    let labels = [
-        format!("{:+.0}", -tau_max),
-        "0".into(),
-        format!("{tau_max:+.0}"),
-    ];
+    let labels = vec![format!("{:+.0}", -tau_max), format!("{tau_max:+.0}")];
     let label_w = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u16 + 1;
     if plot.width > label_w && plot.height >= 2 {
         for y in [plot.y, plot.bottom() - 1] {
@@ -233,11 +375,22 @@ pub fn torque_chart(
             }
         }
     }
-    all_series(view, &cache.tau, [x0, x1], tau_max, labels, plot, buf);
-    let n = view.shown.len();
-    let two_lines = side.height as usize > 2 * n;
-    let mut lines = Vec::with_capacity(2 * n + 1);
+    let series: Vec<(ControllerKind, &[(f64, f64)])> = view
+        .shown
+        .iter()
+        .map(|&k| (k, cache.tau[slot(k)].as_slice()))
+        .collect();
+    chart(
+        view,
+        &series,
+        (x0, x1),
+        (-tau_max, tau_max),
+        labels,
+        plot,
+        buf,
+    );
     let last = view.app.history().last();
+    let mut lines = Vec::new();
     for &k in &view.shown {
         let tau = last.map_or(f64::NAN, |s| s.tau(k, j));
         let tau = if tau.is_finite() {
@@ -246,42 +399,34 @@ pub fn torque_chart(
             "n/a".into()
         };
         let c = view.clamped_of(k);
-        if two_lines {
-            lines.push(Line::from(vec![
-                legend(view, k, k.short().into()),
-                Span::raw(format!(" τ {tau}")),
-            ]));
-            lines.push(Line::from(format!("   clamped j1 {} j2 {}", c[0], c[1])));
-        } else {
-            lines.push(Line::from(vec![
-                legend(view, k, k.short().into()),
-                Span::raw(format!(" τ {tau} ✂ {}/{}", c[0], c[1])),
-            ]));
-        }
+        lines.push(Line::from(vec![
+            legend(view, k, k.short().into()),
+            Span::raw(format!(" τ {tau} ✂ {}/{}", c[0], c[1])),
+        ]));
     }
-    lines.push(Line::from(Span::styled(
-        format!("┄┄ limit ±{tau_max:.0} N·m"),
-        t.alarm(),
-    )));
-    Paragraph::new(lines).render(side, buf);
+    if side.height as usize > lines.len() {
+        lines.push(Line::from(Span::styled(
+            format!("┄ ±{tau_max:.0} N·m · ✂ clamped"),
+            t.alarm(),
+        )));
+    }
+    Paragraph::new(fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
 }
 
-/// The FNN of the selected joint: memberships of the selected input now (bright) over the
-/// initial ones (faint), centres and widths, and the learning signal.
+/// The FNN of the selected joint: the memberships of the selected input now (bright) and at
+/// t = 0 (dotted, drawn over), over the inputs the run visited (or the whole range); the p × p
+/// weights as a heat grid with their extremes; τfn and log10 |L| over the window; and the RMS
+/// error per trajectory period, first against latest.
 pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
     let (j, i) = (app.joint, app.fnn_input.min(1));
-    let (Some(ff), Some(init)) = (
-        app.lab().controller::<FuzzyFnn>(ControllerKind::FuzzyFnn),
-        app.fnn_initial(),
-    ) else {
+    let kind = ControllerKind::FuzzyFnn;
+    let (Some(ff), Some(init)) = (app.lab().controller::<FuzzyFnn>(kind), app.fnn_initial()) else {
         return;
     };
     let fnn = &ff.fnn()[j];
-    let sig = ff.outputs();
-    let raw = if i == 0 { sig.em[j] } else { sig.dem[j] };
-    let x_now = fnn.input_scale[i] * raw;
+    let on = app.lab().scenario().fnn.enabled;
     let input = if i == 0 { "em" } else { "ėm" };
     let title = Line::from(vec![
         Span::styled(
@@ -293,43 +438,140 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
             ),
             t.strong(),
         ),
-        Span::styled(" i input ", t.faint()),
+        if on {
+            Span::styled(" learning ", t.ff())
+        } else {
+            Span::styled(" OFF (f) ", t.alarm())
+        },
     ]);
     let b = block(view, title, focused);
     let inner = b.inner(area);
     b.render(area, buf);
-    let text_rows = if inner.height >= 8 { 4 } else { 2 };
-    let [plot, text] =
+    if inner.height < 4 || inner.width < 40 {
+        return;
+    }
+    let n_kinds = app.lab().kinds().count() as u16;
+    let text_rows = if inner.height >= 10 + n_kinds {
+        n_kinds
+    } else if inner.height >= 12 {
+        2
+    } else {
+        1
+    };
+    let [top, text] =
         Layout::vertical([Constraint::Min(0), Constraint::Length(text_rows)]).areas(inner);
-    let p = fnn.p;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for net in [fnn, init] {
-        for k in 0..p {
-            let (m, s) = (net.m[i][k], net.sigma[i][k]);
-            if m.is_finite() && s.is_finite() {
-                lo = lo.min(m - 2.5 * s);
-                hi = hi.max(m + 2.5 * s);
-            }
+    let [left, right] =
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(top);
+    memberships(view, cache, fnn, init, i, j, left, buf);
+    let grid_rows = (fnn.p as u16 + 1).min(right.height / 2);
+    let [grid, charts] =
+        Layout::vertical([Constraint::Length(grid_rows), Constraint::Min(0)]).areas(right);
+    weights(view, fnn, grid, buf);
+    let [tfn_area, l_area] =
+        Layout::vertical([Constraint::Ratio(1, 2), Constraint::Ratio(1, 2)]).areas(charts);
+    let pts = samples(view);
+    let sig = |key: &str| {
+        app.lab()
+            .run(kind)
+            .and_then(|r| r.controller().signals().iter().position(|d| d.key == key))
+    };
+    if let (Some(tfn), Some(l)) = (sig("tau_fn"), sig("l")) {
+        let series = [
+            (tfn, false, "τfn rad", tfn_area),
+            (l, true, "log|L|", l_area),
+        ];
+        for (n, (slot_i, log, name, area)) in series.into_iter().enumerate() {
+            let (lo, hi) = fill(
+                &mut cache.fnn_series[n],
+                pts.iter().map(|s| {
+                    let v = s.signal(kind, slot_i, j);
+                    (s.t_s, if log { v.abs().log10() } else { v })
+                }),
+            );
+            mini_chart(view, &cache.fnn_series[n], (lo, hi), log, name, area, buf);
         }
     }
-    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
-        (lo, hi) = (-1.0, 1.0);
+    period_lines(view, j, text, buf);
+}
+
+/// The memberships of input `i` now and at t = 0, over the visited inputs or the whole range.
+#[allow(clippy::too_many_arguments)]
+fn memberships(
+    view: &View,
+    cache: &mut PlotCache,
+    fnn: &Fnn,
+    init: &Fnn,
+    i: usize,
+    j: usize,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let t = view.theme;
+    let app = view.app;
+    let p = fnn.p;
+    let kind = ControllerKind::FuzzyFnn;
+    // The scaled input's current value and the range it visited in the window.
+    let slot_in = app
+        .lab()
+        .run(kind)
+        .and_then(|r| {
+            let key = if i == 0 { "em" } else { "dem" };
+            r.controller().signals().iter().position(|d| d.key == key)
+        })
+        .unwrap_or(0);
+    let xs = |s: &Sample| fnn.input_scale[i] * s.signal(kind, slot_in, j);
+    let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in samples(view) {
+        let x = xs(s);
+        if x.is_finite() {
+            vlo = vlo.min(x);
+            vhi = vhi.max(x);
+        }
     }
-    curves(&mut cache.fnn_init, init, i, lo, hi);
-    curves(&mut cache.fnn_now, fnn, i, lo, hi);
+    let x_now = app.history().last().map_or(f64::NAN, xs);
+    let (lo, hi) = if app.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for net in [fnn, init] {
+            for k in 0..p {
+                let (m, s) = (net.m[i][k], net.sigma[i][k]);
+                if m.is_finite() && s.is_finite() {
+                    lo = lo.min(m - 2.5 * s);
+                    hi = hi.max(m + 2.5 * s);
+                }
+            }
+        }
+        if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else {
+            (-1.0, 1.0)
+        }
+    } else {
+        let pad = 0.1 * (vhi - vlo);
+        (vlo - pad, vhi + pad)
+    };
+    curves(&mut cache.fnn_now, fnn, i, lo, hi, CURVE_POINTS);
+    // t = 0's curves at a coarser step, drawn after (over) the current ones with their own
+    // marker: where they coincide, both stay visible.
+    let sparse = (area.width as usize / 2).clamp(8, CURVE_POINTS);
+    curves(&mut cache.fnn_init, init, i, lo, hi, sparse);
     let xm = if x_now.is_finite() {
         x_now.clamp(lo, hi)
     } else {
         lo
     };
     let cursor = [(xm, 0.0), (xm, 1.0)];
+    let init_marker = if t.marker == Marker::Dot {
+        Marker::Bar
+    } else {
+        Marker::Dot
+    };
     let mut datasets: Vec<Dataset> = Vec::with_capacity(2 * p + 1);
-    for d in cache.fnn_init.iter().take(p) {
+    for d in cache.fnn_now.iter().take(p) {
         datasets.push(
             Dataset::default()
                 .marker(t.marker)
                 .graph_type(GraphType::Line)
-                .style(t.faint())
+                .style(t.ff())
                 .data(d),
         );
     }
@@ -340,12 +582,12 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
             .style(t.marker_style())
             .data(&cursor),
     );
-    for d in cache.fnn_now.iter().take(p) {
+    for d in cache.fnn_init.iter().take(p) {
         datasets.push(
             Dataset::default()
-                .marker(t.marker)
-                .graph_type(GraphType::Line)
-                .style(t.ff())
+                .marker(init_marker)
+                .graph_type(GraphType::Scatter)
+                .style(t.faint())
                 .data(d),
         );
     }
@@ -353,93 +595,209 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
         .x_axis(
             Axis::default()
                 .bounds([lo, hi])
-                .labels([
-                    format!("{lo:+.2}"),
-                    format!("x{}", i + 1),
-                    format!("{hi:+.2}"),
-                ])
+                .labels([format!("{lo:+.1e}"), format!("{hi:+.1e}")])
                 .style(t.faint()),
         )
         .y_axis(
             Axis::default()
                 .bounds([0.0, 1.05])
-                .labels(["0", "μ", "1"])
+                .labels(["0", "1"])
                 .style(t.faint()),
         )
         .legend_position(None)
-        .render(plot, buf);
-    let list = |net: &Fnn, f: fn(&Fnn, usize, usize) -> f64, sign: bool| {
-        (0..p)
-            .map(|k| {
-                let v = f(net, i, k);
-                if sign {
-                    format!("{v:+.2}")
-                } else {
-                    format!("{v:.2}")
-                }
-            })
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let centre = |n: &Fnn, i: usize, k: usize| n.m[i][k];
-    let width = |n: &Fnn, i: usize, k: usize| n.sigma[i][k];
-    let mut lines = vec![
-        Line::from(vec![
-            Span::styled("now  ", t.ff()),
-            Span::raw(format!(
-                "m {}  σ {}",
-                list(fnn, centre, true),
-                list(fnn, width, false)
-            )),
-        ]),
-        Line::from(Span::styled(
-            format!(
-                "init m {}  σ {}",
-                list(init, centre, true),
-                list(init, width, false)
-            ),
+        .render(area, buf);
+    let legend = format!(
+        "{} now {} t=0",
+        marker_glyph(t.marker),
+        marker_glyph(init_marker)
+    );
+    if area.width as usize > legend.chars().count() + 6 {
+        buf.set_stringn(
+            area.right() - legend.chars().count() as u16,
+            area.y,
+            legend,
+            area.width as usize,
             t.faint(),
-        )),
-    ];
-    if text_rows >= 4 {
-        lines.push(Line::from(format!(
-            "|L| j1 {:.1e} j2 {:.1e} N·m · x{} now {:+.1e}",
-            sig.l[0].abs(),
-            sig.l[1].abs(),
-            i + 1,
-            x_now
-        )));
-        let kinds: Vec<ControllerKind> = app.lab().kinds().collect();
-        let names: Vec<&str> = kinds.iter().map(|k| k.short()).collect();
-        let mut s = format!("RMS e/2π s j{} {}", j + 1, names.join("|"));
-        let done = &app.periods().done;
-        let per = 4 + 8 * kinds.len();
-        let fit = (text.width as usize).saturating_sub(s.chars().count()) / per;
-        let skip = done.len().saturating_sub(fit.max(1));
-        let first = app.periods().count - done.len() as u64;
-        for (n, r) in done.iter().enumerate().skip(skip) {
-            let vals: Vec<String> = kinds
-                .iter()
-                .map(|&k| format!("{:.1e}", r.get(k).map_or(f64::NAN, |v| v[j])))
-                .collect();
-            s.push_str(&format!(" #{} {}", first + n as u64 + 1, vals.join("|")));
-        }
-        if done.is_empty() {
-            s.push_str(": after the first period");
-        }
-        lines.push(Line::from(s));
+        );
     }
-    Paragraph::new(lines).render(text, buf);
 }
 
-fn curves(bufs: &mut Vec<Vec<(f64, f64)>>, net: &Fnn, i: usize, lo: f64, hi: f64) {
+/// The p × p weights as a heat grid (rows: input-1 label a, columns: input-2 label b), each
+/// cell shaded by w / max |w|, with the extremes as numbers.
+fn weights(view: &View, fnn: &Fnn, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let p = fnn.p;
+    if area.height == 0 || area.width < 12 {
+        return;
+    }
+    let w = &fnn.w[..p * p];
+    let (lo, hi) = w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+        (a.0.min(v), a.1.max(v))
+    });
+    let scale = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
+    let label = format!("w {}…{}", sci(lo), sci(hi));
+    let rows = (area.height as usize - 1).min(p);
+    let cell_w = 2u16;
+    for a in 0..rows {
+        for bcol in 0..p {
+            let x = area.x + 1 + bcol as u16 * cell_w;
+            if x + cell_w > area.right() {
+                break;
+            }
+            let v = w[a * p + bcol] / scale;
+            let (ch, st) = t.heat(v);
+            for dx in 0..cell_w {
+                buf[(x + dx, area.y + a as u16)].set_char(ch).set_style(st);
+            }
+        }
+    }
+    let gx = area.x + (p as u16 * cell_w).min(area.width) + 2;
+    if gx < area.right() {
+        let room = (area.right() - gx) as usize;
+        buf.set_stringn(gx, area.y, "weights", room, t.strong());
+        if room >= 11 {
+            buf.set_stringn(
+                gx,
+                area.y + 1,
+                format!("max {}", sci(hi)),
+                room,
+                Style::new(),
+            );
+        }
+        if room >= 11 && rows >= 3 {
+            buf.set_stringn(
+                gx,
+                area.y + 2,
+                format!("min {}", sci(lo)),
+                room,
+                Style::new(),
+            );
+        }
+    }
+    if rows < p {
+        buf.set_stringn(
+            area.x,
+            area.bottom() - 1,
+            label,
+            area.width as usize,
+            t.faint(),
+        );
+    }
+}
+
+/// A small chart of one series over the window, with its name and its last value.
+fn mini_chart(
+    view: &View,
+    pts: &[(f64, f64)],
+    range: (f64, f64),
+    log: bool,
+    name: &str,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let t = view.theme;
+    if area.height < 2 || area.width < 20 {
+        return;
+    }
+    let (lo, hi) = fitted(range.0, range.1);
+    let last = pts.last().map_or(f64::NAN, |p| p.1);
+    let head = if log {
+        format!("{name} {last:+.2}")
+    } else {
+        format!("{name} {}", sci(last))
+    };
+    buf.set_stringn(area.x, area.y, &head, area.width as usize, t.faint());
+    let plot = Rect {
+        y: area.y + 1,
+        height: area.height - 1,
+        ..area
+    };
+    let (x0, x1) = view.window;
+    Chart::new(vec![
+        Dataset::default()
+            .marker(t.marker)
+            .graph_type(GraphType::Line)
+            .style(t.ff())
+            .data(pts),
+    ])
+    .x_axis(Axis::default().bounds([x0, x1]))
+    .y_axis(Axis::default().bounds([lo, hi]))
+    .legend_position(None)
+    .render(plot, buf);
+}
+
+/// The RMS error per trajectory period: the first and the latest, and how many times lower
+/// the latest is, one line per controller (as many as there are rows).
+fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let app = view.app;
+    let pr = app.periods();
+    let width = area.width as usize;
+    let mut lines = Vec::new();
+    let one_line = (area.height as usize) < pr.first.as_ref().map_or(1, |f| f.len());
+    match (&pr.first, pr.done.last()) {
+        (Some(first), Some(last)) if pr.count >= 2 && one_line => {
+            let mut parts = vec![Span::styled(
+                format!("RMS/{:.2}s #1→#{} ", pr.period_s(), pr.count),
+                t.faint(),
+            )];
+            for (k, f) in first.iter() {
+                let l = last.get(k).map_or(f64::NAN, |v| v[j]);
+                let gain = if l > 0.0 { f[j] / l } else { f64::NAN };
+                parts.push(legend(view, k, k.short().into()));
+                parts.push(Span::raw(format!(
+                    " {:.1e}→{l:.1e} ({}) ",
+                    f[j],
+                    if gain.is_finite() {
+                        ratio_text(gain)
+                    } else {
+                        "n/a".into()
+                    }
+                )));
+            }
+            lines.push(super::text::fit(parts, width, t.faint()));
+        }
+        (Some(first), Some(last)) if pr.count >= 2 => {
+            for (k, f) in first.iter() {
+                let l = last.get(k).map_or(f64::NAN, |v| v[j]);
+                let f = f[j];
+                let gain = if l > 0.0 { f / l } else { f64::NAN };
+                let parts = vec![
+                    Span::styled(format!("RMS/{:.2}s ", pr.period_s()), t.faint()),
+                    legend(view, k, k.short().into()),
+                    Span::raw(format!(" #1 {f:.1e} → #{} {l:.1e}", pr.count)),
+                    Span::styled(
+                        if gain.is_finite() {
+                            format!(" ({} lower)", ratio_text(gain))
+                        } else {
+                            " (n/a)".into()
+                        },
+                        t.strong(),
+                    ),
+                ];
+                lines.push(super::text::fit(parts, width, t.faint()));
+            }
+        }
+        _ => lines.push(Line::from(Span::styled(
+            format!(
+                "RMS e per {:.2} s period j{}: first against latest from the second period",
+                pr.period_s(),
+                j + 1
+            ),
+            t.faint(),
+        ))),
+    }
+    Paragraph::new(fit_lines(lines, area.height as usize, t.faint())).render(area, buf);
+}
+
+fn curves(bufs: &mut Vec<Vec<(f64, f64)>>, net: &Fnn, i: usize, lo: f64, hi: f64, n: usize) {
     if bufs.len() < net.p {
         bufs.resize_with(net.p, || Vec::with_capacity(CURVE_POINTS));
     }
     for (k, b) in bufs.iter_mut().enumerate().take(net.p) {
         b.clear();
-        for n in 0..CURVE_POINTS {
-            let x = lo + (hi - lo) * n as f64 / (CURVE_POINTS - 1) as f64;
+        for s in 0..n {
+            let x = lo + (hi - lo) * s as f64 / (n - 1).max(1) as f64;
             let y = net.membership(i, k, x);
             if y.is_finite() {
                 b.push((x, y));

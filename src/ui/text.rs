@@ -1,18 +1,20 @@
-//! The text panels: header, divergence banner, compact summary, metrics, tuning, status, footer.
+//! The text panels: header, divergence banner, compact summary, measures, tuning, status,
+//! footer. Every number is shown whole: what does not fit is left out, and a visible mark
+//! (`…`, `+N more`) says so.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Paragraph, Widget, Wrap};
+use ratatui::widgets::{Paragraph, Widget};
 
 use super::plots::{sci, sci_opt};
 use super::{View, block};
 use crate::app::keymap::{KEYMAP, key_label};
-use crate::app::{Action, SPEEDS, fmt_value};
+use crate::app::{SPEEDS, fmt_value};
 use crate::params::Key;
 use crate::report::{fmt_sig, paper_row};
-use crate::sim::RunStatus;
+use crate::sim::{ControllerKind, RunStatus};
 
 /// The speed setting as shown.
 pub fn speed_label(view: &View) -> String {
@@ -34,6 +36,47 @@ fn fmt_speed(s: f64) -> String {
     } else {
         format!("{s:.1}")
     }
+}
+
+/// The parts that fit `width` whole, in order; when one does not, it and the rest are left
+/// out and a `…` (in `mark`) ends the line.
+pub fn fit<'a>(parts: Vec<Span<'a>>, width: usize, mark: Style) -> Line<'a> {
+    let total: usize = parts.iter().map(Span::width).sum();
+    if total <= width {
+        return Line::from(parts);
+    }
+    let mut out = Vec::new();
+    let mut used = 0;
+    for p in parts {
+        if used + p.width() + 1 > width {
+            break;
+        }
+        used += p.width();
+        out.push(p);
+    }
+    out.push(Span::styled("…", mark));
+    Line::from(out)
+}
+
+/// Groups of spans kept or dropped whole, in order, each group only if it fits after the ones
+/// before; a `…` marks that some were dropped.
+fn fit_groups<'a>(groups: Vec<Vec<Span<'a>>>, width: usize, mark: Style) -> Line<'a> {
+    let mut out: Vec<Span<'a>> = Vec::new();
+    let mut used = 0;
+    let mut dropped = false;
+    for g in groups {
+        let w: usize = g.iter().map(Span::width).sum();
+        if used + w < width {
+            used += w;
+            out.extend(g);
+        } else {
+            dropped = true;
+        }
+    }
+    if dropped {
+        out.push(Span::styled("…", mark));
+    }
+    Line::from(out)
 }
 
 /// The header line.
@@ -59,7 +102,22 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
             ));
         }
     }
-    if app.tuned() {
+    if lab.has(ControllerKind::FuzzyFnn) && !lab.scenario().fnn.enabled {
+        tail.push(sep());
+        tail.push(Span::styled("FNN off", t.alarm()));
+    }
+    if app.replay_pending() > 0 {
+        tail.push(sep());
+        tail.push(Span::styled("▶ replay", t.marker_style()));
+    }
+    let plant = app.plant_changes();
+    if !plant.is_empty() {
+        tail.push(sep());
+        tail.push(Span::styled(
+            format!("✎ plant {}", plant.join(", ")),
+            t.marker_style(),
+        ));
+    } else if app.tuned() {
         tail.push(sep());
         tail.push(Span::styled("✎ tuned", t.marker_style()));
     }
@@ -68,6 +126,8 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     // Dropped first when narrow: the version, then the stem, then the step count's total.
     let steps_full = format!("step {}/{}", lab.steps_taken(), lab.total_steps());
     let steps_short = format!("k {}", lab.steps_taken());
+    let name = crate::text::printable(&lab.scenario().name);
+    let stem = crate::text::printable(&app.stem);
     let mut layout = [true, true, true];
     let build = |l: [bool; 3]| {
         let mut spans = Vec::new();
@@ -80,9 +140,9 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
         } else {
             spans.push(Span::raw(" "));
         }
-        spans.push(Span::styled(lab.scenario().name.clone(), t.strong()));
+        spans.push(Span::styled(name.clone(), t.strong()));
         if l[1] {
-            spans.push(Span::styled(format!(" ({})", app.stem), t.faint()));
+            spans.push(Span::styled(format!(" ({stem})"), t.faint()));
         }
         spans.push(sep());
         spans.push(Span::raw(format!(
@@ -111,7 +171,8 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
         spans = build(layout);
     }
     spans.extend(tail);
-    Paragraph::new(Line::from(spans)).render(area, buf);
+    let line = fit(spans, area.width as usize, t.faint());
+    Paragraph::new(line).render(area, buf);
 }
 
 /// The divergence banner (one line per diverged controller would not fit: the first one, and a
@@ -134,59 +195,55 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
         text.push_str(more);
     }
     buf.set_style(area, t.banner());
-    buf.set_stringn(area.x, area.y, text, area.width as usize, t.banner());
+    let line = fit(vec![Span::raw(text)], area.width as usize, t.banner());
+    buf.set_line(area.x, area.y, &line, area.width);
 }
 
 /// Three lines of every panel's key numbers (compact layout). Sections that do not fit whole
-/// are left out rather than cut.
+/// are left out, with a `…`.
 pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
     let last = app.history().last();
     let width = area.width as usize;
-    let fits = |spans: &[Span]| spans.iter().map(Span::width).sum::<usize>() <= width;
     let mut lines = Vec::with_capacity(3);
     for j in 0..2 {
-        let head = vec![Span::styled(format!("j{} ", j + 1), t.strong())];
-        let mut e_part = Vec::new();
-        let mut msse_part = vec![Span::styled("│ msse ", t.faint())];
-        let mut tau_part = vec![Span::styled("│ τ ", t.faint())];
+        let mut groups = vec![vec![Span::styled(format!("j{} e ", j + 1), t.strong())]];
         for &k in &view.shown {
             let e = last.map_or(f64::NAN, |s| s.e(k, j));
-            e_part.push(Span::styled(k.short(), t.series(k)));
-            e_part.push(Span::raw(format!(" e {} ", sci(e))));
-            msse_part.push(Span::styled(k.short(), t.series(k)));
-            msse_part.push(Span::raw(format!(
-                " {} ",
-                view.steady_text(view.measures_of(k)[j].msse)
-            )));
-            let tau = last.map_or(f64::NAN, |s| s.tau(k, j));
-            tau_part.push(Span::styled(k.short(), t.series(k)));
-            tau_part.push(Span::raw(if tau.is_finite() {
-                format!(" {tau:+.0} ")
-            } else {
-                " n/a ".into()
-            }));
+            groups.push(vec![
+                Span::styled(k.short(), t.series(k)),
+                Span::raw(format!(" {} ", sci(e))),
+            ]);
         }
-        let mut spans = head;
-        for part in [e_part, msse_part, tau_part] {
-            let mut next = spans.clone();
-            next.extend(part);
-            if fits(&next) {
-                spans = next;
-            }
+        groups.push(vec![Span::styled("│ msse ", t.faint())]);
+        for &k in &view.shown {
+            groups.push(vec![
+                Span::styled(k.short(), t.series(k)),
+                Span::raw(format!(
+                    " {} ",
+                    view.steady(k, j, view.measures_of(k)[j].msse)
+                )),
+            ]);
         }
-        lines.push(Line::from(spans));
+        if let Some(r) = view.ratio(j) {
+            groups.push(vec![Span::styled(
+                format!("│ CT/FF {}", super::plots::ratio_text(r)),
+                t.marker_style(),
+            )]);
+        }
+        lines.push(fit_groups(groups, width, t.faint()));
     }
-    let mut spans = vec![Span::styled("clamped ", t.faint())];
+    let mut groups = vec![vec![Span::styled("clamped ", t.faint())]];
     for &k in &view.shown {
         let c = view.clamped_of(k);
-        spans.push(Span::styled(k.short(), t.series(k)));
-        spans.push(Span::raw(format!(" {}/{} ", c[0], c[1])));
+        groups.push(vec![
+            Span::styled(k.short(), t.series(k)),
+            Span::raw(format!(" {}/{} ", c[0], c[1])),
+        ]);
     }
     let j = app.joint;
     if let Some((kind, [em, dem, _])) = view.fuzzy_source() {
-        let mut part = Vec::new();
         let now = app.lab().last_step().and_then(|s| s.get(kind));
         let sig = |slot: usize, jj: usize| now.map_or(f64::NAN, |r| r.signals[slot][jj]);
         if let Some(l) = app
@@ -194,46 +251,50 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
             .run(kind)
             .and_then(|r| r.controller().signals().iter().position(|d| d.key == "l"))
         {
-            let v = |jj| sig(l, jj).abs();
-            part.push(Span::styled("│ |L| ", t.faint()));
-            part.push(Span::raw(format!(
-                "{} {} ",
-                sci_opt(Some(v(0))),
-                sci_opt(Some(v(1)))
-            )));
+            groups.push(vec![
+                Span::styled("│ |L| ", t.faint()),
+                Span::raw(format!(
+                    "{} {} ",
+                    sci_opt(Some(sig(l, 0).abs())),
+                    sci_opt(Some(sig(l, 1).abs()))
+                )),
+            ]);
         }
-        part.push(Span::styled(format!("│ j{} em,ėm ", j + 1), t.faint()));
-        part.push(Span::raw(format!(
-            "{} {} ",
-            sci(sig(em, j)),
-            sci(sig(dem, j))
-        )));
-        let mut next = spans.clone();
-        next.extend(part);
-        if fits(&next) {
-            spans = next;
-        }
+        groups.push(vec![
+            Span::styled(format!("│ j{} em,ėm ", j + 1), t.faint()),
+            Span::raw(format!("{} {} ", sci(sig(em, j)), sci(sig(dem, j)))),
+        ]);
     }
     let p = app.tunable();
-    let mut next = spans.clone();
-    next.push(Span::styled("│ ", t.faint()));
-    next.push(Span::raw(format!(
-        "{} {}",
-        short_key(&p),
-        fmt_value(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
-    )));
-    if fits(&next) {
-        spans = next;
-    }
-    lines.push(Line::from(spans));
+    groups.push(vec![
+        Span::styled("│ ", t.faint()),
+        Span::raw(format!(
+            "{} {}",
+            short_key(&p),
+            fmt_value(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
+        )),
+    ]);
+    lines.push(fit_groups(groups, width, t.faint()));
     Paragraph::new(lines).render(area, buf);
 }
 
-/// The measures so far beside the paper's, in the paper's units.
+/// One cell of the measures table: armlab's value (or `…` while settling) and the paper's.
+struct Cell {
+    live: String,
+    paper: Option<String>,
+}
+
+/// The measures so far beside the paper's, in the paper's units. The columns size to their
+/// contents; when the paper's values do not fit beside armlab's, they get a row of their own
+/// (or, short of rows, are left out and the note says so); controller names shorten when
+/// narrow. When the plant or the disturbance were tuned away from the preset's case, the
+/// paper's values are hidden and the note names the case they were for.
 pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let scn = app.lab().scenario();
+    let lab = app.lab();
+    let scn = lab.scenario();
+    let plant = app.plant_changes();
     let title = Line::from(vec![
         Span::styled("Measures so far", t.strong()),
         Span::styled(" live (paper) ", t.faint()),
@@ -241,58 +302,194 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let b = block(view, title, focused);
     let inner = b.inner(area);
     b.render(area, buf);
-    let head = format!(
-        "{:<15} {:>1} {:>12} {:>13} {:>13} {:>13} {:>5}",
-        "", "j", "msse 1e-4rad", "mse 1e-3 rad²", "msat N²m²", "ts s", "clamp"
-    );
-    let mut lines = vec![Line::from(Span::styled(head, t.faint()))];
-    let pair = |live: Option<f64>, paper: Option<f64>, k: f64, steady: bool| {
-        let l = match live {
-            Some(_) if steady && view.steady_pending => "…".into(),
-            Some(x) => fmt_sig(x * k),
-            None => "n/a".into(),
+    if inner.height == 0 || inner.width == 0 {
+        return;
+    }
+    let kinds: Vec<ControllerKind> = lab.kinds().collect();
+    // Rows: per controller and joint, the cells msse, mse, msat, ts, clamp.
+    let mut rows: Vec<(ControllerKind, usize, [Cell; 5], bool)> = Vec::new();
+    for &kind in &kinds {
+        let paper = if plant.is_empty() {
+            paper_row(scn, kind)
+        } else {
+            None
         };
-        match paper {
-            Some(p) => format!("{l} ({})", fmt_sig(p * k)),
-            None => l,
-        }
-    };
-    for kind in app.lab().kinds() {
-        let paper = paper_row(scn, kind);
-        let diverged = matches!(app.lab().status(kind), RunStatus::Diverged { .. });
+        let diverged = matches!(lab.status(kind), RunStatus::Diverged { .. });
         let ms = view.measures_of(kind);
         let clamped = view.clamped_of(kind);
         for j in 0..2 {
             let m = &ms[j];
-            let name = if j == 0 { kind.label() } else { "" };
+            let settle = view.is_settling(kind, j);
+            let live = |v: Option<f64>, k: f64, steady: bool| match v {
+                Some(_) if steady && settle => "…".to_string(),
+                Some(x) => fmt_sig(x * k),
+                None => "n/a".into(),
+            };
+            let pv = |v: Option<f64>, k: f64| v.map(|x| fmt_sig(x * k));
             let paper_ts = if j == 0 { paper.map(|p| p.ts) } else { None };
-            let row = format!(
-                "{:<15} {:>1} {:>12} {:>13} {:>13} {:>13} {:>5}",
-                name,
-                j + 1,
-                pair(m.msse, paper.map(|p| p.msse[j]), 1e4, true),
-                pair(m.mse, paper.map(|p| p.mse[j]), 1e3, false),
-                pair(m.msat, paper.map(|p| p.msat[j]), 1.0, false),
-                pair(m.ts, paper_ts, 1.0, true),
-                clamped[j],
-            );
-            let style = if diverged { t.faint() } else { Style::new() };
-            let mut spans = vec![Span::styled(row, style)];
-            if diverged && j == 0 {
-                spans.push(Span::styled(" diverged", t.alarm()));
-            }
-            lines.push(Line::from(spans));
+            rows.push((
+                kind,
+                j,
+                [
+                    Cell {
+                        live: live(m.msse, 1e4, true),
+                        paper: pv(paper.map(|p| p.msse[j]), 1e4),
+                    },
+                    Cell {
+                        live: live(m.mse, 1e3, false),
+                        paper: pv(paper.map(|p| p.mse[j]), 1e3),
+                    },
+                    Cell {
+                        live: live(m.msat, 1.0, false),
+                        paper: pv(paper.map(|p| p.msat[j]), 1.0),
+                    },
+                    Cell {
+                        live: live(m.ts, 1.0, true),
+                        paper: pv(paper_ts, 1.0),
+                    },
+                    Cell {
+                        live: clamped[j].to_string(),
+                        paper: None,
+                    },
+                ],
+                diverged,
+            ));
         }
     }
-    let note = match &scn.paper {
-        Some(p) => format!(
-            "paper: Table {table} · measures so far; msse over the last {w} s, shown from t = {w} s",
-            table = p.table.map(|n| n.to_string()).unwrap_or("-".into()),
-            w = scn.measures.steady_window_s
-        ),
-        None => "this preset has no paper values".into(),
+    let heads = ["msse 1e-4rad", "mse 1e-3rad²", "msat N²m²", "ts s", "clamp"];
+    let short_heads = ["msse", "mse", "msat", "ts", "clamp"];
+    let any_paper = rows.iter().any(|r| r.2.iter().any(|c| c.paper.is_some()));
+    let w = inner.width as usize;
+    let h = inner.height as usize;
+    // Layouts, widest first: paper beside (inline), paper below (its own row), no paper.
+    let name_w = |long: bool| {
+        kinds
+            .iter()
+            .map(|k| if long { k.label() } else { k.short() }.chars().count())
+            .max()
+            .unwrap_or(2)
     };
-    lines.push(Line::from(Span::styled(note, t.faint())));
+    let col_w = |inline: bool, short: bool| -> Vec<usize> {
+        (0..5)
+            .map(|c| {
+                let head = if short { short_heads[c] } else { heads[c] };
+                let cells = rows.iter().map(|r| {
+                    let cell = &r.2[c];
+                    match (&cell.paper, inline) {
+                        (Some(p), true) => cell.live.chars().count() + p.chars().count() + 3,
+                        (Some(p), false) => cell.live.chars().count().max(p.chars().count()),
+                        _ => cell.live.chars().count(),
+                    }
+                });
+                cells.max().unwrap_or(0).max(head.chars().count())
+            })
+            .collect()
+    };
+    let width_of =
+        |names: usize, cols: &[usize]| names + 2 + cols.iter().map(|c| c + 1).sum::<usize>();
+    let mut chosen = None;
+    for (inline, below, long, short_h) in [
+        (true, false, true, false),
+        (true, false, false, false),
+        (true, false, false, true),
+        (false, true, true, false),
+        (false, true, false, true),
+        (false, false, true, false),
+        (false, false, false, true),
+    ] {
+        if (inline || below) && !any_paper {
+            continue;
+        }
+        let cols = col_w(inline, short_h);
+        let names = name_w(long);
+        let body_rows = rows.len() * if below { 2 } else { 1 };
+        if width_of(names, &cols) <= w && body_rows + 2 <= h {
+            chosen = Some((inline, below, long, short_h, cols, names));
+            break;
+        }
+    }
+    let Some((inline, below, long, short_h, cols, names)) = chosen.or_else(|| {
+        let cols = col_w(false, true);
+        Some((false, false, false, true, cols, name_w(false)))
+    }) else {
+        return;
+    };
+    let mut lines: Vec<Line> = Vec::new();
+    let mut head = format!("{:<names$} j", "");
+    for c in 0..5 {
+        let hd = if short_h { short_heads[c] } else { heads[c] };
+        head.push_str(&format!(" {:>w$}", hd, w = cols[c]));
+    }
+    lines.push(Line::from(Span::styled(head, t.faint())));
+    for (kind, j, cells, diverged) in &rows {
+        let label = if long { kind.label() } else { kind.short() };
+        let name = if *j == 0 { label } else { "" };
+        let mut text = format!("{name:<names$} {}", j + 1);
+        for (c, cell) in cells.iter().enumerate() {
+            let v = match (&cell.paper, inline) {
+                (Some(p), true) => format!("{} ({p})", cell.live),
+                _ => cell.live.clone(),
+            };
+            text.push_str(&format!(" {v:>w$}", w = cols[c]));
+        }
+        let style = if *diverged {
+            t.faint()
+        } else {
+            t.series(*kind)
+        };
+        let mut spans = vec![Span::styled(text, style)];
+        if *diverged && *j == 0 {
+            spans.push(Span::styled(" diverged", t.alarm()));
+        }
+        lines.push(Line::from(spans));
+        if below && cells.iter().any(|c| c.paper.is_some()) {
+            let mut p = format!("{:<names$}  ", "  paper");
+            for (c, cell) in cells.iter().enumerate() {
+                p.push_str(&format!(
+                    " {:>w$}",
+                    cell.paper.as_deref().unwrap_or(""),
+                    w = cols[c]
+                ));
+            }
+            lines.push(Line::from(Span::styled(p, t.faint())));
+        }
+    }
+    let settling = rows
+        .iter()
+        .any(|r| r.2[0].live == "…" || r.2[3].live == "…");
+    let mut notes: Vec<String> = Vec::new();
+    if settling {
+        notes.push(format!(
+            "… settling: msse, ts wait for a steady {} s window",
+            scn.measures.steady_window_s
+        ));
+    }
+    if !plant.is_empty() {
+        if let Some(p) = &scn.paper {
+            notes.push(format!(
+                "paper: Table {} is the preset's case, not {} (hidden)",
+                p.table.map(|n| n.to_string()).unwrap_or("-".into()),
+                plant.join(", ")
+            ));
+        }
+    } else if let Some(p) = &scn.paper {
+        let t_no = p.table.map(|n| n.to_string()).unwrap_or("-".into());
+        if any_paper && !inline && !below {
+            notes.push(format!(
+                "paper: Table {t_no} (its values need a wider panel)"
+            ));
+        } else {
+            notes.push(format!("paper: Table {t_no} in ( )"));
+        }
+    } else {
+        notes.push("no paper values for this preset".into());
+    }
+    let note = notes.join(" · ");
+    let room = h.saturating_sub(lines.len());
+    let mut lines = super::plots::fit_lines(lines, h, t.faint());
+    if room > 0 {
+        lines.push(fit(vec![Span::styled(note, t.faint())], w, t.faint()));
+    }
     Paragraph::new(lines).render(inner, buf);
 }
 
@@ -304,7 +501,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         Span::styled("Tuning", t.strong()),
         Span::styled(
             if focused {
-                " ↑↓ select ←→ ±10% H/L ÷2/×2 u undo "
+                " ↑↓ ←→ ±10% H/L Enter type u undo "
             } else {
                 " t to tune "
             },
@@ -336,7 +533,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             fmt(now),
             k.param.unit
         );
-        if changed && inner.width as usize > text.chars().count() + 8 {
+        if changed && inner.width as usize > text.chars().count() + 12 {
             text.push_str(&format!(" ({})", fmt(was)));
         }
         let style = if idx == sel && focused {
@@ -347,56 +544,91 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             Style::new()
         };
         let y = inner.y + row as u16;
-        buf.set_stringn(inner.x, y, text, inner.width as usize, style);
+        let line = fit(
+            vec![Span::styled(text, style)],
+            inner.width as usize,
+            t.faint(),
+        );
+        buf.set_line(inner.x, y, &line, inner.width);
     }
 }
 
-/// The status line: the last message, or the speed range hint.
+/// The status line: the last message, an export's progress, or the speed range hint.
 pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    let line = match &view.app.status {
-        Some(s) if s.error => Line::from(Span::styled(format!(" ✗ {}", s.text), t.alarm())),
-        Some(s) => Line::from(Span::raw(format!(" {}", s.text))),
-        None => Line::from(Span::styled(
-            format!(
-                " speed {}× … {}× real time, then max · focus: {}",
-                SPEEDS[0],
-                SPEEDS[SPEEDS.len() - 1],
-                view.app.focus.title()
-            ),
+    let w = area.width as usize;
+    let line = match (view.app.exporting(), &view.app.status) {
+        (Some(x), _) => Line::from(Span::raw(format!(
+            " exporting {} steps … {:.0} %",
+            x.steps.0,
+            100.0 * x.fraction()
+        ))),
+        (_, Some(s)) if s.error => fit(
+            vec![Span::styled(format!(" ✗ {}", s.text), t.alarm())],
+            w,
+            t.alarm(),
+        ),
+        (_, Some(s)) => fit(vec![Span::raw(format!(" {}", s.text))], w, t.faint()),
+        (_, None) => fit(
+            vec![Span::styled(
+                format!(
+                    " speed {}× … {}× real time, then max · focus: {}",
+                    SPEEDS[0],
+                    SPEEDS[SPEEDS.len() - 1],
+                    view.app.focus.title()
+                ),
+                t.faint(),
+            )],
+            w,
             t.faint(),
-        )),
+        ),
     };
-    Paragraph::new(line)
-        .wrap(Wrap { trim: true })
-        .render(area, buf);
+    Paragraph::new(line).render(area, buf);
 }
 
-/// The footer: the keymap's main keys, as many as fit.
+/// The footer: the focused panel's keys first, then the global ones, as many as fit; help and
+/// quit always.
 pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    let entries: Vec<(String, &str, bool)> = KEYMAP
+    let focus = view.app.focus;
+    let always = |b: &crate::app::keymap::Binding| {
+        matches!(
+            b.action,
+            crate::app::Action::ToggleHelp | crate::app::Action::Quit
+        )
+    };
+    let label = |b: &crate::app::keymap::Binding| {
+        let l = b.footer.unwrap_or("");
+        let glue = if l.starts_with('/') { "" } else { " " };
+        (format!("{}{glue}", key_label(&b.keys[0])), l)
+    };
+    let width = |(k, l): &(String, &str)| k.chars().count() + l.chars().count() + 2;
+    let fixed: Vec<(String, &str)> = KEYMAP
         .iter()
-        .filter_map(|b| {
-            let label = b.footer?;
-            let always = matches!(b.action, Action::ToggleHelp | Action::Quit);
-            let glue = if label.starts_with('/') { "" } else { " " };
-            Some((format!("{}{glue}", key_label(&b.keys[0])), label, always))
-        })
+        .filter(|b| b.footer.is_some() && always(b))
+        .map(label)
         .collect();
-    let width = |(k, l, _): &(String, &str, bool)| k.chars().count() + l.chars().count() + 2;
-    let mut budget = (area.width as usize)
-        .saturating_sub(entries.iter().filter(|e| e.2).map(width).sum::<usize>());
-    let mut spans = Vec::new();
-    for e in &entries {
-        if !e.2 {
-            if width(e) > budget {
-                continue;
-            }
-            budget -= width(e);
+    let mut budget = (area.width as usize).saturating_sub(fixed.iter().map(width).sum::<usize>());
+    let mut chosen: Vec<(usize, (String, &str))> = Vec::new();
+    let mine = KEYMAP
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.footer.is_some() && b.panels.contains(&focus));
+    let global = KEYMAP
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.footer.is_some() && b.panels.is_empty() && !always(b));
+    for (i, b) in mine.chain(global) {
+        let e = label(b);
+        if width(&e) <= budget {
+            budget -= width(&e);
+            chosen.push((i, e));
         }
-        spans.push(Span::styled(format!(" {}", e.0), t.strong()));
-        spans.push(Span::styled(format!("{} ", e.1), t.faint()));
+    }
+    let mut spans = Vec::new();
+    for (k, l) in chosen.into_iter().map(|(_, e)| e).chain(fixed) {
+        spans.push(Span::styled(format!(" {k}"), t.strong()));
+        spans.push(Span::styled(format!("{l} "), t.faint()));
     }
     Paragraph::new(Line::from(spans)).render(area, buf);
 }

@@ -77,6 +77,7 @@ pub struct FuzzyFnn {
     tfn_prev: [f64; 2],
     tfn_prev2: [f64; 2],
     signals: FuzzyFnnSignals,
+    was_on: bool,
 }
 
 impl FuzzyFnn {
@@ -90,6 +91,7 @@ impl FuzzyFnn {
             tfn_prev: [0.0; 2],
             tfn_prev2: [0.0; 2],
             signals: FuzzyFnnSignals::default(),
+            was_on: fnn.enabled,
         }
     }
 
@@ -120,9 +122,29 @@ impl Controller for FuzzyFnn {
         let (r, x) = (s.reference, s.state);
         let (k1, k2) = (self.fuzzy.k1(), self.fuzzy.k2());
         let mut tau = Vector2::zeros();
+        let on = self.fnn_params.enabled;
+        if on && !self.was_on {
+            for f in &mut self.fnn {
+                f.forget_previous();
+            }
+        }
+        self.was_on = on;
         for i in 0..2 {
             let e = r.q[i] - x.q[i];
             let de = r.dq[i] - x.dq[i];
+            if !on {
+                // Switched off: the fuzzy controller alone; the networks wait as they are.
+                let tau_f = self.fuzzy.eval(e, de);
+                self.tfn_prev2[i] = 0.0;
+                self.tfn_prev[i] = 0.0;
+                self.signals.em[i] = e;
+                self.signals.dem[i] = de;
+                self.signals.tau_f[i] = tau_f;
+                self.signals.tau_fn[i] = 0.0;
+                self.signals.l[i] = k1 * e + k2 * de;
+                tau[i] = tau_f;
+                continue;
+            }
             let tfn = self.tfn_prev[i];
             let em = e + tfn;
             let dem = de + (tfn - self.tfn_prev2[i]) / self.dt;
@@ -175,5 +197,51 @@ impl Controller for FuzzyFnn {
 
     fn as_any(&self) -> &dyn Any {
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{ControllerKind, Lab};
+
+    fn lab(enabled: bool) -> Lab {
+        let mut s = crate::preset::parse(crate::preset::builtin("case1-m2-3").unwrap()).unwrap();
+        s.sim.duration_s = 2.0;
+        s.lab.controllers = vec![ControllerKind::FuzzyFnn, ControllerKind::Fuzzy];
+        s.fnn.enabled = enabled;
+        Lab::new(s)
+    }
+
+    #[test]
+    fn switched_off_it_is_the_fuzzy_controller_alone() {
+        let mut l = lab(false);
+        l.run_to_end(|s| {
+            let (a, b) = (
+                s.get(ControllerKind::FuzzyFnn),
+                s.get(ControllerKind::Fuzzy),
+            );
+            assert_eq!(a.map(|r| r.tau), b.map(|r| r.tau), "t = {}", s.t_s);
+        });
+        let ff = l.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn).unwrap();
+        let fresh = Fnn::new(&l.scenario().fnn);
+        assert_eq!(ff.fnn()[0].w, fresh.w, "nothing learned while off");
+    }
+
+    #[test]
+    fn switched_back_on_it_learns_again() {
+        let mut l = lab(false);
+        for _ in 0..500 {
+            l.step();
+        }
+        let mut s = l.scenario().clone();
+        s.fnn.enabled = true;
+        l.retune(&s);
+        for _ in 0..500 {
+            l.step();
+        }
+        let ff = l.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn).unwrap();
+        assert!(ff.fnn()[0].w.iter().any(|w| *w != 0.0));
+        assert!(ff.outputs().tau_fn[0] != 0.0 && ff.outputs().tau_fn[0].is_finite());
     }
 }

@@ -1,0 +1,266 @@
+//! Recorded sessions: what changed in a run and at which step, so that the run can be replayed
+//! bit for bit, headless or live.
+//!
+//! A journal is JSON lines. The first line is the header, with the base preset whole:
+//!
+//! ```text
+//! {"armlab_journal":1,"armlab_version":"0.1.0","source":"case1-m2-3 (built-in)","stem":"case1-m2-3","preset":{…}}
+//! ```
+//!
+//! then one line per event, each with the step k (0-based, since the run's last reset) at which
+//! it took effect, that is, before step k was computed:
+//!
+//! ```text
+//! {"k":2500,"set":"fuzzy.gu=330"}          a parameter change (`--set` syntax, exact values)
+//! {"k":4000,"set":"fnn.enabled=false"}     the compensator switched off
+//! {"k":5000,"reset":true}                  back to t = 0 (k counts from 0 again)
+//! {"k":6000,"export":"case1-m2-3-tuned"}   an `e` export of steps 0..k−1 (a marker)
+//! {"k":9000,"open":{…}}                    another preset opened (its scenario whole)
+//! {"k":9500,"end":true}                    the session ended here
+//! ```
+//!
+//! The same [`apply`] serves the workbench (its own changes, and `tui --replay`) and `armlab
+//! replay`, so the three compute the same run.
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::Override;
+use crate::sim::{Lab, Scenario};
+
+/// The journal format's version.
+pub const VERSION: u32 = 1;
+
+/// The first line of a journal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// The format version ([`VERSION`]).
+    pub armlab_journal: u32,
+    /// The armlab that wrote it.
+    pub armlab_version: String,
+    /// How the preset was named.
+    pub source: String,
+    /// The preset's stem.
+    pub stem: String,
+    /// The base preset, resolved.
+    pub preset: Scenario,
+}
+
+/// One event and the step it took effect at.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    /// Steps taken when it took effect (since the last reset or open).
+    pub k: u64,
+    /// What happened.
+    #[serde(flatten)]
+    pub event: Event,
+}
+
+/// What happened at a step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Event {
+    /// A parameter set, as `KEY=VALUE` (`--set` syntax).
+    Set(String),
+    /// Back to t = 0 with the current parameters.
+    Reset(bool),
+    /// An export of the steps so far, under this stem.
+    Export(String),
+    /// Another preset opened.
+    Open(Box<Scenario>),
+    /// The session ended.
+    End(bool),
+}
+
+impl Entry {
+    /// A `KEY=VALUE` change at step `k`.
+    pub fn set(k: u64, key: &str, value: &str) -> Entry {
+        Entry {
+            k,
+            event: Event::Set(format!("{key}={value}")),
+        }
+    }
+}
+
+/// A parsed journal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Journal {
+    /// The header.
+    pub header: Header,
+    /// The events, in order.
+    pub entries: Vec<Entry>,
+}
+
+/// The journal's header line.
+pub fn header_line(h: &Header) -> String {
+    serde_json::to_string(h).expect("a header serialises")
+}
+
+/// One entry's line.
+pub fn entry_line(e: &Entry) -> String {
+    serde_json::to_string(e).expect("an entry serialises")
+}
+
+impl Journal {
+    /// Parses journal text; the error names the line.
+    pub fn parse(text: &str) -> Result<Journal, String> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, first) = lines.next().ok_or("line 1: empty journal")?;
+        let header: Header = serde_json::from_str(first)
+            .map_err(|e| format!("line 1: not a journal header: {e}"))?;
+        if header.armlab_journal != VERSION {
+            return Err(format!(
+                "line 1: journal version {} (this armlab reads {VERSION})",
+                header.armlab_journal
+            ));
+        }
+        if let Some(p) = crate::preset::validate(&header.preset).into_iter().next() {
+            return Err(format!("line 1: the preset: {p}"));
+        }
+        let mut entries = Vec::new();
+        for (i, l) in lines {
+            let e: Entry = serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1))?;
+            if let Event::Set(s) = &e.event {
+                Override::parse(s).map_err(|m| format!("line {}: {s}: {m}", i + 1))?;
+            }
+            entries.push(e);
+        }
+        Ok(Journal { header, entries })
+    }
+}
+
+/// Applies a parameter change to the lab from its next step, validated as `--set` is.
+pub fn apply_set(lab: &mut Lab, set: &str) -> Result<(), String> {
+    let o = Override::parse(set).map_err(|e| format!("{set}: {e}"))?;
+    let mut s = lab.scenario().clone();
+    o.apply(&mut s).map_err(|e| format!("{set}: {e}"))?;
+    if let Some(p) = crate::preset::validate(&s).into_iter().next() {
+        return Err(format!("{set}: {p}"));
+    }
+    lab.retune(&s);
+    Ok(())
+}
+
+/// What a replay hands its caller, in order.
+pub enum Replayed<'a> {
+    /// A step was taken.
+    Step(&'a crate::sim::LabStep),
+    /// The run went back to t = 0 (a reset, or another preset opened): what came before is
+    /// another run.
+    Restart,
+}
+
+/// Replays `j` headless: the base preset, each event at its step, to the `end` event (or the end
+/// of the run without one). Returns the lab as it stands at the end.
+pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab, String> {
+    let mut lab = Lab::new(j.header.preset.clone());
+    let run_to = |lab: &mut Lab, k: u64, on: &mut dyn FnMut(&Lab, Replayed<'_>)| {
+        while lab.steps_taken() < k {
+            if lab.step().is_none() {
+                break;
+            }
+            let step = lab.last_step().expect("a step was just taken").clone();
+            on(lab, Replayed::Step(&step));
+        }
+    };
+    for e in &j.entries {
+        run_to(&mut lab, e.k, &mut on);
+        match &e.event {
+            Event::Set(s) => apply_set(&mut lab, s)?,
+            Event::Reset(_) => {
+                lab.reset();
+                on(&lab, Replayed::Restart);
+            }
+            Event::Open(scn) => {
+                if let Some(p) = crate::preset::validate(scn).into_iter().next() {
+                    return Err(format!("open at k = {}: {p}", e.k));
+                }
+                lab = Lab::new((**scn).clone());
+                on(&lab, Replayed::Restart);
+            }
+            Event::Export(_) => {}
+            Event::End(_) => return Ok(lab),
+        }
+    }
+    run_to(&mut lab, u64::MAX, &mut on);
+    Ok(lab)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header() -> Header {
+        Header {
+            armlab_journal: VERSION,
+            armlab_version: "test".into(),
+            source: "nominal".into(),
+            stem: "nominal".into(),
+            preset: crate::preset::parse(crate::preset::builtin("nominal").unwrap()).unwrap(),
+        }
+    }
+
+    #[test]
+    fn lines_round_trip() {
+        let entries = vec![
+            Entry::set(10, "fuzzy.gu", "330.00000000000006"),
+            Entry {
+                k: 20,
+                event: Event::Reset(true),
+            },
+            Entry {
+                k: 30,
+                event: Event::End(true),
+            },
+        ];
+        let mut text = header_line(&header());
+        for e in &entries {
+            text.push('\n');
+            text.push_str(&entry_line(e));
+        }
+        assert!(text.contains(r#"{"k":10,"set":"fuzzy.gu=330.00000000000006"}"#));
+        let j = Journal::parse(&text).unwrap();
+        assert_eq!(j.entries, entries);
+        assert_eq!(j.header, header());
+    }
+
+    #[test]
+    fn bad_lines_are_named() {
+        let text = format!(
+            "{}\n{{\"k\":1,\"set\":\"plant.mass=3\"}}",
+            header_line(&header())
+        );
+        let e = Journal::parse(&text).unwrap_err();
+        assert!(e.starts_with("line 2: plant.mass=3: unknown key"), "{e}");
+        assert!(Journal::parse("").unwrap_err().contains("empty"));
+        assert!(Journal::parse("{}").unwrap_err().starts_with("line 1:"));
+    }
+
+    #[test]
+    fn a_replay_applies_each_change_at_its_step() {
+        let mut h = header();
+        h.preset.sim.duration_s = 0.5;
+        let j = Journal {
+            header: h,
+            entries: vec![
+                Entry::set(100, "plant.m2", "3"),
+                Entry {
+                    k: 300,
+                    event: Event::End(true),
+                },
+            ],
+        };
+        let mut seen = Vec::new();
+        let lab = replay(&j, |lab, r| {
+            if let Replayed::Step(s) = r {
+                seen.push((s.k, lab.scenario().plant.m2));
+            }
+        })
+        .unwrap();
+        assert_eq!(lab.steps_taken(), 300);
+        assert_eq!(seen[99], (99, 1.5));
+        assert_eq!(seen[100], (100, 3.0));
+    }
+}
