@@ -8,10 +8,10 @@ mod frames;
 
 use armlab::ui::theme::ColorMode;
 
-const LIMIT: usize = 8 * 1024;
+const LIMIT: usize = 6 * 1024;
 
 #[test]
-fn a_steady_frame_writes_at_most_8_kb() {
+fn a_steady_frame_writes_at_most_6_kb() {
     for (w, h) in [(120, 40), (80, 24)] {
         for mode in [
             ColorMode::TrueColor,

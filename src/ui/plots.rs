@@ -428,10 +428,11 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let fnn = &ff.fnn()[j];
     let on = app.lab().scenario().fnn.enabled;
     let input = if i == 0 { "em" } else { "ėm" };
+    let range = if app.fnn_full_range { "all" } else { "visited" };
     let title = Line::from(vec![
         Span::styled(
             format!(
-                "FNN · joint {} · x{} = {}·{input}",
+                "FNN · joint {} · x{} = {}·{input} ({range})",
                 j + 1,
                 i + 1,
                 fnn.input_scale[i]

@@ -48,11 +48,17 @@ pub fn fit<'a>(parts: Vec<Span<'a>>, width: usize, mark: Style) -> Line<'a> {
     let mut out = Vec::new();
     let mut used = 0;
     for p in parts {
-        if used + p.width() + 1 > width {
-            break;
+        if used + p.width() < width {
+            used += p.width();
+            out.push(p);
+            continue;
         }
-        used += p.width();
-        out.push(p);
+        if out.is_empty() {
+            // Text only (a note, a message): cut it, visibly.
+            let keep: String = p.content.chars().take(width.saturating_sub(1)).collect();
+            out.push(Span::styled(keep, p.style));
+        }
+        break;
     }
     out.push(Span::styled("…", mark));
     Line::from(out)
@@ -459,15 +465,12 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         .any(|r| r.2[0].live == "…" || r.2[3].live == "…");
     let mut notes: Vec<String> = Vec::new();
     if settling {
-        notes.push(format!(
-            "… settling: msse, ts wait for a steady {} s window",
-            scn.measures.steady_window_s
-        ));
+        notes.push("… settling: msse, ts wait for a steady window".to_string());
     }
     if !plant.is_empty() {
         if let Some(p) = &scn.paper {
             notes.push(format!(
-                "paper: Table {} is the preset's case, not {} (hidden)",
+                "paper hidden: Table {} is the preset's case, not {}",
                 p.table.map(|n| n.to_string()).unwrap_or("-".into()),
                 plant.join(", ")
             ));
@@ -484,11 +487,19 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     } else {
         notes.push("no paper values for this preset".into());
     }
-    let note = notes.join(" · ");
     let room = h.saturating_sub(lines.len());
     let mut lines = super::plots::fit_lines(lines, h, t.faint());
-    if room > 0 {
-        lines.push(fit(vec![Span::styled(note, t.faint())], w, t.faint()));
+    // The notes, one a line when there is room, else together on the last line.
+    if room >= notes.len() {
+        for n in notes {
+            lines.push(fit(vec![Span::styled(n, t.faint())], w, t.faint()));
+        }
+    } else if room > 0 {
+        lines.push(fit(
+            vec![Span::styled(notes.join(" · "), t.faint())],
+            w,
+            t.faint(),
+        ));
     }
     Paragraph::new(lines).render(inner, buf);
 }
@@ -501,7 +512,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         Span::styled("Tuning", t.strong()),
         Span::styled(
             if focused {
-                " ↑↓ ←→ ±10% H/L Enter type u undo "
+                " ↑↓ ←→ ±10% Enter type "
             } else {
                 " t to tune "
             },
