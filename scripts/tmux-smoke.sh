@@ -60,9 +60,9 @@ fi
 
 tmux send-keys -t "$S" '?'
 wait_for "Keys"
-screen | grep -q "close the open overlay" || fail "help does not list Esc"
+screen | grep -q "close the overlay, else quit" || fail "help does not list Esc"
 tmux send-keys -t "$S" Escape
-wait_gone "close the open overlay"
+wait_gone "close the overlay, else quit"
 screen | grep -q "paused" || fail "Esc on help should close it, not quit"
 ok "help opens, Esc closes it"
 
