@@ -1,0 +1,792 @@
+//! The fuzzylite language (FLL) as fuzzylite 6.0 writes and reads it (`FllExporter`,
+//! `FllImporter`): `key: value` lines, `#` starts a comment anywhere on a line, blocks
+//! `InputVariable:`, `OutputVariable:`, `RuleBlock:` after an `Engine:` line.
+
+use std::fmt::Write as _;
+
+use super::{
+    Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
+    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, num, parse_num,
+};
+
+/// Writes `sys` in fuzzylite 6.0's layout.
+pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
+    let mut s = String::new();
+    for line in super::comment_lines(comments) {
+        if line.is_empty() {
+            s.push_str("#\n");
+        } else {
+            let _ = writeln!(s, "# {line}");
+        }
+    }
+    let _ = writeln!(s, "Engine: {}", sys.name);
+    for v in &sys.inputs {
+        let _ = writeln!(s, "InputVariable: {}", v.name);
+        s.push_str("  enabled: true\n");
+        let _ = writeln!(s, "  range: {} {}", num(v.range[0]), num(v.range[1]));
+        s.push_str("  lock-range: false\n");
+        for t in &v.terms {
+            let params = match t.membership {
+                Membership::Triangle(a, b, c) => {
+                    format!("Triangle {} {} {}", num(a), num(b), num(c))
+                }
+                Membership::Trapezoid(a, b, c, d) => {
+                    format!("Trapezoid {} {} {} {}", num(a), num(b), num(c), num(d))
+                }
+                Membership::Gaussian { mean, sd } => format!("Gaussian {} {}", num(mean), num(sd)),
+            };
+            let _ = writeln!(s, "  term: {} {params}", t.name);
+        }
+    }
+    let o = &sys.output;
+    let _ = writeln!(s, "OutputVariable: {}", o.name);
+    s.push_str("  enabled: true\n");
+    let _ = writeln!(s, "  range: {} {}", num(o.range[0]), num(o.range[1]));
+    s.push_str("  lock-range: false\n");
+    s.push_str("  aggregation: none\n");
+    let defuzz = match sys.defuzzifier {
+        Defuzzifier::WeightedAverage => "WeightedAverage",
+        Defuzzifier::WeightedSum => "WeightedSum",
+    };
+    let _ = writeln!(s, "  defuzzifier: {defuzz} TakagiSugeno");
+    s.push_str("  default: nan\n");
+    s.push_str("  lock-previous: false\n");
+    for t in &o.terms {
+        let _ = writeln!(s, "  term: {} Constant {}", t.name, num(t.value));
+    }
+    s.push_str("RuleBlock: rules\n");
+    s.push_str("  enabled: true\n");
+    let conj = match sys.conjunction {
+        Conjunction::Product => "AlgebraicProduct",
+        Conjunction::Minimum => "Minimum",
+    };
+    let _ = writeln!(s, "  conjunction: {conj}");
+    s.push_str("  disjunction: none\n");
+    s.push_str("  implication: none\n");
+    s.push_str("  activation: General\n");
+    let [i0, i1] = &sys.inputs;
+    for r in &sys.rules {
+        let _ = writeln!(
+            s,
+            "  rule: if {} is {} and {} is {} then {} is {}",
+            i0.name,
+            i0.terms[r.inputs[0]].name,
+            i1.name,
+            i1.terms[r.inputs[1]].name,
+            o.name,
+            o.terms[r.output].name
+        );
+    }
+    s
+}
+
+/// Term classes fuzzylite 6.0 knows, for messages that name what is not supported.
+const FUZZYLITE_TERMS: &[&str] = &[
+    "Bell",
+    "Binary",
+    "Concave",
+    "Constant",
+    "Cosine",
+    "Discrete",
+    "Function",
+    "Gaussian",
+    "GaussianProduct",
+    "Linear",
+    "PiShape",
+    "Ramp",
+    "Rectangle",
+    "SShape",
+    "Sigmoid",
+    "SigmoidDifference",
+    "SigmoidProduct",
+    "Spike",
+    "Trapezoid",
+    "Triangle",
+    "ZShape",
+];
+
+/// The hedges fuzzylite 6.0 knows.
+const HEDGES: &[&str] = &["not", "any", "very", "somewhat", "seldom", "extremely"];
+
+struct VarDraft {
+    name: String,
+    line: usize,
+    range: Option<[f64; 2]>,
+    terms: Vec<Term>,
+}
+
+struct OutDraft {
+    name: String,
+    line: usize,
+    range: Option<[f64; 2]>,
+    defuzzifier: Option<Defuzzifier>,
+    terms: Vec<OutputTerm>,
+}
+
+struct RulesDraft {
+    line: usize,
+    conjunction: Option<Conjunction>,
+    rules: Vec<(usize, String)>,
+}
+
+#[derive(Clone, Copy)]
+enum Block {
+    None,
+    Input(usize),
+    Output,
+    Rules,
+}
+
+/// Parses fuzzylite-language text into a [`SugenoSystem`], refusing (with the 1-based line)
+/// whatever the model cannot represent exactly: Mamdani or Tsukamoto outputs, linear or function
+/// consequents, other than two inputs and one output, OR, hedges, parentheses, rule weights other
+/// than 1, membership kinds other than Triangle, Trapezoid and Gaussian, term heights other than
+/// 1, disabled items, `lock-range: true`, `lock-previous: true`, defaults other than nan,
+/// activation methods other than General, bad numbers and missing items.
+pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
+    let mut engine: Option<String> = None;
+    let mut inputs: Vec<VarDraft> = Vec::new();
+    let mut output: Option<OutDraft> = None;
+    let mut rb: Option<RulesDraft> = None;
+    let mut block = Block::None;
+    let mut last_line = 1;
+    let mut seen: Vec<&'static str> = Vec::new(); // keys seen in the current block
+
+    for (i, raw) in text.lines().enumerate() {
+        let ln = i + 1;
+        last_line = ln;
+        let e = |m: String| FisError::new(ln, m);
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let Some((key, value)) = line.split_once(':') else {
+            return Err(e(format!("expected 'key: value', found {line:?}")));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        match key {
+            "Engine" => {
+                if engine.is_some() {
+                    return Err(e("a second 'Engine:' line".into()));
+                }
+                if !matches!(block, Block::None) {
+                    return Err(e("'Engine:' must come before the blocks".into()));
+                }
+                if !is_valid_system_name(value) {
+                    return Err(e(format!(
+                        "engine name {value:?}: use 1 to 200 of A-Z a-z 0-9 space _ . , : ; ( ) + -"
+                    )));
+                }
+                engine = Some(value.to_string());
+                continue;
+            }
+            "description" => continue, // free text, no effect on evaluation
+            "InputVariable" => {
+                if engine.is_none() {
+                    return Err(e("missing 'Engine:' line before the first block".into()));
+                }
+                if inputs.len() == 2 {
+                    return Err(e(
+                        "a third input variable: only two-input systems are supported".into(),
+                    ));
+                }
+                check_var_name(value, ln, &inputs, output.as_ref())?;
+                inputs.push(VarDraft {
+                    name: value.into(),
+                    line: ln,
+                    range: None,
+                    terms: Vec::new(),
+                });
+                block = Block::Input(inputs.len() - 1);
+                seen.clear();
+                continue;
+            }
+            "OutputVariable" => {
+                if engine.is_none() {
+                    return Err(e("missing 'Engine:' line before the first block".into()));
+                }
+                if output.is_some() {
+                    return Err(e(
+                        "a second output variable: only one-output systems are supported".into(),
+                    ));
+                }
+                check_var_name(value, ln, &inputs, None)?;
+                output = Some(OutDraft {
+                    name: value.into(),
+                    line: ln,
+                    range: None,
+                    defuzzifier: None,
+                    terms: Vec::new(),
+                });
+                block = Block::Output;
+                seen.clear();
+                continue;
+            }
+            "RuleBlock" => {
+                if engine.is_none() {
+                    return Err(e("missing 'Engine:' line before the first block".into()));
+                }
+                if rb.is_some() {
+                    return Err(e("a second rule block: only one is supported".into()));
+                }
+                rb = Some(RulesDraft {
+                    line: ln,
+                    conjunction: None,
+                    rules: Vec::new(),
+                });
+                block = Block::Rules;
+                seen.clear();
+                continue;
+            }
+            _ => {}
+        }
+        match block {
+            Block::None => {
+                return Err(e(format!("'{key}:' outside any block")));
+            }
+            Block::Input(k) => {
+                let v = &mut inputs[k];
+                match key {
+                    "enabled" => {
+                        once(&mut seen, "enabled", ln)?;
+                        expect(value, "true", ln, "disabled variables are not supported")?;
+                    }
+                    "range" => {
+                        once(&mut seen, "range", ln)?;
+                        v.range = Some(parse_range(value, ln)?);
+                    }
+                    "lock-range" => {
+                        once(&mut seen, "lock-range", ln)?;
+                        expect(
+                            value,
+                            "false",
+                            ln,
+                            "lock-range: true (inputs clamped to the range) is not supported",
+                        )?;
+                    }
+                    "term" => {
+                        let t = parse_input_term(value, ln)?;
+                        if v.terms.len() == super::MAX_INPUT_TERMS {
+                            return Err(e(format!(
+                                "more than {} terms in input {}",
+                                super::MAX_INPUT_TERMS,
+                                v.name
+                            )));
+                        }
+                        if v.terms.iter().any(|o| o.name == t.name) {
+                            return Err(e(format!(
+                                "term name {:?} is used twice in {}",
+                                t.name, v.name
+                            )));
+                        }
+                        v.terms.push(t);
+                    }
+                    _ => return Err(e(format!("unknown key '{key}' in InputVariable"))),
+                }
+            }
+            Block::Output => {
+                let o = output.as_mut().expect("in an output block");
+                match key {
+                    "enabled" => {
+                        once(&mut seen, "enabled", ln)?;
+                        expect(value, "true", ln, "disabled variables are not supported")?;
+                    }
+                    "range" => {
+                        once(&mut seen, "range", ln)?;
+                        o.range = Some(parse_range(value, ln)?);
+                    }
+                    "lock-range" => {
+                        once(&mut seen, "lock-range", ln)?;
+                        expect(
+                            value,
+                            "false",
+                            ln,
+                            "lock-range: true (output clamped to the range) is not supported",
+                        )?;
+                    }
+                    "lock-previous" | "lock-valid" => {
+                        once(&mut seen, "lock-previous", ln)?;
+                        expect(
+                            value,
+                            "false",
+                            ln,
+                            "lock-previous: true (the output keeps its last value) is not supported",
+                        )?;
+                    }
+                    "default" => {
+                        once(&mut seen, "default", ln)?;
+                        expect(
+                            value,
+                            "nan",
+                            ln,
+                            "a default value other than nan is not supported",
+                        )?;
+                    }
+                    "aggregation" | "accumulation" => {
+                        once(&mut seen, "aggregation", ln)?;
+                        // fuzzylite 6.0's weighted defuzzifiers sum every activated term on
+                        // their own; these three leave that unchanged.
+                        if !["none", "UnboundedSum", "Maximum"].contains(&value) {
+                            return Err(e(format!(
+                                "aggregation '{value}' is not supported (none, UnboundedSum or Maximum)"
+                            )));
+                        }
+                    }
+                    "defuzzifier" => {
+                        once(&mut seen, "defuzzifier", ln)?;
+                        o.defuzzifier = Some(parse_defuzzifier(value, ln)?);
+                    }
+                    "term" => {
+                        let t = parse_output_term(value, ln)?;
+                        if o.terms.len() == super::MAX_OUTPUT_TERMS {
+                            return Err(e(format!(
+                                "more than {} terms in output {}",
+                                super::MAX_OUTPUT_TERMS,
+                                o.name
+                            )));
+                        }
+                        if o.terms.iter().any(|x| x.name == t.name) {
+                            return Err(e(format!(
+                                "term name {:?} is used twice in {}",
+                                t.name, o.name
+                            )));
+                        }
+                        o.terms.push(t);
+                    }
+                    _ => return Err(e(format!("unknown key '{key}' in OutputVariable"))),
+                }
+            }
+            Block::Rules => {
+                let r = rb.as_mut().expect("in a rule block");
+                match key {
+                    "enabled" => {
+                        once(&mut seen, "enabled", ln)?;
+                        expect(value, "true", ln, "a disabled rule block is not supported")?;
+                    }
+                    "conjunction" => {
+                        once(&mut seen, "conjunction", ln)?;
+                        r.conjunction = Some(match value {
+                            "AlgebraicProduct" => Conjunction::Product,
+                            "Minimum" => Conjunction::Minimum,
+                            "none" => {
+                                return Err(e(
+                                    "conjunction: none: the rules join both inputs with 'and'"
+                                        .into(),
+                                ));
+                            }
+                            _ => {
+                                return Err(e(format!(
+                                    "conjunction '{value}' is not supported (AlgebraicProduct or Minimum)"
+                                )));
+                            }
+                        });
+                    }
+                    "disjunction" => {
+                        once(&mut seen, "disjunction", ln)?;
+                        // Unused (no OR rules), so any of the usual ones is harmless.
+                        if !["none", "Maximum", "AlgebraicSum"].contains(&value) {
+                            return Err(e(format!(
+                                "disjunction '{value}' is not supported (none, Maximum or AlgebraicSum)"
+                            )));
+                        }
+                    }
+                    "implication" => {
+                        once(&mut seen, "implication", ln)?;
+                        // Constant consequents take the rule's degree whatever the implication.
+                        if !["none", "AlgebraicProduct", "Minimum"].contains(&value) {
+                            return Err(e(format!(
+                                "implication '{value}' is not supported (none, AlgebraicProduct or Minimum)"
+                            )));
+                        }
+                    }
+                    "activation" => {
+                        once(&mut seen, "activation", ln)?;
+                        if !["General", "none"].contains(&value) {
+                            return Err(e(format!(
+                                "activation '{value}' is not supported (General only)"
+                            )));
+                        }
+                    }
+                    "rule" => {
+                        if r.rules.len() == super::MAX_RULES {
+                            return Err(e(format!("more than {} rules", super::MAX_RULES)));
+                        }
+                        r.rules.push((ln, value.to_string()));
+                    }
+                    _ => return Err(e(format!("unknown key '{key}' in RuleBlock"))),
+                }
+            }
+        }
+    }
+
+    let end = |m: String| FisError::new(last_line, m);
+    let Some(name) = engine else {
+        return Err(end("missing 'Engine:' line".into()));
+    };
+    if inputs.len() != 2 {
+        return Err(end(format!(
+            "{} input variable(s): only two-input systems are supported",
+            inputs.len()
+        )));
+    }
+    let Some(out) = output else {
+        return Err(end("missing OutputVariable block".into()));
+    };
+    let Some(rb) = rb else {
+        return Err(end("missing RuleBlock".into()));
+    };
+    let mut vars = Vec::with_capacity(2);
+    for v in inputs {
+        let Some(range) = v.range else {
+            return Err(FisError::new(
+                v.line,
+                format!("input {}: missing range", v.name),
+            ));
+        };
+        if v.terms.is_empty() {
+            return Err(FisError::new(v.line, format!("input {}: no terms", v.name)));
+        }
+        vars.push(InputVariable {
+            name: v.name,
+            range,
+            terms: v.terms,
+        });
+    }
+    let Some(range) = out.range else {
+        return Err(FisError::new(
+            out.line,
+            format!("output {}: missing range", out.name),
+        ));
+    };
+    let Some(defuzzifier) = out.defuzzifier else {
+        return Err(FisError::new(
+            out.line,
+            format!("output {}: missing defuzzifier", out.name),
+        ));
+    };
+    if out.terms.is_empty() {
+        return Err(FisError::new(
+            out.line,
+            format!("output {}: no terms", out.name),
+        ));
+    }
+    let output = OutputVariable {
+        name: out.name,
+        range,
+        terms: out.terms,
+    };
+    let Some(conjunction) = rb.conjunction else {
+        return Err(FisError::new(rb.line, "missing conjunction".to_string()));
+    };
+    let [a, b]: [InputVariable; 2] = vars.try_into().expect("two inputs");
+    let inputs = [a, b];
+    let mut rules = Vec::with_capacity(rb.rules.len());
+    for (ln, text) in &rb.rules {
+        rules.push(parse_rule(text, *ln, &inputs, &output)?);
+    }
+    SugenoSystem::new(name, inputs, output, rules, conjunction, defuzzifier)
+        .map_err(|e| FisError::new(last_line, e.message))
+}
+
+fn once(seen: &mut Vec<&'static str>, k: &'static str, ln: usize) -> Result<(), FisError> {
+    if seen.contains(&k) {
+        Err(FisError::new(ln, format!("'{k}' given twice in one block")))
+    } else {
+        seen.push(k);
+        Ok(())
+    }
+}
+
+fn check_var_name(
+    name: &str,
+    ln: usize,
+    inputs: &[VarDraft],
+    output: Option<&OutDraft>,
+) -> Result<(), FisError> {
+    if !is_valid_identifier(name) {
+        return Err(FisError::new(
+            ln,
+            format!(
+                "variable name {name:?} is not an identifier ([A-Za-z_][A-Za-z0-9_]*, not a keyword)"
+            ),
+        ));
+    }
+    if inputs.iter().any(|v| v.name == name) || output.is_some_and(|o| o.name == name) {
+        return Err(FisError::new(
+            ln,
+            format!("variable name {name:?} is used twice"),
+        ));
+    }
+    Ok(())
+}
+
+fn expect(value: &str, want: &str, ln: usize, otherwise: &str) -> Result<(), FisError> {
+    if value == want {
+        Ok(())
+    } else if ["true", "false"].contains(&value) || want == "nan" {
+        Err(FisError::new(ln, otherwise.to_string()))
+    } else {
+        Err(FisError::new(
+            ln,
+            format!("expected '{want}', found {value:?}"),
+        ))
+    }
+}
+
+fn number(tok: &str, ln: usize) -> Result<f64, FisError> {
+    parse_num(tok).ok_or_else(|| FisError::new(ln, format!("bad number {tok:?}")))
+}
+
+fn parse_range(value: &str, ln: usize) -> Result<[f64; 2], FisError> {
+    let toks: Vec<&str> = value.split_whitespace().collect();
+    if toks.len() != 2 {
+        return Err(FisError::new(
+            ln,
+            format!("range needs two numbers, found {value:?}"),
+        ));
+    }
+    let r = [number(toks[0], ln)?, number(toks[1], ln)?];
+    check_range(r, ln)?;
+    Ok(r)
+}
+
+fn check_range(r: [f64; 2], ln: usize) -> Result<(), FisError> {
+    if r[0].is_finite() && r[1].is_finite() && r[0] < r[1] {
+        Ok(())
+    } else {
+        Err(FisError::new(
+            ln,
+            format!("range {} {} must be finite with min < max", r[0], r[1]),
+        ))
+    }
+}
+
+/// Reads `n` parameters plus an optional height, which must be exactly 1.
+fn params(toks: &[&str], n: usize, class: &str, ln: usize) -> Result<Vec<f64>, FisError> {
+    if toks.len() < n || toks.len() > n + 1 {
+        return Err(FisError::new(
+            ln,
+            format!("{class} needs {n} parameters, found {}", toks.len()),
+        ));
+    }
+    let v: Vec<f64> = toks
+        .iter()
+        .map(|t| number(t, ln))
+        .collect::<Result<_, _>>()?;
+    if v.len() == n + 1 && v[n] != 1.0 {
+        return Err(FisError::new(
+            ln,
+            format!("term height {} is not supported (1 only)", v[n]),
+        ));
+    }
+    Ok(v)
+}
+
+fn term_head(value: &str, ln: usize) -> Result<(String, String, Vec<&str>), FisError> {
+    let toks: Vec<&str> = value.split_whitespace().collect();
+    if toks.len() < 2 {
+        return Err(FisError::new(
+            ln,
+            format!("expected 'term: name Class parameters', found {value:?}"),
+        ));
+    }
+    if !is_valid_identifier(toks[0]) {
+        return Err(FisError::new(
+            ln,
+            format!("term name {:?} is not an identifier", toks[0]),
+        ));
+    }
+    Ok((toks[0].into(), toks[1].into(), toks[2..].to_vec()))
+}
+
+fn parse_input_term(value: &str, ln: usize) -> Result<Term, FisError> {
+    let (name, class, toks) = term_head(value, ln)?;
+    let membership = match class.as_str() {
+        "Triangle" => {
+            let p = params(&toks, 3, &class, ln)?;
+            Membership::Triangle(p[0], p[1], p[2])
+        }
+        "Trapezoid" => {
+            let p = params(&toks, 4, &class, ln)?;
+            Membership::Trapezoid(p[0], p[1], p[2], p[3])
+        }
+        "Gaussian" => {
+            let p = params(&toks, 2, &class, ln)?;
+            Membership::Gaussian {
+                mean: p[0],
+                sd: p[1],
+            }
+        }
+        c if FUZZYLITE_TERMS.contains(&c) => {
+            return Err(FisError::new(
+                ln,
+                format!("input term kind '{c}' is not supported (Triangle, Trapezoid, Gaussian)"),
+            ));
+        }
+        c => return Err(FisError::new(ln, format!("unknown term kind '{c}'"))),
+    };
+    membership
+        .check()
+        .map_err(|m| FisError::new(ln, format!("term {name}: {m}")))?;
+    Ok(Term { name, membership })
+}
+
+fn parse_output_term(value: &str, ln: usize) -> Result<OutputTerm, FisError> {
+    let (name, class, toks) = term_head(value, ln)?;
+    match class.as_str() {
+        "Constant" => {
+            if toks.len() != 1 {
+                return Err(FisError::new(
+                    ln,
+                    format!("Constant needs 1 parameter, found {}", toks.len()),
+                ));
+            }
+            let value = number(toks[0], ln)?;
+            if !value.is_finite() {
+                return Err(FisError::new(ln, format!("constant {value} is not finite")));
+            }
+            Ok(OutputTerm { name, value })
+        }
+        "Linear" => Err(FisError::new(
+            ln,
+            "linear consequents are not supported (zero-order Sugeno: Constant only)".to_string(),
+        )),
+        "Function" => Err(FisError::new(
+            ln,
+            "function consequents are not supported (Constant only)".to_string(),
+        )),
+        c if FUZZYLITE_TERMS.contains(&c) => Err(FisError::new(
+            ln,
+            format!(
+                "output term kind '{c}' is not supported: a Mamdani or Tsukamoto output? (Constant only)"
+            ),
+        )),
+        c => Err(FisError::new(ln, format!("unknown term kind '{c}'"))),
+    }
+}
+
+fn parse_defuzzifier(value: &str, ln: usize) -> Result<Defuzzifier, FisError> {
+    let toks: Vec<&str> = value.split_whitespace().collect();
+    let d = match toks.first().copied() {
+        Some("WeightedAverage") => Defuzzifier::WeightedAverage,
+        Some("WeightedSum") => Defuzzifier::WeightedSum,
+        Some(other) => {
+            return Err(FisError::new(
+                ln,
+                format!(
+                    "defuzzifier '{other}' is not supported (WeightedAverage or WeightedSum; a Mamdani system?)"
+                ),
+            ));
+        }
+        None => return Err(FisError::new(ln, "empty defuzzifier".to_string())),
+    };
+    match toks.get(1).copied() {
+        None | Some("TakagiSugeno") | Some("Automatic") if toks.len() <= 2 => Ok(d),
+        Some("Tsukamoto") => Err(FisError::new(
+            ln,
+            "Tsukamoto defuzzification is not supported".to_string(),
+        )),
+        _ => Err(FisError::new(ln, format!("bad defuzzifier {value:?}"))),
+    }
+}
+
+/// `if A is X and B is Y then Z is W [with 1]`, inputs in either order.
+fn parse_rule(
+    text: &str,
+    ln: usize,
+    inputs: &[InputVariable; 2],
+    output: &OutputVariable,
+) -> Result<Rule, FisError> {
+    let e = |m: String| FisError::new(ln, m);
+    if text.contains('(') || text.contains(')') {
+        return Err(e("parentheses in rules are not supported".into()));
+    }
+    let toks: Vec<&str> = text.split_whitespace().collect();
+    if toks.contains(&"or") {
+        return Err(e("OR rules are not supported (AND only)".into()));
+    }
+    if toks.first() != Some(&"if") {
+        return Err(e(format!("a rule must start with 'if': {text:?}")));
+    }
+    let thens: Vec<usize> = (0..toks.len()).filter(|&i| toks[i] == "then").collect();
+    if thens.len() != 1 {
+        return Err(e(format!("a rule needs one 'then': {text:?}")));
+    }
+    let then = thens[0];
+    let antecedent = &toks[1..then];
+    let mut consequent = &toks[then + 1..];
+    // Weight.
+    if let Some(w) = consequent.iter().position(|&t| t == "with") {
+        if w + 2 != consequent.len() {
+            return Err(e(format!("expected 'with <weight>' at the end: {text:?}")));
+        }
+        let weight = number(consequent[w + 1], ln)?;
+        if weight != 1.0 {
+            return Err(e(format!("rule weight {weight} is not supported (1 only)")));
+        }
+        consequent = &consequent[..w];
+    }
+    let props: Vec<&[&str]> = antecedent.split(|&t| t == "and").collect();
+    if props.len() != 2 {
+        return Err(e(format!(
+            "a rule must name one term of each of the two inputs, joined by 'and': {text:?}"
+        )));
+    }
+    let mut idx: [Option<usize>; 2] = [None, None];
+    for p in props {
+        let (var, term) = proposition(p, text, ln)?;
+        let Some(k) = inputs.iter().position(|v| v.name == var) else {
+            if var == output.name {
+                return Err(e(format!("output {var} in a rule's antecedent")));
+            }
+            return Err(e(format!("unknown input variable '{var}'")));
+        };
+        if idx[k].is_some() {
+            return Err(e(format!("input {var} appears twice in one rule")));
+        }
+        let Some(t) = inputs[k].terms.iter().position(|x| x.name == term) else {
+            return Err(e(format!("input {var} has no term '{term}'")));
+        };
+        idx[k] = Some(t);
+    }
+    if consequent.contains(&"and") {
+        return Err(e("more than one consequent is not supported".into()));
+    }
+    let (var, term) = proposition(consequent, text, ln)?;
+    if var != output.name {
+        return Err(e(format!(
+            "the consequent must be the output {}, found '{var}'",
+            output.name
+        )));
+    }
+    let Some(out) = output.terms.iter().position(|x| x.name == term) else {
+        return Err(e(format!("output {var} has no term '{term}'")));
+    };
+    Ok(Rule {
+        inputs: [idx[0].expect("both set"), idx[1].expect("both set")],
+        output: out,
+    })
+}
+
+/// `var is term`; hedges between `is` and the term are refused by name.
+fn proposition<'a>(p: &[&'a str], text: &str, ln: usize) -> Result<(&'a str, &'a str), FisError> {
+    if p.len() > 3
+        && p[1] == "is"
+        && let Some(h) = p[2..p.len() - 1].iter().find(|t| HEDGES.contains(t))
+    {
+        return Err(FisError::new(ln, format!("hedge '{h}' is not supported")));
+    }
+    if p.len() == 3 && p[1] == "is" {
+        if HEDGES.contains(&p[2]) {
+            return Err(FisError::new(
+                ln,
+                format!("hedge '{}' without a term is not supported", p[2]),
+            ));
+        }
+        return Ok((p[0], p[2]));
+    }
+    Err(FisError::new(
+        ln,
+        format!("expected 'variable is term' in rule {text:?}"),
+    ))
+}
