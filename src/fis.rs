@@ -169,15 +169,6 @@ impl Membership {
         }
     }
 
-    /// The closed interval outside which the degree is 0 (the whole line for a Gaussian).
-    fn support(&self) -> (f64, f64) {
-        match *self {
-            Membership::Triangle(a, _, c) => (a, c),
-            Membership::Trapezoid(a, _, _, d) => (a, d),
-            Membership::Gaussian { .. } => (f64::NEG_INFINITY, f64::INFINITY),
-        }
-    }
-
     /// Checks the parameters: no NaN, vertices in order, infinities only on the outer side,
     /// a finite positive sd. `Err` says what is wrong.
     fn check(&self) -> Result<(), String> {
@@ -510,47 +501,42 @@ impl SugenoSystem {
         if x0.is_nan() || x1.is_nan() {
             return f64::NAN;
         }
-        let c0 = self.plan.inputs[0].candidates(x0);
-        let c1 = self.plan.inputs[1].candidates(x1);
-        let (t0, t1) = (&self.inputs[0].terms, &self.inputs[1].terms);
-        let n1 = t1.len();
+        let c0 = self.plan.inputs[0].at(x0);
+        let c1 = self.plan.inputs[1].at(x1);
+        let n1 = self.inputs[1].terms.len();
         let mut acc = Acc::default();
-        if c0.len() <= ACTIVE_CAP && c1.len() <= ACTIVE_CAP {
+        if c1.len() <= ACTIVE_CAP {
             let mut mu1 = [0.0f64; ACTIVE_CAP];
             let mut id1 = [0usize; ACTIVE_CAP];
             let mut m1 = 0;
-            for &t in c1 {
-                let mu = t1[t as usize].membership.eval(x1);
+            for t in c1 {
+                let mu = t.eval(x1);
                 if mu > 0.0 {
                     mu1[m1] = mu;
-                    id1[m1] = t as usize;
+                    id1[m1] = t.term as usize;
                     m1 += 1;
                 }
             }
-            if m1 == 0 {
-                return f64::NAN;
-            }
-            for &a in c0 {
-                let a = a as usize;
-                let mu_a = t0[a].membership.eval(x0);
+            for a in c0 {
+                let mu_a = a.eval(x0);
                 if mu_a > 0.0 {
+                    let row = a.term as usize * n1;
                     for (&b, &mu_b) in id1[..m1].iter().zip(&mu1[..m1]) {
-                        self.fire(&mut acc, a * n1 + b, mu_a, mu_b);
+                        self.fire(&mut acc, row + b, mu_a, mu_b);
                     }
                 }
             }
         } else {
             // More active terms than the stack holds: recompute input 1's degrees per term of
             // input 0 (slower, still allocation-free).
-            for &a in c0 {
-                let a = a as usize;
-                let mu_a = t0[a].membership.eval(x0);
+            for a in c0 {
+                let mu_a = a.eval(x0);
                 if mu_a > 0.0 {
-                    for &b in c1 {
-                        let b = b as usize;
-                        let mu_b = t1[b].membership.eval(x1);
+                    let row = a.term as usize * n1;
+                    for b in c1 {
+                        let mu_b = b.eval(x1);
                         if mu_b > 0.0 {
-                            self.fire(&mut acc, a * n1 + b, mu_a, mu_b);
+                            self.fire(&mut acc, row + b.term as usize, mu_a, mu_b);
                         }
                     }
                 }
@@ -869,67 +855,183 @@ struct Plan {
     pair_values: Vec<f64>,
 }
 
-/// Which terms of one input can be non-zero where: the sorted support endpoints split the line
-/// into points and open intervals, each with its candidate terms.
+/// One term's membership on one slot of the line, reduced to the single formula fuzzylite's
+/// branches select there, with the same bits as [`Membership::eval`].
+#[derive(Clone, Copy, Debug)]
+enum Piece {
+    /// A constant (1 on a shoulder or plateau; any value at a break).
+    Const(f64),
+    /// min((x − p) / q, 1): a rising side (x − a)/(b − a), or a falling side (c − x)/(c − b)
+    /// written as (x − c)/(−(c − b)), which rounds to the same bits (IEEE subtraction and
+    /// division are symmetric in sign), as does the min, a no-op on a side (the ratio never
+    /// rounds above 1) and fuzzylite's own cap on a trapezoid's rising side.
+    Lin(f64, f64),
+    /// exp(−(x − mean)² / (2 sd²)).
+    Gauss(f64, f64),
+}
+
+/// A term that may be non-zero on a slot, with its formula there.
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    term: u16,
+    piece: Piece,
+}
+
+impl Active {
+    #[inline(always)]
+    fn eval(&self, x: f64) -> f64 {
+        match self.piece {
+            Piece::Lin(p, q) => ((x - p) / q).min(1.0),
+            Piece::Const(v) => v,
+            Piece::Gauss(mean, sd) => ((-(x - mean) * (x - mean)) / (2.0 * sd * sd)).exp(),
+        }
+    }
+}
+
+/// Which terms of one input can be non-zero where, and by which formula: the sorted finite
+/// vertices ("breaks") split the line into points and open intervals; on each, every triangle
+/// or trapezoid is one of 0, 1, a rising or a falling side.
 #[derive(Clone, Debug)]
 struct InputPlan {
     breaks: Vec<f64>,
-    /// Slot 2s: the open interval below `breaks[s]` (above `breaks[s − 1]`); slot 2s + 1: the
-    /// point `breaks[s]`. `terms[start[slot]..start[slot + 1]]`.
+    /// (n − 1) / (last − first break), to guess a slot in one step when breaks are even.
+    inv_step: f64,
+    /// Slot 2k: the open interval (breaks[k − 1], breaks[k]) (−∞ and +∞ at the ends, the
+    /// infinities themselves included); slot 2k + 1: the point breaks[k].
+    /// `active[start[slot]..start[slot + 1]]`, terms that are 0 there left out.
     start: Vec<u32>,
-    terms: Vec<u16>,
+    active: Vec<Active>,
+}
+
+/// The formula of `m` on the open interval (lo, hi) between consecutive breaks (every finite
+/// vertex of `m` is ≤ lo or ≥ hi); `None` where it is 0.
+fn piece_on(m: &Membership, lo: f64, hi: f64) -> Option<Piece> {
+    // Every x of the interval is < v / > v.
+    let below = |v: f64| v >= hi;
+    let above = |v: f64| v <= lo;
+    let inf = f64::INFINITY;
+    match *m {
+        Membership::Triangle(a, b, c) => {
+            if below(a) || above(c) {
+                None
+            } else if below(b) {
+                Some(if a == -inf {
+                    Piece::Const(1.0)
+                } else {
+                    Piece::Lin(a, b - a)
+                })
+            } else if c == inf {
+                Some(Piece::Const(1.0))
+            } else {
+                Some(Piece::Lin(c, -(c - b)))
+            }
+        }
+        Membership::Trapezoid(a, b, c, d) => {
+            if below(a) || above(d) {
+                None
+            } else if below(b) {
+                Some(if a == -inf {
+                    Piece::Const(1.0)
+                } else {
+                    Piece::Lin(a, b - a)
+                })
+            } else if below(c) {
+                Some(Piece::Const(1.0))
+            } else if below(d) {
+                Some(if d == inf {
+                    Piece::Const(1.0)
+                } else {
+                    Piece::Lin(d, -(d - c))
+                })
+            } else if d == inf {
+                Some(Piece::Const(1.0))
+            } else {
+                None
+            }
+        }
+        Membership::Gaussian { mean, sd } => Some(Piece::Gauss(mean, sd)),
+    }
 }
 
 impl InputPlan {
     fn new(v: &InputVariable) -> Self {
-        let supports: Vec<(f64, f64)> = v.terms.iter().map(|t| t.membership.support()).collect();
-        let mut breaks: Vec<f64> = supports
+        let mut breaks: Vec<f64> = v
+            .terms
             .iter()
-            .flat_map(|&(lo, hi)| [lo, hi])
+            .flat_map(|t| match t.membership {
+                Membership::Triangle(a, b, c) => vec![a, b, c],
+                Membership::Trapezoid(a, b, c, d) => vec![a, b, c, d],
+                Membership::Gaussian { .. } => vec![],
+            })
             .filter(|b| b.is_finite())
             .collect();
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
-        let mut start = vec![0u32];
-        let mut terms = Vec::new();
         let n = breaks.len();
+        let inv_step = if n >= 2 {
+            (n - 1) as f64 / (breaks[n - 1] - breaks[0])
+        } else {
+            0.0
+        };
+        let mut start = vec![0u32];
+        let mut active = Vec::new();
         for slot in 0..=2 * n {
-            let s = slot / 2;
-            for (t, &(lo, hi)) in supports.iter().enumerate() {
-                let hit = if slot % 2 == 0 {
-                    let below = if s == 0 {
+            let k = slot / 2;
+            for (t, term) in v.terms.iter().enumerate() {
+                let piece = if slot % 2 == 0 {
+                    let lo = if k == 0 {
                         f64::NEG_INFINITY
                     } else {
-                        breaks[s - 1]
+                        breaks[k - 1]
                     };
-                    let above = if s == n { f64::INFINITY } else { breaks[s] };
-                    lo < above && hi > below
+                    let hi = if k == n { f64::INFINITY } else { breaks[k] };
+                    piece_on(&term.membership, lo, hi)
                 } else {
-                    lo <= breaks[s] && breaks[s] <= hi
+                    let mu = term.membership.eval(breaks[k]);
+                    (mu != 0.0).then_some(Piece::Const(mu))
                 };
-                if hit {
-                    terms.push(t as u16);
+                if let Some(piece) = piece {
+                    active.push(Active {
+                        term: t as u16,
+                        piece,
+                    });
                 }
             }
-            start.push(terms.len() as u32);
+            start.push(active.len() as u32);
         }
         InputPlan {
             breaks,
+            inv_step,
             start,
-            terms,
+            active,
         }
     }
 
-    /// The terms that may be non-zero at `x` (not NaN).
+    /// The terms that may be non-zero at `x` (not NaN), with their formulas there.
     #[inline(always)]
-    fn candidates(&self, x: f64) -> &[u16] {
-        let s = self.breaks.partition_point(|&b| b < x);
-        let slot = if s < self.breaks.len() && self.breaks[s] == x {
-            2 * s + 1
+    fn at(&self, x: f64) -> &[Active] {
+        let b = &self.breaks;
+        let n = b.len();
+        // k = the number of breaks ≤ x: guessed as if the breaks were even, checked, else
+        // searched.
+        let k = if n == 0 {
+            0
         } else {
-            2 * s
+            // (t + 1) truncated is ⌊t⌋ + 1 for t ≥ 0 and 0 (after the max) below: no floor call.
+            let t = (x - b[0]) * self.inv_step;
+            let g = ((t + 1.0).max(0.0).min(n as f64)) as usize;
+            if (g == 0 || b[g - 1] <= x) && (g == n || x < b[g]) {
+                g
+            } else {
+                b.partition_point(|&v| v <= x)
+            }
         };
-        &self.terms[self.start[slot] as usize..self.start[slot + 1] as usize]
+        let slot = if k > 0 && b[k - 1] == x {
+            2 * k - 1
+        } else {
+            2 * k
+        };
+        &self.active[self.start[slot] as usize..self.start[slot + 1] as usize]
     }
 }
 

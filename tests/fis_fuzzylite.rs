@@ -38,6 +38,7 @@
 //! When the `fuzzylite` command is missing: with `CI=true` in the environment every test fails
 //! loudly; otherwise each prints a notice on stderr and returns (passes) without checking.
 
+use std::io::Write as _;
 use std::path::Path;
 use std::process::Command;
 
@@ -61,7 +62,10 @@ fn fuzzylite_present() -> bool {
             if std::env::var("CI").as_deref() == Ok("true") {
                 panic!("{why}; CI=true requires it (apt-get install -y fuzzylite)");
             }
-            eprintln!(
+            // Straight to stderr, not eprintln!: the test harness hides what a passing test
+            // prints, and this notice must be seen.
+            let _ = writeln!(
+                std::io::stderr(),
                 "NOTICE: {why}: the comparison with fuzzylite is SKIPPED \
                  (apt-get install -y fuzzylite to run it; under CI=true this fails)"
             );

@@ -366,6 +366,50 @@ fn handmade() -> Vec<SugenoSystem> {
     v
 }
 
+/// 20 overlapping Gaussians per input, all active everywhere: more than `eval` keeps on the
+/// stack, so it takes its other path.
+fn wide() -> SugenoSystem {
+    let input = |name: &str, c: f64| InputVariable {
+        name: name.into(),
+        range: [-1.0, 1.0],
+        terms: (0..20)
+            .map(|k| Term {
+                name: format!("g{k}"),
+                membership: Membership::Gaussian {
+                    mean: c * (-1.0 + k as f64 / 10.0),
+                    sd: 0.3 + 0.01 * k as f64,
+                },
+            })
+            .collect(),
+    };
+    let output = OutputVariable {
+        name: "z".into(),
+        range: [-1.0, 1.0],
+        terms: (0..7)
+            .map(|k| OutputTerm {
+                name: format!("c{k}"),
+                value: (k as f64 - 3.0) / 3.0,
+            })
+            .collect(),
+    };
+    let rules = (0..400)
+        .filter(|k| k % 3 != 0)
+        .map(|k| Rule {
+            inputs: [k / 20, k % 20],
+            output: k % 7,
+        })
+        .collect();
+    SugenoSystem::new(
+        "wide",
+        [input("a", 1.0), input("b", 0.5)],
+        output,
+        rules,
+        Conjunction::Minimum,
+        Defuzzifier::WeightedAverage,
+    )
+    .unwrap()
+}
+
 fn all_systems() -> Vec<SugenoSystem> {
     let mut v: Vec<SugenoSystem> = fuzzy_params()
         .iter()
@@ -377,6 +421,7 @@ fn all_systems() -> Vec<SugenoSystem> {
             .map(|(_, f)| SugenoSystem::from_fnn(f).unwrap()),
     );
     v.extend(handmade());
+    v.push(wide());
     v
 }
 
