@@ -103,7 +103,9 @@ pub enum Membership {
     /// (fuzzylite then stays at 1 on that side; MATLAB's `trimf` gives NaN there).
     Triangle(f64, f64, f64),
     /// `Trapezoid a b c d` / `trapmf [a b c d]`: 0 outside [a, d], 1 on [b, c]. A shoulder has
-    /// a = b = −∞ or c = d = +∞ and stays at 1 beyond the range on that side.
+    /// a = b = −∞ or c = d = +∞ and stays at 1 beyond the range on that side, in fuzzylite and
+    /// in MATLAB's `trapmf` alike (an infinite a with a finite b, or d with a finite c, is 1 there
+    /// in fuzzylite but NaN in MATLAB).
     Trapezoid(f64, f64, f64, f64),
     /// `Gaussian mean sd` / `gaussmf [sd mean]`: exp(−(x − mean)² / (2 sd²)).
     Gaussian {
