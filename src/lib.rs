@@ -9,6 +9,7 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod fis;
 pub mod journal;
 pub mod params;
 pub mod preset;
