@@ -1,5 +1,8 @@
-//! The headless command line: `armlab run`, `armlab paper`. Reads files, prints, exits with a
-//! status: 0 ok, 2 bad input (preset, flags, export target), 3 a controller diverged.
+//! The headless command line: `armlab run`, `armlab paper`, `armlab sweep` ([`sweep`]). Reads
+//! files, prints, exits with a status: 0 ok, 2 bad input (preset, flags, export target), 3 a
+//! controller diverged, 130 a sweep interrupted.
+
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -81,6 +84,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a preset over a grid of parameter values and/or Monte Carlo draws, in parallel:
+    /// one CSV row of measures per run.
+    Sweep(sweep::SweepArgs),
     /// Open the live workbench on a preset.
     Tui {
         /// A preset file or built-in stem; the default is case1-m2-3.
@@ -170,6 +176,11 @@ pub fn run(
         ExitCode::SUCCESS
     };
     emit(&out, status)
+}
+
+/// `armlab sweep` and `armlab sweep merge`.
+pub fn sweep(args: sweep::SweepArgs) -> ExitCode {
+    sweep::main(args)
 }
 
 /// Writes `text` to standard output and returns `status`. A reader that went away (a closed

@@ -2,7 +2,8 @@
 //! controller with online-trained FNN compensation against computed torque.
 //!
 //! `sim` is the pure core; `preset` turns TOML text into a scenario; `report` and `export` turn a
-//! run into tables, JSON and CSV; `cli` is the headless front end. The workbench is `app` (state
+//! run into tables, JSON and CSV; `sweep` runs a preset many times (grids, Monte Carlo) keeping
+//! only measures; `cli` is the headless front end. The workbench is `app` (state
 //! and its one update function), `ui` (pure rendering into a buffer) and `tui` (the terminal).
 #![warn(missing_docs)]
 
@@ -14,5 +15,6 @@ pub mod preset;
 pub mod presets;
 pub mod report;
 pub mod sim;
+pub mod sweep;
 pub mod tui;
 pub mod ui;

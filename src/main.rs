@@ -14,6 +14,7 @@ fn main() -> ExitCode {
             force,
         }) => cli::run(&preset, &set, json, export.as_deref(), force),
         Some(Command::Paper { json }) => cli::paper(json),
+        Some(Command::Sweep(args)) => cli::sweep(args),
         Some(Command::Tui { preset, args }) => armlab::tui::main(preset.as_deref(), &args),
         None => armlab::tui::main(None, &cli.tui),
     }

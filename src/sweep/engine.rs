@@ -1,0 +1,204 @@
+//! Runs a plan's runs on a rayon pool and hands their rows back in run-index order.
+//!
+//! Each of the `jobs` workers takes the next position from one shared counter, so runs start
+//! in index order and at most `jobs` are in flight: a row that finishes early waits in a small
+//! buffer (at most `jobs − 1` rows) until the rows before it are written. Memory does not grow
+//! with the number of runs: a run keeps only its measures (the Lab's streaming accumulators),
+//! never its steps. A stop flag (set by Ctrl-C or SIGTERM) makes the workers take no new run and
+//! drop the ones in flight whole; the rows delivered are then a prefix of the order.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc;
+
+use super::rows::Row;
+use super::spec::{Plan, Shard};
+use crate::sim::Lab;
+
+/// Steps between two looks at the stop flag inside a run.
+const STOP_CHECK_STEPS: u64 = 2048;
+
+/// The runs to do, in order: `first`, `first + step`, … below `end`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Todo {
+    /// The first run index.
+    pub first: u64,
+    /// The distance between two runs (a shard's count).
+    pub step: u64,
+    /// One past the last run index of the sweep.
+    pub end: u64,
+}
+
+impl Todo {
+    /// Every run of a sweep of `total` runs, or one shard of them.
+    pub fn of(total: u64, shard: Option<Shard>) -> Todo {
+        match shard {
+            Some(s) => Todo {
+                first: s.index,
+                step: s.count,
+                end: total,
+            },
+            None => Todo {
+                first: 0,
+                step: 1,
+                end: total,
+            },
+        }
+    }
+
+    /// Runs in it.
+    pub fn len(&self) -> u64 {
+        if self.first >= self.end {
+            0
+        } else {
+            (self.end - self.first).div_ceil(self.step)
+        }
+    }
+
+    /// True when it has no run.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The run index at position `pos`.
+    pub fn index(&self, pos: u64) -> u64 {
+        self.first + pos * self.step
+    }
+
+    /// The same runs without the first `n`.
+    pub fn skip(&self, n: u64) -> Todo {
+        Todo {
+            first: self.first.saturating_add(n.saturating_mul(self.step)),
+            ..*self
+        }
+    }
+
+    /// The run indices, in order.
+    pub fn indices(&self) -> impl Iterator<Item = u64> + '_ {
+        (0..self.len()).map(|p| self.index(p))
+    }
+}
+
+/// Runs run `index` of `plan` to its end and returns its row; `None` when `stop` was set
+/// meanwhile (the run is dropped whole).
+pub fn run_one(plan: &Plan, index: u64, stop: &AtomicBool) -> Option<Row> {
+    let point = plan.point(index);
+    let mut lab = Lab::new(plan.scenario(&point));
+    let mut k = 0u64;
+    while lab.step().is_some() {
+        k += 1;
+        if k.is_multiple_of(STOP_CHECK_STEPS) && stop.load(Ordering::Relaxed) {
+            return None;
+        }
+    }
+    Some(Row::of_lab(point.index, point.seed, point.values, &lab))
+}
+
+/// How an execution ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Done {
+    /// Rows delivered (a prefix of the todo).
+    pub rows: u64,
+    /// True when the stop flag ended it before every run ran.
+    pub interrupted: bool,
+}
+
+/// Runs `todo` of `plan` on `jobs` threads and calls `deliver` with each row in todo order, on
+/// the calling thread. An error from `deliver` stops the workers and is returned. `stop` is read
+/// between runs (and every few thousand steps within one).
+pub fn execute<E>(
+    plan: &Plan,
+    todo: &Todo,
+    jobs: usize,
+    stop: &AtomicBool,
+    mut deliver: impl FnMut(Row) -> Result<(), E>,
+) -> Result<Done, E> {
+    let n = todo.len();
+    let jobs = jobs.clamp(1, n.clamp(1, 1024) as usize);
+    let next = AtomicU64::new(0);
+    let abort = AtomicBool::new(false);
+    let halted = || stop.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
+    let (tx, rx) = mpsc::channel::<(u64, Option<Row>)>();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("armlab-sweep-{i}"))
+        .build();
+    let mut delivered = 0u64;
+    let mut error = None;
+    let worker = |tx: mpsc::Sender<(u64, Option<Row>)>| loop {
+        if halted() {
+            break;
+        }
+        let p = next.fetch_add(1, Ordering::Relaxed);
+        if p >= n {
+            break;
+        }
+        // A run in flight when the stop flag is set is dropped whole; one that finished
+        // is kept.
+        let row = run_one(plan, todo.index(p), stop);
+        let dropped = row.is_none();
+        if tx.send((p, row)).is_err() || dropped {
+            break;
+        }
+    };
+    std::thread::scope(|s| {
+        {
+            let tx = tx;
+            let worker = &worker;
+            s.spawn(move || match &pool {
+                Ok(pool) => {
+                    pool.broadcast(|_| worker(tx.clone()));
+                }
+                // No pool (thread creation refused): run on this one thread.
+                Err(_) => worker(tx),
+            });
+        }
+        let mut pending: BTreeMap<u64, Row> = BTreeMap::new();
+        for (p, row) in rx.iter() {
+            let Some(row) = row else { continue };
+            pending.insert(p, row);
+            while let Some(row) = pending.remove(&delivered) {
+                if let Err(e) = deliver(row) {
+                    abort.store(true, Ordering::Relaxed);
+                    error = Some(e);
+                    break;
+                }
+                delivered += 1;
+            }
+            if error.is_some() {
+                break;
+            }
+        }
+    });
+    match error {
+        Some(e) => Err(e),
+        None => Ok(Done {
+            rows: delivered,
+            interrupted: delivered < n,
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_every_run_once() {
+        let total = 23;
+        let mut all: Vec<u64> = (0..4)
+            .flat_map(|i| {
+                Todo::of(total, Some(Shard { index: i, count: 4 }))
+                    .indices()
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        all.sort();
+        assert_eq!(all, (0..total).collect::<Vec<_>>());
+        let t = Todo::of(10, Some(Shard { index: 3, count: 4 }));
+        assert_eq!(t.indices().collect::<Vec<_>>(), [3, 7]);
+        assert_eq!(t.skip(1).indices().collect::<Vec<_>>(), [7]);
+        assert!(t.skip(2).is_empty());
+        assert_eq!(Todo::of(0, None).len(), 0);
+    }
+}

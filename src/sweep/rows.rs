@@ -1,0 +1,471 @@
+//! One CSV row per run: its index, its seed, the value of every varied key, then per
+//! controller and joint msse, mse, msat, ts and clamped steps, and the controller's status.
+//!
+//! ```text
+//! run,seed,plant.m2,disturbance.b,fuzzy_fnn_msse1_rad,fuzzy_fnn_mse1_rad2,fuzzy_fnn_msat1_n2m2,
+//!   fuzzy_fnn_ts1_s,fuzzy_fnn_clamped1,fuzzy_fnn_msse2_rad,…,fuzzy_fnn_status,
+//!   fuzzy_fnn_diverged_t_s,fuzzy_fnn_cause,computed_torque_msse1_rad,…
+//! ```
+//!
+//! Numbers are written in their shortest round-trip form (as `armlab run --json` prints them),
+//! so a value read back is the same f64. A measure that is undefined (a diverged controller) is
+//! an empty field; `status` is `ok` or `diverged`, with the time and cause of the divergence.
+
+use std::fs::File;
+use std::io::{Read as _, Seek as _, SeekFrom};
+use std::path::Path;
+
+use super::engine::Todo;
+use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
+
+/// How one controller's run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Ran to the end.
+    Ok,
+    /// Stopped at `t_s` for `cause`.
+    Diverged {
+        /// Time of the failing step (s).
+        t_s: f64,
+        /// Why, in words.
+        cause: String,
+    },
+}
+
+/// One controller's measures in one run; `None` is "n/a".
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// msse per joint (rad).
+    pub msse: [Option<f64>; 2],
+    /// mse per joint (rad²).
+    pub mse: [Option<f64>; 2],
+    /// msat per joint (N²·m²).
+    pub msat: [Option<f64>; 2],
+    /// Settling time per joint (s).
+    pub ts: [Option<f64>; 2],
+    /// Clamped steps per joint.
+    pub clamped: [u64; 2],
+    /// Ok or diverged.
+    pub status: Status,
+}
+
+impl Outcome {
+    /// True when the controller diverged.
+    pub fn diverged(&self) -> bool {
+        matches!(self.status, Status::Diverged { .. })
+    }
+}
+
+/// One run's row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Run index.
+    pub index: u64,
+    /// The run's seed.
+    pub seed: u64,
+    /// The varied keys' values, in column order.
+    pub values: Vec<f64>,
+    /// Per controller.
+    pub results: ByController<Outcome>,
+}
+
+impl Row {
+    /// The row of a finished `lab`.
+    pub fn of_lab(index: u64, seed: u64, values: Vec<f64>, lab: &Lab) -> Row {
+        let results = ByController::from_kinds(lab.kinds(), |k| {
+            let m = lab.measures(k);
+            Outcome {
+                msse: [m[0].msse, m[1].msse],
+                mse: [m[0].mse, m[1].mse],
+                msat: [m[0].msat, m[1].msat],
+                ts: [m[0].ts, m[1].ts],
+                clamped: lab.clamped_steps(k),
+                status: match lab.status(k) {
+                    RunStatus::Ok => Status::Ok,
+                    RunStatus::Diverged { t_s, cause } => Status::Diverged {
+                        t_s,
+                        cause: cause.to_string(),
+                    },
+                },
+            }
+        });
+        Row {
+            index,
+            seed,
+            values,
+            results,
+        }
+    }
+
+    /// True when any controller diverged.
+    pub fn any_diverged(&self) -> bool {
+        self.results.values().any(Outcome::diverged)
+    }
+}
+
+/// The measures of a row, per joint, with their column stems and units.
+const MEASURES: [(&str, &str); 4] = [
+    ("msse", "rad"),
+    ("mse", "rad2"),
+    ("msat", "n2m2"),
+    ("ts", "s"),
+];
+
+/// Fields per controller: five per joint, then status, time and cause.
+const PER_CONTROLLER: usize = 13;
+
+/// The columns of a sweep's CSV.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Columns {
+    /// The varied keys' paths.
+    pub keys: Vec<String>,
+    /// Per key: whether it holds whole numbers.
+    pub whole: Vec<bool>,
+    /// The controllers, in display order.
+    pub kinds: Vec<ControllerKind>,
+}
+
+impl Columns {
+    /// The header row.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["run".to_string(), "seed".to_string()];
+        h.extend(self.keys.iter().cloned());
+        for k in &self.kinds {
+            let c = k.key();
+            for j in 1..=2 {
+                for (m, unit) in MEASURES {
+                    h.push(format!("{c}_{m}{j}_{unit}"));
+                }
+                h.push(format!("{c}_clamped{j}"));
+            }
+            h.push(format!("{c}_status"));
+            h.push(format!("{c}_diverged_t_s"));
+            h.push(format!("{c}_cause"));
+        }
+        h
+    }
+
+    /// The columns a header names (the inverse of [`Columns::header`]).
+    pub fn from_header(h: &[String]) -> Result<Columns, String> {
+        let bad = || "not an armlab sweep header".to_string();
+        if h.len() < 2 || h[0] != "run" || h[1] != "seed" {
+            return Err(bad());
+        }
+        let first_measure = h
+            .iter()
+            .position(|c| c.ends_with("_msse1_rad"))
+            .ok_or_else(bad)?;
+        let keys: Vec<String> = h[2..first_measure].to_vec();
+        let rest = &h[first_measure..];
+        if !rest.len().is_multiple_of(PER_CONTROLLER) {
+            return Err(bad());
+        }
+        let kinds = rest
+            .chunks(PER_CONTROLLER)
+            .map(|c| {
+                let name = c[0].strip_suffix("_msse1_rad").ok_or_else(bad)?;
+                ControllerKind::from_key(name).ok_or_else(bad)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let whole = keys
+            .iter()
+            .map(|k| {
+                crate::params::Key::parse(k)
+                    .is_ok_and(|k| k.param.shape == crate::params::Shape::Count)
+            })
+            .collect();
+        let c = Columns { keys, whole, kinds };
+        if c.header() != h {
+            return Err(bad());
+        }
+        Ok(c)
+    }
+
+    /// The fields of `row`, in header order.
+    pub fn fields(&self, row: &Row) -> Vec<String> {
+        let mut b = ryu::Buffer::new();
+        let mut num = |v: f64| b.format(v).to_string();
+        let mut f = vec![row.index.to_string(), row.seed.to_string()];
+        for (i, &v) in row.values.iter().enumerate() {
+            f.push(format_number(
+                self.whole.get(i).copied().unwrap_or(false),
+                v,
+            ));
+        }
+        for &k in &self.kinds {
+            let Some(o) = row.results.get(k) else {
+                f.extend(std::iter::repeat_n(String::new(), PER_CONTROLLER));
+                continue;
+            };
+            for j in 0..2 {
+                for m in [o.msse[j], o.mse[j], o.msat[j], o.ts[j]] {
+                    f.push(m.map(&mut num).unwrap_or_default());
+                }
+                f.push(o.clamped[j].to_string());
+            }
+            match &o.status {
+                Status::Ok => f.extend(["ok".to_string(), String::new(), String::new()]),
+                Status::Diverged { t_s, cause } => {
+                    f.extend(["diverged".to_string(), num(*t_s), cause.clone()])
+                }
+            }
+        }
+        f
+    }
+
+    /// Parses one record. The error says which field is wrong.
+    pub fn parse(&self, rec: &csv::StringRecord) -> Result<Row, String> {
+        let want = 2 + self.keys.len() + PER_CONTROLLER * self.kinds.len();
+        if rec.len() != want {
+            return Err(format!("{} fields, expected {want}", rec.len()));
+        }
+        let field = |i: usize| rec.get(i).unwrap_or("");
+        let int = |i: usize| -> Result<u64, String> {
+            field(i)
+                .parse()
+                .map_err(|_| format!("field {}: `{}` is not a whole number", i + 1, field(i)))
+        };
+        let num = |i: usize| -> Result<f64, String> {
+            field(i)
+                .parse()
+                .map_err(|_| format!("field {}: `{}` is not a number", i + 1, field(i)))
+        };
+        let opt = |i: usize| -> Result<Option<f64>, String> {
+            if field(i).is_empty() {
+                Ok(None)
+            } else {
+                num(i).map(Some)
+            }
+        };
+        let index = int(0)?;
+        let seed = int(1)?;
+        let values = (0..self.keys.len())
+            .map(|i| num(2 + i))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut results = ByController::new();
+        for (n, &k) in self.kinds.iter().enumerate() {
+            let b = 2 + self.keys.len() + n * PER_CONTROLLER;
+            let mut o = Outcome {
+                msse: [None; 2],
+                mse: [None; 2],
+                msat: [None; 2],
+                ts: [None; 2],
+                clamped: [0; 2],
+                status: Status::Ok,
+            };
+            for j in 0..2 {
+                let c = b + 5 * j;
+                o.msse[j] = opt(c)?;
+                o.mse[j] = opt(c + 1)?;
+                o.msat[j] = opt(c + 2)?;
+                o.ts[j] = opt(c + 3)?;
+                o.clamped[j] = int(c + 4)?;
+            }
+            o.status = match field(b + 10) {
+                "ok" => Status::Ok,
+                "diverged" => Status::Diverged {
+                    t_s: num(b + 11)?,
+                    cause: field(b + 12).to_string(),
+                },
+                other => {
+                    return Err(format!(
+                        "field {}: status `{other}`, expected ok or diverged",
+                        b + 11
+                    ));
+                }
+            };
+            results.insert(k, o);
+        }
+        Ok(Row {
+            index,
+            seed,
+            values,
+            results,
+        })
+    }
+}
+
+/// A varied value as the CSV and `--set` write it: a whole number for a key of whole numbers,
+/// else the shortest text that reads back to the same f64.
+pub fn format_number(whole: bool, v: f64) -> String {
+    if whole && v.fract() == 0.0 && v >= 0.0 {
+        format!("{}", v as u64)
+    } else {
+        ryu::Buffer::new().format(v).to_string()
+    }
+}
+
+/// A CSV writer for sweep rows (no header of its own; quoting only where needed).
+pub fn csv_writer<W: std::io::Write>(w: W) -> csv::Writer<W> {
+    csv::WriterBuilder::new().has_headers(false).from_writer(w)
+}
+
+/// A CSV reader for sweep files (the header is read as a row).
+pub fn csv_reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new().has_headers(false).from_reader(r)
+}
+
+/// Reads a sweep CSV whose header must be `columns`' and calls `f` on every row, in file
+/// order. Errors name the file and line.
+pub fn for_each_row(
+    path: &Path,
+    columns: &Columns,
+    mut f: impl FnMut(Row) -> Result<(), String>,
+) -> Result<(), String> {
+    let file = File::open(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let mut rd = csv_reader(std::io::BufReader::new(file));
+    let mut rec = csv::StringRecord::new();
+    let at = |line: u64, e: String| format!("{}: line {line}: {e}", path.display());
+    let mut line = 0;
+    let header = columns.header();
+    while rd
+        .read_record(&mut rec)
+        .map_err(|e| at(line + 1, e.to_string()))?
+    {
+        line += 1;
+        if line == 1 {
+            if rec.iter().ne(header.iter().map(String::as_str)) {
+                return Err(at(1, "the header is not this sweep's".into()));
+            }
+            continue;
+        }
+        let row = columns.parse(&rec).map_err(|e| at(line, e))?;
+        f(row).map_err(|e| at(line, e))?;
+    }
+    if line == 0 {
+        return Err(format!("{}: empty, no header", path.display()));
+    }
+    Ok(())
+}
+
+/// Prepares a sweep CSV for `--resume`: cuts a last line left incomplete (a killed process),
+/// checks the header and that the rows are the first runs of `todo` in order, and returns how
+/// many there are. The next run to do is `todo.index(count)`.
+pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u64, String> {
+    let io = |e: std::io::Error| format!("{}: {e}", path.display());
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(io)?;
+    // The end of the last complete line.
+    let len = file.metadata().map_err(io)?.len();
+    let mut end = len;
+    let mut buf = [0u8; 4096];
+    while end > 0 {
+        let start = end.saturating_sub(buf.len() as u64);
+        let n = (end - start) as usize;
+        file.seek(SeekFrom::Start(start)).map_err(io)?;
+        file.read_exact(&mut buf[..n]).map_err(io)?;
+        if let Some(p) = buf[..n].iter().rposition(|&b| b == b'\n') {
+            end = start + p as u64 + 1;
+            break;
+        }
+        end = start;
+    }
+    if end < len {
+        file.set_len(end).map_err(io)?;
+    }
+    drop(file);
+    if end == 0 {
+        return Err(format!(
+            "{}: holds no header (use --force to start again)",
+            path.display()
+        ));
+    }
+    let mut n = 0u64;
+    for_each_row(path, columns, |row| {
+        let want = todo.index(n);
+        if n >= todo.len() || row.index != want {
+            return Err(format!(
+                "run {} where run {} was due: not rows this sweep wrote in order \
+                 (use --force to start again)",
+                row.index,
+                if n >= todo.len() {
+                    "none".to_string()
+                } else {
+                    want.to_string()
+                }
+            ));
+        }
+        n += 1;
+        Ok(())
+    })?;
+    Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cols() -> Columns {
+        Columns {
+            keys: vec!["plant.m2".into(), "fnn.p".into()],
+            whole: vec![false, true],
+            kinds: ControllerKind::PAPER.to_vec(),
+        }
+    }
+
+    fn row(i: u64) -> Row {
+        let mut results = ByController::new();
+        results.insert(
+            ControllerKind::FuzzyFnn,
+            Outcome {
+                msse: [Some(1.25e-4), Some(0.1)],
+                mse: [Some(3.0), None],
+                msat: [Some(2800.5), Some(1.0 / 3.0)],
+                ts: [Some(1.5), Some(0.0)],
+                clamped: [3, 0],
+                status: Status::Ok,
+            },
+        );
+        results.insert(
+            ControllerKind::ComputedTorque,
+            Outcome {
+                msse: [None; 2],
+                mse: [None; 2],
+                msat: [None; 2],
+                ts: [None; 2],
+                clamped: [1, 2],
+                status: Status::Diverged {
+                    t_s: 0.001,
+                    cause: "joint 1 speed 1.2e3 rad/s exceeds 1e3 rad/s, or \"so\"".into(),
+                },
+            },
+        );
+        Row {
+            index: i,
+            seed: u64::MAX - i,
+            values: vec![0.1 + 0.2, 3.0],
+            results,
+        }
+    }
+
+    #[test]
+    fn rows_round_trip_through_csv() {
+        let c = cols();
+        let mut w = csv_writer(Vec::new());
+        w.write_record(c.header()).unwrap();
+        w.write_record(c.fields(&row(4))).unwrap();
+        let bytes = w.into_inner().unwrap();
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        assert!(text.starts_with("run,seed,plant.m2,fnn.p,fuzzy_fnn_msse1_rad,"));
+        assert!(text.contains(",0.30000000000000004,3,"), "{text}");
+        let mut rd = csv_reader(&bytes[..]);
+        let recs: Vec<csv::StringRecord> = rd.records().map(Result::unwrap).collect();
+        let h: Vec<String> = recs[0].iter().map(String::from).collect();
+        assert_eq!(Columns::from_header(&h).unwrap(), c);
+        assert_eq!(c.parse(&recs[1]).unwrap(), row(4));
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let c = cols();
+        let mut f = c.fields(&row(0));
+        f[2] = "x".into();
+        let e = c.parse(&csv::StringRecord::from(f)).unwrap_err();
+        assert!(e.contains("field 3"), "{e}");
+        assert!(c.parse(&csv::StringRecord::from(vec!["1"])).is_err());
+        assert!(Columns::from_header(&["run".to_string()]).is_err());
+    }
+}
