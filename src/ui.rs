@@ -19,6 +19,7 @@
 //! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
 
 pub mod heatmap;
+pub mod map;
 pub mod overlay;
 pub mod plots;
 pub mod text;

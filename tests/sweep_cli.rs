@@ -496,3 +496,43 @@ fn progress_goes_to_stderr_as_one_line_and_quiet_silences_it() {
         "the summary stays on stdout"
     );
 }
+
+#[test]
+fn the_map_reads_what_the_binary_wrote_and_enter_reproduces_the_row() {
+    use armlab::ui::map::{MapState, SweepTable};
+    let dir = tempfile::tempdir().unwrap();
+    sweep(
+        dir.path(),
+        "case1-m2-3",
+        "m.csv",
+        &[
+            "--vary",
+            "plant.m2=2,6",
+            "--vary",
+            "disturbance.b=0,100",
+            "--quiet",
+        ],
+    )
+    .success();
+    let t = SweepTable::load(&dir.path().join("m.csv")).unwrap();
+    assert_eq!(t.grid_size(), (2, 2));
+    assert_eq!(t.rows.len(), 4);
+    let mut s = MapState::new(&t);
+    s.move_by(&t, 1, 1);
+    let open = s.enter(&t).unwrap();
+    assert_eq!(open.preset, "case1-m2-3");
+    assert_eq!(
+        open.set,
+        ["sim.duration_s=1", "plant.m2=6.0", "disturbance.b=100.0"]
+    );
+    let (h, rows) = table(&read(dir.path().join("m.csv")));
+    assert_row_reproduces(
+        dir.path(),
+        &open.preset,
+        &open.set,
+        &h,
+        &rows[open.run as usize],
+    );
+    let missing = SweepTable::load(&dir.path().join("nothing.csv")).unwrap_err();
+    assert!(missing.contains("nothing.meta.json"), "{missing}");
+}

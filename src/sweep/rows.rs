@@ -181,6 +181,15 @@ impl Columns {
         Ok(c)
     }
 
+    /// `base` followed by `KEY=VALUE` for every varied key of a row with `values`: the `--set`
+    /// arguments of `armlab run` for that row.
+    pub fn set_args(&self, mut base: Vec<String>, values: &[f64]) -> Vec<String> {
+        for ((k, &w), &v) in self.keys.iter().zip(&self.whole).zip(values) {
+            base.push(format!("{k}={}", format_number(w, v)));
+        }
+        base
+    }
+
     /// The fields of `row`, in header order.
     pub fn fields(&self, row: &Row) -> Vec<String> {
         let mut b = ryu::Buffer::new();
@@ -310,12 +319,27 @@ pub fn csv_reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
 pub fn for_each_row(
     path: &Path,
     columns: &Columns,
-    mut f: impl FnMut(Row) -> Result<(), String>,
+    f: impl FnMut(Row) -> Result<(), String>,
 ) -> Result<(), String> {
     let file = File::open(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let mut rd = csv_reader(std::io::BufReader::new(file));
+    for_each_record(
+        &path.display().to_string(),
+        std::io::BufReader::new(file),
+        columns,
+        f,
+    )
+}
+
+/// [`for_each_row`] over any reader; `name` names it in errors.
+pub fn for_each_record<R: std::io::Read>(
+    name: &str,
+    reader: R,
+    columns: &Columns,
+    mut f: impl FnMut(Row) -> Result<(), String>,
+) -> Result<(), String> {
+    let mut rd = csv_reader(reader);
     let mut rec = csv::StringRecord::new();
-    let at = |line: u64, e: String| format!("{}: line {line}: {e}", path.display());
+    let at = |line: u64, e: String| format!("{name}: line {line}: {e}");
     let mut line = 0;
     let header = columns.header();
     while rd
@@ -333,7 +357,7 @@ pub fn for_each_row(
         f(row).map_err(|e| at(line, e))?;
     }
     if line == 0 {
-        return Err(format!("{}: empty, no header", path.display()));
+        return Err(format!("{name}: empty, no header"));
     }
     Ok(())
 }

@@ -141,6 +141,25 @@ impl Spec {
         out
     }
 
+    /// Samples per grid point (1 without Monte Carlo).
+    pub fn samples(&self) -> u64 {
+        self.samples.unwrap_or(1).max(1)
+    }
+
+    /// The grid indices of run `index` (one per `--vary`, row-major, the last fastest) and its
+    /// sample number.
+    pub fn grid_of(&self, index: u64) -> (Vec<usize>, u64) {
+        let s = self.samples();
+        let mut g = index / s;
+        let mut idx = vec![0; self.vary.len()];
+        for (k, v) in self.vary.iter().enumerate().rev() {
+            let n = (v.values.len() as u64).max(1);
+            idx[k] = (g % n) as usize;
+            g /= n;
+        }
+        (idx, index % s)
+    }
+
     /// The first difference between `self` (a sidecar's) and `other` (the command line's), naming
     /// the flag; `None` when both describe the same runs.
     pub fn differs(&self, other: &Spec) -> Option<String> {
@@ -645,15 +664,7 @@ impl Plan {
 
     /// The grid indices of run `index` (one per `--vary`) and its sample number.
     pub fn grid_of(&self, index: u64) -> (Vec<usize>, u64) {
-        let s = self.samples();
-        let mut g = index / s;
-        let mut idx = vec![0; self.spec.vary.len()];
-        for (k, v) in self.spec.vary.iter().enumerate().rev() {
-            let n = v.values.len() as u64;
-            idx[k] = (g % n) as usize;
-            g /= n;
-        }
-        (idx, index % s)
+        self.spec.grid_of(index)
     }
 
     /// Run `index`: its seed and values.
@@ -729,11 +740,7 @@ impl Plan {
     /// The `--set` arguments that make `armlab run PRESET` run `point` alone, bit-identically:
     /// the sweep's `--set` flags, its `--controllers`, then each varied key.
     pub fn reproduce(&self, point: &Point) -> Vec<String> {
-        let mut out = self.spec.base_set();
-        for (k, &v) in self.keys.iter().zip(&point.values) {
-            out.push(format!("{}={}", k.path(), format_value(k, v)));
-        }
-        out
+        self.columns().set_args(self.spec.base_set(), &point.values)
     }
 }
 

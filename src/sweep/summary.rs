@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
-use super::rows::{Columns, Row, Status, format_number};
+use super::rows::{Columns, Row, Status};
 use super::spec::Spec;
 use crate::sim::{ByController, ControllerKind};
 
@@ -169,7 +169,7 @@ struct Acc {
 /// Gathers rows into a [`Summary`].
 pub struct Builder {
     keys: Vec<String>,
-    whole: Vec<bool>,
+    columns: Columns,
     set: Vec<String>,
     acc: ByController<Acc>,
     rows: u64,
@@ -183,7 +183,7 @@ impl Builder {
             && columns.kinds.contains(&ControllerKind::ComputedTorque);
         Builder {
             keys: columns.keys.clone(),
-            whole: columns.whole.clone(),
+            columns: columns.clone(),
             set: spec.base_set(),
             acc: ByController::from_kinds(columns.kinds.iter().copied(), |_| Acc::default()),
             rows: 0,
@@ -251,11 +251,7 @@ impl Builder {
 
     /// The `--set` arguments that run a point of these values alone.
     fn reproduce(&self, values: &[f64]) -> Vec<String> {
-        let mut out = self.set.clone();
-        for ((k, &w), &v) in self.keys.iter().zip(&self.whole).zip(values) {
-            out.push(format!("{k}={}", format_number(w, v)));
-        }
-        out
+        self.columns.set_args(self.set.clone(), values)
     }
 
     /// The summary of the rows added, for the CSV `out` that should hold `runs` runs.
