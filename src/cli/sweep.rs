@@ -224,9 +224,14 @@ fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
         indicatif::ProgressDrawTarget::stderr(),
     );
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} runs · {per_sec} · ETA {eta} · {msg}",
+        "{bar:30} {pos}/{len} runs · {rate} · ETA {eta} · {msg}",
     ) {
-        pb.set_style(style);
+        pb.set_style(style.with_key(
+            "rate",
+            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.1} runs/s", s.per_sec());
+            },
+        ));
     }
     pb.set_message("0 diverged");
     pb
