@@ -728,9 +728,21 @@ impl Plan {
             .zip(&p.values)
             .map(|(k, &v)| format!("{} = {}", k.path(), format_value(k, v)))
             .collect();
-        let flag = self
-            .flag_of(&bad.key)
-            .unwrap_or_else(|| "--vary/--dist".into());
+        // The flag of the invalid key, or, for a rule that ties keys together (the step
+        // count, say), every flag of the run.
+        let flag = self.flag_of(&bad.key).unwrap_or_else(|| {
+            let n = self.spec.vary.len();
+            (0..self.keys.len())
+                .map(|i| {
+                    if i < n {
+                        format!("--vary {}", self.spec.vary[i].arg)
+                    } else {
+                        format!("--dist {}", self.spec.dist[i - n].arg)
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
         Err(format!(
             "{flag}: run {index} ({}) is invalid: {bad}",
             values.join(", ")
@@ -937,6 +949,16 @@ mod tests {
             "{bad}"
         );
         assert!(bad.contains("out of range"), "{bad}");
+    }
+
+    #[test]
+    fn a_rule_across_keys_names_the_flags_of_the_run() {
+        // 1 s at dt = 1e-7 s is 1e7 steps: allowed; 30 s is not.
+        let p = plan(&["sim.dt_s=0.001,1e-7"], None, &[]).unwrap();
+        assert_eq!(p.check(0), Ok(()));
+        let e = p.check(1).unwrap_err();
+        assert!(e.starts_with("--vary sim.dt_s=0.001,1e-7: run 1"), "{e}");
+        assert!(e.contains("sim.duration_s"), "{e}");
     }
 
     #[test]
