@@ -20,6 +20,7 @@
 
 pub mod ansi;
 pub mod heatmap;
+pub mod map;
 pub mod overlay;
 pub mod plots;
 pub mod text;
