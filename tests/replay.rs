@@ -81,7 +81,6 @@ fn a_recorded_session_replays_bit_for_bit() {
     go(&mut app, Action::Quit);
     go(&mut app, Action::TextKey('d'));
     assert!(app.quit);
-    drop(go);
     assert!(
         lines
             .iter()
