@@ -108,6 +108,8 @@ pub enum Action {
     Save,
     /// Show the focused panel alone, full screen, or back.
     ZoomPanel,
+    /// Open the robustness map of the sweep given with `tui --sweep`.
+    OpenMap,
     /// A character typed into the open input line or dialog.
     TextKey(char),
     /// Backspace in the open input line.
@@ -170,6 +172,14 @@ pub enum Effect {
     },
     /// Read and validate a preset, then [`Action::PresetLoaded`].
     LoadPreset(Source),
+    /// Read a preset (path or built-in stem) with `--set` overrides (a sweep's point), then
+    /// [`Action::PresetLoaded`].
+    LoadPoint {
+        /// The preset as the sweep named it.
+        preset: String,
+        /// The point's overrides.
+        set: Vec<String>,
+    },
     /// Write preset text as `<dir>/<stem>.toml` (else `<stem>-2.toml`, …), never replacing a
     /// file, then [`Action::PresetSaved`].
     SavePreset {
@@ -284,6 +294,8 @@ pub enum Overlay {
         /// What has been typed.
         text: String,
     },
+    /// The robustness map of the sweep (`tui --sweep`).
+    Map,
     /// Unsaved tuning: save, discard or cancel before leaving.
     Leave {
         /// What leaving does once answered.
@@ -298,6 +310,13 @@ pub enum Leave {
     Quit,
     /// Open another preset.
     Open(Source),
+    /// Open a sweep's point: its preset with its overrides.
+    OpenPoint {
+        /// The preset.
+        preset: String,
+        /// The overrides.
+        set: Vec<String>,
+    },
 }
 
 /// How the error charts scale their traces.
@@ -422,6 +441,8 @@ pub struct App {
     initial: Scenario,
     /// Recorded events still to apply (`tui --replay`), in order.
     replay: VecDeque<journal::Entry>,
+    /// The sweep given with `tui --sweep`, and where its map stands.
+    sweep: Option<Box<(crate::ui::map::SweepTable, crate::ui::map::MapState)>>,
     /// Set once the run since t = 0 has used a parameter that differs from the preset; only a
     /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
     tuned_since_reset: bool,
@@ -477,6 +498,7 @@ impl App {
             after_save: None,
             changes: Vec::new(),
             replay: VecDeque::new(),
+            sweep: None,
             tuned_since_reset: false,
             step_debt: 0.0,
         }
@@ -486,6 +508,18 @@ impl App {
     /// (`armlab tui --replay`).
     pub fn play(&mut self, entries: Vec<journal::Entry>) {
         self.replay = entries.into();
+    }
+
+    /// Takes a sweep's table for the robustness map, and opens the map.
+    pub fn set_sweep(&mut self, table: crate::ui::map::SweepTable) {
+        let state = crate::ui::map::MapState::new(&table);
+        self.sweep = Some(Box::new((table, state)));
+        self.overlay = Overlay::Map;
+    }
+
+    /// The sweep and its map's state, when one was given.
+    pub fn sweep(&self) -> Option<&(crate::ui::map::SweepTable, crate::ui::map::MapState)> {
+        self.sweep.as_deref()
     }
 
     /// Events of a replay still to come.
@@ -544,7 +578,10 @@ impl App {
     /// True when the open overlay takes typed characters (the input line, the leave dialog):
     /// the edge then sends them as [`Action::TextKey`].
     pub fn wants_text(&self) -> bool {
-        matches!(self.overlay, Overlay::Input { .. } | Overlay::Leave { .. })
+        matches!(
+            self.overlay,
+            Overlay::Input { .. } | Overlay::Leave { .. } | Overlay::Map
+        )
     }
 
     /// The controllers the plots show, in display order (every one that runs, unless hidden).
@@ -1102,6 +1139,7 @@ impl App {
                 out
             }
             Leave::Open(source) => vec![Effect::LoadPreset(source)],
+            Leave::OpenPoint { preset, set } => vec![Effect::LoadPoint { preset, set }],
         }
     }
 
@@ -1367,6 +1405,36 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
             }
             return Vec::new();
         }
+        Overlay::Map => {
+            let Some(sw) = app.sweep.as_deref_mut() else {
+                app.overlay = Overlay::None;
+                return Vec::new();
+            };
+            let (table, state) = (&sw.0, &mut sw.1);
+            match action {
+                Action::Up => state.move_by(table, 0, 1),
+                Action::Down => state.move_by(table, 0, -1),
+                Action::Left => state.move_by(table, -1, 0),
+                Action::Right => state.move_by(table, 1, 0),
+                Action::TextKey('m') => state.next_measure(),
+                Action::TextKey('j') => state.toggle_joint(),
+                Action::TextKey('c') => state.next_shown(table),
+                Action::TextKey('l') => state.toggle_log(),
+                Action::Confirm => {
+                    if let Some(p) = state.enter(table) {
+                        app.overlay = Overlay::None;
+                        return app.leave_or_ask(Leave::OpenPoint {
+                            preset: p.preset,
+                            set: p.set,
+                        });
+                    }
+                }
+                Action::Back | Action::TextKey('q') => app.overlay = Overlay::None,
+                Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+                _ => {}
+            }
+            return Vec::new();
+        }
         Overlay::Leave { then } => {
             let then = then.clone();
             return match action {
@@ -1470,6 +1538,13 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
         Action::ToggleInput => app.fnn_input = 1 - app.fnn_input.min(1),
         Action::Save => return app.save(),
         Action::ZoomPanel => app.zoomed = !app.zoomed,
+        Action::OpenMap => {
+            if app.sweep.is_some() {
+                app.overlay = Overlay::Map;
+            } else {
+                app.say("no sweep to map: armlab tui --sweep FILE.csv", false);
+            }
+        }
         Action::Export => return app.export(),
         Action::Confirm => {
             if tuning {

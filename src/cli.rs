@@ -50,8 +50,12 @@ pub struct TuiArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "replay")]
     pub record: Option<PathBuf>,
     /// Play a recorded session back live, each change at its step.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "sweep")]
     pub replay: Option<PathBuf>,
+    /// Open the robustness map of a sweep CSV (`armlab sweep … --out FILE.csv`); Enter on a
+    /// cell opens that point in the workbench.
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "record")]
+    pub sweep: Option<PathBuf>,
 }
 
 /// Plot markers offered on the command line.

@@ -65,6 +65,7 @@ pub fn perform(effect: Effect) -> Option<Action> {
         Effect::SavePreset { dir, stem, text } => {
             Action::PresetSaved(save_preset(&dir, &stem, &text))
         }
+        Effect::LoadPoint { preset, set } => Action::PresetLoaded(Box::new(cli::load(&preset, &set))),
         Effect::Record(_) => return None,
     })
 }
@@ -116,7 +117,27 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
         recording: args.record.is_some(),
         ..Config::default()
     };
-    let mut app = if let Some(file) = &args.replay {
+    let mut app = if let Some(file) = &args.sweep {
+        if preset.is_some() || !args.set.is_empty() {
+            return fail("--sweep opens the sweep's own preset: give no PRESET and no --set");
+        }
+        let table = match crate::ui::map::SweepTable::load(file) {
+            Ok(t) => t,
+            Err(e) => return fail(&format!("--sweep {}: {e}", file.display())),
+        };
+        let base: crate::sim::Scenario = match serde_json::from_value(table.meta.base.clone()) {
+            Ok(b) => b,
+            Err(e) => return fail(&format!("--sweep {}: its base preset: {e}", file.display())),
+        };
+        let name = table.meta.spec.preset.clone();
+        let stem = std::path::Path::new(&name)
+            .file_stem()
+            .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+        let mut app = App::new(base, &stem, &name, config);
+        app.paused = true;
+        app.set_sweep(table);
+        app
+    } else if let Some(file) = &args.replay {
         if preset.is_some() || !args.set.is_empty() {
             return fail("--replay plays the recorded preset: give no PRESET and no --set");
         }
@@ -278,6 +299,10 @@ pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
         KeyCode::Char(_) if ctrl => return None,
         KeyCode::Char(c) => Action::TextKey(c),
         KeyCode::Backspace => Action::TextBackspace,
+        KeyCode::Up => Action::Up,
+        KeyCode::Down => Action::Down,
+        KeyCode::Left => Action::Left,
+        KeyCode::Right => Action::Right,
         KeyCode::Enter => Action::Confirm,
         KeyCode::Esc => Action::Back,
         _ => return None,

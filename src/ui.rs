@@ -210,6 +210,13 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
         Overlay::Controllers { cursor } => overlay::controllers(&view, *cursor, area, buf),
         Overlay::Input { key, text } => overlay::input(&view, key, text, area, buf),
         Overlay::Leave { then } => overlay::leave(&view, then, area, buf),
+        Overlay::Map => {
+            if let Some((table, state)) = app.sweep() {
+                let r = overlay::centred(area, area.width, area.height.saturating_sub(2));
+                ratatui::widgets::Clear.render(r, buf);
+                map::render(table, state, theme, r, buf);
+            }
+        }
     }
 }
 

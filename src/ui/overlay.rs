@@ -372,6 +372,9 @@ pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer
     let what = match then {
         crate::app::Leave::Quit => "Quit".to_string(),
         crate::app::Leave::Open(s) => format!("Open {}", crate::text::printable(&s.label())),
+        crate::app::Leave::OpenPoint { preset, .. } => {
+            format!("Open {} (a sweep point)", crate::text::printable(preset))
+        }
     };
     let w = area.width.saturating_sub(4).min(72);
     let shown = changed.len().min(area.height.saturating_sub(8) as usize);

@@ -601,6 +601,12 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
 /// quit always.
 pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
+    if view.app.overlay == crate::app::Overlay::Map {
+        let keys = " ←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  Esc close";
+        let line = fit(vec![Span::styled(keys, t.faint())], area.width as usize, t.faint());
+        Paragraph::new(line).render(area, buf);
+        return;
+    }
     let focus = view.app.focus;
     let always = |b: &crate::app::keymap::Binding| {
         matches!(
