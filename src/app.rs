@@ -780,7 +780,9 @@ impl App {
             self.joint,
             self.error_view,
         );
+        let sweep = self.sweep.take();
         *self = fresh;
+        self.sweep = sweep;
         (
             self.paused,
             self.speed_idx,
