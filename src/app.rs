@@ -235,6 +235,8 @@ pub enum Panel {
     Errors,
     /// The fuzzy rule surface.
     Surface,
+    /// The fuzzy rule base: which rules fire, how strongly, what they say.
+    Rules,
     /// The FNN memberships.
     Fnn,
     /// The measures table.
@@ -245,9 +247,10 @@ pub enum Panel {
 
 impl Panel {
     /// Every panel, in focus order.
-    pub const ALL: [Panel; 5] = [
+    pub const ALL: [Panel; 6] = [
         Panel::Errors,
         Panel::Surface,
+        Panel::Rules,
         Panel::Fnn,
         Panel::Metrics,
         Panel::Tuning,
@@ -258,6 +261,7 @@ impl Panel {
         match self {
             Panel::Errors => "Errors",
             Panel::Surface => "Rule surface",
+            Panel::Rules => "Rules",
             Panel::Fnn => "FNN",
             Panel::Metrics => "Metrics",
             Panel::Tuning => "Tuning",
@@ -599,7 +603,7 @@ impl App {
         Panel::ALL
             .into_iter()
             .filter(|p| match p {
-                Panel::Surface => fuzzy,
+                Panel::Surface | Panel::Rules => fuzzy,
                 Panel::Fnn => self.lab.has(ControllerKind::FuzzyFnn),
                 _ => true,
             })

@@ -195,6 +195,7 @@ pub fn run(
         Err(m) => return fail(&m),
     };
     let mut lab = Lab::new(loaded.scenario.clone());
+    let mut rules = None;
     let exported = if let Some(dir) = export {
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let plan = ExportPlan::new(dir, &loaded.stem, &kinds);
@@ -217,11 +218,19 @@ pub fn run(
             Ok(paths) => Some(paths),
             Err(e) => return fail(&e.to_string()),
         }
+    } else if json {
+        let mut counter = crate::rules::RuleCounter::new(&lab);
+        lab.run_to_end(|s| counter.push(s));
+        rules = Some(counter.report());
+        None
     } else {
         lab.run_to_end(|_| {});
         None
     };
-    let rep = Report::new(preset, &lab);
+    let mut rep = Report::new(preset, &lab);
+    if let Some(r) = rules {
+        rep = rep.with_rules(r);
+    }
     let mut out = String::new();
     if json {
         out = serde_json::to_string_pretty(&rep).expect("a report serialises");

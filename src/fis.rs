@@ -269,6 +269,19 @@ pub struct Rule {
     pub output: usize,
 }
 
+/// One rule firing at a point (see [`SugenoSystem::firing`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Firing {
+    /// The rule's index in [`SugenoSystem::rules`].
+    pub rule: usize,
+    /// The degrees of its two antecedent terms.
+    pub mu: [f64; 2],
+    /// The AND of the two.
+    pub strength: f64,
+    /// Its share of the output (in the output's unit).
+    pub contribution: f64,
+}
+
 /// The AND operator (fuzzylite `conjunction`, MATLAB `AndMethod`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Conjunction {
@@ -572,6 +585,61 @@ impl SugenoSystem {
                 acc.weights += w;
             }
         }
+    }
+
+    /// The membership degrees of input `i` at `x`: every term, in order (for display).
+    pub fn degrees(&self, i: usize, x: f64) -> Vec<f64> {
+        self.inputs[i.min(1)]
+            .terms
+            .iter()
+            .map(|t| t.membership.eval(x))
+            .collect()
+    }
+
+    /// The rules that fire at (x0, x1), each with its antecedent degrees, its strength (the
+    /// AND of the two) and its contribution to the output: strength × constant, divided by the
+    /// strengths' sum for a weighted average. The contributions sum to [`Self::eval`]'s output
+    /// (to rounding). For display and statistics: it looks at every rule, and allocates.
+    pub fn firing(&self, x0: f64, x1: f64) -> Vec<Firing> {
+        let mu: [Vec<f64>; 2] = [self.degrees(0, x0), self.degrees(1, x1)];
+        let mut out: Vec<Firing> = self
+            .rules
+            .iter()
+            .enumerate()
+            .filter_map(|(n, r)| {
+                let (a, b) = (mu[0][r.inputs[0]], mu[1][r.inputs[1]]);
+                let w = match self.conjunction {
+                    Conjunction::Product => a * b,
+                    Conjunction::Minimum => a.min(b),
+                };
+                (w > 0.0).then(|| Firing {
+                    rule: n,
+                    mu: [a, b],
+                    strength: w,
+                    contribution: w * self.output.terms[r.output].value,
+                })
+            })
+            .collect();
+        if self.defuzzifier == Defuzzifier::WeightedAverage {
+            let total: f64 = out.iter().map(|f| f.strength).sum();
+            if total > 0.0 {
+                for f in &mut out {
+                    f.contribution /= total;
+                }
+            }
+        }
+        out
+    }
+
+    /// The name of rule `n`: `NS·ZO → NS`.
+    pub fn rule_name(&self, n: usize) -> String {
+        let r = &self.rules[n];
+        format!(
+            "{}·{} → {}",
+            self.inputs[0].terms[r.inputs[0]].name,
+            self.inputs[1].terms[r.inputs[1]].name,
+            self.output.terms[r.output].name
+        )
     }
 
     /// armlab's PD-like fuzzy controller (SPEC §4) in real units: inputs `em` (rad) on

@@ -16,6 +16,7 @@ pub mod params;
 pub mod preset;
 pub mod presets;
 pub mod report;
+pub mod rules;
 pub mod sim;
 pub mod sweep;
 pub mod text;

@@ -30,6 +30,9 @@ pub struct ControllerReport {
     pub status: RunStatus,
     /// The paper's row for this controller, where the preset has it.
     pub paper: Option<PaperRow>,
+    /// For a fuzzy controller, per joint: which rules fired, how often (`armlab run --json`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rules: Option<[crate::rules::JointRules; 2]>,
 }
 
 /// The report of one preset's run.
@@ -51,6 +54,16 @@ impl Report {
             params: lab.scenario().clone(),
             controllers: ByController::from_kinds(lab.kinds(), |k| controller_report(lab, k)),
         }
+    }
+
+    /// The report with each fuzzy controller's rule usage.
+    pub fn with_rules(mut self, rules: ByController<[crate::rules::JointRules; 2]>) -> Self {
+        for (kind, r) in rules.iter() {
+            if let Some(c) = self.controllers.get_mut(kind) {
+                c.rules = Some(r.clone());
+            }
+        }
+        self
     }
 
     /// True when any controller diverged.
@@ -78,6 +91,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         steps: lab.run(kind).map_or(0, |r| r.samples()),
         status: lab.status(kind),
         paper: paper_row(lab.scenario(), kind),
+        rules: None,
     }
 }
 

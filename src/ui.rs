@@ -23,6 +23,7 @@ pub mod heatmap;
 pub mod map;
 pub mod overlay;
 pub mod plots;
+pub mod rules;
 pub mod text;
 pub mod theme;
 
@@ -230,6 +231,12 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
     errors_column(view, cache, left, buf);
     let panels = view.app.panels();
+    // The rule surface and the rule base share a place: the rules while they have focus.
+    let fuzzy = if view.app.focus == Panel::Rules {
+        Panel::Rules
+    } else {
+        Panel::Surface
+    };
     match (
         panels.contains(&Panel::Surface),
         panels.contains(&Panel::Fnn),
@@ -238,10 +245,10 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
             let [surf, fnn] =
                 Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)])
                     .areas(right);
-            panel(view, Panel::Surface, cache, surf, buf);
+            panel(view, fuzzy, cache, surf, buf);
             panel(view, Panel::Fnn, cache, fnn, buf);
         }
-        (true, false) => panel(view, Panel::Surface, cache, right, buf),
+        (true, false) => panel(view, fuzzy, cache, right, buf),
         // No fuzzy controller runs: the torques get the room.
         _ => plots::torque_chart(view, &mut cache.plots, false, right, buf),
     }
@@ -270,6 +277,7 @@ fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buf
     match which {
         Panel::Errors => errors_column(view, cache, area, buf),
         Panel::Surface => heatmap::surface_panel(view, &mut cache.surface, focused, area, buf),
+        Panel::Rules => rules::rules_panel(view, focused, area, buf),
         Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
         Panel::Metrics => text::metrics(view, focused, area, buf),
         Panel::Tuning => text::tuning(view, focused, area, buf),
