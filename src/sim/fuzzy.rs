@@ -125,6 +125,30 @@ impl Surface {
     }
 }
 
+impl FuzzyParams {
+    /// The rules that fire at (em, ėm): each as (label of em, label of ėm), 0-based from the
+    /// most negative, with its strength μi(x)·μj(y). At most four (two labels per input); rules
+    /// of strength 0 are left out. The rule of (i, j) is index `i·labels + j` in
+    /// [`crate::fis::SugenoSystem::from_fuzzy`]'s table.
+    pub fn active_rules(&self, em: f64, emd: f64) -> ([(usize, usize, f64); 4], usize) {
+        let h = ((self.labels.max(3) - 1) / 2) as i64;
+        let (ia, fa) = fuzzify(self.ge * em, h);
+        let (ib, fb) = fuzzify(self.gde * emd, h);
+        let mut out = [(0, 0, 0.0); 4];
+        let mut n = 0;
+        for (di, wa) in [(0, 1.0 - fa), (1, fa)] {
+            for (dj, wb) in [(0, 1.0 - fb), (1, fb)] {
+                let w = wa * wb;
+                if w > 0.0 {
+                    out[n] = ((ia + h + di) as usize, (ib + h + dj) as usize, w);
+                    n += 1;
+                }
+            }
+        }
+        (out, n)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -186,29 +210,5 @@ mod tests {
         // Column 3 is x = 0.5, row 0 is y = −1: −0.5 → −50.
         assert!((s.at(3, 0) + 50.0).abs() < 1e-9);
         assert!((s.em_max - 0.1).abs() < 1e-15 && (s.emd_max - 1.0).abs() < 1e-15);
-    }
-}
-
-impl FuzzyParams {
-    /// The rules that fire at (em, ėm): each as (label of em, label of ėm), 0-based from the
-    /// most negative, with its strength μi(x)·μj(y). At most four (two labels per input); rules
-    /// of strength 0 are left out. The rule of (i, j) is index `i·labels + j` in
-    /// [`crate::fis::SugenoSystem::from_fuzzy`]'s table.
-    pub fn active_rules(&self, em: f64, emd: f64) -> ([(usize, usize, f64); 4], usize) {
-        let h = ((self.labels.max(3) - 1) / 2) as i64;
-        let (ia, fa) = fuzzify(self.ge * em, h);
-        let (ib, fb) = fuzzify(self.gde * emd, h);
-        let mut out = [(0, 0, 0.0); 4];
-        let mut n = 0;
-        for (di, wa) in [(0, 1.0 - fa), (1, fa)] {
-            for (dj, wb) in [(0, 1.0 - fb), (1, fb)] {
-                let w = wa * wb;
-                if w > 0.0 {
-                    out[n] = ((ia + h + di) as usize, (ib + h + dj) as usize, w);
-                    n += 1;
-                }
-            }
-        }
-        (out, n)
     }
 }
