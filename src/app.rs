@@ -310,11 +310,18 @@ pub struct App {
     tuned_since_reset: bool,
     step_debt: f64,
     sample_every: u64,
+    lagging: bool,
 }
 
 impl App {
     /// A running workbench at t = 0 on `scenario`.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
+        // What the header shows of the preset (its name, stem and source) is shown with control
+        // characters escaped: a preset cannot write escape codes to the terminal.
+        let mut scenario = scenario;
+        scenario.name = crate::fmt::printable(&scenario.name).into_owned();
+        let stem = crate::fmt::printable(stem);
+        let source = crate::fmt::printable(source);
         let dt = scenario.sim.dt_s;
         // Saturates for absurdly small dt; the ring's size is what matters and is bounded.
         let every = (SAMPLE_EVERY_S / dt).round();
@@ -357,6 +364,7 @@ impl App {
             tuned_since_reset: false,
             step_debt: 0.0,
             sample_every,
+            lagging: false,
         }
     }
 
@@ -425,6 +433,13 @@ impl App {
     /// The speed setting: `Some(× real time)`, or `None` for max.
     pub fn speed(&self) -> Option<f64> {
         SPEEDS.get(self.speed_idx).copied()
+    }
+
+    /// True when the last tick could not take every step the speed asked for (the step budget
+    /// of a frame bound): simulated time runs slower than the setting, at
+    /// [`App::achieved_speed`].
+    pub fn lagging(&self) -> bool {
+        self.lagging && self.running()
     }
 
     /// True while simulated time advances with the clock.
@@ -509,13 +524,18 @@ impl App {
     fn load(&mut self, l: Loaded) {
         let fresh = App::new(l.scenario, &l.stem, &l.source, self.config.clone());
         let keep = (self.paused, self.speed_idx, self.focus, self.joint);
+        // An export of the previous preset still being written stays the one under way.
+        let exporting = self.exporting.take();
         *self = fresh;
         (self.paused, self.speed_idx, self.focus, self.joint) = keep;
+        self.exporting = exporting;
     }
 
     fn say(&mut self, text: impl Into<String>, error: bool) {
+        // File names and preset text in a message are shown with control characters escaped.
+        let text: String = text.into();
         self.status = Some(Status {
-            text: text.into(),
+            text: crate::fmt::printable(&text).into_owned(),
             error,
         });
     }
@@ -540,8 +560,10 @@ impl App {
             }
             None => max_steps,
         };
+        // The machine cannot keep up: drop the backlog rather than pile it up, and say so (the
+        // header shows the speed reached).
+        self.lagging = want > max_steps && self.speed().is_some();
         if want > max_steps {
-            // The machine cannot keep up: drop the backlog rather than pile it up.
             self.step_debt = 0.0;
         }
         let taken = self.advance(want.min(max_steps));
@@ -783,15 +805,7 @@ fn default_step(key: Key) -> f64 {
 
 /// A parameter value with four significant figures.
 pub fn fmt_value(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.3e}")
-    } else {
-        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        format!("{v:.digits$}")
-    }
+    crate::fmt::sig4(v)
 }
 
 fn wrap(cursor: usize, len: usize, up: bool) -> usize {

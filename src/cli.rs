@@ -20,7 +20,9 @@ pub const EXIT_DIVERGED: u8 = 3;
 
 /// armlab: a terminal lab workbench for 2-link robot-arm control.
 #[derive(Debug, Parser)]
-#[command(name = "armlab", version, about, long_about = None)]
+// The workbench's options belong to the bare command (and `tui`): `armlab --fps 10 run X` is
+// an error, not a flag silently ignored.
+#[command(name = "armlab", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 pub struct Cli {
     /// What to do; without one, the workbench opens on the built-in default preset.
     #[command(subcommand)]
@@ -104,8 +106,17 @@ pub fn load(preset: &str, set: &[String]) -> Result<presets::Loaded, String> {
     presets::load_with(preset, &overrides)
 }
 
+/// Prints `error: <msg>` on standard error, its control characters escaped (a preset's bytes
+/// never reach the terminal raw). A standard error that cannot be written (`2>/dev/full`, a
+/// closed pipe) is not an error of its own: the exit status still tells.
+pub fn diag(msg: &str) {
+    use std::io::Write as _;
+    let line = format!("error: {}\n", crate::fmt::printable_lines(msg));
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
+}
+
 fn fail(msg: &str) -> ExitCode {
-    eprintln!("error: {msg}");
+    diag(msg);
     ExitCode::from(EXIT_BAD_INPUT)
 }
 
@@ -121,6 +132,11 @@ pub fn run(
         Ok(l) => l,
         Err(m) => return fail(&m),
     };
+    // Interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT): the export's part files are removed and
+    // the status is 128 + the signal.
+    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
+        return fail(&format!("cannot catch signals: {e}"));
+    }
     let mut lab = Lab::new(loaded.scenario.clone());
     let exported = if let Some(dir) = export {
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
@@ -160,16 +176,19 @@ pub fn run(
                 out.push_str(&format!("wrote {}\n", p.display()));
             }
         }
+        // Names from the preset and the command line, shown with control characters escaped.
+        out = crate::fmt::printable_lines(&out).into_owned();
     }
-    let status = if rep.any_diverged() {
-        if !json {
-            eprintln!("error: a controller diverged (see above)");
+    // Results first, on standard output; the diagnostics after them, on standard error.
+    if rep.any_failed() {
+        let status = emit(&out, ExitCode::from(EXIT_DIVERGED));
+        for f in rep.failures() {
+            diag(&f);
         }
-        ExitCode::from(EXIT_DIVERGED)
+        status
     } else {
-        ExitCode::SUCCESS
-    };
-    emit(&out, status)
+        emit(&out, ExitCode::SUCCESS)
+    }
 }
 
 /// Writes `text` to standard output and returns `status`. A reader that went away (a closed
@@ -225,10 +244,35 @@ pub fn paper(json: bool) -> ExitCode {
             out.push_str(&report::paper_table(r));
         }
     }
-    let status = if reports.iter().any(Report::any_diverged) {
+    let status = if reports.iter().any(Report::any_failed) {
         ExitCode::from(EXIT_DIVERGED)
     } else {
         ExitCode::SUCCESS
     };
     emit(&out, status)
+}
+
+/// True when standard output was closed when armlab started (`armlab paper >&-`). Rust's
+/// runtime reopens a closed descriptor 0–2 on `/dev/null` for reading and writing before
+/// `main`, so that writes to it succeed and output would be lost without a word; a shell's
+/// `> /dev/null` opens it for writing only. Linux (`/proc`) only; false elsewhere.
+pub fn stdout_closed() -> bool {
+    use std::os::unix::fs::MetadataExt as _;
+    let (Ok(fd1), Ok(null)) = (
+        std::fs::metadata("/proc/self/fd/1"),
+        std::fs::metadata("/dev/null"),
+    ) else {
+        return false;
+    };
+    if fd1.rdev() != null.rdev() || fd1.dev() != null.dev() || fd1.ino() != null.ino() {
+        return false;
+    }
+    // O_ACCMODE of fd 1: 2 is O_RDWR, how the runtime opens it.
+    std::fs::read_to_string("/proc/self/fdinfo/1")
+        .ok()
+        .and_then(|info| {
+            let flags = info.lines().find_map(|l| l.strip_prefix("flags:"))?;
+            u32::from_str_radix(flags.trim(), 8).ok()
+        })
+        .is_some_and(|flags| flags & 0o3 == 0o2)
 }

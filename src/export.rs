@@ -4,8 +4,8 @@
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use serde::Serialize;
 use tempfile::{NamedTempFile, TempPath};
@@ -37,6 +37,9 @@ pub enum ExportError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// The process is being stopped by a signal ([`abandon`]): nothing is put in place.
+    #[error("export interrupted: nothing was written")]
+    Interrupted,
     /// Writing failed.
     #[error("{}: cannot write: {}", path.display(), describe(source))]
     Io {
@@ -453,9 +456,56 @@ fn part_prefix() -> String {
     format!(".armlab-{}-", std::process::id())
 }
 
+/// The folders this process has created part files in, for [`abandon`].
+static PART_DIRS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Held while an export moves its files into place (a few renames), so that [`abandon`] never
+/// interrupts it halfway.
+static PLACING: Mutex<()> = Mutex::new(());
+/// Set by [`abandon`]: no part file is created and nothing is put in place any more.
+static ABANDONED: AtomicBool = AtomicBool::new(false);
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Gives up every export of this process, for a signal that is about to end it: exports that
+/// have not started putting their files in place never will, one that has finishes doing so
+/// (a few renames), and every `.armlab-<pid>-*.part` file of this process is removed. Call it
+/// just before `std::process::exit`; no temporary file outlives the process.
+pub fn abandon() {
+    let dirs = {
+        let dirs = lock(&PART_DIRS);
+        ABANDONED.store(true, Ordering::SeqCst);
+        dirs.clone()
+    };
+    // Wait for an export that is moving its files into place; it will not start another.
+    let _placing = lock(&PLACING);
+    let prefix = part_prefix();
+    for dir in dirs {
+        let Ok(rd) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            if name.starts_with(&prefix) && name.ends_with(".part") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
 /// A temporary `.armlab-<pid>-*.part` file in `dir`, created with the mode of an ordinary file
 /// (0o666 less the umask, as the shell would create it; tempfile's default is owner-only).
 fn part_file(dir: &Path) -> Result<NamedTempFile, ExportError> {
+    // Registered and created under one lock, so that [`abandon`] sees every part file.
+    let mut dirs = lock(&PART_DIRS);
+    if ABANDONED.load(Ordering::SeqCst) {
+        return Err(ExportError::Interrupted);
+    }
+    if !dirs.iter().any(|d| d == dir) {
+        dirs.push(dir.to_path_buf());
+    }
     let mut b = tempfile::Builder::new();
     let prefix = part_prefix();
     b.prefix(&prefix).suffix(".part");
@@ -675,6 +725,11 @@ fn commit(
             })?;
     }
     let paths: Vec<PathBuf> = staged.iter().map(|(_, p)| p.clone()).collect();
+    // From here on, all files are placed or none: a signal waits for the renames.
+    let _placing = lock(&PLACING);
+    if ABANDONED.load(Ordering::SeqCst) {
+        return Err(ExportError::Interrupted);
+    }
     let mut placed: Vec<(PathBuf, Option<TempPath>)> = Vec::new();
     for (file, path) in staged {
         match place(file, &path, force, dir) {

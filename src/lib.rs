@@ -9,10 +9,13 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod fmt;
 pub mod params;
 pub mod preset;
 pub mod presets;
 pub mod report;
+pub mod signals;
 pub mod sim;
+pub mod term;
 pub mod tui;
 pub mod ui;

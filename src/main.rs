@@ -4,6 +4,11 @@ use armlab::cli::{self, Cli, Command};
 use clap::Parser;
 
 fn main() -> ExitCode {
+    // Before anything is printed, even --help: output to a closed descriptor would be lost.
+    if cli::stdout_closed() {
+        cli::diag("standard output is closed (`>&-`): nothing could be printed");
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Run {

@@ -83,7 +83,7 @@ impl Range {
             Range::Any => "any finite number".into(),
             Range::Positive => "> 0".into(),
             Range::NonNegative => ">= 0".into(),
-            Range::UpTo(max) => format!("0 < {leaf} <= {max}"),
+            Range::UpTo(max) => format!("0 < {leaf} <= {}", crate::fmt::num(max)),
             Range::Whole(lo, hi) => format!("{lo} <= {leaf} <= {hi}"),
             Range::Odd(lo, hi) => format!("odd, {lo} <= {leaf} <= {hi}"),
             Range::None => String::new(),
@@ -1031,7 +1031,19 @@ fn parse_value(key: Key, v: &str) -> Result<Value, String> {
         toml::Value::Integer(i) => Some(*i as f64),
         _ => None,
     };
-    let expected = || format!("expected {}", shape.expected());
+    // What the value is, when it is TOML at all: a date-time is "a date-time", not a map.
+    let found = toml_value().map(|x| match x {
+        toml::Value::Datetime(_) => "a date-time",
+        toml::Value::String(_) => "a string",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+        toml::Value::Integer(_) | toml::Value::Float(_) => "a number",
+    });
+    let expected = || match found {
+        Some(w) if w != "a number" => format!("expected {}, found {w}", shape.expected()),
+        _ => format!("expected {}", shape.expected()),
+    };
     match shape {
         Shape::Number => {
             // Rust's own float syntax too (`1e3`, `inf`, `nan` are refused later by range).
@@ -1101,10 +1113,19 @@ pub fn check(s: &Scenario) -> Vec<(String, String)> {
             if !v.is_finite() {
                 out.push((
                     path,
-                    format!("{v} is not a finite number (allowed: {allowed})"),
+                    format!(
+                        "{} is not a finite number (allowed: {allowed})",
+                        crate::fmt::num(v)
+                    ),
                 ));
             } else if !p.range.allows(v) {
-                out.push((path, format!("{v} is out of range (allowed: {allowed})")));
+                out.push((
+                    path,
+                    format!(
+                        "{} is out of range (allowed: {allowed})",
+                        crate::fmt::num(v)
+                    ),
+                ));
             }
         }
         if p.path == "sim.duration_s" {
@@ -1116,8 +1137,10 @@ pub fn check(s: &Scenario) -> Vec<(String, String)> {
                     out.push((
                         p.path.clone(),
                         format!(
-                            "{t} s at dt_s = {dt} s is {n:.3e} steps \
-                             (allowed: 1 <= duration_s / dt_s <= {MAX_STEPS})"
+                            "{} s at dt_s = {} s is {n:.3e} steps \
+                             (allowed: 1 <= duration_s / dt_s <= {MAX_STEPS})",
+                            crate::fmt::num(t),
+                            crate::fmt::num(dt)
                         ),
                     ));
                 }

@@ -61,21 +61,31 @@ pub struct Location {
 }
 
 impl Location {
-    /// The location of byte `offset` of `text` (clamped into the text).
+    /// The location of byte `offset` of `text` (clamped into the text). A line ends at `\n`,
+    /// `\r\n` or a lone `\r` (old Mac files), so a CR-only file is located line by line too.
+    /// The snippet has its control characters escaped ([`crate::fmt::printable`]).
     pub fn of(text: &str, offset: usize) -> Location {
         let mut offset = offset.min(text.len());
         while !text.is_char_boundary(offset) {
             offset -= 1;
         }
-        let before = &text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map(|i| i + 1).unwrap_or(0);
-        let column = before[line_start..].chars().count() + 1;
-        let line_text = text[line_start..].lines().next().unwrap_or("").trim_end();
+        let bytes = text.as_bytes();
+        let mut line = 1;
+        let mut line_start = 0;
+        for (i, &b) in bytes[..offset].iter().enumerate() {
+            let lone_cr = b == b'\r' && bytes.get(i + 1) != Some(&b'\n');
+            if b == b'\n' || lone_cr {
+                line += 1;
+                line_start = i + 1;
+            }
+        }
+        let column = text[line_start..offset].chars().count() + 1;
+        let rest = &text[line_start..];
+        let line_text = rest[..rest.find(['\n', '\r']).unwrap_or(rest.len())].trim_end();
         // A pathological line (a huge array on one line, say) is cut, not printed whole.
         let snippet = match line_text.char_indices().nth(SNIPPET_MAX) {
-            Some((cut, _)) => format!("{}…", &line_text[..cut]),
-            None => line_text.to_string(),
+            Some((cut, _)) => format!("{}…", crate::fmt::printable(&line_text[..cut])),
+            None => crate::fmt::printable(line_text).into_owned(),
         };
         Location {
             line,
@@ -306,15 +316,15 @@ fn found(v: &DeValue<'_>) -> String {
             let s: &str = s;
             let cut: String = s.chars().take(40).collect();
             if cut.len() < s.len() {
-                format!("string \"{cut}…\"")
+                format!("string \"{}…\"", crate::fmt::printable(&cut))
             } else {
-                format!("string {s:?}")
+                format!("string \"{}\"", crate::fmt::printable(s))
             }
         }
         DeValue::Integer(i) => format!("integer {}", i.as_str()),
         DeValue::Float(x) => format!("float {}", x.as_str()),
         DeValue::Boolean(b) => format!("boolean {b}"),
-        DeValue::Datetime(d) => format!("date-time {d}"),
+        DeValue::Datetime(d) => format!("a date-time ({d})"),
         DeValue::Array(_) => "an array".into(),
         DeValue::Table(_) => "a table".into(),
     }
@@ -445,10 +455,52 @@ fn collect_value(
     }
 }
 
-/// A TOML syntax error, located.
+/// A TOML syntax error, located. A duplicate key or table is named (the parser only says
+/// "duplicate key"), with the table it is in.
 fn toml_error(text: &str, e: &toml::de::Error) -> PresetError {
-    let offset = e.span().map_or(0, |s| s.start);
-    syntax(text, offset, humanise(e.message().trim()))
+    let mut span = e.span().unwrap_or(0..0);
+    let mut message = humanise(e.message().trim());
+    if message.starts_with("carriage return") && text[..span.start.min(text.len())].ends_with('\r')
+    {
+        // Point at the lone CR itself, at the end of its line, not at the next line.
+        span.start -= 1;
+    }
+    if message.starts_with("duplicate key")
+        && let Some(name) = duplicate_name(text, span.clone())
+    {
+        message = format!("duplicate key `{name}`: it is already defined above");
+    }
+    syntax(text, span.start, message)
+}
+
+/// The full name of the key (or table header) at `span`: `plant.m2` for `m2` under `[plant]`.
+fn duplicate_name(text: &str, span: Range<usize>) -> Option<String> {
+    let raw = text.get(span.clone())?.trim();
+    let raw = raw.trim_start_matches('[').trim_end_matches(']').trim();
+    if raw.is_empty() || raw.len() > 200 || raw.contains(['\n', '\r']) {
+        return None;
+    }
+    // A table header names itself; a key is in the last table opened above it.
+    let line_start = text[..span.start].rfind(['\n', '\r']).map_or(0, |i| i + 1);
+    if text[line_start..span.start].trim_start().starts_with('[') {
+        return Some(raw.to_string());
+    }
+    let table = text[..line_start]
+        .split(['\n', '\r'])
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| {
+            let l = l.split('#').next().unwrap_or(l).trim();
+            l.trim_start_matches('[')
+                .trim_end_matches(']')
+                .trim()
+                .to_string()
+        });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{raw}"),
+        _ => raw.to_string(),
+    })
 }
 
 /// serde's Rust type names in words a preset author knows.

@@ -209,10 +209,13 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
         .iter()
         .map(|p| {
             let shadows = stem_of(p).is_some_and(|s| builtin_stem(&s).is_some());
+            // A file name is shown with its control characters escaped.
+            let name = p.display().to_string();
+            let name = crate::fmt::printable(&name);
             let label = if shadows {
-                format!("{} (file; replaces the built-in)", p.display())
+                format!("{name} (file; replaces the built-in)")
             } else {
-                p.display().to_string()
+                name.into_owned()
             };
             Entry {
                 label,

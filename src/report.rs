@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::fmt;
 use crate::sim::metrics::JointMeasures;
 use crate::sim::scenario::PaperRow;
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus, Scenario};
@@ -26,10 +27,34 @@ pub struct ControllerReport {
     pub clamped_steps: [u64; 2],
     /// Samples taken.
     pub steps: u64,
-    /// Ok, or diverged with time and cause.
-    pub status: RunStatus,
+    /// Ok, diverged with time and cause, or overflow (a measure not finite in a run that did not
+    /// diverge; that measure is then `None`).
+    pub status: Outcome,
     /// The paper's row for this controller, where the preset has it.
     pub paper: Option<PaperRow>,
+}
+
+/// How a controller's run ended, as reported: the run's own status, or `overflow` when it ran
+/// without diverging but a measure is not a finite number (a torque so large that its square
+/// overflows). Serialised as `{"state": "ok"}`, `{"state": "diverged", "t_s", "cause"}` or
+/// `{"state": "overflow", "measures": ["msat[1]", …]}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "state", rename_all = "snake_case")]
+pub enum Outcome {
+    /// Ran (so far) with finite measures.
+    Ok,
+    /// Stopped at `t_s` for `cause`.
+    Diverged {
+        /// Time of the step that failed (s).
+        t_s: f64,
+        /// Why.
+        cause: crate::sim::DivergenceCause,
+    },
+    /// Did not diverge, but these measures are not finite (`msat[1]`: joint 1's msat).
+    Overflow {
+        /// The measures concerned, as `name[joint]`.
+        measures: Vec<String>,
+    },
 }
 
 /// The report of one preset's run.
@@ -57,7 +82,33 @@ impl Report {
     pub fn any_diverged(&self) -> bool {
         self.controllers
             .values()
-            .any(|c| matches!(c.status, RunStatus::Diverged { .. }))
+            .any(|c| matches!(c.status, Outcome::Diverged { .. }))
+    }
+
+    /// One line per controller that diverged or overflowed, for `error:` lines.
+    pub fn failures(&self) -> Vec<String> {
+        self.controllers
+            .iter()
+            .filter_map(|(kind, c)| match &c.status {
+                Outcome::Ok => None,
+                Outcome::Diverged { t_s, cause } => Some(format!(
+                    "{} diverged at t = {t_s:.3} s: {cause}",
+                    kind.label()
+                )),
+                Outcome::Overflow { measures } => Some(format!(
+                    "{}: {} not a finite number (overflow; the run did not diverge)",
+                    kind.label(),
+                    measures.join(", ")
+                )),
+            })
+            .collect()
+    }
+
+    /// True when any controller diverged or overflowed: `armlab run` exits with 3.
+    pub fn any_failed(&self) -> bool {
+        self.controllers
+            .values()
+            .any(|c| !matches!(c.status, Outcome::Ok))
     }
 }
 
@@ -68,15 +119,39 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         [Some(a), Some(b)] => Some(a.max(b)),
         _ => None,
     };
+    // Once a run has samples, msse, mse and msat are defined; the core gives `None` for one
+    // that is not a finite number (a sum of squares that overflowed).
+    let steps = lab.run(kind).map_or(0, |r| r.samples());
+    let mut overflowed = Vec::new();
+    let mut finite = |name: &str, v: [Option<f64>; 2]| {
+        let mut out = v;
+        for j in 0..2 {
+            if steps > 0 && !v[j].is_some_and(f64::is_finite) {
+                overflowed.push(format!("{name}[{}]", j + 1));
+                out[j] = None;
+            }
+        }
+        out
+    };
+    let msse = finite("msse", [m[0].msse, m[1].msse]);
+    let mse = finite("mse", [m[0].mse, m[1].mse]);
+    let msat = finite("msat", [m[0].msat, m[1].msat]);
+    let status = match lab.status(kind) {
+        RunStatus::Diverged { t_s, cause } => Outcome::Diverged { t_s, cause },
+        RunStatus::Ok if !overflowed.is_empty() => Outcome::Overflow {
+            measures: overflowed,
+        },
+        RunStatus::Ok => Outcome::Ok,
+    };
     ControllerReport {
-        msse: [m[0].msse, m[1].msse],
-        mse: [m[0].mse, m[1].mse],
-        msat: [m[0].msat, m[1].msat],
+        msse,
+        mse,
+        msat,
         ts,
         ts_max,
         clamped_steps: lab.clamped_steps(kind),
-        steps: lab.run(kind).map_or(0, |r| r.samples()),
-        status: lab.status(kind),
+        steps,
+        status,
         paper: paper_row(lab.scenario(), kind),
     }
 }
@@ -98,7 +173,10 @@ pub fn run_table(r: &Report) -> String {
     let _ = writeln!(
         s,
         "{} s at dt = {} s, m2 = {} kg, b = {}",
-        r.params.sim.duration_s, r.params.sim.dt_s, r.params.plant.m2, r.params.disturbance.b
+        fmt::num(r.params.sim.duration_s),
+        fmt::num(r.params.sim.dt_s),
+        fmt::num(r.params.plant.m2),
+        fmt::num(r.params.disturbance.b)
     );
     let _ = writeln!(
         s,
@@ -130,15 +208,26 @@ pub fn run_table(r: &Report) -> String {
                 or_dash(p.map(|p| p.msse[j]), |x| format!("{x:.3e}")),
                 e(c.mse[j]),
                 or_dash(p.map(|p| p.mse[j]), |x| format!("{x:.3e}")),
-                or_na(c.msat[j], |x| format!("{x:.1}")),
-                or_dash(p.map(|p| p.msat[j]), |x| format!("{x:.1}")),
-                or_na(c.ts[j], |x| format!("{x:.3}")),
-                or_dash(paper_ts, |x| format!("{x:.2}")),
+                or_na(c.msat[j], |x| fmt::fixed(x, 1)),
+                or_dash(p.map(|p| p.msat[j]), |x| fmt::fixed(x, 1)),
+                or_na(c.ts[j], |x| fmt::fixed(x, 3)),
+                or_dash(paper_ts, |x| fmt::fixed(x, 2)),
                 c.clamped_steps[j],
             );
         }
-        if let RunStatus::Diverged { t_s, cause } = c.status {
-            let _ = writeln!(s, "  {} DIVERGED at t = {t_s:.3} s: {cause}", kind.label());
+        match &c.status {
+            Outcome::Diverged { t_s, cause } => {
+                let _ = writeln!(s, "  {} DIVERGED at t = {t_s:.3} s: {cause}", kind.label());
+            }
+            Outcome::Overflow { measures } => {
+                let _ = writeln!(
+                    s,
+                    "  {} OVERFLOW: {} not a finite number (the run did not diverge)",
+                    kind.label(),
+                    measures.join(", ")
+                );
+            }
+            Outcome::Ok => {}
         }
     }
     if let Some(p) = &r.params.paper {
@@ -209,18 +298,8 @@ pub fn paper_table(r: &Report) -> String {
     s
 }
 
-/// Three significant figures without exponent for the magnitudes the tables hold.
+/// Three significant figures, without exponent for the magnitudes the tables hold and with one
+/// from 1e6 on ([`crate::fmt::sig3`]).
 pub fn fmt_sig(x: f64) -> String {
-    let a = x.abs();
-    if a >= 1000.0 {
-        format!("{x:.0}")
-    } else if a >= 100.0 {
-        format!("{x:.1}")
-    } else if a >= 10.0 {
-        format!("{x:.2}")
-    } else if a >= 0.01 || a == 0.0 {
-        format!("{x:.3}")
-    } else {
-        format!("{x:.2e}")
-    }
+    crate::fmt::sig3(x)
 }

@@ -8,14 +8,17 @@ use std::process::ExitCode;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use ratatui::DefaultTerminal;
-use ratatui::crossterm::event::{self, DisableBracketedPaste, EnableBracketedPaste, Event};
+use ratatui::backend::CrosstermBackend;
+use ratatui::crossterm::event::{self, Event};
+use ratatui::crossterm::terminal::{Clear, ClearType};
 use ratatui::symbols::Marker;
+use ratatui::{DefaultTerminal, Terminal};
 
 use crate::app::keymap::action_for;
 use crate::app::{Action, App, Config, Effect, update};
 use crate::cli::{self, MarkerArg, TuiArgs};
 use crate::presets::{self, Loaded};
+use crate::term;
 use crate::ui::{self, Cache, ColorMode, Theme};
 
 /// The marker of a `--marker` choice.
@@ -74,12 +77,18 @@ pub fn update_and_perform(app: &mut App, action: Action) {
     }
 }
 
-/// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
+/// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits. Exits 2 without
+/// a terminal (writing no escape code) or on a bad preset, 128 + n on signal n, and
+/// [`term::EXIT_TERMINAL_LOST`] when the terminal goes away.
 pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
+    if let Err(m) = term::check() {
+        cli::diag(&m);
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
     let loaded = match load(preset, &args.set) {
         Ok(l) => l,
         Err(m) => {
-            eprintln!("error: {m}");
+            cli::diag(&m);
             return ExitCode::from(cli::EXIT_BAD_INPUT);
         }
     };
@@ -90,38 +99,30 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
         &loaded.source,
         Config::default(),
     );
-    let mut terminal = match ratatui::try_init() {
-        Ok(t) => t,
-        Err(e) => {
-            ratatui::restore();
-            eprintln!("error: cannot open the terminal: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    // Pasted text arrives as one Event::Paste instead of a burst of keys (a pasted "q" would
-    // quit). ratatui's panic hook restores raw mode and the screen; ours, in front of it, turns
-    // bracketed paste off first.
+    if let Err(e) = term::supervise() {
+        cli::diag(&format!("cannot watch signals and the terminal: {e}"));
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
+    // A panic leaves the terminal first, then reports.
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        disable_paste();
+        term::leave();
         previous(info);
     }));
-    let result = crossterm::execute!(io::stdout(), EnableBracketedPaste)
-        .and_then(|()| run(&mut terminal, &mut app, &theme, args.fps));
-    disable_paste();
-    ratatui::restore();
+    let result = term::enter()
+        .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
+        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps));
     match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: terminal: {e}");
-            ExitCode::FAILURE
+        Ok(()) => {
+            // Quitting during an export abandons it: no part file outlives the process.
+            crate::export::abandon();
+            let _screen = term::screen();
+            term::leave();
+            ExitCode::SUCCESS
         }
+        // A terminal that fails to take a frame or give an event is, in practice, gone.
+        Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),
     }
-}
-
-fn disable_paste() {
-    // Best effort: on a terminal that never enabled it this is a no-op escape sequence.
-    let _ = crossterm::execute!(io::stdout(), DisableBracketedPaste);
 }
 
 /// Applies an action; effects go to a worker thread (exports) or are carried out at once
@@ -162,6 +163,17 @@ fn handle(app: &mut App, ev: &Event, done: &mpsc::Sender<Action>) {
     }
 }
 
+/// The longest wall-clock interval one tick accounts for: two frames, and at least half a
+/// second. At any `--fps` a normal frame is advanced in full (simulated time follows the wall
+/// clock times the speed); a longer gap (the process was stopped) is not caught up.
+pub fn tick_wall(elapsed: Duration, frame: Duration) -> Duration {
+    elapsed.min(frame.max(Duration::from_millis(250)) * 2)
+}
+
+/// How long the loop waits for input while paused: it wakes this often to redraw after the
+/// terminal was entered again (SIGCONT), and otherwise sleeps.
+const IDLE_WAIT: Duration = Duration::from_millis(250);
+
 /// The event loop.
 pub fn run(
     terminal: &mut DefaultTerminal,
@@ -179,21 +191,36 @@ pub fn run(
         while let Ok(a) = done_rx.try_recv() {
             dispatch(app, a, &done_tx);
         }
-        terminal.draw(|f| {
-            let area = f.area();
-            ui::render(app, theme, &mut cache, area, f.buffer_mut());
-        })?;
+        {
+            // No frame while the supervisor restores or re-enters the terminal.
+            let _screen = term::screen();
+            if term::take_redraw() {
+                // A fresh terminal object draws the next frame whole. (Terminal::clear would
+                // ask the terminal for the cursor position, and wait for an answer.)
+                crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
+                *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
+                // Stopped for a while: the clock does not catch up on the stop.
+                last_tick = Instant::now();
+            }
+            terminal.draw(|f| {
+                let area = f.area();
+                ui::render(app, theme, &mut cache, area, f.buffer_mut());
+            })?;
+        }
         if app.quit {
             return Ok(());
         }
         if !app.running() {
             // Paused or finished: sleep until the user does something (or, while an export is
             // written, redraw its progress a few times a second).
-            if app.exporting().is_some() && !event::poll(Duration::from_millis(100))? {
+            let wait = if app.exporting().is_some() {
+                Duration::from_millis(100)
+            } else {
+                IDLE_WAIT
+            };
+            if !event::poll(wait)? {
                 continue;
             }
-            let ev = event::read()?;
-            handle(app, &ev, &done_tx);
             while event::poll(Duration::ZERO)? {
                 handle(app, &event::read()?, &done_tx);
             }
@@ -215,9 +242,7 @@ pub fn run(
             }
         }
         let now = Instant::now();
-        let dt = now
-            .duration_since(last_tick)
-            .min(Duration::from_millis(250));
+        let dt = tick_wall(now.duration_since(last_tick), frame);
         last_tick = now;
         let before = app.lab().steps_taken();
         let t0 = Instant::now();
@@ -236,5 +261,24 @@ pub fn run(
             let target = (rate * frame.as_secs_f64() * 0.5) as u64;
             max_steps = target.clamp(1_000, 2_000_000);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_frame_rate_advances_the_whole_frame() {
+        let s = Duration::from_secs;
+        // --fps 1: a one-second frame is one second of wall clock, not 250 ms.
+        assert_eq!(tick_wall(s(1), s(1)), s(1));
+        assert_eq!(
+            tick_wall(Duration::from_millis(33), s(1) / 30),
+            Duration::from_millis(33)
+        );
+        // A stop of a minute is not caught up.
+        assert_eq!(tick_wall(s(60), s(1)), s(2));
+        assert_eq!(tick_wall(s(60), s(1) / 30), Duration::from_millis(500));
     }
 }

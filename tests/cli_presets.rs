@@ -319,7 +319,11 @@ fn diverge_demo_diverges_with_status_3_and_the_other_runs_on() {
     assert_eq!(rows[ff].matches("n/a").count(), 4, "{}", rows[ff]);
     assert_eq!(rows[ff + 1].matches("n/a").count(), 4, "{}", rows[ff + 1]);
     assert!(!rows[ct].contains("n/a"), "{}", rows[ct]);
-    assert!(stderr.contains("a controller diverged"), "{stderr}");
+    // The diagnostic names the controller, its time and cause (issue 13: no "see above").
+    assert!(
+        stderr.contains("error: fuzzy + FNN diverged at t = 0.001 s: "),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -193,11 +193,5 @@ pub fn surface_panel(
 
 /// A signed torque: `+55.5`, or `+1.0e8` when large.
 pub fn compact(v: f64) -> String {
-    if !v.is_finite() {
-        "n/a".into()
-    } else if v.abs() >= 1e4 {
-        format!("{v:+.1e}")
-    } else {
-        format!("{v:+.1}")
-    }
+    crate::fmt::compact_signed(v)
 }

@@ -40,19 +40,12 @@ const CURVE_POINTS: usize = 64;
 
 /// A number in compact scientific notation, signed: `+1.23e-4`.
 pub fn sci(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:+.2e}")
-    } else {
-        "n/a".into()
-    }
+    crate::fmt::sci_signed(v)
 }
 
 /// An optional non-negative number: `1.23e-4` or `n/a`.
 pub fn sci_opt(v: Option<f64>) -> String {
-    match v {
-        Some(x) if x.is_finite() => format!("{x:.2e}"),
-        _ => "n/a".into(),
-    }
+    crate::fmt::sci_opt(v)
 }
 
 /// The glyph a marker draws, for legends.

@@ -17,6 +17,12 @@ use crate::sim::RunStatus;
 /// The speed setting as shown.
 pub fn speed_label(view: &View) -> String {
     match view.app.speed() {
+        // The step budget binds: the speed reached, not only the setting.
+        Some(s) if view.app.lagging() => format!(
+            "{}× (≈{}×)",
+            fmt_speed(s),
+            fmt_speed(view.app.achieved_speed)
+        ),
         Some(s) => format!("{}×", fmt_speed(s)),
         None if view.app.achieved_speed > 0.0 => {
             format!("max (≈{}×)", fmt_speed(view.app.achieved_speed))

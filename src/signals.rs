@@ -1,0 +1,74 @@
+//! Signals that end the process, for every command: SIGINT, SIGTERM, SIGHUP and SIGQUIT are
+//! caught on a thread of their own, which removes this process's temporary export files
+//! ([`crate::export::abandon`]) and exits with 128 + the signal's number, as a shell reports
+//! a process killed by it (130 for Ctrl-C, 143 for SIGTERM). The workbench adds its terminal
+//! to this (`crate::term`). A signal that was ignored when armlab started (`nohup`, a shell's
+//! background job) stays ignored. SIGKILL cannot be caught: what a `kill -9` leaves, the next
+//! export into the same folder removes ([`crate::export::remove_stale_parts`]).
+
+use std::io;
+
+pub use signal_hook::consts::signal::{SIGCONT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
+use signal_hook::iterator::Signals;
+
+/// The signals that end armlab, cleanly.
+pub const TERMINATING: [i32; 4] = [SIGINT, SIGTERM, SIGHUP, SIGQUIT];
+
+/// The exit status for signal `sig`: 128 + its number.
+pub fn exit_status(sig: i32) -> i32 {
+    128 + sig
+}
+
+/// True when `sig` was ignored when this process started (inherited `SIG_IGN`, as `nohup` or
+/// `trap '' HUP` leave it), read from `/proc/self/status`. False where that cannot be read.
+pub fn ignored_on_entry(sig: i32) -> bool {
+    let Ok(status) = std::fs::read_to_string("/proc/self/status") else {
+        return false;
+    };
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigIgn:"))
+        .and_then(|hex| u64::from_str_radix(hex.trim(), 16).ok())
+        .is_some_and(|mask| (1..=64).contains(&sig) && mask & (1 << (sig - 1)) != 0)
+}
+
+/// The signals of `sigs` not ignored on entry.
+pub fn catchable(sigs: &[i32]) -> Vec<i32> {
+    sigs.iter()
+        .copied()
+        .filter(|&s| !ignored_on_entry(s))
+        .collect()
+}
+
+/// Catches the [`TERMINATING`] signals for a headless command: on one, exports are abandoned
+/// (their part files removed) and the process exits with [`exit_status`].
+pub fn exit_cleanly_on_signals() -> io::Result<()> {
+    let mut signals = Signals::new(catchable(&TERMINATING))?;
+    std::thread::Builder::new()
+        .name("armlab-signals".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                crate::export::abandon();
+                std::process::exit(exit_status(sig));
+            }
+        })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ignored_mask_is_read() {
+        // The test harness ignores none of these, except where run under nohup.
+        let mask_known = std::fs::read_to_string("/proc/self/status").is_ok();
+        if mask_known && !ignored_on_entry(SIGTERM) {
+            assert!(catchable(&[SIGTERM]).contains(&SIGTERM));
+        }
+        assert!(!ignored_on_entry(0));
+        assert!(!ignored_on_entry(99));
+        assert_eq!(exit_status(SIGINT), 130);
+        assert_eq!(exit_status(SIGTERM), 143);
+    }
+}
