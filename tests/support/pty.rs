@@ -134,6 +134,7 @@ impl Pty {
         // ioctl), on the child's own standard input.
         unsafe {
             cmd.pre_exec(move || {
+                default_signals();
                 rustix::process::setsid()?;
                 if ctty {
                     rustix::process::ioctl_tiocsctty(rustix::stdio::stdin())?;
@@ -419,4 +420,35 @@ pub fn preset_with(stem: &str, edits: &[(&str, &str)]) -> String {
         text.replace_range(start..end, &format!("{key} = {value}"));
     }
     text
+}
+
+/// Puts the signals the tests send back to their default disposition in a child (between fork
+/// and exec), whatever the test runner inherited (a shell's background job ignores SIGINT and
+/// SIGQUIT, `nohup` SIGHUP): the binary then sees them as from an interactive shell.
+pub fn default_signals() {
+    for sig in [
+        libc::SIGINT,
+        libc::SIGQUIT,
+        libc::SIGTERM,
+        libc::SIGHUP,
+        libc::SIGTSTP,
+    ] {
+        // SAFETY: signal(2) is async-signal-safe; SIG_DFL is a valid disposition.
+        unsafe {
+            libc::signal(sig, libc::SIG_DFL);
+        }
+    }
+}
+
+/// A command for the built binary whose child starts with default signal dispositions.
+pub fn command() -> Command {
+    let mut c = Command::new(armlab());
+    // SAFETY: only signal(2) between fork and exec.
+    unsafe {
+        c.pre_exec(|| {
+            default_signals();
+            Ok(())
+        });
+    }
+    c
 }
