@@ -1,0 +1,179 @@
+//! Issue 13, repro 2: an `armlab run --export` interrupted by a signal leaves no temporary
+//! file behind and exits 128 + n; one killed with SIGKILL (which cannot be caught) leaves its
+//! part files, and the next export into that folder removes them, never those of an export
+//! still running.
+
+#[path = "support/pty.rs"]
+mod pty;
+
+use std::path::Path;
+use std::process::Child;
+use std::time::{Duration, Instant};
+
+use armlab::signals::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
+use pty::{PATIENCE, command, preset_with};
+
+/// An hour-long run (3.6 M steps): its export is still being written when the signal comes.
+fn long_preset(dir: &Path) -> String {
+    let p = dir.join("long.toml");
+    std::fs::write(&p, preset_with("case1-m2-3", &[("duration_s", "3600.0")])).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn parts(dir: &Path) -> Vec<String> {
+    names(dir)
+        .into_iter()
+        .filter(|n| n.starts_with(".armlab-") && n.ends_with(".part"))
+        .collect()
+}
+
+/// Starts a long export into `out` and waits until its part files (those not in `other`) have
+/// rows in them.
+fn exporting(preset: &str, out: &Path, other: &[String]) -> Child {
+    let child = command()
+        .args(["run", preset, "--export", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let until = Instant::now() + PATIENCE;
+    loop {
+        let sizes: Vec<u64> = parts(out)
+            .iter()
+            .filter(|n| !other.contains(n))
+            .filter_map(|n| std::fs::metadata(out.join(n)).ok().map(|m| m.len()))
+            .collect();
+        if !sizes.is_empty() && sizes.iter().all(|&s| s > 10_000) {
+            return child;
+        }
+        assert!(
+            Instant::now() < until,
+            "no part file appeared: {:?}",
+            names(out)
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+fn signal(child: &Child, sig: i32) {
+    let pid = rustix::process::Pid::from_raw(child.id() as i32).unwrap();
+    let sig = rustix::process::Signal::from_named_raw(sig).unwrap();
+    rustix::process::kill_process(pid, sig).unwrap();
+}
+
+fn wait(child: &mut Child) -> std::process::ExitStatus {
+    let until = Instant::now() + PATIENCE;
+    loop {
+        if let Some(st) = child.try_wait().unwrap() {
+            return st;
+        }
+        if Instant::now() >= until {
+            let _ = child.kill();
+            panic!("the run did not end");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn each_catchable_signal_removes_the_part_files_and_exits_128_plus_n() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = long_preset(dir.path());
+    for sig in [SIGINT, SIGTERM, SIGHUP, SIGQUIT] {
+        let out = dir.path().join(format!("out-{sig}"));
+        std::fs::create_dir(&out).unwrap();
+        let mut child = exporting(&preset, &out, &[]);
+        signal(&child, sig);
+        let st = wait(&mut child);
+        assert_eq!(st.code(), Some(128 + sig), "signal {sig}: {st:?}");
+        assert!(
+            names(&out).is_empty(),
+            "signal {sig} left {:?}",
+            names(&out)
+        );
+    }
+}
+
+#[test]
+fn after_a_kill_9_the_next_export_removes_the_stale_parts_but_not_a_running_exports() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = long_preset(dir.path());
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    // SIGKILL cannot be caught: its part files stay.
+    let mut killed = exporting(&preset, &out, &[]);
+    let killed_pid = killed.id();
+    killed.kill().unwrap();
+    let _ = killed.wait();
+    let stale = parts(&out);
+    assert_eq!(stale.len(), 2, "{stale:?}");
+    assert!(
+        stale
+            .iter()
+            .all(|n| n.starts_with(&format!(".armlab-{killed_pid}-")))
+    );
+    // Another export is under way in the same folder.
+    let mut running = exporting(&preset, &out, &stale);
+    let running_parts: Vec<String> = parts(&out)
+        .into_iter()
+        .filter(|n| !stale.contains(n))
+        .collect();
+    assert_eq!(running_parts.len(), 2);
+    // A short export into the folder: the dead process's parts go, the running one's stay.
+    let done = command()
+        .args(["run", "nominal", "--set", "sim.duration_s=0.05", "--export"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(done.status.code(), Some(0), "{done:?}");
+    let now = names(&out);
+    for s in &stale {
+        assert!(!now.contains(s), "stale {s} still there: {now:?}");
+    }
+    for r in &running_parts {
+        assert!(
+            now.contains(r),
+            "a running export's {r} was removed: {now:?}"
+        );
+    }
+    for f in [
+        "nominal-computed_torque.csv",
+        "nominal-fuzzy_fnn.csv",
+        "nominal.meta.json",
+    ] {
+        assert!(now.contains(&f.to_string()), "{now:?}");
+    }
+    signal(&running, SIGTERM);
+    assert_eq!(wait(&mut running).code(), Some(143));
+    assert!(parts(&out).is_empty(), "{:?}", names(&out));
+}
+
+#[test]
+fn a_run_without_export_interrupted_exits_128_plus_n() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = long_preset(dir.path());
+    let mut child = command()
+        .args(["run", &preset])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The run takes minutes; its signal thread is up once the process runs its first steps,
+    // which a readiness marker cannot show: wait until it has used some CPU.
+    let until = Instant::now() + PATIENCE;
+    while pty::cpu_ticks(child.id() as i32).unwrap_or(0) < 5 {
+        assert!(Instant::now() < until);
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    signal(&child, SIGINT);
+    let st = wait(&mut child);
+    assert_eq!(st.code(), Some(130), "{st:?}");
+}
