@@ -100,11 +100,12 @@ pub fn take_redraw() -> bool {
     REDRAW.swap(false, Ordering::SeqCst)
 }
 
-/// Enters the terminal: raw mode, alternate screen, bracketed paste (pasted text arrives as one
+/// Enters the terminal (call it holding [`screen`]): raw mode, alternate screen, bracketed paste (pasted text arrives as one
 /// event instead of a burst of keys: a pasted "q" would quit), cursor hidden.
 pub fn enter() -> io::Result<()> {
-    enable_raw_mode()?;
+    // Marked first: a signal from here on restores whatever part of this took effect.
     ENTERED.store(true, Ordering::SeqCst);
+    enable_raw_mode()?;
     crossterm::execute!(
         io::stdout(),
         EnterAlternateScreen,
@@ -205,24 +206,5 @@ fn watch(tty: &OwnedFd) {
             Err(rustix::io::Errno::INTR) => {}
             Err(_) => shutdown(EXIT_TERMINAL_LOST),
         }
-    }
-}
-
-/// True when the terminal keys are read from has hung up (checked without waiting).
-pub fn lost() -> bool {
-    use rustix::event::{PollFd, PollFlags, Timespec, poll};
-    let Ok(tty) = input_tty() else {
-        return true;
-    };
-    let mut fds = [PollFd::new(&tty, PollFlags::empty())];
-    let zero = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    match poll(&mut fds, Some(&zero)) {
-        Ok(_) => fds[0]
-            .revents()
-            .intersects(PollFlags::HUP | PollFlags::ERR | PollFlags::NVAL),
-        Err(_) => true,
     }
 }

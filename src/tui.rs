@@ -109,7 +109,11 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
         term::leave();
         previous(info);
     }));
-    let result = term::enter()
+    let entered = {
+        let _screen = term::screen();
+        term::enter()
+    };
+    let result = entered
         .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
         .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps));
     match result {
