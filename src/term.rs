@@ -1,4 +1,4 @@
-//! The workbench's hold on its terminal: refusing to start without one, entering and leaving
+//! The workbench's hold on its terminal (with `tui.rs`, the only code that touches it): refusing to start without one, entering and leaving
 //! it (raw mode, alternate screen, bracketed paste, hidden cursor), and a supervisor that gives
 //! it back whatever ends the process:
 //!
@@ -44,8 +44,8 @@ pub fn check() -> Result<(), String> {
     let input = io::stdin().is_terminal() || open_tty().is_ok();
     if !input {
         return Err(
-            "no terminal: use `armlab run PRESET` for a headless run (the workbench \
-                    reads keys from a terminal and draws on it)"
+            "no terminal: use `armlab run` for a headless run (the workbench reads keys \
+             from a terminal and draws on it)"
                 .into(),
         );
     }

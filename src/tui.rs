@@ -1,7 +1,9 @@
-//! The only code that touches the terminal: sets it up (raw mode, alternate screen, bracketed
-//! paste, a panic hook that restores it), turns terminal events into [`Action`]s, feeds the wall clock in as
-//! [`Action::Tick`], draws frames at most `--fps` times a second, and restores the terminal on
-//! quit, on error and on panic. While paused (or finished) it blocks on input: no busy loop.
+//! The workbench's edge, with [`term`] the only code that touches the terminal: sets it up
+//! (raw mode, alternate screen, bracketed paste, a panic hook that restores it), turns terminal
+//! events into [`Action`]s, feeds the wall clock in as [`Action::Tick`], draws frames at most
+//! `--fps` times a second, and restores the terminal on quit, on error, on panic and on signals
+//! ([`term`]). While paused (or finished) it waits for input, waking four times a second (to
+//! redraw after SIGCONT): no busy loop.
 
 use std::io;
 use std::process::ExitCode;
@@ -81,10 +83,8 @@ pub fn update_and_perform(app: &mut App, action: Action) {
 /// a terminal (writing no escape code) or on a bad preset, 128 + n on signal n, and
 /// [`term::EXIT_TERMINAL_LOST`] when the terminal goes away.
 pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
-    if let Err(m) = term::check() {
-        cli::diag(&m);
-        return ExitCode::from(cli::EXIT_BAD_INPUT);
-    }
+    // The preset and overrides first: a bad one is reported the same with or without a
+    // terminal.
     let loaded = match load(preset, &args.set) {
         Ok(l) => l,
         Err(m) => {
@@ -92,6 +92,10 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             return ExitCode::from(cli::EXIT_BAD_INPUT);
         }
     };
+    if let Err(m) = term::check() {
+        cli::diag(&m);
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
     let theme = theme_from_env(args.marker);
     let mut app = App::new(
         loaded.scenario,

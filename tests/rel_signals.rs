@@ -39,29 +39,30 @@ fn parts(dir: &Path) -> Vec<String> {
 /// Starts a long export into `out` and waits until its part files (those not in `other`) have
 /// rows in them.
 fn exporting(preset: &str, out: &Path, other: &[String]) -> Child {
-    let child = command()
+    let mut child = command()
         .args(["run", preset, "--export", out.to_str().unwrap()])
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::inherit())
         .spawn()
         .unwrap();
     let until = Instant::now() + PATIENCE;
-    loop {
+    let ready = || {
         let sizes: Vec<u64> = parts(out)
             .iter()
             .filter(|n| !other.contains(n))
             .filter_map(|n| std::fs::metadata(out.join(n)).ok().map(|m| m.len()))
             .collect();
-        if !sizes.is_empty() && sizes.iter().all(|&s| s > 10_000) {
-            return child;
+        !sizes.is_empty() && sizes.iter().all(|&s| s > 10_000)
+    };
+    while !ready() {
+        if Instant::now() >= until {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("no part file appeared: {:?}", names(out));
         }
-        assert!(
-            Instant::now() < until,
-            "no part file appeared: {:?}",
-            names(out)
-        );
         std::thread::sleep(Duration::from_millis(10));
     }
+    child
 }
 
 fn signal(child: &Child, sig: i32) {

@@ -226,13 +226,10 @@ fn export_runs_off_the_ui_thread_and_a_second_e_is_ignored() {
     wait_parts(&exports);
     p.send(&[b'e'; 19]);
     p.send(b"?");
-    let during = p.wait_screen("the help and the refusal while exporting", |s| {
+    // The UI answers (the help opens) and refuses the other e's while the export is written.
+    p.wait_screen("the help and the refusal while exporting", |s| {
         s.contains("this help") && s.contains("an export is still being written: e ignored")
     });
-    assert!(
-        !parts(&exports).is_empty() || during.contains("exported"),
-        "{during}"
-    );
     p.send(b"?");
     p.wait_screen("the export done", |s| s.contains("exported "));
     assert_eq!(

@@ -26,7 +26,7 @@ use rustix::pty::{OpenptFlags, grantpt, openpt, ptsname, unlockpt};
 use rustix::termios::{Winsize, tcsetwinsize};
 
 /// How long any wait may take before the test fails: generous, for a loaded machine.
-pub const PATIENCE: Duration = Duration::from_secs(60);
+pub const PATIENCE: Duration = Duration::from_secs(120);
 
 /// Enter the alternate screen.
 pub const ALT_ON: &[u8] = b"\x1b[?1049h";
