@@ -5,7 +5,10 @@
 //! for the terminal, holds no control character. Run: `cargo +nightly fuzz run set`.
 #![no_main]
 
+use std::sync::OnceLock;
+
 use armlab::params::Override;
+use armlab::sim::Scenario;
 use armlab::{fmt, preset, presets};
 use libfuzzer_sys::fuzz_target;
 
@@ -24,9 +27,15 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let args: Vec<&str> = text.split('\n').take(8).collect();
-    // The preset: chosen by the first byte, among the built-ins.
-    let (_, src) = preset::BUILTIN[usize::from(data.first().copied().unwrap_or(0)) % preset::BUILTIN.len()];
-    let base = preset::parse(src).expect("built-in presets are valid");
+    // The preset: chosen by the first byte, among the built-ins (parsed once).
+    static BASES: OnceLock<Vec<Scenario>> = OnceLock::new();
+    let bases = BASES.get_or_init(|| {
+        preset::BUILTIN
+            .iter()
+            .map(|(_, src)| preset::parse(src).expect("built-in presets are valid"))
+            .collect()
+    });
+    let base = &bases[usize::from(data.first().copied().unwrap_or(0)) % bases.len()];
     let mut parsed = Vec::new();
     for a in &args {
         match Override::parse(a) {
