@@ -178,3 +178,46 @@ fn a_run_without_export_interrupted_exits_128_plus_n() {
     let st = wait(&mut child);
     assert_eq!(st.code(), Some(130), "{st:?}");
 }
+
+/// A signal ignored when armlab starts (`trap '' TERM`, `nohup`) stays ignored: the export
+/// goes on writing after SIGTERM, and a SIGINT then ends it cleanly with 130.
+#[test]
+fn a_signal_ignored_at_start_stays_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = long_preset(dir.path());
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let mut child = pty::default_signals_in(std::process::Command::new("sh"))
+        .args(["-c", "trap '' TERM; exec \"$0\" run \"$1\" --export \"$2\""])
+        .arg(pty::armlab())
+        .arg(&preset)
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let written = |out: &Path| -> u64 {
+        parts(out)
+            .iter()
+            .filter_map(|n| std::fs::metadata(out.join(n)).ok().map(|m| m.len()))
+            .sum()
+    };
+    let until = Instant::now() + PATIENCE;
+    while written(&out) < 100_000 {
+        assert!(Instant::now() < until && child.try_wait().unwrap().is_none());
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    signal(&child, SIGTERM);
+    // Still writing well after the signal (a handled SIGTERM ends it within milliseconds).
+    let after = written(&out);
+    while written(&out) < after + 2_000_000 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "SIGTERM ended the run though it was ignored"
+        );
+        assert!(Instant::now() < until);
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    signal(&child, SIGINT);
+    assert_eq!(wait(&mut child).code(), Some(130));
+    assert!(names(&out).is_empty(), "{:?}", names(&out));
+}

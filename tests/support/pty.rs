@@ -442,13 +442,17 @@ pub fn default_signals() {
 
 /// A command for the built binary whose child starts with default signal dispositions.
 pub fn command() -> Command {
-    let mut c = Command::new(armlab());
+    default_signals_in(Command::new(armlab()))
+}
+
+/// `cmd`, its child starting with default signal dispositions ([`default_signals`]).
+pub fn default_signals_in(mut cmd: Command) -> Command {
     // SAFETY: only signal(2) between fork and exec.
     unsafe {
-        c.pre_exec(|| {
+        cmd.pre_exec(|| {
             default_signals();
             Ok(())
         });
     }
-    c
+    cmd
 }
