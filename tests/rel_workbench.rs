@@ -258,3 +258,17 @@ fn sigterm_during_an_export_leaves_nothing() {
     assert!(files(&exports).is_empty(), "{:?}", files(&exports));
     p.assert_restored();
 }
+
+/// Quitting while an export is written abandons it: exit 0, nothing left in `exports/`.
+#[test]
+fn quitting_during_an_export_leaves_nothing() {
+    let dir = workdir();
+    let mut p = filled(dir.path(), 150_000.0);
+    let exports = dir.path().join("exports");
+    p.send(b"e");
+    wait_parts(&exports);
+    p.send(b"q");
+    assert_eq!(p.wait_exit().code(), Some(0));
+    assert!(files(&exports).is_empty(), "{:?}", files(&exports));
+    p.assert_restored();
+}
