@@ -329,8 +329,9 @@ impl Pty {
         for flag in ["icanon", "echo", "isig", "icrnl", "opost"] {
             assert!(words.contains(&flag), "stty lacks {flag}: {stty}");
         }
-        let out = self.output();
-        assert_restored_bytes(&out);
+        // What the child wrote before it exited may still be on its way to the reader thread.
+        self.wait_for(0, "the terminal modes restored", restored);
+        assert_restored_bytes(&self.output());
     }
 
     /// The child's state letter from /proc (`R`, `S`, `T` for stopped, `Z`).
@@ -383,6 +384,20 @@ pub fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
 /// The last position of `needle` in `hay`.
 pub fn rfind(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).rposition(|w| w == needle)
+}
+
+/// True when in `out` each mode the workbench turns on is turned off after it last was.
+pub fn restored(out: &[u8]) -> bool {
+    [
+        (ALT_ON, ALT_OFF),
+        (CURSOR_HIDE, CURSOR_SHOW),
+        (PASTE_ON, PASTE_OFF),
+    ]
+    .iter()
+    .all(|(on, off)| match (rfind(out, on), rfind(out, off)) {
+        (Some(a), Some(b)) => b > a,
+        _ => false,
+    })
 }
 
 /// Asserts that in `out` each mode the workbench turns on is turned off after it last was.
