@@ -451,11 +451,18 @@ pub struct App {
     /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
     tuned_since_reset: bool,
     step_debt: f64,
+    lagging: bool,
 }
 
 impl App {
     /// A running workbench at t = 0 on `scenario`.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
+        // What the header shows of the preset (its name, stem and source) is shown with control
+        // characters escaped: a preset cannot write escape codes to the terminal.
+        let mut scenario = scenario;
+        scenario.name = crate::fmt::printable(&scenario.name).into_owned();
+        let stem = crate::fmt::printable(stem);
+        let source = crate::fmt::printable(source);
         let dt = scenario.sim.dt_s;
         // Saturates for absurdly small dt; the trace's size is what matters and is bounded.
         let every = (SAMPLE_EVERY_S / dt).round();
@@ -505,6 +512,7 @@ impl App {
             sweep: None,
             tuned_since_reset: false,
             step_debt: 0.0,
+            lagging: false,
         }
     }
 
@@ -618,6 +626,13 @@ impl App {
     /// The speed setting: `Some(× real time)`, or `None` for max.
     pub fn speed(&self) -> Option<f64> {
         SPEEDS.get(self.speed_idx).copied()
+    }
+
+    /// True when the last tick could not take every step the speed asked for (the step budget
+    /// of a frame bound): simulated time runs slower than the setting, at
+    /// [`App::achieved_speed`].
+    pub fn lagging(&self) -> bool {
+        self.lagging && self.running()
     }
 
     /// True while simulated time advances with the clock.
@@ -785,8 +800,11 @@ impl App {
             self.error_view,
         );
         let sweep = self.sweep.take();
+        // An export of the previous preset still being written stays the one under way.
+        let exporting = self.exporting.take();
         *self = fresh;
         self.sweep = sweep;
+        self.exporting = exporting;
         (
             self.paused,
             self.speed_idx,
@@ -800,8 +818,10 @@ impl App {
     }
 
     fn say(&mut self, text: impl Into<String>, error: bool) {
+        // File names and preset text in a message are shown with control characters escaped.
+        let text: String = text.into();
         self.status = Some(Status {
-            text: crate::text::printable(&text.into()),
+            text: crate::fmt::printable(&text).into_owned(),
             error,
         });
     }
@@ -837,8 +857,10 @@ impl App {
             }
             None => max_steps,
         };
+        // The machine cannot keep up: drop the backlog rather than pile it up, and say so (the
+        // header shows the speed reached).
+        self.lagging = want > max_steps && self.speed().is_some();
         if want > max_steps {
-            // The machine cannot keep up: drop the backlog rather than pile it up.
             self.step_debt = 0.0;
         }
         let taken = self.advance(want.min(max_steps));
@@ -1059,7 +1081,10 @@ impl App {
         let plant = self.plant_changes();
         let mut head = vec![
             "# armlab preset, saved from the workbench".to_string(),
-            format!("# origin: {}", crate::text::printable(&self.source)),
+            format!(
+                "# origin: {}",
+                crate::fmt::printable(&self.source).into_owned()
+            ),
             format!("# armlab {}", self.config.version),
         ];
         let changed: Vec<String> = crate::params::all()
@@ -1088,14 +1113,15 @@ impl App {
     }
 
     fn save(&mut self) -> Vec<Effect> {
+        let Some(dir) = self.config.preset_dir.clone() else {
+            self.after_save = None;
+            self.say("save: this session has no preset folder", true);
+            return Vec::new();
+        };
         let stem = format!("{}-tuned", self.stem.trim_end_matches("-tuned"));
         self.say("saving…", false);
         vec![Effect::SavePreset {
-            dir: self
-                .config
-                .preset_dir
-                .clone()
-                .unwrap_or_else(|| PathBuf::from("presets")),
+            dir,
             stem,
             text: self.preset_text(),
         }]
@@ -1246,7 +1272,7 @@ impl App {
                     format!(
                         "{} = {} refused: expected a number (allowed: {}); Esc cancels",
                         key.path(),
-                        crate::text::printable(&text),
+                        crate::fmt::printable(&text).into_owned(),
                         key.param.allowed()
                     ),
                     true,
@@ -1299,15 +1325,7 @@ fn default_step(key: Key) -> f64 {
 
 /// A parameter value with four significant figures.
 pub fn fmt_value(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.3e}")
-    } else {
-        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        format!("{v:.digits$}")
-    }
+    crate::fmt::sig4(v)
 }
 
 fn wrap(cursor: usize, len: usize, up: bool) -> usize {

@@ -128,15 +128,18 @@ pub fn default_preset() -> Loaded {
 /// The text of a preset file: refused above [`MAX_PRESET_BYTES`] before it is read whole, and
 /// refused when it is not UTF-8 (with the line and column of the first bad byte).
 pub fn read_text(path: &Path) -> Result<String, String> {
-    read_text_limited(path, MAX_PRESET_BYTES)
+    read_text_limited(path, MAX_PRESET_BYTES, "a preset")
 }
 
-/// [`read_text`] with another size limit (journals and sidecars hold a preset and more).
-pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, String> {
+/// [`read_text`] with another size limit, for another kind of file (`what`: journals and
+/// sidecars hold a preset and more).
+pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
     let too_big = |len: u64| {
-        format!("{len} bytes is too large (at most {limit} bytes; a preset is about 3 KB)")
+        format!(
+            "{len} bytes is too large for {what} (at most {limit} bytes; a preset is about 3 KB)"
+        )
     };
     if len > limit {
         return Err(too_big(len));
@@ -211,10 +214,13 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
         .iter()
         .map(|p| {
             let shadows = stem_of(p).is_some_and(|s| builtin_stem(&s).is_some());
+            // A file name is shown with its control characters escaped.
+            let name = p.display().to_string();
+            let name = crate::fmt::printable(&name);
             let label = if shadows {
-                format!("{} (file; replaces the built-in)", p.display())
+                format!("{name} (file; replaces the built-in)")
             } else {
-                p.display().to_string()
+                name.into_owned()
             };
             Entry {
                 label,

@@ -1,21 +1,26 @@
-//! The only code that touches the terminal: sets it up (raw mode, alternate screen, bracketed
-//! paste, a panic hook that restores it), turns terminal events into [`Action`]s, feeds the wall clock in as
-//! [`Action::Tick`], draws frames at most `--fps` times a second, and restores the terminal on
-//! quit, on error and on panic. While paused (or finished) it blocks on input: no busy loop.
+//! The workbench's edge, with [`term`] the only code that touches the terminal: sets it up
+//! (raw mode, alternate screen, bracketed paste, a panic hook that restores it), turns terminal
+//! events into [`Action`]s, feeds the wall clock in as [`Action::Tick`], draws frames at most
+//! `--fps` times a second, and restores the terminal on quit, on error, on panic and on signals
+//! ([`term`]). While paused (or finished) it waits for input, waking four times a second (to
+//! redraw after SIGCONT): no busy loop.
 
 use std::io;
 use std::process::ExitCode;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use ratatui::DefaultTerminal;
-use ratatui::crossterm::event::{self, DisableBracketedPaste, EnableBracketedPaste, Event};
+use ratatui::backend::CrosstermBackend;
+use ratatui::crossterm::event::{self, Event};
+use ratatui::crossterm::terminal::{Clear, ClearType};
 use ratatui::symbols::Marker;
+use ratatui::{DefaultTerminal, Terminal};
 
 use crate::app::keymap::action_for;
 use crate::app::{Action, App, Config, Effect, update};
 use crate::cli::{self, MarkerArg, TuiArgs};
 use crate::presets::{self, Loaded};
+use crate::term;
 use crate::ui::{self, Cache, ColorMode, Theme};
 
 /// The marker of a `--marker` choice.
@@ -112,7 +117,7 @@ pub fn update_and_perform(app: &mut App, action: Action) {
 /// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
 pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
     let fail = |m: &str| {
-        eprintln!("error: {m}");
+        cli::diag(m);
         ExitCode::from(cli::EXIT_BAD_INPUT)
     };
     let config = Config {
@@ -168,33 +173,40 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             Err(e) => return fail(&format!("--record {}: {e}", file.display())),
         }
     }
+    // The preset, the journal and the overrides first: a bad one is reported the same with or
+    // without a terminal.
+    if let Err(m) = term::check() {
+        cli::diag(&m);
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
     let theme = theme_from_env(args.marker);
-    let mut terminal = match ratatui::try_init() {
-        Ok(t) => t,
-        Err(e) => {
-            ratatui::restore();
-            eprintln!("error: cannot open the terminal: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    // Pasted text arrives as one Event::Paste instead of a burst of keys (a pasted "q" would
-    // quit). ratatui's panic hook restores raw mode and the screen; ours, in front of it, turns
-    // bracketed paste off first.
+    if let Err(e) = term::supervise() {
+        cli::diag(&format!("cannot watch signals and the terminal: {e}"));
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
+    // A panic leaves the terminal first, then reports.
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        disable_paste();
+        term::leave();
         previous(info);
     }));
-    let result = crossterm::execute!(io::stdout(), EnableBracketedPaste)
-        .and_then(|()| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
-    disable_paste();
-    ratatui::restore();
+    let entered = {
+        let _screen = term::screen();
+        term::enter()
+    };
+    let result = entered
+        .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
+        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
     match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: terminal: {e}");
-            ExitCode::FAILURE
+        Ok(()) => {
+            // Quitting during an export abandons it: no part file outlives the process.
+            crate::export::abandon();
+            let _screen = term::screen();
+            term::leave();
+            ExitCode::SUCCESS
         }
+        // A terminal that fails to take a frame or give an event is, in practice, gone.
+        Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),
     }
 }
 
@@ -221,11 +233,6 @@ fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::
         .and_then(|()| w.flush())
         .map_err(|e| e.to_string())?;
     Ok(w)
-}
-
-fn disable_paste() {
-    // Best effort: on a terminal that never enabled it this is a no-op escape sequence.
-    let _ = crossterm::execute!(io::stdout(), DisableBracketedPaste);
 }
 
 /// What the event loop holds for the effects: the channel results come back on, and the
@@ -311,6 +318,17 @@ pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
     })
 }
 
+/// The longest wall-clock interval one tick accounts for: two frames, and at least half a
+/// second. At any `--fps` a normal frame is advanced in full (simulated time follows the wall
+/// clock times the speed); a longer gap (the process was stopped) is not caught up.
+pub fn tick_wall(elapsed: Duration, frame: Duration) -> Duration {
+    elapsed.min(frame.max(Duration::from_millis(250)) * 2)
+}
+
+/// How long the loop waits for input while paused: it wakes this often to redraw after the
+/// terminal was entered again (SIGCONT), and otherwise sleeps.
+const IDLE_WAIT: Duration = Duration::from_millis(250);
+
 /// The event loop.
 pub fn run(
     terminal: &mut DefaultTerminal,
@@ -333,21 +351,36 @@ pub fn run(
         while let Ok(a) = done_rx.try_recv() {
             dispatch(app, a, &mut edge);
         }
-        terminal.draw(|f| {
-            let area = f.area();
-            ui::render(app, theme, &mut cache, area, f.buffer_mut());
-        })?;
+        {
+            // No frame while the supervisor restores or re-enters the terminal.
+            let _screen = term::screen();
+            if term::take_redraw() {
+                // A fresh terminal object draws the next frame whole. (Terminal::clear would
+                // ask the terminal for the cursor position, and wait for an answer.)
+                crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
+                *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
+                // Stopped for a while: the clock does not catch up on the stop.
+                last_tick = Instant::now();
+            }
+            terminal.draw(|f| {
+                let area = f.area();
+                ui::render(app, theme, &mut cache, area, f.buffer_mut());
+            })?;
+        }
         if app.quit {
             return Ok(());
         }
         if !app.running() {
             // Paused or finished: sleep until the user does something (or, while an export is
             // written, redraw its progress a few times a second).
-            if app.exporting().is_some() && !event::poll(Duration::from_millis(100))? {
+            let wait = if app.exporting().is_some() {
+                Duration::from_millis(100)
+            } else {
+                IDLE_WAIT
+            };
+            if !event::poll(wait)? {
                 continue;
             }
-            let ev = event::read()?;
-            handle(app, &ev, &mut edge);
             while event::poll(Duration::ZERO)? {
                 handle(app, &event::read()?, &mut edge);
             }
@@ -369,9 +402,7 @@ pub fn run(
             }
         }
         let now = Instant::now();
-        let dt = now
-            .duration_since(last_tick)
-            .min(Duration::from_millis(250));
+        let dt = tick_wall(now.duration_since(last_tick), frame);
         last_tick = now;
         let before = app.lab().steps_taken();
         let t0 = Instant::now();
@@ -390,5 +421,24 @@ pub fn run(
             let target = (rate * frame.as_secs_f64() * 0.5) as u64;
             max_steps = target.clamp(1_000, 2_000_000);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_frame_rate_advances_the_whole_frame() {
+        let s = Duration::from_secs;
+        // --fps 1: a one-second frame is one second of wall clock, not 250 ms.
+        assert_eq!(tick_wall(s(1), s(1)), s(1));
+        assert_eq!(
+            tick_wall(Duration::from_millis(33), s(1) / 30),
+            Duration::from_millis(33)
+        );
+        // A stop of a minute is not caught up.
+        assert_eq!(tick_wall(s(60), s(1)), s(2));
+        assert_eq!(tick_wall(s(60), s(1) / 30), Duration::from_millis(500));
     }
 }

@@ -206,7 +206,14 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     text::footer(&view, footer, buf);
     match &app.overlay {
         Overlay::None => {}
-        Overlay::Help { scroll } => overlay::help(&view, *scroll, area, buf),
+        Overlay::Help { scroll } => {
+            // The status line and the footer stay visible under the help.
+            let above = Rect {
+                height: area.height.saturating_sub(2),
+                ..area
+            };
+            overlay::help(&view, *scroll, above, buf)
+        }
         Overlay::Picker { entries, cursor } => overlay::picker(&view, entries, *cursor, area, buf),
         Overlay::Controllers { cursor } => overlay::controllers(&view, *cursor, area, buf),
         Overlay::Input { key, text } => overlay::input(&view, key, text, area, buf),

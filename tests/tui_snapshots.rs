@@ -350,12 +350,10 @@ fn four_controllers_in_no_colour_and_16_colours() {
         "four_controllers_80x24_16_colours",
         frame(&a, &ansi, 80, 24)
     );
-    // The measures table has a row pair per controller.
-    update(&mut a, Action::FocusNext);
-    update(&mut a, Action::FocusNext);
-    update(&mut a, Action::FocusNext);
+    // The measures table has a row pair per controller (named short when narrow).
+    a.focus = armlab::app::Panel::Metrics;
     let f = frame(&a, &ansi, 80, 24);
-    for name in ["fuzzy + FNN", "computed torque", "fuzzy ", "PID"] {
+    for name in ["FF 1", "CT 1", "FZ 1", "PID 1"] {
         assert!(f.contains(name), "{name}:\n{f}");
     }
 }

@@ -101,6 +101,11 @@ impl Trace {
         self.samples.push(sample());
     }
 
+    /// The most samples it holds.
+    pub fn capacity(&self) -> usize {
+        self.cap
+    }
+
     /// Steps between samples now.
     pub fn every(&self) -> u64 {
         self.every

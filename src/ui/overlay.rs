@@ -330,7 +330,11 @@ pub fn input(view: &View, key: &crate::params::Key, text: &str, area: Rect, buf:
     let inner = b.inner(r);
     b.render(r, buf);
     let allowed = format!("allowed: {} {}", key.param.allowed(), key.param.unit);
-    let line = format!("{} = {}▏", key.path(), crate::text::printable(text));
+    let line = format!(
+        "{} = {}▏",
+        key.path(),
+        crate::fmt::printable(text).into_owned()
+    );
     buf.set_stringn(
         inner.x + 1,
         inner.y,
@@ -371,9 +375,14 @@ pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer
         .collect();
     let what = match then {
         crate::app::Leave::Quit => "Quit".to_string(),
-        crate::app::Leave::Open(s) => format!("Open {}", crate::text::printable(&s.label())),
+        crate::app::Leave::Open(s) => {
+            format!("Open {}", crate::fmt::printable(&s.label()).into_owned())
+        }
         crate::app::Leave::OpenPoint { preset, .. } => {
-            format!("Open {} (a sweep point)", crate::text::printable(preset))
+            format!(
+                "Open {} (a sweep point)",
+                crate::fmt::printable(preset).into_owned()
+            )
         }
     };
     let w = area.width.saturating_sub(4).min(72);

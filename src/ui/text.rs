@@ -19,6 +19,12 @@ use crate::sim::{ControllerKind, RunStatus};
 /// The speed setting as shown.
 pub fn speed_label(view: &View) -> String {
     match view.app.speed() {
+        // The step budget binds: the speed reached, not only the setting.
+        Some(s) if view.app.lagging() => format!(
+            "{}× (≈{}×)",
+            fmt_speed(s),
+            fmt_speed(view.app.achieved_speed)
+        ),
         Some(s) => format!("{}×", fmt_speed(s)),
         None if view.app.achieved_speed > 0.0 => {
             format!("max (≈{}×)", fmt_speed(view.app.achieved_speed))
@@ -132,8 +138,8 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     // Dropped first when narrow: the version, then the stem, then the step count's total.
     let steps_full = format!("step {}/{}", lab.steps_taken(), lab.total_steps());
     let steps_short = format!("k {}", lab.steps_taken());
-    let name = crate::text::printable(&lab.scenario().name);
-    let stem = crate::text::printable(&app.stem);
+    let name = crate::fmt::printable(&lab.scenario().name).into_owned();
+    let stem = crate::fmt::printable(&app.stem).into_owned();
     let mut layout = [true, true, true];
     let build = |l: [bool; 3]| {
         let mut spans = Vec::new();
@@ -569,11 +575,18 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let w = area.width as usize;
     let line = match (view.app.exporting(), &view.app.status) {
-        (Some(x), _) => Line::from(Span::raw(format!(
-            " exporting {} steps … {:.0} %",
-            x.steps.0,
-            100.0 * x.fraction()
-        ))),
+        (Some(x), status) => {
+            let mut text = format!(
+                " exporting {} steps … {:.0} %",
+                x.steps.0,
+                100.0 * x.fraction()
+            );
+            // A message since the export began (a refused `e`, a tuned value) stays readable.
+            if let Some(s) = status.as_ref().filter(|s| s.text != "exporting…") {
+                text.push_str(&format!(" · {}", s.text));
+            }
+            fit(vec![Span::raw(text)], w, t.faint())
+        }
         (_, Some(s)) if s.error => fit(
             vec![Span::styled(format!(" ✗ {}", s.text), t.alarm())],
             w,
