@@ -353,7 +353,11 @@ fn four_controllers_in_no_colour_and_16_colours() {
     // The measures table has a row pair per controller (named short when narrow).
     a.focus = armlab::app::Panel::Metrics;
     let f = frame(&a, &ansi, 80, 24);
-    for name in ["FF 1", "CT 1", "FZ 1", "PID 1"] {
-        assert!(f.contains(name), "{name}:\n{f}");
+    for k in armlab::sim::ControllerKind::ALL {
+        let row = |name: &str| {
+            f.lines()
+                .any(|l| l.trim_start_matches(['"', '│']).starts_with(name))
+        };
+        assert!(row(k.label()) || row(k.short()), "{k:?}:\n{f}");
     }
 }
