@@ -97,10 +97,9 @@ pub struct Fnn {
     pub m: [[f64; MAX_P]; 2],
     /// Widths σ[i][j].
     pub sigma: [[f64; MAX_P]; 2],
-    /// Gradients of this sample and of the previous one; `cur` says which is which, so the
-    /// backward differences need no copying.
-    bufs: Box<[Gradients; 2]>,
-    cur: usize,
+    /// The previous sample's gradients, for the backward differences: each entry is read and
+    /// then overwritten with this sample's as the update goes.
+    prev: Gradients,
     has_prev: bool,
 }
 
@@ -129,8 +128,7 @@ impl Fnn {
             w,
             m,
             sigma,
-            bufs: Box::new([Gradients::default(), Gradients::default()]),
-            cur: 0,
+            prev: Gradients::default(),
             has_prev: false,
         }
     }
@@ -158,49 +156,39 @@ impl Fnn {
 
     /// One sample of the compensator: evaluates τfn at (em, ėm), then adapts every parameter with
     /// the learning signal `l` = L. Returns τfn as evaluated before the update.
+    ///
+    /// The forward pass and the update run fused: each weight is adapted as soon as its rule has
+    /// fired (τfn and the sums Σ wk y3k read it first), each centre and width as soon as its
+    /// gradient is known, and the previous gradient is replaced where it is read. The arithmetic
+    /// is the same, in the same order, as [`Fnn::forward`] followed by the update laws.
     pub fn step(&mut self, em: f64, emd: f64, teach: &Teach, params: &FnnParams) -> f64 {
         let Teach { l, k1, k2, dt } = *teach;
-        let p = self.p;
-        let [b0, b1] = &mut *self.bufs;
-        let (grad, prev) = if self.cur == 0 { (b0, b1) } else { (b1, b0) };
-        let out = forward(
-            p,
-            &self.input_scale,
-            &self.w,
-            &self.m,
-            &self.sigma,
-            em,
-            emd,
-            grad,
-        );
-        if !self.has_prev {
-            prev.w[..p * p].copy_from_slice(&grad.w[..p * p]);
-            prev.m = grad.m;
-            prev.sigma = grad.sigma;
-            self.has_prev = true;
-        }
         let k1sq = (k1 * k1).max(f64::MIN_POSITIVE);
         let (mu_w, mu_m, mu_s) = (
             params.eta_w / k1sq,
             params.eta_m / k1sq,
             params.eta_sigma / k1sq,
         );
-        let c = k2 / dt;
-        for k in 0..p * p {
-            let g = grad.w[k];
-            self.w[k] += mu_w * l * (k1 * g + c * (g - prev.w[k]));
+        let rates = Rates {
+            lw: mu_w * l,
+            lm: mu_m * l,
+            ls: mu_s * l,
+            k1,
+            c: k2 / dt,
+            sigma_min: params.sigma_min,
+        };
+        let first = !self.has_prev;
+        self.has_prev = true;
+        let x = [self.input_scale[0] * em, self.input_scale[1] * emd];
+        macro_rules! fixed {
+            ($($n:literal)+) => {
+                match self.p {
+                    $($n => fused_step::<$n>(self, x, &rates, first),)+
+                    _ => fused_step_dyn(self, x, &rates, first),
+                }
+            };
         }
-        for i in 0..2 {
-            for j in 0..p {
-                let gm = grad.m[i][j];
-                let gs = grad.sigma[i][j];
-                self.m[i][j] += mu_m * l * (k1 * gm + c * (gm - prev.m[i][j]));
-                let s = self.sigma[i][j] + mu_s * l * (k1 * gs + c * (gs - prev.sigma[i][j]));
-                self.sigma[i][j] = s.max(params.sigma_min);
-            }
-        }
-        self.cur ^= 1;
-        out
+        fixed!(2 3 4 5 7)
     }
 
     /// True when every learned parameter is finite.
@@ -256,6 +244,78 @@ fn forward(
             let t = s[i][j] * 2.0 * d / (sg * sg);
             grad.m[i][j] = t;
             grad.sigma[i][j] = t * d / sg;
+        }
+    }
+    out
+}
+
+/// The step's learning factors: μ·L per parameter kind, k1, c = k2/dt and the width floor.
+struct Rates {
+    lw: f64,
+    lm: f64,
+    ls: f64,
+    k1: f64,
+    c: f64,
+    sigma_min: f64,
+}
+
+/// One fused forward pass and update for a network of `P` memberships per input (the loops have
+/// fixed trip counts, so the compiler unrolls them); [`fused_step_dyn`] is the same for any p.
+#[inline(always)]
+fn fused_step<const P: usize>(f: &mut Fnn, x: [f64; 2], r: &Rates, first: bool) -> f64 {
+    fused::<P>(f, P, x, r, first)
+}
+
+#[inline(never)]
+fn fused_step_dyn(f: &mut Fnn, x: [f64; 2], r: &Rates, first: bool) -> f64 {
+    fused::<MAX_P>(f, f.p, x, r, first)
+}
+
+/// The body of [`Fnn::step`] for `p ≤ N` memberships per input.
+#[inline(always)]
+fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: bool) -> f64 {
+    let p = p.min(N);
+    let mut mu = [[0.0; N]; 2];
+    for i in 0..2 {
+        for j in 0..p {
+            let d = (x[i] - f.m[i][j]) / f.sigma[i][j];
+            mu[i][j] = (-d * d).exp();
+        }
+    }
+    let mut s = [[0.0; N]; 2];
+    let mut out = 0.0;
+    for a in 0..p {
+        for b in 0..p {
+            let k = a * p + b;
+            let y3 = mu[0][a] * mu[1][b];
+            let w = f.w[k];
+            let wy = w * y3;
+            out += wy;
+            s[0][a] += wy;
+            s[1][b] += wy;
+            let g_prev = if first { y3 } else { f.prev.w[k] };
+            f.prev.w[k] = y3;
+            let w = w + r.lw * (r.k1 * y3 + r.c * (y3 - g_prev));
+            f.w[k] = w;
+        }
+    }
+    for i in 0..2 {
+        for j in 0..p {
+            let sg = f.sigma[i][j];
+            let d = x[i] - f.m[i][j];
+            let gm = s[i][j] * 2.0 * d / (sg * sg);
+            let gs = gm * d / sg;
+            let (pm, ps) = if first {
+                (gm, gs)
+            } else {
+                (f.prev.m[i][j], f.prev.sigma[i][j])
+            };
+            f.prev.m[i][j] = gm;
+            f.prev.sigma[i][j] = gs;
+            let m = f.m[i][j] + r.lm * (r.k1 * gm + r.c * (gm - pm));
+            let sg = (sg + r.ls * (r.k1 * gs + r.c * (gs - ps))).max(r.sigma_min);
+            f.m[i][j] = m;
+            f.sigma[i][j] = sg;
         }
     }
     out
@@ -339,6 +399,72 @@ mod tests {
                     "sigma[{i}][{j}]: fd {fd} vs {}",
                     g.sigma[i][j]
                 );
+            }
+        }
+    }
+
+    /// The update laws applied the plain way: forward pass into a gradient buffer, then every
+    /// parameter from it and the previous sample's buffer.
+    fn reference_step(
+        f: &mut Fnn,
+        prev: &mut Option<Gradients>,
+        em: f64,
+        emd: f64,
+        t: &Teach,
+        pr: &FnnParams,
+    ) -> f64 {
+        let p = f.p;
+        let mut grad = Gradients::default();
+        let out = f.forward(em, emd, &mut grad);
+        let prev = prev.get_or_insert_with(|| grad.clone());
+        let k1sq = (t.k1 * t.k1).max(f64::MIN_POSITIVE);
+        let (mu_w, mu_m, mu_s) = (pr.eta_w / k1sq, pr.eta_m / k1sq, pr.eta_sigma / k1sq);
+        let c = t.k2 / t.dt;
+        for k in 0..p * p {
+            let g = grad.w[k];
+            f.w[k] += mu_w * t.l * (t.k1 * g + c * (g - prev.w[k]));
+        }
+        for i in 0..2 {
+            for j in 0..p {
+                let (gm, gs) = (grad.m[i][j], grad.sigma[i][j]);
+                f.m[i][j] += mu_m * t.l * (t.k1 * gm + c * (gm - prev.m[i][j]));
+                let s = f.sigma[i][j] + mu_s * t.l * (t.k1 * gs + c * (gs - prev.sigma[i][j]));
+                f.sigma[i][j] = s.max(pr.sigma_min);
+            }
+        }
+        *prev = grad;
+        out
+    }
+
+    #[test]
+    fn the_fused_step_is_bit_identical_to_forward_then_update() {
+        // Fixed-size paths (2, 3, 7) and the general one (6, 15).
+        for p in [2, 3, 6, 7, 15] {
+            let mut pr = params();
+            pr.p = p;
+            pr.eta_sigma = 3.0;
+            let (mut a, mut b) = (Fnn::new(&pr), Fnn::new(&pr));
+            let mut prev = None;
+            for k in 0..200 {
+                let t = k as f64 * 0.05;
+                let (em, emd) = (0.4 * (1.3 * t).sin(), 30.0 * (0.7 * t).cos());
+                let tc = teach(5.0 * (0.9 * t).sin());
+                let ya = a.step(em, emd, &tc, &pr);
+                let yb = reference_step(&mut b, &mut prev, em, emd, &tc, &pr);
+                assert_eq!(ya.to_bits(), yb.to_bits(), "p = {p}, step {k}");
+                let bits = |f: &Fnn| {
+                    let mut v: Vec<u64> = f.w[..p * p].iter().map(|x| x.to_bits()).collect();
+                    for i in 0..2 {
+                        v.extend(
+                            f.m[i][..p]
+                                .iter()
+                                .chain(&f.sigma[i][..p])
+                                .map(|x| x.to_bits()),
+                        );
+                    }
+                    v
+                };
+                assert_eq!(bits(&a), bits(&b), "p = {p}, step {k}");
             }
         }
     }
