@@ -101,6 +101,9 @@ pub struct Fnn {
     /// then overwritten with this sample's as the update goes.
     prev: Gradients,
     has_prev: bool,
+    /// Whether every learned parameter was finite after the last [`Fnn::step`] (or at
+    /// construction): found while updating, so a divergence check need not scan the network.
+    finite: bool,
 }
 
 impl Fnn {
@@ -130,7 +133,14 @@ impl Fnn {
             sigma,
             prev: Gradients::default(),
             has_prev: false,
+            finite: true,
         }
+        .with_finiteness()
+    }
+
+    fn with_finiteness(mut self) -> Self {
+        self.finite = self.is_finite();
+        self
     }
 
     /// Membership degree of input `i`'s label `j` at scaled input `x`.
@@ -189,6 +199,14 @@ impl Fnn {
             };
         }
         fixed!(2 3 4 5 7)
+    }
+
+    /// True when every learned parameter was finite after the last [`Fnn::step`] (or at
+    /// construction): the answer of [`Fnn::is_finite`] without the scan, as long as the public
+    /// fields were not written since.
+    #[inline]
+    pub fn stepped_finite(&self) -> bool {
+        self.finite
     }
 
     /// True when every learned parameter is finite.
@@ -282,6 +300,9 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
             mu[i][j] = (-d * d).exp();
         }
     }
+    // Σ (v − v) over the new parameters: +0 exactly while all are finite, NaN once any is not
+    // (two instructions per parameter, cheaper than is_finite and a branch-free AND).
+    let mut nonfinite = 0.0;
     let mut s = [[0.0; N]; 2];
     let mut out = 0.0;
     for a in 0..p {
@@ -297,6 +318,7 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
             f.prev.w[k] = y3;
             let w = w + r.lw * (r.k1 * y3 + r.c * (y3 - g_prev));
             f.w[k] = w;
+            nonfinite += w - w;
         }
     }
     for i in 0..2 {
@@ -316,8 +338,10 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
             let sg = (sg + r.ls * (r.k1 * gs + r.c * (gs - ps))).max(r.sigma_min);
             f.m[i][j] = m;
             f.sigma[i][j] = sg;
+            nonfinite += (m - m) + (sg - sg);
         }
     }
+    f.finite = nonfinite == 0.0;
     out
 }
 
@@ -465,8 +489,27 @@ mod tests {
                     v
                 };
                 assert_eq!(bits(&a), bits(&b), "p = {p}, step {k}");
+                assert!(a.stepped_finite() && a.is_finite());
             }
         }
+    }
+
+    #[test]
+    fn the_tracked_finiteness_is_the_scanned_one() {
+        for (eta_w, eta_m) in [(f64::INFINITY, 0.01), (0.1, f64::INFINITY), (1e300, 1e300)] {
+            let mut pr = params();
+            (pr.eta_w, pr.eta_m) = (eta_w, eta_m);
+            let mut f = Fnn::new(&pr);
+            assert!(f.stepped_finite());
+            for k in 0..20 {
+                f.step(0.2, -3.0 + k as f64, &teach(40.0), &pr);
+                assert_eq!(f.stepped_finite(), f.is_finite(), "step {k}");
+            }
+            assert!(!f.is_finite());
+        }
+        let mut pr = params();
+        pr.width = [f64::NAN, 1.0];
+        assert!(!Fnn::new(&pr).stepped_finite());
     }
 
     #[test]

@@ -236,7 +236,25 @@ impl Run {
         true
     }
 
+    #[inline]
     fn check(&self, scn: &Scenario) -> Option<DivergenceCause> {
+        let s = &self.state;
+        let (lq, ldq) = (scn.limits.max_q_rad, scn.limits.max_dq_rad_s);
+        // The common case in one branch: every value finite and inside its limit (a NaN fails
+        // every comparison). Anything else takes the ordered checks below, which name the cause.
+        let inside = |v: f64, limit: f64| (v.abs() <= limit) & (v.abs() < f64::INFINITY);
+        if inside(s.q[0], lq) & inside(s.q[1], lq) & inside(s.dq[0], ldq) & inside(s.dq[1], ldq) {
+            return if self.controller.is_finite() {
+                None
+            } else {
+                Some(DivergenceCause::NonFiniteLearning)
+            };
+        }
+        self.check_slow(scn)
+    }
+
+    #[cold]
+    fn check_slow(&self, scn: &Scenario) -> Option<DivergenceCause> {
         let s = &self.state;
         if !(s.q.iter().chain(s.dq.iter()).all(|v| v.is_finite())) {
             return Some(DivergenceCause::NonFiniteState);

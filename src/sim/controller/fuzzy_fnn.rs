@@ -170,7 +170,8 @@ impl Controller for FuzzyFnn {
     }
 
     fn is_finite(&self) -> bool {
-        self.fnn.iter().all(Fnn::is_finite) && self.tfn_prev.iter().all(|v| v.is_finite())
+        // The networks are only ever changed by their own steps, which track finiteness.
+        self.fnn.iter().all(Fnn::stepped_finite) && self.tfn_prev.iter().all(|v| v.is_finite())
     }
 
     fn as_any(&self) -> &dyn Any {
