@@ -97,7 +97,8 @@ impl FuzzyParams {
 fn fuzzify(x: f64, h: i64) -> (i64, f64) {
     let x = if x.is_nan() { 0.0 } else { x.clamp(-1.0, 1.0) };
     let u = (x + 1.0) * h as f64; // 0 ..= 2h
-    let a = (u.floor() as i64).min(2 * h - 1);
+    // u ≥ 0, so truncation is the floor (and needs no libm call on baseline x86-64).
+    let a = (u as i64).min(2 * h - 1);
     (a - h, u - a as f64)
 }
 
