@@ -49,6 +49,12 @@ pub struct StepLoad {
 }
 
 impl StepLoad {
+    /// True when there is no load at all (b = 0): every stage's load is zero.
+    #[inline]
+    pub fn is_zero(&self) -> bool {
+        self.b == 0.0
+    }
+
     /// The load torque at stage time `stage` (0: t, 1: t + dt/2, 2: t + dt) (N·m).
     #[inline]
     pub fn load(&self, stage: usize, q: &Vector2<f64>, dq: &Vector2<f64>) -> Vector2<f64> {

@@ -9,7 +9,7 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 use super::controller::{ByController, Controller, ControllerKind, Sample, Signals};
-use super::integrator::{ArmState, rk4_step_with};
+use super::integrator::{ArmState, StepStart, rk4_steps_with};
 use super::metrics::{JointAccumulator, JointMeasures};
 use super::plant::{Trig, clamp_torque};
 use super::scenario::Scenario;
@@ -196,9 +196,16 @@ impl Run {
         &self.metrics[joint.min(1)]
     }
 
-    /// One sample; writes the record into `out` and returns false once stopped.
+    /// The controller's half of one sample: the torque, the record (into `out`) and the
+    /// measures; fills `start` for the plant's integration. Returns false once stopped (the
+    /// record is then dropped).
     #[inline]
-    fn step(&mut self, ctx: &StepContext<'_>, out: &mut StepRecord) -> bool {
+    fn sample(
+        &mut self,
+        ctx: &StepContext<'_>,
+        out: &mut StepRecord,
+        start: &mut StepStart,
+    ) -> bool {
         if self.diverged() {
             return false;
         }
@@ -229,11 +236,21 @@ impl Run {
             self.metrics[i].push(e[i], tau[i]);
             self.clamped_steps[i] += u64::from(clamped[i]);
         }
-        self.state = rk4_step_with(&scn.plant, ctx.load, scn.sim.dt_s, &self.state, &trig, &tau);
-        if let Some(cause) = self.check(scn) {
-            self.diverge(t + scn.sim.dt_s, cause);
-        }
+        *start = StepStart {
+            state: self.state,
+            trig,
+            tau,
+        };
         true
+    }
+
+    /// The plant's half: takes the integrated state and checks it.
+    #[inline]
+    fn advance(&mut self, ctx: &StepContext<'_>, state: ArmState) {
+        self.state = state;
+        if let Some(cause) = self.check(ctx.scenario) {
+            self.diverge(ctx.t + ctx.scenario.sim.dt_s, cause);
+        }
     }
 
     #[inline]
@@ -293,8 +310,10 @@ struct StepContext<'a> {
     scenario: &'a Scenario,
     t: f64,
     reference: &'a super::trajectory::Reference,
-    load: &'a super::disturbance::StepLoad,
 }
+
+/// The most controllers a Lab runs.
+const KINDS: usize = ControllerKind::ALL.len();
 
 fn initial_state(scn: &Scenario) -> ArmState {
     ArmState {
@@ -341,6 +360,8 @@ pub struct Lab {
     n: u64,
     runs: ByController<Run>,
     last: LabStep,
+    /// Scratch of one step: what each running plant brings to the joint integration.
+    starts: [StepStart; KINDS],
 }
 
 impl Lab {
@@ -363,6 +384,7 @@ impl Lab {
             n: scenario.sim.steps(),
             runs,
             last,
+            starts: [StepStart::ZERO; KINDS],
             scenario,
         }
     }
@@ -443,20 +465,46 @@ impl Lab {
             scenario: &self.scenario,
             t,
             reference: &reference,
-            load: &load,
         };
         self.last.k = k;
         self.last.t_s = t;
         self.last.q_ref = reference.q.into();
+        // Every controller samples first; then all plants are integrated together, stage by
+        // stage (independent dependency chains side by side: the CPU overlaps them); then each
+        // new state is checked. Per plant the arithmetic is exactly `rk4_step_with`'s.
+        let mut kinds = [ControllerKind::FuzzyFnn; KINDS];
+        let mut n = 0;
         for (kind, run) in self.runs.iter_mut() {
             // A stopped controller's record is gone for good.
             let Some(rec) = self.last.records.get_mut(kind) else {
                 continue;
             };
-            if !run.step(&ctx, rec) {
+            if run.sample(&ctx, rec, &mut self.starts[n]) {
+                kinds[n] = kind;
+                n += 1;
+            } else {
                 self.last.records.remove(kind);
             }
         }
+        let plant = &self.scenario.plant;
+        macro_rules! integrate {
+            ($($n:literal)+) => {
+                match n {
+                    $($n => {
+                        let starts: &[StepStart; $n] =
+                            self.starts.first_chunk().expect("n <= KINDS");
+                        let new = rk4_steps_with(plant, &load, dt, starts);
+                        for (&kind, state) in kinds.iter().zip(new) {
+                            if let Some(run) = self.runs.get_mut(kind) {
+                                run.advance(&ctx, state);
+                            }
+                        }
+                    })+
+                    _ => {}
+                }
+            };
+        }
+        integrate!(1 2 3 4);
         self.k += 1;
         Some(&self.last)
     }

@@ -130,6 +130,29 @@ impl PlantParams {
         tau: &Vector2<f64>,
         load: &Vector2<f64>,
     ) -> Vector2<f64> {
+        self.accel(t, dq, tau, Some(load))
+    }
+
+    /// [`Self::acceleration`] with no load, bit for bit the same as with a zero load (x − (+0)
+    /// is x for every x), without the subtraction.
+    #[inline]
+    pub fn acceleration_unloaded(
+        &self,
+        t: &Trig,
+        dq: &Vector2<f64>,
+        tau: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        self.accel(t, dq, tau, None)
+    }
+
+    #[inline(always)]
+    fn accel(
+        &self,
+        t: &Trig,
+        dq: &Vector2<f64>,
+        tau: &Vector2<f64>,
+        load: Option<&Vector2<f64>>,
+    ) -> Vector2<f64> {
         let a = self.m2 * self.r2 * self.r2;
         let m2r1r2 = self.m2 * self.r1 * self.r2;
         let b = m2r1r2 * t.c2;
@@ -139,8 +162,12 @@ impl PlantParams {
         let b12 = m2r1r2 * t.s2;
         let g2 = self.g * self.m2 * self.r2 * t.c12;
         let g1 = self.g * (self.m1 + self.m2) * self.r1 * t.c1 + g2;
-        let r0 = tau[0] + b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]) - g1 - load[0];
-        let r1 = tau[1] - b12 * dq[0] * dq[0] - g2 - load[1];
+        let mut r0 = tau[0] + b12 * (2.0 * dq[0] * dq[1] + dq[1] * dq[1]) - g1;
+        let mut r1 = tau[1] - b12 * dq[0] * dq[0] - g2;
+        if let Some(load) = load {
+            r0 -= load[0];
+            r1 -= load[1];
+        }
         let det = m11 * m22 - m12 * m12;
         Vector2::new((m22 * r0 - m12 * r1) / det, (m11 * r1 - m12 * r0) / det)
     }
