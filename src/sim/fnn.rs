@@ -267,6 +267,14 @@ fn forward(
     out
 }
 
+/// +0 for a finite `v`, NaN for ±∞ and NaN: summed over parameters, +0 exactly while all are
+/// finite.
+#[inline(always)]
+#[allow(clippy::eq_op)] // v − v is the point
+fn zero_if_finite(v: f64) -> f64 {
+    v - v
+}
+
 /// The step's learning factors: μ·L per parameter kind, k1, c = k2/dt and the width floor.
 struct Rates {
     lw: f64,
@@ -318,7 +326,7 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
             f.prev.w[k] = y3;
             let w = w + r.lw * (r.k1 * y3 + r.c * (y3 - g_prev));
             f.w[k] = w;
-            nonfinite += w - w;
+            nonfinite += zero_if_finite(w);
         }
     }
     for i in 0..2 {
@@ -338,7 +346,7 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
             let sg = (sg + r.ls * (r.k1 * gs + r.c * (gs - ps))).max(r.sigma_min);
             f.m[i][j] = m;
             f.sigma[i][j] = sg;
-            nonfinite += (m - m) + (sg - sg);
+            nonfinite += zero_if_finite(m) + zero_if_finite(sg);
         }
     }
     f.finite = nonfinite == 0.0;
