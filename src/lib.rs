@@ -9,6 +9,7 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod figures;
 pub mod preset;
 pub mod report;
 pub mod sim;

@@ -1,0 +1,770 @@
+//! Drawing helpers shared by the figures: layout and font sizes, series styles, a dashed path
+//! element with any dash pattern, the header (title, subtitle, legend), tick formatting, axis
+//! ranges and a diverging colour map.
+
+use plotters::backend::DrawingBackend;
+use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
+
+/// Every drawing call returns this; the message is plotters' own.
+pub(super) type DrawResult<T = ()> = Result<T, String>;
+
+/// Turns plotters' error into the message kept in [`super::FigureError::Draw`].
+pub(super) trait OrMsg<T> {
+    fn msg(self) -> DrawResult<T>;
+}
+
+impl<T, E: std::error::Error + Send + Sync> OrMsg<T> for Result<T, DrawingAreaErrorKind<E>> {
+    fn msg(self) -> DrawResult<T> {
+        self.map_err(|e| e.to_string())
+    }
+}
+
+/// Font sizes and strip heights for one figure size (everything scales with the smaller of
+/// width/1200 and height/800).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Layout {
+    pub s: f64,
+    /// Drawing into a bitmap: thick lines are stroked segment by segment (plotters' bitmap
+    /// backend fills a thick polyline as one mitred polygon, which throws spikes at every sharp
+    /// turn of a dense trace).
+    pub bitmap: bool,
+}
+
+impl Layout {
+    pub fn new((w, h): (u32, u32), bitmap: bool) -> Self {
+        let s = (w as f64 / 1200.0).min(h as f64 / 800.0).clamp(0.45, 3.0);
+        Layout { s, bitmap }
+    }
+    pub fn px(&self, v: f64) -> u32 {
+        (v * self.s).round().max(1.0) as u32
+    }
+    pub fn title_h(&self) -> u32 {
+        self.px(36.0)
+    }
+    pub fn subtitle_h(&self) -> u32 {
+        self.px(24.0)
+    }
+    pub fn legend_h(&self) -> u32 {
+        self.px(32.0)
+    }
+    /// Title, subtitle and legend rows.
+    pub fn header(&self) -> u32 {
+        self.title_h() + self.subtitle_h() + self.legend_h() + self.px(6.0)
+    }
+    pub fn title_font(&self) -> f64 {
+        25.0 * self.s
+    }
+    pub fn subtitle_font(&self) -> f64 {
+        17.0 * self.s
+    }
+    pub fn caption_font(&self) -> f64 {
+        18.0 * self.s
+    }
+    pub fn desc_font(&self) -> f64 {
+        16.0 * self.s
+    }
+    pub fn tick_font(&self) -> f64 {
+        14.0 * self.s
+    }
+    pub fn legend_font(&self) -> f64 {
+        16.0 * self.s
+    }
+    pub fn line_w(&self) -> u32 {
+        self.px(2.0)
+    }
+}
+
+/// The font of every text, in plotters' units.
+pub(super) fn font(size: f64) -> TextStyle<'static> {
+    ("sans-serif", size).into_font().color(&BLACK)
+}
+
+pub(super) fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Colour and dash pattern of one series. The dash is on/off lengths in px at scale 1; empty is
+/// solid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct SeriesStyle {
+    pub rgb: [u8; 3],
+    pub dash: &'static [u32],
+}
+
+pub(super) const SOLID: &[u32] = &[];
+pub(super) const DASHED: &[u32] = &[12, 6];
+pub(super) const DOTTED: &[u32] = &[3, 5];
+pub(super) const DASH_DOT: &[u32] = &[12, 5, 3, 5];
+pub(super) const SHORT_DASH: &[u32] = &[6, 5];
+
+/// The four known controller keys: Okabe–Ito blue, vermillion, bluish green and orange (grey
+/// levels about 87, 119, 106, 162 of 255), each with its own dash.
+pub(super) fn known_style(key: &str) -> Option<SeriesStyle> {
+    let (rgb, dash) = match key {
+        "fuzzy_fnn" => ([0x00, 0x72, 0xb2], SOLID),
+        "computed_torque" => ([0xd5, 0x5e, 0x00], DASHED),
+        "fuzzy" => ([0x00, 0x9e, 0x73], DOTTED),
+        "pid" => ([0xe6, 0x9f, 0x00], DASH_DOT),
+        _ => return None,
+    };
+    Some(SeriesStyle { rgb, dash })
+}
+
+/// The style of the controller at `index` with `key`: its own for a known key, else one of the
+/// spare styles (purple, sky blue, yellow, dark grey).
+pub(super) fn controller_style(key: &str, index: usize) -> SeriesStyle {
+    known_style(key).unwrap_or_else(|| {
+        const SPARE: [SeriesStyle; 4] = [
+            SeriesStyle {
+                rgb: [0xcc, 0x79, 0xa7],
+                dash: SHORT_DASH,
+            },
+            SeriesStyle {
+                rgb: [0x56, 0xb4, 0xe9],
+                dash: DASHED,
+            },
+            SeriesStyle {
+                rgb: [0xb8, 0xa2, 0x00],
+                dash: DOTTED,
+            },
+            SeriesStyle {
+                rgb: [0x44, 0x44, 0x44],
+                dash: DASH_DOT,
+            },
+        ];
+        SPARE[index % SPARE.len()]
+    })
+}
+
+/// A polyline in data coordinates drawn with any dash pattern (plotters' own dashed series has
+/// one dash length only). The pattern is walked along the path in pixels, so dashes keep their
+/// length whatever the data density.
+pub(super) struct DashPath {
+    pub points: Vec<(f64, f64)>,
+    pub dash: Vec<f64>,
+    pub style: ShapeStyle,
+    pub bitmap: bool,
+}
+
+impl DashPath {
+    pub fn new(points: Vec<(f64, f64)>, st: SeriesStyle, width: u32, l: &Layout) -> Self {
+        DashPath {
+            points,
+            dash: st.dash.iter().map(|&d| (d as f64 * l.s).max(1.0)).collect(),
+            style: rgb(st.rgb).stroke_width(width),
+            bitmap: l.bitmap,
+        }
+    }
+}
+
+/// Strokes a polyline: as one path, or (bitmap, thick) segment by segment with a square brush.
+fn stroke<DB: DrawingBackend>(
+    backend: &mut DB,
+    pts: &[BackendCoord],
+    style: &ShapeStyle,
+    bitmap: bool,
+) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+    if pts.len() < 2 {
+        return Ok(());
+    }
+    let w = style.stroke_width;
+    if !bitmap || w <= 1 {
+        return backend.draw_path(pts.iter().copied(), style);
+    }
+    let thin = ShapeStyle {
+        stroke_width: 1,
+        ..*style
+    };
+    // A square brush of w × w one-pixel lines: no joins to mitre, no gaps at sharp turns.
+    let lo = -((w as i32 - 1) / 2);
+    let hi = w as i32 / 2;
+    for s in pts.windows(2) {
+        let (a, b) = (s[0], s[1]);
+        for ox in lo..=hi {
+            for oy in lo..=hi {
+                backend.draw_line((a.0 + ox, a.1 + oy), (b.0 + ox, b.1 + oy), &thin)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+impl<'b> PointCollection<'b, (f64, f64)> for &'b DashPath {
+    type Point = &'b (f64, f64);
+    type IntoIter = std::slice::Iter<'b, (f64, f64)>;
+    fn point_iter(self) -> Self::IntoIter {
+        self.points.iter()
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for DashPath {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut points: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        if self.dash.is_empty() {
+            let pts: Vec<BackendCoord> = points.collect();
+            return stroke(backend, &pts, &self.style, self.bitmap);
+        }
+        let Some(first) = points.next() else {
+            return Ok(());
+        };
+        let f = |p: BackendCoord| (p.0 as f64, p.1 as f64);
+        let i = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+        let mut prev = f(first);
+        let mut seg = 0usize;
+        let mut left = self.dash[0];
+        let mut queue: Vec<BackendCoord> = vec![first];
+        for p in points {
+            let end = f(p);
+            let mut start = prev;
+            loop {
+                let d = (end.0 - start.0).hypot(end.1 - start.1);
+                if d <= left {
+                    left -= d;
+                    if seg.is_multiple_of(2) {
+                        queue.push(p);
+                    }
+                    break;
+                }
+                let t = left / d;
+                let mid = (
+                    start.0 + (end.0 - start.0) * t,
+                    start.1 + (end.1 - start.1) * t,
+                );
+                if seg.is_multiple_of(2) {
+                    queue.push(i(mid));
+                    stroke(backend, &queue, &self.style, self.bitmap)?;
+                    queue.clear();
+                } else {
+                    queue.clear();
+                    queue.push(i(mid));
+                }
+                seg = (seg + 1) % self.dash.len();
+                left = self.dash[seg];
+                start = mid;
+            }
+            prev = end;
+        }
+        if seg.is_multiple_of(2) {
+            stroke(backend, &queue, &self.style, self.bitmap)?;
+        }
+        Ok(())
+    }
+}
+
+/// What a legend entry shows beside its label.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Swatch {
+    /// A line sample.
+    Line(SeriesStyle, u32),
+    /// A filled box.
+    Box([u8; 3]),
+    /// A line sample with a marker in its middle (shape index, see `marker_points`).
+    LineMarker(SeriesStyle, u32, usize),
+}
+
+/// One legend entry.
+#[derive(Clone, Debug)]
+pub(super) struct Entry {
+    pub swatch: Swatch,
+    pub label: String,
+}
+
+/// Draws the title, the subtitle and a one-row legend (wrapped onto a second line within the
+/// legend strip if it must), and returns the area below.
+pub(super) fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    title: &str,
+    subtitle: &str,
+    legend: &[Entry],
+) -> DrawResult<DrawingArea<DB, Shift>> {
+    let (w, _) = root.dim_in_pixel();
+    let cx = (w / 2) as i32;
+    let tf = font(l.title_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    root.draw_text(title, &tf, (cx, (l.title_h() / 2 + l.px(4.0)) as i32))
+        .msg()?;
+    let sf = font(l.subtitle_font())
+        .color(&RGBColor(0x44, 0x44, 0x44))
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    root.draw_text(
+        subtitle,
+        &sf,
+        (cx, (l.title_h() + l.subtitle_h() / 2 + l.px(2.0)) as i32),
+    )
+    .msg()?;
+    draw_legend(root, l, legend, l.title_h() + l.subtitle_h() + l.px(2.0))?;
+    let (_, below) = root.split_vertically(l.header());
+    Ok(below)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    entries: &[Entry],
+    top: u32,
+) -> DrawResult {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (w, _) = root.dim_in_pixel();
+    let lf = font(l.legend_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let sw = l.px(40.0) as i32;
+    let gap = l.px(8.0) as i32;
+    let pad = l.px(26.0) as i32;
+    let widths: Vec<i32> = entries
+        .iter()
+        .map(|e| {
+            let (tw, _) = root.estimate_text_size(&e.label, &lf).unwrap_or((0, 0));
+            sw + gap + tw as i32
+        })
+        .collect();
+    // Greedy rows that fit the width.
+    let mut rows: Vec<Vec<usize>> = vec![vec![]];
+    let mut used = 0;
+    for (k, &ew) in widths.iter().enumerate() {
+        let extra = if rows.last().is_some_and(|r| r.is_empty()) {
+            ew
+        } else {
+            ew + pad
+        };
+        if used + extra > w as i32 - 2 * pad && !rows.last().is_some_and(|r| r.is_empty()) {
+            rows.push(vec![k]);
+            used = ew;
+        } else {
+            if let Some(r) = rows.last_mut() {
+                r.push(k);
+            }
+            used += extra;
+        }
+    }
+    let row_h = if rows.len() > 1 {
+        l.legend_h() as i32 / rows.len() as i32
+    } else {
+        l.legend_h() as i32
+    };
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 = row.iter().map(|&k| widths[k]).sum::<i32>() + pad * (row.len() as i32 - 1);
+        let mut x = (w as i32 - total) / 2;
+        let y = top as i32 + r as i32 * row_h + row_h / 2;
+        for &k in row {
+            let e = &entries[k];
+            match e.swatch {
+                Swatch::Line(st, width) | Swatch::LineMarker(st, width, _) => {
+                    let d = DashPath::new(vec![], st, width, l);
+                    let path = vec![(x, y), (x + sw, y)];
+                    draw_dashed_pixels(root, &path, &d)?;
+                    if let Swatch::LineMarker(_, _, shape) = e.swatch {
+                        let r = l.px(5.0) as i32;
+                        let pts: Vec<(i32, i32)> = marker_points(shape, r)
+                            .into_iter()
+                            .map(|(dx, dy)| (x + sw / 2 + dx, y + dy))
+                            .collect();
+                        root.draw(&Polygon::new(pts, rgb(st.rgb).filled())).msg()?;
+                    }
+                }
+                Swatch::Box(c) => {
+                    let hh = (row_h / 3).max(3);
+                    root.draw(&Rectangle::new(
+                        [(x + sw / 4, y - hh), (x + sw * 3 / 4, y + hh)],
+                        rgb(c).filled(),
+                    ))
+                    .msg()?;
+                }
+            }
+            root.draw_text(&e.label, &lf, (x + sw + gap, y)).msg()?;
+            x += widths[k] + pad;
+        }
+    }
+    Ok(())
+}
+
+/// The outline of marker `shape` (0 circle, 1 square, 2 triangle, 3 diamond) of radius `r`,
+/// relative to its centre (px).
+pub(super) fn marker_points(shape: usize, r: i32) -> Vec<(i32, i32)> {
+    match shape % 4 {
+        0 => (0..16)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 16.0;
+                (
+                    (r as f64 * a.cos()).round() as i32,
+                    (r as f64 * a.sin()).round() as i32,
+                )
+            })
+            .collect(),
+        1 => vec![(-r, -r), (r, -r), (r, r), (-r, r)],
+        2 => vec![(0, -r - 1), (r + 1, r), (-r - 1, r)],
+        _ => vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
+    }
+}
+
+/// The marker shape of a controller: fixed for the known keys, by position otherwise.
+pub(super) fn marker_shape(key: &str, index: usize) -> usize {
+    match key {
+        "fuzzy_fnn" => 0,
+        "computed_torque" => 1,
+        "fuzzy" => 2,
+        "pid" => 3,
+        _ => index % 4,
+    }
+}
+
+/// A number without trailing zeros, to `sig` significant digits (for constants in titles).
+pub(super) fn fmt_short(v: f64, sig: usize) -> String {
+    let s = fmt_sig(v, sig);
+    if s.contains('×') || !s.contains('.') {
+        return s;
+    }
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A dashed polyline in pixel coordinates of `area`, with the pattern of `d`.
+pub(super) fn draw_dashed_pixels<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    path: &[(i32, i32)],
+    d: &DashPath,
+) -> DrawResult {
+    let e = DashPath {
+        points: path.iter().map(|&(x, y)| (x as f64, y as f64)).collect(),
+        dash: d.dash.clone(),
+        style: d.style,
+        bitmap: d.bitmap,
+    };
+    area.draw(&PixelPath(e)).msg()
+}
+
+/// A [`DashPath`] whose points are already pixels of a `Shift` area.
+struct PixelPath(DashPath);
+
+impl<'b> PointCollection<'b, (i32, i32)> for &'b PixelPath {
+    type Point = (i32, i32);
+    type IntoIter = std::iter::Map<std::slice::Iter<'b, (f64, f64)>, fn(&(f64, f64)) -> (i32, i32)>;
+    fn point_iter(self) -> Self::IntoIter {
+        self.0
+            .points
+            .iter()
+            .map((|p| (p.0 as i32, p.1 as i32)) as fn(&(f64, f64)) -> (i32, i32))
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for PixelPath {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        points: I,
+        backend: &mut DB,
+        dim: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        self.0.draw(points, backend, dim)
+    }
+}
+
+/// True for a finite number above zero.
+pub(super) fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// The smallest "nice" tick step (1, 2 or 5 × 10^k) that gives at most `max` ticks on [lo, hi].
+pub(super) fn tick_step(lo: f64, hi: f64, max: usize) -> f64 {
+    let span = (hi - lo).abs();
+    if !positive(span) {
+        return 1.0;
+    }
+    let count = |step: f64| (span / step + 1e-9).floor() as usize + 1;
+    let mut e = span.log10().ceil() as i32;
+    let mut best = 10f64.powi(e);
+    loop {
+        let mut smaller = false;
+        for m in [5.0, 2.0, 1.0] {
+            let step = m * 10f64.powi(e - 1);
+            if count(step) <= max.max(2) {
+                best = step;
+                smaller = true;
+            } else {
+                return best;
+            }
+        }
+        if !smaller || e < -300 {
+            return best;
+        }
+        e -= 1;
+    }
+}
+
+/// Decimals that show ticks `step` apart exactly.
+pub(super) fn decimals_for(step: f64) -> usize {
+    if !positive(step) {
+        return 0;
+    }
+    let d = (-step.log10() - 1e-9).ceil();
+    d.clamp(0.0, 9.0) as usize
+}
+
+/// A number with a real minus sign.
+pub(super) fn fmt_fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{:.*}", decimals, v);
+    let s = if s.trim_start_matches(['-', '0', '.']).is_empty() {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    };
+    s.replace('-', "−")
+}
+
+/// A number to `sig` significant digits, switching to ×10ⁿ outside 1e-3..1e4.
+pub(super) fn fmt_sig(v: f64, sig: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return if v.is_nan() { "n/a".into() } else { "0".into() };
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..4).contains(&mag) {
+        let m = v / 10f64.powi(mag);
+        return format!(
+            "{}×10{}",
+            fmt_fixed(m, sig.saturating_sub(1)),
+            superscript(mag)
+        );
+    }
+    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
+    fmt_fixed(v, decimals)
+}
+
+/// An integer in superscript digits (for 10⁻⁴).
+pub(super) fn superscript(n: i32) -> String {
+    const D: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut s = String::new();
+    if n < 0 {
+        s.push('⁻');
+    }
+    for c in n.unsigned_abs().to_string().chars() {
+        s.push(D[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
+}
+
+/// A power of ten for a log-axis label: 10⁻⁴; other values (minor lines) are not labelled.
+pub(super) fn fmt_decade(v: f64) -> String {
+    if !positive(v) {
+        return String::new();
+    }
+    let e = v.log10();
+    if (e - e.round()).abs() < 1e-6 {
+        format!("10{}", superscript(e.round() as i32))
+    } else {
+        String::new()
+    }
+}
+
+/// The range of the finite values, padded by `pad` of its span on each side; a flat or empty
+/// range is widened so the axis is never degenerate.
+pub(super) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if lo > hi {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= f64::EPSILON * hi.abs().max(lo.abs()).max(1e-300) {
+        let d = if hi.abs() > 0.0 { hi.abs() * 0.1 } else { 1.0 };
+        return (lo - d, hi + d);
+    }
+    (lo - pad * span, hi + pad * span)
+}
+
+/// A data scaling for an axis so its labels stay short: values are multiplied by 10^k (k a
+/// multiple of 3, or any k for small values) and the unit says so, e.g. `10⁻³ rad`.
+#[derive(Clone, Debug)]
+pub(super) struct Scale {
+    pub factor: f64,
+    pub unit: String,
+}
+
+impl Scale {
+    pub fn for_max(max_abs: f64, unit: &str) -> Scale {
+        if !positive(max_abs) || (0.01..1e4).contains(&max_abs) {
+            return Scale {
+                factor: 1.0,
+                unit: unit.to_string(),
+            };
+        }
+        let k = max_abs.log10().floor() as i32;
+        Scale {
+            factor: 10f64.powi(-k),
+            unit: if unit.is_empty() {
+                format!("×10{}", superscript(k))
+            } else {
+                format!("10{} {unit}", superscript(k))
+            },
+        }
+    }
+}
+
+/// A diverging colour map on [−1, 1]: blue, white, red (after ColorBrewer's RdBu).
+pub(super) fn diverging(x: f64) -> [u8; 3] {
+    const STOPS: [(f64, [f64; 3]); 7] = [
+        (-1.0, [0x05 as f64, 0x30 as f64, 0x61 as f64]),
+        (-0.66, [0x21 as f64, 0x66 as f64, 0xac as f64]),
+        (-0.33, [0x92 as f64, 0xc5 as f64, 0xde as f64]),
+        (0.0, [0xf7 as f64, 0xf7 as f64, 0xf7 as f64]),
+        (0.33, [0xf4 as f64, 0xa5 as f64, 0x82 as f64]),
+        (0.66, [0xb2 as f64, 0x18 as f64, 0x2b as f64]),
+        (1.0, [0x67 as f64, 0x00 as f64, 0x1f as f64]),
+    ];
+    let x = if x.is_finite() {
+        x.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    for w in STOPS.windows(2) {
+        let ((a, ca), (b, cb)) = (w[0], w[1]);
+        if x <= b {
+            let t = (x - a) / (b - a);
+            let mix = |k: usize| (ca[k] + (cb[k] - ca[k]) * t).round() as u8;
+            return [mix(0), mix(1), mix(2)];
+        }
+    }
+    [0x67, 0x00, 0x1f]
+}
+
+/// Black or white, whichever reads on `bg`.
+pub(super) fn text_on(bg: [u8; 3]) -> RGBColor {
+    let y = 0.299 * bg[0] as f64 + 0.587 * bg[1] as f64 + 0.114 * bg[2] as f64;
+    if y < 120.0 { WHITE } else { BLACK }
+}
+
+/// The part of the segment a→b inside the box (Liang–Barsky), if any.
+pub(super) fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let mut t0: f64 = 0.0;
+    let mut t1: f64 = 1.0;
+    for (p, q) in [
+        (-dx, a.0 - x0),
+        (dx, x1 - a.0),
+        (-dy, a.1 - y0),
+        (dy, y1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+    }
+    Some((
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ))
+}
+
+/// The polyline cut to the box: the visible runs, each a polyline of its own.
+pub(super) fn clip_polyline(
+    pts: &[(f64, f64)],
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![];
+    let mut cur: Vec<(f64, f64)> = vec![];
+    for w in pts.windows(2) {
+        match clip_segment(w[0], w[1], xr, yr) {
+            Some((a, b)) => {
+                if cur.last() != Some(&a) {
+                    if cur.len() > 1 {
+                        runs.push(std::mem::take(&mut cur));
+                    }
+                    cur.clear();
+                    cur.push(a);
+                }
+                cur.push(b);
+            }
+            None => {
+                if cur.len() > 1 {
+                    runs.push(std::mem::take(&mut cur));
+                }
+                cur.clear();
+            }
+        }
+    }
+    if cur.len() > 1 {
+        runs.push(cur);
+    }
+    runs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_and_numbers() {
+        assert_eq!(tick_step(0.0, 30.0, 10), 5.0);
+        assert_eq!(tick_step(-0.3, 0.3, 7), 0.1);
+        assert_eq!(tick_step(-0.8, 0.8, 8), 0.5);
+        assert_eq!(tick_step(0.0, 0.18, 8), 0.05);
+        assert_eq!(tick_step(0.0, 1.0, 12), 0.1);
+        assert_eq!(fmt_short(0.004, 3), "0.004");
+        assert_eq!(fmt_short(45.0, 3), "45");
+        assert_eq!(decimals_for(0.1), 1);
+        assert_eq!(decimals_for(5.0), 0);
+        assert_eq!(decimals_for(1.0), 0);
+        assert_eq!(decimals_for(0.2), 1);
+        assert_eq!(decimals_for(0.001), 3);
+        assert_eq!(decimals_for(0.05), 2);
+        assert_eq!(fmt_fixed(-0.25, 2), "−0.25");
+        assert_eq!(fmt_fixed(-0.0001, 2), "0.00");
+        assert_eq!(fmt_sig(0.000123, 3), "1.23×10⁻⁴");
+        assert_eq!(fmt_sig(12.345, 3), "12.3");
+        assert_eq!(fmt_decade(1e-4), "10⁻⁴");
+        assert_eq!(fmt_decade(3e-4), "");
+        assert_eq!(superscript(12), "¹²");
+    }
+
+    #[test]
+    fn scales_name_the_power() {
+        let s = Scale::for_max(0.0042, "rad");
+        assert_eq!(s.unit, "10⁻³ rad");
+        assert!((s.factor - 1e3).abs() < 1e-9);
+        assert_eq!(Scale::for_max(0.3, "rad").factor, 1.0);
+    }
+
+    #[test]
+    fn clipping_keeps_the_inside() {
+        let r = clip_polyline(
+            &[(-2.0, 0.0), (0.0, 0.0), (2.0, 0.0), (2.0, 5.0), (0.0, 0.5)],
+            (-1.0, 1.0),
+            (-1.0, 1.0),
+        );
+        assert_eq!(r.len(), 2);
+        assert_eq!(r[0], vec![(-1.0, 0.0), (0.0, 0.0), (1.0, 0.0)]);
+        assert!((r[1][1].0 - 0.0).abs() < 1e-12 && (r[1][1].1 - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn diverging_map_ends_and_centre() {
+        assert_eq!(diverging(0.0), [0xf7, 0xf7, 0xf7]);
+        assert_eq!(diverging(-1.0), [0x05, 0x30, 0x61]);
+        assert_eq!(diverging(7.0), [0x67, 0x00, 0x1f]);
+    }
+}

@@ -1,0 +1,494 @@
+//! Figures: every SVG parses and rasterises with a real SVG renderer (usvg/resvg, with only the
+//! shipped font), every PNG decodes, no figure is blank, each series' colour is drawn in its
+//! panels, every character is in the font, and the file set of a preset is what it should be.
+//! Runs are shortened to a few seconds here (debug builds are slow); `figures_full.rs` renders a
+//! full 30 s run.
+
+use std::io::Cursor;
+use std::sync::{Arc, OnceLock};
+
+use armlab::figures::{
+    self, ControllerData, FigureData, FigureError, Format, INITIAL_COLOUR, JOINT_PATH_COLOURS,
+    Options,
+};
+use resvg::tiny_skia;
+use resvg::usvg;
+
+const STEM: &str = "case1-m2-3";
+const SIZE: (u32, u32) = (900, 600);
+
+/// case1-m2-3, shortened to `seconds`.
+fn data(seconds: f64) -> FigureData {
+    let mut scn = armlab::preset::parse(armlab::preset::builtin(STEM).unwrap()).unwrap();
+    scn.sim.duration_s = seconds;
+    FigureData::from_lab_run(&scn, STEM)
+}
+
+/// One 4 s run shared by the tests (about 0.64 of a trajectory period, so the learning curve
+/// has its one partial period).
+fn shared() -> &'static FigureData {
+    static D: OnceLock<FigureData> = OnceLock::new();
+    D.get_or_init(|| data(4.0))
+}
+
+fn render(d: &FigureData, format: Format, size: (u32, u32)) -> Vec<(String, Vec<u8>)> {
+    figures::render(d, &Options { format, size }).expect("render")
+}
+
+/// RGB pixels of a figure.
+struct Img {
+    w: u32,
+    h: u32,
+    px: Vec<[u8; 3]>,
+}
+
+impl Img {
+    fn at(&self, x: u32, y: u32) -> [u8; 3] {
+        self.px[(y * self.w + x) as usize]
+    }
+
+    /// Pixels within `tol` (per channel) of `c` in the rectangle [x0, x1) × [y0, y1).
+    fn count_near(&self, c: [u8; 3], (x0, y0, x1, y1): (u32, u32, u32, u32), tol: u8) -> usize {
+        let mut n = 0;
+        for y in y0..y1.min(self.h) {
+            for x in x0..x1.min(self.w) {
+                let p = self.at(x, y);
+                if (0..3).all(|k| p[k].abs_diff(c[k]) <= tol) {
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    /// Share of pixels in the rectangle that are not white.
+    fn ink(&self, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> f64 {
+        let mut n = 0usize;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                if self.at(x, y) != [255, 255, 255] {
+                    n += 1;
+                }
+            }
+        }
+        n as f64 / ((x1 - x0) as f64 * (y1 - y0) as f64)
+    }
+
+    /// Distinct colours (quantised to 4 bits a channel) with at least `min` pixels.
+    fn palette(&self, (x0, y0, x1, y1): (u32, u32, u32, u32), min: usize) -> usize {
+        let mut counts = std::collections::HashMap::new();
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let p = self.at(x, y);
+                *counts
+                    .entry([p[0] >> 4, p[1] >> 4, p[2] >> 4])
+                    .or_insert(0usize) += 1;
+            }
+        }
+        counts.values().filter(|&&n| n >= min).count()
+    }
+}
+
+fn fontdb() -> Arc<usvg::fontdb::Database> {
+    static DB: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = usvg::fontdb::Database::new();
+        db.load_font_data(figures::FONT_TTF.to_vec());
+        assert_eq!(db.len(), 1, "the shipped font loads");
+        db.set_sans_serif_family(figures::FONT_FAMILY);
+        Arc::new(db)
+    })
+    .clone()
+}
+
+fn parse_svg(bytes: &[u8]) -> usvg::Tree {
+    let opt = usvg::Options {
+        fontdb: fontdb(),
+        ..Default::default()
+    };
+    usvg::Tree::from_data(bytes, &opt).expect("the SVG parses")
+}
+
+fn rasterise(tree: &usvg::Tree) -> Img {
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    let px = pixmap
+        .pixels()
+        .iter()
+        .map(|p| {
+            let c = p.demultiply();
+            [c.red(), c.green(), c.blue()]
+        })
+        .collect();
+    Img {
+        w: size.width(),
+        h: size.height(),
+        px,
+    }
+}
+
+fn decode_png(bytes: &[u8]) -> Img {
+    let dec = png::Decoder::new(Cursor::new(bytes));
+    let mut reader = dec.read_info().expect("PNG header");
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).expect("PNG data");
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    let px = buf[..info.buffer_size()]
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    Img {
+        w: info.width,
+        h: info.height,
+        px,
+    }
+}
+
+/// The text of every text node of the tree.
+fn texts(tree: &usvg::Tree) -> Vec<String> {
+    fn walk(g: &usvg::Group, out: &mut Vec<String>) {
+        for n in g.children() {
+            match n {
+                usvg::Node::Group(g) => walk(g, out),
+                usvg::Node::Text(t) => out.push(t.chunks().iter().map(|c| c.text()).collect()),
+                _ => {}
+            }
+        }
+    }
+    let mut out = vec![];
+    walk(tree.root(), &mut out);
+    out
+}
+
+fn expected_names(ext: &[&str], with_fnn: bool) -> Vec<String> {
+    let mut v = vec![];
+    for f in figures::figure_names(with_fnn) {
+        for e in ext {
+            v.push(format!("{STEM}-{f}.{e}"));
+        }
+    }
+    v
+}
+
+fn colour(key: &str) -> [u8; 3] {
+    figures::controller_colour(key).unwrap()
+}
+
+/// The panel rectangles of a figure below its header: two rows, or 2 × 2 for the memberships,
+/// two columns (and the colour bar) for the weights, one for the surface.
+fn panels(name: &str, w: u32, h: u32) -> Vec<(u32, u32, u32, u32)> {
+    let top = figures::header_height((w, h));
+    let mid = top + (h - top) / 2;
+    if name.ends_with("fnn-memberships") {
+        let cx = w / 2;
+        vec![
+            (0, top, cx, mid),
+            (cx, top, w, mid),
+            (0, mid, cx, h),
+            (cx, mid, w, h),
+        ]
+    } else if name.ends_with("fnn-weights") {
+        let gw = w - w * 130 / 1200;
+        vec![(0, top, gw / 2, h), (gw / 2, top, gw, h)]
+    } else if name.ends_with("surface") {
+        vec![(0, top, w, h)]
+    } else {
+        vec![(0, top, w, mid), (0, mid, w, h)]
+    }
+}
+
+/// Checks one rendered figure (either format): size, not blank, and the colours it must show.
+fn check_figure(name: &str, img: &Img, d: &FigureData, size: (u32, u32)) {
+    assert_eq!((img.w, img.h), size, "{name}: size");
+    let body = (0, figures::header_height(size), img.w, img.h);
+    let ink = img.ink(body);
+    assert!(ink > 0.02, "{name}: blank ({:.3} of the body inked)", ink);
+    // Title text is drawn: dark pixels in the title row.
+    let title_dark = img.count_near([0, 0, 0], (0, 0, img.w, size.1 / 20), 90);
+    assert!(title_dark > 200, "{name}: no title text ({title_dark} px)");
+    let stem = name.rsplit_once('.').unwrap().0;
+    let kind = stem.strip_prefix(&format!("{STEM}-")).unwrap();
+    let rects = panels(name, img.w, img.h);
+    let present = |c: [u8; 3], r: (u32, u32, u32, u32), min: usize, what: &str| {
+        let n = img.count_near(c, r, 12);
+        assert!(
+            n >= min,
+            "{name}: {what} colour {c:?} has {n} px in panel {r:?}, expected ≥ {min}"
+        );
+    };
+    match kind {
+        "positions" | "error" | "error-log" | "torque" | "learning" => {
+            for r in &rects {
+                for c in &d.controllers {
+                    let min = if kind == "learning" { 20 } else { 60 };
+                    present(colour(&c.key), *r, min, &c.key);
+                }
+            }
+        }
+        "fnn-output" => {
+            for r in &rects {
+                present(colour("fuzzy_fnn"), *r, 60, "τfn");
+            }
+        }
+        "fnn-memberships" => {
+            for r in &rects {
+                present(colour("fuzzy_fnn"), *r, 60, "final memberships");
+                present(INITIAL_COLOUR, *r, 60, "initial memberships");
+            }
+        }
+        "surface" => {
+            let r = rects[0];
+            let n = img.palette(r, 200);
+            assert!(n >= 12, "{name}: only {n} colours in the heat map");
+            present(JOINT_PATH_COLOURS[1], r, 40, "joint 2 path");
+        }
+        "fnn-weights" => {
+            for r in &rects {
+                let n = img.palette(*r, 150);
+                assert!(n >= 4, "{name}: only {n} colours in {r:?}");
+            }
+        }
+        other => panic!("unexpected figure {other}"),
+    }
+}
+
+#[test]
+fn the_file_set_of_a_preset() {
+    let d = shared();
+    let files = render(d, Format::Both, SIZE);
+    let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    assert_eq!(names, expected_names(&["svg", "png"], true));
+    assert_eq!(names.len(), 18);
+    let svg = render(d, Format::Svg, SIZE);
+    assert_eq!(svg.len(), 9);
+    assert!(svg.iter().all(|(n, _)| n.ends_with(".svg")));
+    let png = render(d, Format::Png, SIZE);
+    assert_eq!(
+        png.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        expected_names(&["png"], true)
+    );
+    // Without the fuzzy + FNN internals the four FNN figures are left out.
+    let mut no_fnn = d.clone();
+    no_fnn.fnn = None;
+    let files = render(&no_fnn, Format::Svg, SIZE);
+    assert_eq!(
+        files.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        expected_names(&["svg"], false)
+    );
+    assert_eq!(files.len(), 5);
+}
+
+#[test]
+fn every_svg_parses_rasterises_and_shows_its_series() {
+    let d = shared();
+    for (name, bytes) in render(d, Format::Svg, SIZE) {
+        let text = std::str::from_utf8(&bytes).expect("UTF-8 SVG");
+        assert!(text.starts_with("<svg"), "{name}");
+        let tree = parse_svg(&bytes);
+        let img = rasterise(&tree);
+        check_figure(&name, &img, d, SIZE);
+    }
+}
+
+#[test]
+fn every_png_decodes_and_shows_its_series() {
+    let d = shared();
+    for (name, bytes) in render(d, Format::Png, SIZE) {
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        let img = decode_png(&bytes);
+        check_figure(&name, &img, d, SIZE);
+    }
+}
+
+#[test]
+fn every_character_drawn_is_in_the_shipped_font() {
+    use ab_glyph::Font;
+    let font = ab_glyph::FontRef::try_from_slice(figures::FONT_TTF).unwrap();
+    let d = shared();
+    let mut seen = 0;
+    for (name, bytes) in render(d, Format::Svg, SIZE) {
+        let tree = parse_svg(&bytes);
+        let all = texts(&tree);
+        assert!(all.len() > 10, "{name}: {} texts", all.len());
+        for t in &all {
+            for c in t.chars() {
+                assert!(
+                    font.glyph_id(c).0 != 0,
+                    "{name}: {c:?} (U+{:04X}) in {t:?} is not in the font",
+                    c as u32
+                );
+                seen += 1;
+            }
+        }
+        // Titles name the preset; the error figures name the paper's figures.
+        let joined = all.join("\n");
+        assert!(joined.contains("Case 1, m2 = 3 kg"), "{name}");
+        assert!(joined.contains("paper Table 2"), "{name}");
+        if name.ends_with("-error.svg") || name.ends_with("-error-log.svg") {
+            assert!(joined.contains("Fig. 5 (computed torque)"), "{name}");
+            assert!(joined.contains("Fig. 7 (fuzzy + FNN)"), "{name}");
+            assert!(joined.contains("Fig. 6 (computed torque)"), "{name}");
+            assert!(joined.contains("Fig. 8 (fuzzy + FNN)"), "{name}");
+        }
+    }
+    assert!(seen > 1000);
+}
+
+#[test]
+fn case_two_names_figures_nine_to_twelve() {
+    let mut scn = armlab::preset::parse(armlab::preset::builtin("case2-b100").unwrap()).unwrap();
+    scn.sim.duration_s = 0.5;
+    let d = FigureData::from_lab_run(&scn, "case2-b100");
+    assert_eq!(d.paper_case, Some(figures::PaperCase::Disturbance));
+    assert_eq!(d.paper_table, Some(4));
+    let files = render(&d, Format::Svg, SIZE);
+    let (_, err) = files
+        .iter()
+        .find(|(n, _)| n == "case2-b100-error.svg")
+        .unwrap();
+    let joined = texts(&parse_svg(err)).join("\n");
+    for fig in [
+        "Fig. 9 (computed torque)",
+        "Fig. 11 (fuzzy + FNN)",
+        "Fig. 10 (computed torque)",
+        "Fig. 12 (fuzzy + FNN)",
+    ] {
+        assert!(joined.contains(fig), "{fig} missing");
+    }
+    // Presets that are not the paper's cases name no paper figure.
+    for stem in ["nominal", "diverge-demo"] {
+        let mut scn = armlab::preset::parse(armlab::preset::builtin(stem).unwrap()).unwrap();
+        scn.sim.duration_s = 0.2;
+        assert_eq!(
+            FigureData::from_lab_run(&scn, stem).paper_case,
+            None,
+            "{stem}"
+        );
+    }
+}
+
+/// Four controllers: the four known keys, their colours and dashes all drawn.
+#[test]
+fn four_controllers_all_show_and_differ_in_grey() {
+    let keys = ["fuzzy_fnn", "computed_torque", "fuzzy", "pid"];
+    let greys: Vec<f64> = keys
+        .iter()
+        .map(|k| {
+            let c = colour(k);
+            0.299 * c[0] as f64 + 0.587 * c[1] as f64 + 0.114 * c[2] as f64
+        })
+        .collect();
+    for a in 0..4 {
+        for b in a + 1..4 {
+            assert_ne!(colour(keys[a]), colour(keys[b]));
+            assert!(
+                (greys[a] - greys[b]).abs() >= 10.0,
+                "{} and {} have grey levels {:.0} and {:.0}",
+                keys[a],
+                keys[b],
+                greys[a],
+                greys[b]
+            );
+        }
+    }
+    let mut d = shared().clone();
+    let base = d.controllers[1].clone();
+    let shifted = |key: &str, label: &str, f: f64| {
+        let mut c: ControllerData = base.clone();
+        c.key = key.into();
+        c.label = label.into();
+        for j in 0..2 {
+            for p in &mut c.e[j].points {
+                p.1 *= f;
+            }
+            for p in &mut c.q[j].points {
+                p.1 += 0.05 * f;
+            }
+            for p in &mut c.tau[j].points {
+                p.1 *= f;
+            }
+            for p in &mut c.rms_per_period[j] {
+                p.1 *= f;
+            }
+        }
+        c
+    };
+    d.controllers.push(shifted("fuzzy", "fuzzy", 0.5));
+    d.controllers.push(shifted("pid", "PID", 1.5));
+    for (name, bytes) in render(&d, Format::Png, SIZE) {
+        check_figure(&name, &decode_png(&bytes), &d, SIZE);
+    }
+}
+
+#[test]
+fn bad_input_is_refused_with_a_clear_error() {
+    let d = shared();
+    let err = figures::render(
+        d,
+        &Options {
+            format: Format::Svg,
+            size: (100, 100),
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(err, FigureError::Size { .. }));
+    assert!(err.to_string().contains("480..=4000"), "{err}");
+    let mut none = d.clone();
+    none.controllers.clear();
+    let err = figures::render(&none, &Options::default()).unwrap_err();
+    assert!(err.to_string().contains("0 controllers"), "{err}");
+    let mut many = d.clone();
+    while many.controllers.len() < 5 {
+        many.controllers.push(many.controllers[0].clone());
+    }
+    assert!(matches!(
+        figures::render(&many, &Options::default()),
+        Err(FigureError::Data(_))
+    ));
+    let mut odd = d.clone();
+    odd.stem = "../../etc/x".into();
+    let files = render(&odd, Format::Svg, SIZE);
+    assert!(
+        files
+            .iter()
+            .all(|(n, _)| !n.contains('/') && n.starts_with("_.._.._etc_x-"))
+    );
+}
+
+#[test]
+fn the_smallest_and_a_wide_size_render() {
+    let d = shared();
+    for size in [
+        (
+            *figures::WIDTH_RANGE.start(),
+            *figures::HEIGHT_RANGE.start(),
+        ),
+        (1600, 500),
+    ] {
+        for (name, bytes) in render(d, Format::Png, size) {
+            let img = decode_png(&bytes);
+            assert_eq!((img.w, img.h), size, "{name}");
+            assert!(img.ink((0, 0, img.w, img.h)) > 0.02, "{name} blank");
+        }
+    }
+}
+
+#[test]
+fn a_diverged_controller_is_drawn_and_labelled() {
+    let mut scn = armlab::preset::parse(armlab::preset::builtin("diverge-demo").unwrap()).unwrap();
+    scn.sim.duration_s = 1.0;
+    let d = FigureData::from_lab_run(&scn, "diverge-demo");
+    let ff = d.controllers.iter().find(|c| c.key == "fuzzy_fnn").unwrap();
+    assert!(ff.diverged_at_s.is_some());
+    let files = render(&d, Format::Svg, SIZE);
+    assert_eq!(files.len(), 9);
+    let (_, err) = files
+        .iter()
+        .find(|(n, _)| n.ends_with("-error.svg"))
+        .unwrap();
+    let joined = texts(&parse_svg(err)).join("\n");
+    assert!(joined.contains("fuzzy + FNN (diverged at"), "{joined}");
+}
