@@ -492,3 +492,100 @@ fn a_diverged_controller_is_drawn_and_labelled() {
     let joined = texts(&parse_svg(err)).join("\n");
     assert!(joined.contains("fuzzy + FNN (diverged at"), "{joined}");
 }
+
+/// A full-length 30 s run: the adapter's data agree with the Lab's own measures (the decimated
+/// traces keep every extreme, the clamped steps are all there, the per-period RMS adds up to the
+/// mse), and every figure renders at the default size in both formats.
+#[test]
+fn a_full_30_s_run_renders_and_its_data_add_up() {
+    use armlab::sim::{ControllerKind, Lab};
+    let scn = armlab::preset::parse(armlab::preset::builtin(STEM).unwrap()).unwrap();
+    assert_eq!(scn.sim.duration_s, 30.0);
+    let d = FigureData::from_lab_run(&scn, STEM);
+    assert_eq!(d.duration_s, 30.0);
+    assert_eq!(d.paper_case, Some(figures::PaperCase::Payload));
+
+    // The Lab's own view of the same run, at the full rate.
+    let mut lab = Lab::new(scn.clone());
+    let n = lab.total_steps() as usize;
+    let kinds = ControllerKind::ALL;
+    let mut e: Vec<[Vec<f64>; 2]> = kinds.iter().map(|_| [vec![], vec![]]).collect();
+    lab.run_to_end(|s| {
+        for (k, kind) in kinds.iter().enumerate() {
+            if let Some(r) = s.get(*kind) {
+                for j in 0..2 {
+                    e[k][j].push(r.e[j]);
+                }
+            }
+        }
+    });
+    let period = d.period_s();
+    for (k, kind) in kinds.iter().enumerate() {
+        let c = &d.controllers[k];
+        assert_eq!(c.key, kind.key());
+        let measures = lab.measures(*kind);
+        for j in 0..2 {
+            // Never a point per step: about 2900 of the 30 000.
+            for tr in [&c.q[j], &c.e[j], &c.tau[j]] {
+                assert!(tr.points.len() <= 3000, "{} points", tr.points.len());
+                assert!(tr.points.windows(2).all(|w| w[0].0 < w[1].0));
+            }
+            // Every clamped step is kept.
+            assert_eq!(c.clamped_s[j].len() as u64, lab.clamped_steps(*kind)[j]);
+            // Min–max decimation keeps the extremes exactly: the largest |e| of the last 10 s is
+            // the msse.
+            let msse = c.e[j]
+                .points
+                .iter()
+                .filter(|p| p.0 >= 20.0 - 1e-9)
+                .map(|p| p.1.abs())
+                .fold(0.0, f64::max);
+            assert_eq!(Some(msse), measures[j].msse, "{} joint {j}", kind.key());
+            let full_max = e[k][j].iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let kept_max = c.e[j].points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+            assert_eq!(full_max, kept_max);
+            // The RMS per period: four whole periods and the 0.87 tail, adding up to the mse.
+            let rms = &c.rms_per_period[j];
+            assert_eq!(rms.len(), 5);
+            let mut counts = [0usize; 5];
+            for i in 0..n {
+                let t = i as f64 * d.dt_s;
+                counts[((t + 0.5 * d.dt_s) / period).floor() as usize] += 1;
+            }
+            let total: f64 = rms
+                .iter()
+                .zip(counts)
+                .map(|(&(_, r), m)| r * r * m as f64)
+                .sum();
+            let mse = measures[j].mse.unwrap();
+            assert!(
+                ((total / n as f64) - mse).abs() <= 1e-9 * mse,
+                "{} vs {mse}",
+                total / n as f64
+            );
+        }
+    }
+    let fnn = d.fnn.as_ref().unwrap();
+    assert!(
+        fnn.operating
+            .iter()
+            .all(|p| p.len() <= 4001 && p.len() > 10)
+    );
+    assert!(fnn.initial[0].w.iter().all(|&w| w == 0.0));
+    assert!(fnn.last[0].w[..9].iter().any(|&w| w != 0.0));
+
+    let files = render(&d, Format::Both, figures::DEFAULT_SIZE);
+    assert_eq!(
+        files.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        expected_names(&["svg", "png"], true)
+    );
+    for (name, bytes) in &files {
+        let img = if name.ends_with(".svg") {
+            assert!(bytes.len() < 400 * 1024, "{name}: {} bytes", bytes.len());
+            rasterise(&parse_svg(bytes))
+        } else {
+            decode_png(bytes)
+        };
+        check_figure(name, &img, &d, figures::DEFAULT_SIZE);
+    }
+}

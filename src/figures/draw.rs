@@ -36,7 +36,7 @@ pub(super) struct Layout {
 
 impl Layout {
     pub fn new((w, h): (u32, u32), bitmap: bool) -> Self {
-        let s = (w as f64 / 1200.0).min(h as f64 / 800.0).clamp(0.45, 3.0);
+        let s = (w as f64 / 1200.0).min(h as f64 / 800.0).clamp(0.6, 3.0);
         Layout { s, bitmap }
     }
     pub fn px(&self, v: f64) -> u32 {
@@ -259,6 +259,38 @@ impl<DB: DrawingBackend> Drawable<DB> for DashPath {
     }
 }
 
+/// `text` at `size`, or smaller (down to 70 %), or cut with an ellipsis, so it fits `width` px
+/// with a margin on each side.
+pub(super) fn fit_text<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    size: f64,
+    width: u32,
+) -> (String, f64) {
+    let room = width.saturating_sub(24) as f64;
+    let w = |t: &str, s: f64| {
+        area.estimate_text_size(t, &font(s))
+            .map(|(w, _)| w as f64)
+            .unwrap_or(0.0)
+    };
+    let full = w(text, size);
+    if full <= room {
+        return (text.to_string(), size);
+    }
+    let s = (size * room / full).max(0.7 * size);
+    if w(text, s) <= room {
+        return (text.to_string(), s);
+    }
+    let chars: Vec<char> = text.chars().collect();
+    for n in (1..chars.len()).rev() {
+        let t: String = chars[..n].iter().collect::<String>() + "…";
+        if w(&t, s) <= room {
+            return (t, s);
+        }
+    }
+    (String::new(), s)
+}
+
 /// What a legend entry shows beside its label.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Swatch {
@@ -288,14 +320,16 @@ pub(super) fn header<DB: DrawingBackend>(
 ) -> DrawResult<DrawingArea<DB, Shift>> {
     let (w, _) = root.dim_in_pixel();
     let cx = (w / 2) as i32;
-    let tf = font(l.title_font()).pos(Pos::new(HPos::Center, VPos::Center));
-    root.draw_text(title, &tf, (cx, (l.title_h() / 2 + l.px(4.0)) as i32))
+    let (title, size) = fit_text(root, title, l.title_font(), w);
+    let tf = font(size).pos(Pos::new(HPos::Center, VPos::Center));
+    root.draw_text(&title, &tf, (cx, (l.title_h() / 2 + l.px(4.0)) as i32))
         .msg()?;
-    let sf = font(l.subtitle_font())
+    let (subtitle, size) = fit_text(root, subtitle, l.subtitle_font(), w);
+    let sf = font(size)
         .color(&RGBColor(0x44, 0x44, 0x44))
         .pos(Pos::new(HPos::Center, VPos::Center));
     root.draw_text(
-        subtitle,
+        &subtitle,
         &sf,
         (cx, (l.title_h() + l.subtitle_h() / 2 + l.px(2.0)) as i32),
     )
@@ -315,17 +349,30 @@ fn draw_legend<DB: DrawingBackend>(
         return Ok(());
     }
     let (w, _) = root.dim_in_pixel();
-    let lf = font(l.legend_font()).pos(Pos::new(HPos::Left, VPos::Center));
     let sw = l.px(40.0) as i32;
     let gap = l.px(8.0) as i32;
     let pad = l.px(26.0) as i32;
-    let widths: Vec<i32> = entries
-        .iter()
-        .map(|e| {
-            let (tw, _) = root.estimate_text_size(&e.label, &lf).unwrap_or((0, 0));
-            sw + gap + tw as i32
-        })
-        .collect();
+    let measure = |size: f64| -> Vec<i32> {
+        let f = font(size);
+        entries
+            .iter()
+            .map(|e| {
+                let (tw, _) = root.estimate_text_size(&e.label, &f).unwrap_or((0, 0));
+                sw + gap + tw as i32
+            })
+            .collect()
+    };
+    // One row if it fits, at a font down to 75 % of the normal size; else wrap.
+    let mut size = l.legend_font();
+    let mut widths = measure(size);
+    let total = |ws: &[i32]| ws.iter().sum::<i32>() + pad * (ws.len() as i32 - 1);
+    let room = w as i32 - 2 * pad;
+    if total(&widths) > room {
+        let shrunk = (size * room as f64 / total(&widths) as f64).max(0.75 * size);
+        size = shrunk;
+        widths = measure(size);
+    }
+    let lf = font(size).pos(Pos::new(HPos::Left, VPos::Center));
     // Greedy rows that fit the width.
     let mut rows: Vec<Vec<usize>> = vec![vec![]];
     let mut used = 0;
@@ -419,10 +466,17 @@ pub(super) fn marker_shape(key: &str, index: usize) -> usize {
 /// A number without trailing zeros, to `sig` significant digits (for constants in titles).
 pub(super) fn fmt_short(v: f64, sig: usize) -> String {
     let s = fmt_sig(v, sig);
-    if s.contains('×') || !s.contains('.') {
-        return s;
+    let trim = |m: &str| {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            m.to_string()
+        }
+    };
+    match s.split_once('×') {
+        Some((m, e)) => format!("{}×{e}", trim(m)),
+        None => trim(&s),
     }
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// A dashed polyline in pixel coordinates of `area`, with the pattern of `d`.
@@ -726,6 +780,8 @@ mod tests {
         assert_eq!(tick_step(0.0, 1.0, 12), 0.1);
         assert_eq!(fmt_short(0.004, 3), "0.004");
         assert_eq!(fmt_short(45.0, 3), "45");
+        assert_eq!(fmt_short(1e9, 3), "1×10⁹");
+        assert_eq!(fmt_short(0.001, 3), "0.001");
         assert_eq!(decimals_for(0.1), 1);
         assert_eq!(decimals_for(5.0), 0);
         assert_eq!(decimals_for(1.0), 0);

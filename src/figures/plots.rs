@@ -9,9 +9,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::draw::{
     DASHED, DashPath, DrawResult, Entry, Layout, OrMsg, SHORT_DASH, SOLID, Scale, SeriesStyle,
-    Swatch, clip_polyline, controller_style, decimals_for, diverging, fmt_decade, fmt_fixed,
-    fmt_short, fmt_sig, font, header, marker_points, marker_shape, padded_range, positive, rgb,
-    text_on, tick_step,
+    Swatch, clip_polyline, controller_style, decimals_for, diverging, fit_text, fmt_decade,
+    fmt_fixed, fmt_short, fmt_sig, font, header, marker_points, marker_shape, padded_range,
+    positive, rgb, text_on, tick_step,
 };
 use super::{
     ControllerData, FigureData, FnnData, INITIAL_COLOUR, JOINT_PATH_COLOURS, REFERENCE_COLOUR,
@@ -193,7 +193,7 @@ fn paper_error_caption(d: &FigureData, j: usize) -> Option<String> {
 
 fn controller_label(c: &ControllerData) -> String {
     match c.diverged_at_s {
-        Some(t) => format!("{} (diverged at {} s)", c.label, fmt_sig(t, 3)),
+        Some(t) => format!("{} (diverged at {} s)", c.label, fmt_short(t, 3)),
         None => c.label.clone(),
     }
 }
@@ -349,7 +349,8 @@ fn build<'a, DB: DrawingBackend, X: Ranged, Y: Ranged>(
 ) -> DrawResult<ChartContext<'a, DB, Cartesian2d<X, Y>>> {
     let mut b = ChartBuilder::on(area);
     if !caption.is_empty() {
-        b.caption(caption, font(l.caption_font()));
+        let (text, size) = fit_text(area, caption, l.caption_font(), area.dim_in_pixel().0);
+        b.caption(text, font(size));
     }
     b.margin_left(l.px(6.0))
         .margin_right(l.px(26.0))
@@ -418,7 +419,10 @@ struct Line {
 /// One time panel: lines, optional horizontal lines and clamp bars.
 struct Panel {
     caption: String,
-    y_desc: String,
+    /// The quantity, e.g. `τ₁`; the axis reads `τ₁ (N·m)`, or `τ₁ (10⁹ N·m)` when scaled.
+    y_name: String,
+    /// Its unit.
+    unit: String,
     lines: Vec<Line>,
     hlines: Vec<(f64, SeriesStyle)>,
     bars: Vec<Bars>,
@@ -454,7 +458,7 @@ fn time_panel<DB: DrawingBackend>(
     let (w, h) = area.dim_in_pixel();
     let (x0, x1) = p.x;
     let (xc, xf) = lin_axis(x0, x1, (x0, x1), max_labels(w, 90.0, l));
-    let ny = max_labels(h, 38.0, l).min(8);
+    let ny = max_labels(h, 34.0, l).min(10);
     // Lines are cut to the time range (plotters would squash what lies outside onto the edge).
     let lines: Vec<Line> = p
         .lines
@@ -495,15 +499,38 @@ fn time_panel<DB: DrawingBackend>(
         .collect();
     match p.y {
         YAxis::Lin((lo, hi), ticks) => {
-            let (yc, yf) = lin_axis(lo, hi, ticks, ny);
+            // Very large or small values are shown in units of 10^k so tick labels stay short.
+            let scale = Scale::for_max(lo.abs().max(hi.abs()), &p.unit);
+            let f = scale.factor;
+            let y_desc = format!("{} ({})", p.y_name, scale.unit);
+            let (yc, yf) = lin_axis(lo * f, hi * f, (ticks.0 * f, ticks.1 * f), ny);
             let mut c = build(area, l, &p.caption, xc, yc, 86.0)?;
-            mesh(&mut c, l, x_desc, &p.y_desc, &xf, &yf, true)?;
-            fill_panel(&mut c, l, lines, &p.hlines, &bars, (x0, x1))
+            mesh(&mut c, l, x_desc, &y_desc, &xf, &yf, true)?;
+            let lines: Vec<Line> = lines
+                .into_iter()
+                .map(|mut ln| {
+                    for pt in &mut ln.points {
+                        pt.1 *= f;
+                    }
+                    ln
+                })
+                .collect();
+            let hlines: Vec<(f64, SeriesStyle)> =
+                p.hlines.iter().map(|&(y, st)| (y * f, st)).collect();
+            let bars: Vec<BarRects> = bars
+                .into_iter()
+                .map(|mut b| {
+                    b.lane = (b.lane.0 * f, b.lane.1 * f);
+                    b
+                })
+                .collect();
+            fill_panel(&mut c, l, lines, &hlines, &bars, (x0, x1))
         }
         YAxis::Log(lo, hi) => {
             let (yc, yf) = log_axis(lo, hi);
             let mut c = build(area, l, &p.caption, xc, yc, 86.0)?;
-            mesh(&mut c, l, x_desc, &p.y_desc, &xf, &yf, true)?;
+            let y_desc = format!("{} ({})", p.y_name, p.unit);
+            mesh(&mut c, l, x_desc, &y_desc, &xf, &yf, true)?;
             let (a, b) = (10f64.powi(lo), 10f64.powi(hi));
             let lines = lines
                 .into_iter()
@@ -637,7 +664,8 @@ fn positions<DB: DrawingBackend>(
         );
         let panel = Panel {
             caption: format!("joint {}", j + 1),
-            y_desc: format!("q{} (rad)", JOINT_SUB[j]),
+            y_name: format!("q{}", JOINT_SUB[j]),
+            unit: "rad".into(),
             lines,
             hlines: vec![],
             bars: vec![],
@@ -690,7 +718,8 @@ fn error<DB: DrawingBackend>(
             let (lo, hi) = log_decades(&all, 8);
             Panel {
                 caption,
-                y_desc: format!("|e{}| (rad)", JOINT_SUB[j]),
+                y_name: format!("|e{}|", JOINT_SUB[j]),
+                unit: "rad".into(),
                 lines,
                 hlines: vec![],
                 bars: vec![],
@@ -708,7 +737,8 @@ fn error<DB: DrawingBackend>(
             );
             Panel {
                 caption,
-                y_desc: format!("e{} (rad)", JOINT_SUB[j]),
+                y_name: format!("e{}", JOINT_SUB[j]),
+                unit: "rad".into(),
                 lines,
                 hlines: vec![(
                     0.0,
@@ -755,13 +785,26 @@ fn torque<DB: DrawingBackend>(
         rgb: [0x33, 0x33, 0x33],
         dash: SHORT_DASH,
     };
+    // A limit far above every torque (a lifted clamp) is left off the scale, else the data
+    // would be a flat line.
+    let data_max: [f64; 2] =
+        [0, 1].map(|j| max_abs(d.controllers.iter().map(|c| c.tau[j].points.as_slice())));
+    let off_scale = data_max.map(|m| m > 0.0 && d.tau_max > 5.0 * m);
     legend.push(Entry {
         swatch: Swatch::Line(limit_style, l.px(1.0)),
-        label: format!("±τmax = ±{} N·m", fmt_short(d.tau_max, 3)),
+        label: format!(
+            "±τmax = ±{} N·m{}",
+            fmt_short(d.tau_max, 3),
+            if off_scale.iter().all(|&o| o) {
+                " (off the scale)"
+            } else {
+                ""
+            }
+        ),
     });
     legend.push(Entry {
         swatch: Swatch::Box([0x77, 0x77, 0x77]),
-        label: "clamped steps: bars in the controller's colour, a lane each".into(),
+        label: "clamped steps (bars, a lane each)".into(),
     });
     let body = header(
         root,
@@ -779,8 +822,11 @@ fn torque<DB: DrawingBackend>(
     let zoom = (1.5 * last_clamp).max(1.0).min(0.25 * d.duration_s);
     let (w, _) = body.dim_in_pixel();
     for (j, row) in two_rows(&body).iter().enumerate() {
-        let top =
-            max_abs(d.controllers.iter().map(|c| c.tau[j].points.as_slice())).max(d.tau_max) * 1.08;
+        let top = if off_scale[j] {
+            data_max[j]
+        } else {
+            data_max[j].max(d.tau_max)
+        } * 1.08;
         let n = d.controllers.len() as f64;
         let lane = 0.05 * 2.0 * top;
         let gap = 0.02 * 2.0 * top;
@@ -807,9 +853,14 @@ fn torque<DB: DrawingBackend>(
         let (left, right) = row.split_horizontally(w * 34 / 100);
         let panel = |caption: String, x: (f64, f64)| Panel {
             caption,
-            y_desc: format!("τ{} (N·m)", JOINT_SUB[j]),
+            y_name: format!("τ{}", JOINT_SUB[j]),
+            unit: "N·m".into(),
             lines: lines_of(d, l, |c| &c.tau[j].points, 1.0),
-            hlines: vec![(d.tau_max, limit_style), (-d.tau_max, limit_style)],
+            hlines: if off_scale[j] {
+                vec![]
+            } else {
+                vec![(d.tau_max, limit_style), (-d.tau_max, limit_style)]
+            },
             bars: bars.clone(),
             y: YAxis::Lin((bottom, top), (-top, top)),
             x,
@@ -981,19 +1032,16 @@ fn fnn_output<DB: DrawingBackend>(
         &legend,
     )?;
     for (j, area) in two_rows(&body).iter().enumerate() {
-        let scale = Scale::for_max(
-            max_abs(std::iter::once(f.tau_fn[j].points.as_slice())),
-            "rad",
-        );
         let lines = vec![Line {
-            points: scaled(&f.tau_fn[j].points, scale.factor),
+            points: f.tau_fn[j].points.clone(),
             style: st,
             width: l.line_w(),
         }];
         let range = padded_range(lines[0].points.iter().map(|p| p.1).chain([0.0]), 0.06);
         let panel = Panel {
             caption: format!("joint {}", j + 1),
-            y_desc: format!("τfn{} ({})", JOINT_SUB[j], scale.unit),
+            y_name: format!("τfn{}", JOINT_SUB[j]),
+            unit: "rad".into(),
             lines,
             hlines: vec![(
                 0.0,
@@ -1178,7 +1226,7 @@ fn surface<DB: DrawingBackend>(
         -gu,
         gu,
         SURFACE_LEVELS,
-        "τf (N·m)",
+        ("τf", "N·m"),
         l.px(58.0) + l.caption_font() as u32,
     )
 }
@@ -1190,10 +1238,13 @@ fn colour_bar<DB: DrawingBackend>(
     lo: f64,
     hi: f64,
     n: usize,
-    desc: &str,
+    (name, unit): (&str, &str),
     top_px: u32,
 ) -> DrawResult {
     let (_, h) = area.dim_in_pixel();
+    let scale = Scale::for_max(lo.abs().max(hi.abs()), unit);
+    let desc = format!("{name} ({})", scale.unit);
+    let (lo, hi) = (lo * scale.factor, hi * scale.factor);
     let (yc, yf) = lin_axis(lo, hi, (lo, hi), max_labels(h, 45.0, l).min(9));
     let mut c = ChartBuilder::on(area)
         .margin_top(top_px.saturating_sub(l.px(50.0)))
@@ -1208,7 +1259,7 @@ fn colour_bar<DB: DrawingBackend>(
     c.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc(desc)
+        .y_desc(&desc)
         .label_style(font(l.tick_font()))
         .axis_desc_style(font(l.desc_font()))
         .y_label_formatter(&yf)
@@ -1468,7 +1519,7 @@ fn weights<DB: DrawingBackend>(
         -lim,
         lim,
         levels,
-        &format!("w ({})", scale.unit),
+        ("w", scale.unit.as_str()),
         l.px(58.0) + l.caption_font() as u32,
     )
 }
