@@ -256,7 +256,7 @@ pub fn signal_defs(lab: &Lab) -> ByController<&'static [crate::sim::controller::
 }
 
 /// Runs the three tabled built-in presets with every controller: the paper's two and the
-/// ones it does not have.
+/// ones it does not have; the paper's two carry their verdicts.
 pub fn paper_reports() -> Vec<Report> {
     preset::TABLED
         .iter()
@@ -265,8 +265,11 @@ pub fn paper_reports() -> Vec<Report> {
             let mut scn = preset::parse(text).expect("built-in presets are valid");
             scn.lab.controllers = ControllerKind::ALL.to_vec();
             let mut lab = Lab::new(scn);
-            lab.run_to_end(|_| {});
-            Report::new(stem, &lab)
+            let mut evidence = crate::verdict::Evidence::new(&lab);
+            lab.run_to_end(|s| evidence.push(s));
+            let mut rep = Report::new(stem, &lab);
+            crate::verdict::attach(&mut rep, &evidence);
+            rep
         })
         .collect()
 }

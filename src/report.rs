@@ -30,6 +30,10 @@ pub struct ControllerReport {
     pub status: RunStatus,
     /// The paper's row for this controller, where the preset has it.
     pub paper: Option<PaperRow>,
+    /// armlab's values against the paper's row, cell by cell (set by [`crate::verdict::attach`]
+    /// for `armlab paper`; absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<crate::verdict::Verdicts>,
 }
 
 /// The report of one preset's run.
@@ -78,6 +82,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         steps: lab.run(kind).map_or(0, |r| r.samples()),
         status: lab.status(kind),
         paper: paper_row(lab.scenario(), kind),
+        verdicts: None,
     }
 }
 
@@ -205,6 +210,9 @@ pub fn paper_table(r: &Report) -> String {
                 ""
             },
         );
+        if let Some(v) = &c.verdicts {
+            s.push_str(&crate::verdict::verdict_row(v));
+        }
     }
     s
 }
