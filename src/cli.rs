@@ -1,5 +1,8 @@
-//! The headless command line: `armlab run`, `armlab paper`. Reads files, prints, exits with a
-//! status: 0 ok, 2 bad input (preset, flags, export target), 3 a controller diverged.
+//! The headless command line: `armlab run`, `armlab paper`, `armlab figures` (in
+//! [`figures`]). Reads files, prints, exits with a status: 0 ok, 2 bad input (preset, flags,
+//! export target), 3 a controller diverged.
+
+pub mod figures;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -127,6 +130,31 @@ pub enum Command {
         /// Colours: none (plain text), 16, 256 or truecolor (ANSI escapes).
         #[arg(long, value_enum, default_value_t = ColorArg::None)]
         color: ColorArg,
+    },
+    /// Render a preset's figures (positions, errors, torques, learning curve, rule surface, FNN)
+    /// as SVG and/or PNG files into a folder; --paper for the three tabled cases and tables.md.
+    Figures {
+        /// A preset file or built-in stem (not with --paper).
+        #[arg(required_unless_present = "paper", conflicts_with = "paper")]
+        preset: Option<String>,
+        /// Override a preset key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "paper")]
+        set: Vec<String>,
+        /// The three tabled presets with every controller, and tables.md (the verdict tables).
+        #[arg(long)]
+        paper: bool,
+        /// The folder to write into (it must exist).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// File format.
+        #[arg(long, value_enum, default_value_t = figures::FormatArg::Svg)]
+        format: figures::FormatArg,
+        /// Figure size in pixels, width x height (480x360 … 4000x4000).
+        #[arg(long, value_name = "WxH", default_value = "1200x800")]
+        size: String,
+        /// Replace existing files.
+        #[arg(long)]
+        force: bool,
     },
 }
 

@@ -317,8 +317,26 @@ pub fn figure_names(with_fnn: bool) -> Vec<&'static str> {
         .collect()
 }
 
+/// The file names [`render`] gives the figures of a preset with stem `stem`, for data with
+/// (`with_fnn`) or without fuzzy + FNN internals, in its order: `<stem>-<figure>.svg` and/or
+/// `.png`, the stem made safe for a file name. Callers check their targets with it before
+/// running anything.
+pub fn file_names(stem: &str, with_fnn: bool, format: Format) -> Vec<String> {
+    let stem = safe_stem(stem);
+    let mut out = Vec::new();
+    for name in figure_names(with_fnn) {
+        if matches!(format, Format::Svg | Format::Both) {
+            out.push(format!("{stem}-{name}.svg"));
+        }
+        if matches!(format, Format::Png | Format::Both) {
+            out.push(format!("{stem}-{name}.png"));
+        }
+    }
+    out
+}
+
 /// Renders every figure of `data`: (file name, bytes) pairs, `<stem>-<figure>.svg` and/or `.png`
-/// in the order of [`figure_names`].
+/// in the order of [`figure_names`] (the names of [`file_names`]).
 pub fn render(data: &FigureData, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
     check_size(opts.size).map_err(|why| FigureError::Size {
         given: format!("{}x{}", opts.size.0, opts.size.1),

@@ -28,6 +28,24 @@ fn main() -> ExitCode {
             size,
             color,
         }) => cli::frame(&preset, &set, at, &size, color),
+        Some(Command::Figures {
+            preset,
+            set,
+            paper,
+            out,
+            format,
+            size,
+            force,
+        }) => {
+            let source = match (&preset, paper) {
+                (Some(p), false) => cli::figures::Source::Preset {
+                    preset: p,
+                    set: &set,
+                },
+                _ => cli::figures::Source::Paper,
+            };
+            cli::figures::run(source, &out, format, &size, force)
+        }
         None => armlab::tui::main(None, &cli.tui),
     }
 }

@@ -262,6 +262,8 @@ fn the_file_set_of_a_preset() {
     let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
     assert_eq!(names, expected_names(&["svg", "png"], true));
     assert_eq!(names.len(), 18);
+    // The names a caller checks its targets with before rendering are the ones rendered.
+    assert_eq!(names, figures::file_names(STEM, true, Format::Both));
     let svg = render(d, Format::Svg, SIZE);
     assert_eq!(svg.len(), 9);
     assert!(svg.iter().all(|(n, _)| n.ends_with(".svg")));
