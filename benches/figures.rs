@@ -1,5 +1,6 @@
-//! Benchmarks of the figures: collecting a 30 s run's figure data, and rendering every figure of
-//! it as SVG and as PNG at the default size (the target is all figures in at most 1 s).
+//! Benchmarks of the figures: collecting a 30 s run's figure data, rendering every figure of it
+//! as SVG and as PNG at the default size, and both together, run to files' bytes (the target is
+//! all figures of a 30 s preset in at most 1 s).
 //! `cargo bench --bench figures`
 
 use std::hint::black_box;
@@ -19,6 +20,16 @@ fn benches(c: &mut Criterion) {
         let scn = scenario(stem);
         g.bench_function(format!("{stem}_30s_collect"), |b| {
             b.iter(|| black_box(FigureData::from_lab_run(&scn, stem)))
+        });
+        g.bench_function(format!("{stem}_30s_collect_and_render_both"), |b| {
+            let opts = Options {
+                format: Format::Both,
+                ..Options::default()
+            };
+            b.iter(|| {
+                let data = FigureData::from_lab_run(black_box(&scn), stem);
+                black_box(figures::render(&data, &opts).unwrap().len())
+            })
         });
         let data = FigureData::from_lab_run(&scn, stem);
         for format in [Format::Svg, Format::Png, Format::Both] {

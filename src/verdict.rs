@@ -775,8 +775,42 @@ pub fn verdict_row(v: &Verdicts) -> String {
         "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}\n",
         "        verdict", t[0], t[1], t[2], t[3], t[4], t[5], t[6]
     );
-    s.push_str(&departure_lines(v, "          "));
+    for line in departure_lines(v, "").lines() {
+        s.push_str(&wrap(line, TEXT_WIDTH, "          ", "              "));
+    }
     s
+}
+
+/// The width the departure lines of the text table are wrapped to.
+pub const TEXT_WIDTH: usize = 100;
+
+/// `text` wrapped at spaces to `width` characters, the first line after `first`, the others
+/// after `rest`; every line ends with a newline. A word longer than a line stands alone.
+fn wrap(text: &str, width: usize, first: &str, rest: &str) -> String {
+    let mut out = String::new();
+    let mut line = first.to_string();
+    let mut len = first.chars().count();
+    let mut empty = true;
+    for word in text.split(' ').filter(|w| !w.is_empty()) {
+        let w = word.chars().count();
+        if !empty && len + 1 + w > width {
+            out.push_str(&line);
+            out.push('\n');
+            line = rest.to_string();
+            len = rest.chars().count();
+            empty = true;
+        }
+        if !empty {
+            line.push(' ');
+            len += 1;
+        }
+        line.push_str(word);
+        len += w;
+        empty = false;
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
 }
 
 /// The verdict tables as Markdown (`tables.md` of `armlab figures --paper`): per table the
@@ -928,6 +962,18 @@ mod tests {
                 assert!((mse - b.mse).abs() < 1e-6 * b.mse, "{stem} j{j}");
             }
         }
+    }
+
+    #[test]
+    fn wrapping_keeps_every_word_within_the_width() {
+        let text = "mse j1 ×0.30: opening transient: 97.0 % of Σe² falls in the first 1 s, \
+                    closing the error from q(0); the rest of the run adds 2.7e-6 rad² to the mse";
+        let w = wrap(text, 40, "  ", "    ");
+        assert!(w.lines().all(|l| l.chars().count() <= 40), "{w}");
+        assert!(w.lines().skip(1).all(|l| l.starts_with("    ")));
+        let words: Vec<&str> = w.split_whitespace().collect();
+        assert_eq!(words, text.split_whitespace().collect::<Vec<_>>());
+        assert_eq!(wrap("x", 10, "", ""), "x\n");
     }
 
     #[test]

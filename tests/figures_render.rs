@@ -608,4 +608,31 @@ fn a_full_30_s_run_renders_and_its_data_add_up() {
         };
         check_figure(name, &img, &d, figures::DEFAULT_SIZE);
     }
+    // The README's figure (docs/) is this run's error plot, as `armlab figures case1-m2-3
+    // --format png` makes it: at most 1 % of its pixels may differ (a stale figure differs in
+    // far more).
+    let (_, png) = files
+        .iter()
+        .find(|(n, _)| n == "case1-m2-3-error.png")
+        .unwrap();
+    let fresh = decode_png(png);
+    let stored = decode_png(
+        &std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/docs/case1-m2-3-error.png"
+        ))
+        .expect("docs/case1-m2-3-error.png"),
+    );
+    assert_eq!((stored.w, stored.h), (fresh.w, fresh.h));
+    let differ = stored
+        .px
+        .iter()
+        .zip(&fresh.px)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ * 100 <= fresh.px.len(),
+        "docs/case1-m2-3-error.png differs from a fresh rendering in {differ} pixels: regenerate \
+         it with the command in the README"
+    );
 }

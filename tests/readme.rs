@@ -1,6 +1,7 @@
 //! The README's preset-schema table is the parameter registry's: a test fails when the README
 //! misses a key of the registry, names one that does not exist, or states a unit, range or
-//! default the registry does not have.
+//! default the registry does not have. Its reproduced tables, verdicts included, are what
+//! `armlab paper` prints.
 
 const README: &str = include_str!("../README.md");
 
@@ -33,6 +34,41 @@ fn the_schema_table_is_the_registrys() {
         panic!(
             "README schema table out of date.\nmissing keys: {missing:?}\nunknown keys: \
              {unknown:?}\nthe table should read:\n{want}"
+        );
+    }
+}
+
+/// The block after "`cargo run --release -- paper` prints" is `armlab paper`'s output.
+#[test]
+fn the_reproduced_tables_are_armlab_papers_output() {
+    let start = README
+        .find("`cargo run --release -- paper` prints")
+        .expect("the README shows armlab paper");
+    let block = README[start..]
+        .split("```")
+        .nth(1)
+        .expect("a code block")
+        .trim_start_matches('\n');
+    let out = assert_cmd::Command::cargo_bin("armlab")
+        .unwrap()
+        .arg("paper")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let printed = String::from_utf8(out.stdout).unwrap();
+    if block != printed {
+        let diff: Vec<String> = block
+            .lines()
+            .zip(printed.lines())
+            .filter(|(a, b)| a != b)
+            .take(5)
+            .map(|(a, b)| format!("README: {a}\nprinted: {b}"))
+            .collect();
+        panic!(
+            "the README's tables are out of date ({} lines against {}):\n{}",
+            block.lines().count(),
+            printed.lines().count(),
+            diff.join("\n")
         );
     }
 }
