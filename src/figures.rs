@@ -1,9 +1,9 @@
 //! Figures of a run, rendered with plotters into SVG and PNG bytes (no file I/O: the caller
 //! writes them).
 //!
-//! The input is [`FigureData`], plain decimated data that does not depend on the [`Lab`]
-//! (`crate::sim::Lab`): [`FigureData::from_lab_run`] is the one place that runs a scenario and
-//! fills it. [`render`] turns it into one file per figure:
+//! The input is [`FigureData`], plain decimated data that does not depend on the
+//! [`Lab`](crate::sim::Lab): [`FigureData::from_lab_run`] is the one place that runs a scenario
+//! and fills it. [`render`] turns it into one file per figure:
 //!
 //! | file | what | paper |
 //! |---|---|---|
