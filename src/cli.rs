@@ -1,8 +1,9 @@
-//! The headless command line: `armlab run`, `armlab paper`, `armlab figures` (in
-//! [`figures`]). Reads files, prints, exits with a status: 0 ok, 2 bad input (preset, flags,
-//! export target), 3 a controller diverged.
+//! The headless command line: `armlab run`, `armlab paper`, `armlab sweep` ([`sweep`]),
+//! `armlab figures` ([`figures`]). Reads files, prints, exits with a status: 0 ok, 2 bad input
+//! (preset, flags, export target), 3 a controller diverged, 130 a sweep interrupted.
 
 pub mod figures;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -50,8 +51,12 @@ pub struct TuiArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "replay")]
     pub record: Option<PathBuf>,
     /// Play a recorded session back live, each change at its step.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "sweep")]
     pub replay: Option<PathBuf>,
+    /// Open the robustness map of a sweep CSV (`armlab sweep … --out FILE.csv`); Enter on a
+    /// cell opens that point in the workbench.
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "record")]
+    pub sweep: Option<PathBuf>,
 }
 
 /// Plot markers offered on the command line.
@@ -91,6 +96,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a preset over a grid of parameter values and/or Monte Carlo draws, in parallel:
+    /// one CSV row of measures per run.
+    Sweep(sweep::SweepArgs),
     /// Open the live workbench on a preset.
     Tui {
         /// A preset file or built-in stem; the default is case1-m2-3.
@@ -261,6 +269,11 @@ pub fn run(
         ExitCode::SUCCESS
     };
     emit(&out, status)
+}
+
+/// `armlab sweep` and `armlab sweep merge`.
+pub fn sweep(args: sweep::SweepArgs) -> ExitCode {
+    sweep::main(args)
 }
 
 /// Writes `text` to standard output and returns `status`. A reader that went away (a closed
