@@ -140,17 +140,22 @@ pub enum Command {
         color: ColorArg,
     },
     /// Render a preset's figures (positions, errors, torques, learning curve, rule surface, FNN)
-    /// as SVG and/or PNG files into a folder; --paper for the three tabled cases and tables.md.
+    /// as SVG and/or PNG files into a folder; --paper for the three tabled cases and tables.md;
+    /// --sweep for a sweep CSV's robustness maps or distribution.
     Figures {
-        /// A preset file or built-in stem (not with --paper).
-        #[arg(required_unless_present = "paper", conflicts_with = "paper")]
+        /// A preset file or built-in stem (not with --paper or --sweep).
+        #[arg(required_unless_present_any = ["paper", "sweep"], conflicts_with_all = ["paper", "sweep"])]
         preset: Option<String>,
         /// Override a preset key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "paper")]
+        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep"])]
         set: Vec<String>,
         /// The three tabled presets with every controller, and tables.md (the verdict tables).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "sweep")]
         paper: bool,
+        /// A sweep CSV (`armlab sweep … --out FILE.csv`, its sidecar beside it): the msse maps
+        /// per controller and computed torque over fuzzy + FNN, or the Monte Carlo distribution.
+        #[arg(long, value_name = "FILE.csv")]
+        sweep: Option<PathBuf>,
         /// The folder to write into (it must exist).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,

@@ -19,6 +19,11 @@
 //!
 //! The last four need fuzzy + FNN data ([`FigureData::fnn`]) and are left out without it.
 //!
+//! A sweep ([`SweepData`], filled from a sweep CSV by the command line) is drawn by
+//! [`render_sweep`]: a robustness map per controller (and computed torque over fuzzy + FNN)
+//! for a grid, `<stem>-map-<controller>` and `<stem>-map-ratio`, or the Monte Carlo
+//! distribution, `<stem>-distribution`, for a sweep without `--vary`.
+//!
 //! Text is drawn with a font shipped in `assets/` (a subset of DejaVu Sans, licence beside it),
 //! registered with plotters' `ab_glyph` backend: nothing reads system fonts. SVG files name the
 //! generic family `sans-serif`.
@@ -26,6 +31,7 @@
 mod adapter;
 mod draw;
 mod plots;
+mod sweep;
 
 use std::fmt;
 use std::sync::OnceLock;
@@ -358,6 +364,172 @@ pub fn render(data: &FigureData, opts: &Options) -> Result<Vec<(String, Vec<u8>)
         if matches!(opts.format, Format::Png | Format::Both) {
             let name = format!("{stem}-{}.png", fig.name);
             let rgb = plots::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
+            let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
+                figure: name.clone(),
+                message,
+            })?;
+            out.push((name, bytes));
+        }
+    }
+    Ok(out)
+}
+
+/// One cell of a robustness map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MapCell {
+    /// The value shown (the worst of the cell's runs).
+    Value(f64),
+    /// The controller shown diverged (in the ratio map: fuzzy + FNN did).
+    Diverged,
+    /// No run there, or the measure is undefined.
+    Missing,
+}
+
+/// A `--vary` axis of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepAxis {
+    /// The key with its unit, `plant.m2 (kg)`.
+    pub name: String,
+    /// Its values, in order.
+    pub values: Vec<f64>,
+}
+
+/// One robustness map: a quantity over the grid, per joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepMap {
+    /// File-name part: a controller key, or `ratio`.
+    pub key: String,
+    /// What the cells show, `fuzzy + FNN msse`.
+    pub what: String,
+    /// The unit of the cells (`rad`, `×` for the ratio).
+    pub unit: String,
+    /// True for computed torque over fuzzy + FNN: cells below [`RATIO_CLAIM`] are outlined.
+    pub ratio: bool,
+    /// Per joint, the cells: `[joint][x][y]`, y from the bottom.
+    pub cells: [Vec<Vec<MapCell>>; 2],
+}
+
+/// One controller's values over a Monte Carlo sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepDistribution {
+    /// The controller's key (colour and dash).
+    pub key: String,
+    /// Its label.
+    pub label: String,
+    /// Per joint, the finite values, sorted.
+    pub values: [Vec<f64>; 2],
+    /// Runs in which it diverged.
+    pub diverged: usize,
+}
+
+/// What a sweep shows.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SweepShape {
+    /// A grid over the first one or two `--vary` keys.
+    Grid {
+        /// The first `--vary` key (across).
+        x: SweepAxis,
+        /// The second (up), if any.
+        y: Option<SweepAxis>,
+        /// Runs that share a cell (more `--vary` keys, Monte Carlo samples); the cell shows the
+        /// worst.
+        runs_per_cell: u64,
+        /// The maps, one per controller, then the ratio.
+        maps: Vec<SweepMap>,
+    },
+    /// A Monte Carlo sweep without `--vary`: the distribution per controller.
+    Distribution {
+        /// The controllers.
+        controllers: Vec<SweepDistribution>,
+    },
+}
+
+/// A sweep, ready to draw.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepData {
+    /// The CSV's file name (titles).
+    pub name: String,
+    /// Output file names start with it.
+    pub stem: String,
+    /// The sweep's preset.
+    pub preset: String,
+    /// What was drawn: `msse`.
+    pub measure: String,
+    /// Its unit.
+    pub unit: String,
+    /// Runs in the file.
+    pub runs: usize,
+    /// Runs of the whole study.
+    pub runs_planned: u64,
+    /// A line about how the runs were made (`--vary …`, `--dist …`).
+    pub how: String,
+    /// The grid or the distribution.
+    pub shape: SweepShape,
+}
+
+/// In the ratio map, computed torque's msse over fuzzy + FNN's below this is outlined: the
+/// paper's claim of a tenfold lead fails there.
+pub const RATIO_CLAIM: f64 = 10.0;
+
+/// The file names [`render_sweep`] gives `data`, in its order.
+pub fn sweep_file_names(data: &SweepData, format: Format) -> Vec<String> {
+    let stem = safe_stem(&data.stem);
+    let parts: Vec<String> = match &data.shape {
+        SweepShape::Grid { maps, .. } => maps.iter().map(|m| format!("map-{}", m.key)).collect(),
+        SweepShape::Distribution { .. } => vec!["distribution".into()],
+    };
+    let mut out = Vec::new();
+    for p in parts {
+        if matches!(format, Format::Svg | Format::Both) {
+            out.push(format!("{stem}-{p}.svg"));
+        }
+        if matches!(format, Format::Png | Format::Both) {
+            out.push(format!("{stem}-{p}.png"));
+        }
+    }
+    out
+}
+
+/// Renders the figures of a sweep: (file name, bytes) in the order of [`sweep_file_names`].
+pub fn render_sweep(
+    data: &SweepData,
+    opts: &Options,
+) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
+    check_size(opts.size).map_err(|why| FigureError::Size {
+        given: format!("{}x{}", opts.size.0, opts.size.1),
+        why,
+    })?;
+    if data.stem.trim().is_empty() {
+        return Err(FigureError::Data("the sweep's stem is empty".into()));
+    }
+    match &data.shape {
+        SweepShape::Grid { x, maps, .. } if x.values.is_empty() || maps.is_empty() => {
+            return Err(FigureError::Data("the sweep has no cells to draw".into()));
+        }
+        SweepShape::Distribution { controllers } if controllers.is_empty() => {
+            return Err(FigureError::Data(
+                "the sweep has no controller to draw".into(),
+            ));
+        }
+        _ => {}
+    }
+    register_font()?;
+    let names = sweep_file_names(data, opts.format);
+    let mut out = Vec::with_capacity(names.len());
+    let figures: Vec<sweep::Figure> = match &data.shape {
+        SweepShape::Grid { maps, .. } => (0..maps.len()).map(sweep::Figure::Map).collect(),
+        SweepShape::Distribution { .. } => vec![sweep::Figure::Distribution],
+    };
+    let mut names = names.into_iter();
+    for fig in figures {
+        if matches!(opts.format, Format::Svg | Format::Both) {
+            let name = names.next().unwrap_or_default();
+            let bytes = sweep::svg(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
+            out.push((name, bytes));
+        }
+        if matches!(opts.format, Format::Png | Format::Both) {
+            let name = names.next().unwrap_or_default();
+            let rgb = sweep::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
             let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
                 figure: name.clone(),
                 message,

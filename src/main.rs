@@ -33,13 +33,15 @@ fn main() -> ExitCode {
             preset,
             set,
             paper,
+            sweep,
             out,
             format,
             size,
             force,
         }) => {
-            let source = match (&preset, paper) {
-                (Some(p), false) => cli::figures::Source::Preset {
+            let source = match (&preset, paper, &sweep) {
+                (_, _, Some(csv)) => cli::figures::Source::Sweep(csv),
+                (Some(p), false, None) => cli::figures::Source::Preset {
                     preset: p,
                     set: &set,
                 },

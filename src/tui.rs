@@ -65,7 +65,9 @@ pub fn perform(effect: Effect) -> Option<Action> {
         Effect::SavePreset { dir, stem, text } => {
             Action::PresetSaved(save_preset(&dir, &stem, &text))
         }
-        Effect::LoadPoint { preset, set } => Action::PresetLoaded(Box::new(cli::load(&preset, &set))),
+        Effect::LoadPoint { preset, set } => {
+            Action::PresetLoaded(Box::new(cli::load(&preset, &set)))
+        }
         Effect::Record(_) => return None,
     })
 }

@@ -294,3 +294,76 @@ fn a_diverged_run_is_drawn_with_status_3() {
         .stderr(predicate::str::contains("fuzzy + FNN diverged at t ="));
     assert_eq!(names(dir.path()).len(), 9);
 }
+
+#[test]
+fn a_sweep_csv_is_drawn_and_bad_ones_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("s.csv");
+    armlab()
+        .args([
+            "sweep",
+            "case1-m2-3",
+            "--set",
+            "sim.duration_s=1",
+            "--quiet",
+        ])
+        .args(["--vary", "plant.m2=2:4:2", "--out"])
+        .arg(&csv)
+        .assert()
+        .code(0);
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    armlab()
+        .args(["figures", "--format", "png", "--sweep"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(0);
+    assert_eq!(
+        names(&out),
+        [
+            "s-map-computed_torque.png",
+            "s-map-fuzzy_fnn.png",
+            "s-map-ratio.png"
+        ]
+    );
+    // Again without --force: refused, nothing replaced.
+    armlab()
+        .args(["figures", "--format", "png", "--sweep"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("already exists"));
+    // A CSV without its sidecar, a missing one, and --sweep with a preset.
+    let lone = dir.path().join("lone.csv");
+    std::fs::copy(&csv, &lone).unwrap();
+    let empty = tempfile::tempdir().unwrap();
+    armlab()
+        .args(["figures", "--sweep"])
+        .arg(&lone)
+        .arg("--out")
+        .arg(empty.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("lone.meta.json"));
+    armlab()
+        .args(["figures", "--sweep"])
+        .arg(dir.path().join("nope.csv"))
+        .arg("--out")
+        .arg(empty.path())
+        .assert()
+        .code(2);
+    armlab()
+        .args(["figures", "case1-m2-3", "--sweep"])
+        .arg(&csv)
+        .arg("--out")
+        .arg(empty.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("cannot be used with"));
+    assert!(names(empty.path()).is_empty());
+    no_leftovers(&out);
+}

@@ -636,3 +636,189 @@ fn a_full_30_s_run_renders_and_its_data_add_up() {
          it with the command in the README"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Sweeps
+
+/// A sweep CSV made by the built binary in `dir` (12 s runs: the msse window, the last 10 s,
+/// starts after the opening), and its figure data.
+fn sweep(dir: &std::path::Path, name: &str, args: &[&str]) -> figures::SweepData {
+    let csv = dir.join(format!("{name}.csv"));
+    assert_cmd::Command::cargo_bin("armlab")
+        .unwrap()
+        .args([
+            "sweep",
+            "case1-m2-3",
+            "--set",
+            "sim.duration_s=12",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&csv)
+        .args(args)
+        .assert()
+        .code(0);
+    let table = armlab::ui::map::SweepTable::load(&csv).expect("the sweep reads back");
+    armlab::cli::figures::sweep_data(&table, &csv)
+}
+
+fn check_sweep_figure(name: &str, img: &Img, d: &figures::SweepData, size: (u32, u32)) {
+    assert_eq!((img.w, img.h), size, "{name}");
+    let top = figures::header_height(size);
+    let ink = img.ink((0, top, img.w, img.h));
+    assert!(ink > 0.05, "{name}: blank ({ink:.3} inked)");
+    let title_dark = img.count_near([0, 0, 0], (0, 0, img.w, size.1 / 20), 90);
+    assert!(title_dark > 200, "{name}: no title text");
+    let mid = top + (img.h - top) / 2;
+    let rows = [(0, top, img.w, mid), (0, mid, img.w, img.h)];
+    match &d.shape {
+        figures::SweepShape::Grid { .. } => {
+            // The heat map's cells fill most of each joint's panel (left of the colour bar)
+            // with the map's colours (none of them grey), in more than one colour.
+            let bar = img.w - img.w * 130 / 1200;
+            for (x0, y0, _, y1) in rows {
+                let r = (x0, y0, bar, y1);
+                let mut coloured = 0usize;
+                for y in y0..y1 {
+                    for x in x0..bar {
+                        let p = img.at(x, y);
+                        let (hi, lo) = (*p.iter().max().unwrap(), *p.iter().min().unwrap());
+                        if hi - lo > 40 {
+                            coloured += 1;
+                        }
+                    }
+                }
+                let share = coloured as f64 / ((bar - x0) as f64 * (y1 - y0) as f64);
+                assert!(share > 0.3, "{name}: {share:.2} of a panel in colour");
+                let n = img.palette(r, 150);
+                assert!(n >= 3, "{name}: only {n} colours in a panel");
+            }
+        }
+        figures::SweepShape::Distribution { controllers } => {
+            for r in rows {
+                for c in controllers {
+                    let n = img.count_near(colour(&c.key), r, 12);
+                    assert!(n >= 40, "{name}: {} has {n} px in {r:?}", c.key);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_grid_sweep_gives_a_map_per_controller_and_the_ratio() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = sweep(
+        dir.path(),
+        "grid",
+        &[
+            "--vary",
+            "plant.m2=1:5:3",
+            "--vary",
+            "disturbance.b=0:100:2",
+        ],
+    );
+    let figures::SweepShape::Grid {
+        x,
+        y,
+        maps,
+        runs_per_cell,
+        ..
+    } = &d.shape
+    else {
+        panic!("a grid");
+    };
+    assert_eq!(x.values, [1.0, 3.0, 5.0]);
+    assert_eq!(x.name, "plant.m2 (kg)");
+    assert_eq!(y.as_ref().unwrap().values, [0.0, 100.0]);
+    assert_eq!(*runs_per_cell, 1);
+    let keys: Vec<&str> = maps.iter().map(|m| m.key.as_str()).collect();
+    assert_eq!(keys, ["fuzzy_fnn", "computed_torque", "ratio"]);
+    for m in maps {
+        for j in 0..2 {
+            assert_eq!(m.cells[j].len(), 3);
+            assert!(m.cells[j].iter().all(|col| {
+                col.len() == 2
+                    && col
+                        .iter()
+                        .all(|c| matches!(c, figures::MapCell::Value(v) if *v > 0.0))
+            }));
+        }
+    }
+    let files = figures::render_sweep(
+        &d,
+        &Options {
+            format: Format::Both,
+            size: SIZE,
+        },
+    )
+    .unwrap();
+    let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    assert_eq!(names, figures::sweep_file_names(&d, Format::Both));
+    assert_eq!(
+        names,
+        [
+            "grid-map-fuzzy_fnn.svg",
+            "grid-map-fuzzy_fnn.png",
+            "grid-map-computed_torque.svg",
+            "grid-map-computed_torque.png",
+            "grid-map-ratio.svg",
+            "grid-map-ratio.png"
+        ]
+    );
+    for (name, bytes) in &files {
+        let img = if name.ends_with(".svg") {
+            rasterise(&parse_svg(bytes))
+        } else {
+            decode_png(bytes)
+        };
+        check_sweep_figure(name, &img, &d, SIZE);
+    }
+}
+
+#[test]
+fn a_monte_carlo_sweep_gives_its_distribution() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = sweep(
+        dir.path(),
+        "mc",
+        &[
+            "--samples",
+            "12",
+            "--seed",
+            "3",
+            "--dist",
+            "plant.m1=pct(±20)",
+        ],
+    );
+    let figures::SweepShape::Distribution { controllers } = &d.shape else {
+        panic!("a distribution");
+    };
+    assert_eq!(d.runs, 12);
+    for c in controllers {
+        for j in 0..2 {
+            assert_eq!(c.values[j].len() + c.diverged, 12);
+            assert!(c.values[j].windows(2).all(|w| w[0] <= w[1]), "sorted");
+        }
+    }
+    let files = figures::render_sweep(
+        &d,
+        &Options {
+            format: Format::Both,
+            size: SIZE,
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        files.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
+        ["mc-distribution.svg", "mc-distribution.png"]
+    );
+    for (name, bytes) in &files {
+        let img = if name.ends_with(".svg") {
+            rasterise(&parse_svg(bytes))
+        } else {
+            decode_png(bytes)
+        };
+        check_sweep_figure(name, &img, &d, SIZE);
+    }
+}

@@ -35,7 +35,13 @@ fn text(app: &App, w: u16, h: u16) -> String {
     let area = Rect::new(0, 0, w, h);
     let mut buf = Buffer::empty(area);
     let theme = Theme::new(ColorMode::Mono, Marker::Braille);
-    armlab::ui::render(app, &theme, &mut armlab::ui::Cache::default(), area, &mut buf);
+    armlab::ui::render(
+        app,
+        &theme,
+        &mut armlab::ui::Cache::default(),
+        area,
+        &mut buf,
+    );
     armlab::ui::ansi::plain(&buf)
 }
 
@@ -75,7 +81,10 @@ fn the_map_opens_a_point_in_the_workbench() {
                 .is_some_and(|(a, b)| a == k && b.parse::<f64>().ok() == Some(v))
         })
     };
-    assert!(has("plant.m2", 4.0) && has("disturbance.b", 100.0), "{set:?}");
+    assert!(
+        has("plant.m2", 4.0) && has("disturbance.b", 100.0),
+        "{set:?}"
+    );
     for e in effects {
         if let Some(a) = armlab::tui::perform(e) {
             update(&mut app, a);

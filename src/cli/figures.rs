@@ -1,7 +1,8 @@
-//! `armlab figures`: a preset's figures as SVG and/or PNG files in a folder, or (`--paper`) the
-//! three tabled cases' figures with `tables.md`, the verdict tables. Written like exports: the
-//! targets are checked before anything runs, then every file goes to a temporary file in the
-//! folder and is renamed into place, all or nothing, never replacing a file without `--force`.
+//! `armlab figures`: a preset's figures as SVG and/or PNG files in a folder, (`--paper`) the
+//! three tabled cases' figures with `tables.md`, the verdict tables, or (`--sweep FILE.csv`) a
+//! sweep's robustness maps or Monte Carlo distribution. Written like exports: the targets are
+//! checked before anything runs, then every file goes to a temporary file in the folder and is
+//! renamed into place, all or nothing, never replacing a file without `--force`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,9 +11,13 @@ use clap::ValueEnum;
 
 use super::{EXIT_DIVERGED, emit, fail, load, paper_reports};
 use crate::export::{check_targets, write_files};
-use crate::figures::{self, FigureData, Format, Options};
+use crate::figures::{
+    self, FigureData, Format, MapCell, Options, SweepAxis, SweepData, SweepDistribution, SweepMap,
+    SweepShape,
+};
 use crate::preset;
 use crate::sim::{ControllerKind, Scenario};
+use crate::ui::map::{self, MapState, Measure, Shown, SweepTable};
 
 /// The name of the verdict tables `--paper` writes beside the figures.
 pub const TABLES_FILE: &str = "tables.md";
@@ -50,6 +55,8 @@ pub enum Source<'a> {
     },
     /// The three tabled presets with every controller, as `armlab paper` runs them.
     Paper,
+    /// A sweep CSV (`armlab sweep … --out FILE.csv`) with its sidecar beside it.
+    Sweep(&'a Path),
 }
 
 /// One figure set to make: its stem and the scenario to run.
@@ -71,6 +78,9 @@ pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force:
         Ok(s) => s,
         Err(e) => return fail(&format!("--size: {e}")),
     };
+    if let Source::Sweep(csv) = source {
+        return sweep(csv, out, Format::from(format), size, force);
+    }
     let jobs = match jobs(&source) {
         Ok(j) => j,
         Err(m) => return fail(&m),
@@ -129,6 +139,189 @@ pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force:
     emit(&text, status)
 }
 
+/// `armlab figures --sweep FILE.csv`.
+fn sweep(csv: &Path, out: &Path, format: Format, size: (u32, u32), force: bool) -> ExitCode {
+    let table = match SweepTable::load(csv) {
+        Ok(t) => t,
+        Err(m) => return fail(&m),
+    };
+    if table.rows.is_empty() {
+        return fail(&format!("{}: the sweep has no rows yet", csv.display()));
+    }
+    let data = sweep_data(&table, csv);
+    let names = figures::sweep_file_names(&data, format);
+    let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
+    if let Err(e) = check_targets(out, &paths, force) {
+        return fail(&e.to_string());
+    }
+    let files = match figures::render_sweep(&data, &Options { format, size }) {
+        Ok(f) => f,
+        Err(e) => return fail(&format!("{}: {e}", csv.display())),
+    };
+    match write_files(out, &files, force) {
+        Ok(written) => {
+            let text: String = written
+                .iter()
+                .map(|p| format!("wrote {}\n", p.display()))
+                .collect();
+            emit(&text, ExitCode::SUCCESS)
+        }
+        Err(e) => fail(&e.to_string()),
+    }
+}
+
+/// The measure the sweep figures draw: msse, the paper's robustness measure.
+const SWEEP_MEASURE: Measure = Measure::Msse;
+
+/// What a sweep CSV shows, ready to draw: for a grid, msse per controller and joint over the
+/// first two `--vary` keys (the worst run of each cell) and computed torque's over fuzzy +
+/// FNN's when both ran; for a Monte Carlo sweep without `--vary`, the sorted msse per
+/// controller. `csv` names the output files (its stem).
+pub fn sweep_data(table: &SweepTable, csv: &Path) -> SweepData {
+    let spec = &table.meta.spec;
+    let mut how: Vec<String> = spec
+        .vary
+        .iter()
+        .map(|v| format!("--vary {}", v.arg))
+        .collect();
+    if let Some(n) = spec.samples {
+        how.push(format!("--samples {n} --seed {}", spec.seed));
+    }
+    // The laws themselves when they are few, else how many.
+    match spec.dist.len() {
+        0 => {}
+        1..=3 => how.extend(spec.dist.iter().map(|d| format!("--dist {}", d.arg))),
+        n => how.push(format!("{n} --dist laws")),
+    }
+    let kinds = &table.columns.kinds;
+    let mut state = MapState::new(table);
+    state.measure = SWEEP_MEASURE;
+    state.log = true;
+    let shape = if table.is_grid() {
+        let (xa, ya) = table.axes();
+        let axis = |v: &crate::sweep::spec::Vary| SweepAxis {
+            name: axis_name(&v.key),
+            values: v.values.clone(),
+        };
+        let mut shown: Vec<Shown> = kinds.iter().map(|&k| Shown::Controller(k)).collect();
+        if kinds.contains(&ControllerKind::FuzzyFnn)
+            && kinds.contains(&ControllerKind::ComputedTorque)
+        {
+            shown.push(Shown::Ratio);
+        }
+        let maps = shown
+            .into_iter()
+            .map(|s| {
+                state.shown = s;
+                let cells = [0, 1].map(|j| {
+                    state.joint = j;
+                    state
+                        .cells(table)
+                        .into_iter()
+                        .map(|col| col.into_iter().map(|(c, _)| map_cell(c)).collect())
+                        .collect()
+                });
+                let (key, what, unit, ratio) = match s {
+                    Shown::Controller(k) => (
+                        k.key().to_string(),
+                        format!("{} {}", k.label(), SWEEP_MEASURE.name()),
+                        SWEEP_MEASURE.unit().to_string(),
+                        false,
+                    ),
+                    Shown::Ratio => (
+                        "ratio".to_string(),
+                        format!(
+                            "computed torque's {m} over fuzzy + FNN's",
+                            m = SWEEP_MEASURE.name()
+                        ),
+                        "×".to_string(),
+                        true,
+                    ),
+                };
+                SweepMap {
+                    key,
+                    what,
+                    unit,
+                    ratio,
+                    cells,
+                }
+            })
+            .collect();
+        SweepShape::Grid {
+            x: xa.map(axis).unwrap_or(SweepAxis {
+                name: String::new(),
+                values: vec![],
+            }),
+            y: ya.map(axis),
+            runs_per_cell: table.runs_per_cell(),
+            maps,
+        }
+    } else {
+        let controllers = kinds
+            .iter()
+            .map(|&k| {
+                state.shown = Shown::Controller(k);
+                let mut diverged = 0;
+                let values = [0, 1].map(|j| {
+                    state.joint = j;
+                    let sorted = state.sorted(table);
+                    diverged = sorted
+                        .iter()
+                        .filter(|(c, _)| matches!(c, map::Cell::Diverged))
+                        .count();
+                    sorted
+                        .into_iter()
+                        .filter_map(|(c, _)| match c {
+                            map::Cell::Value(v) if v.is_finite() => Some(v),
+                            _ => None,
+                        })
+                        .collect()
+                });
+                SweepDistribution {
+                    key: k.key().to_string(),
+                    label: k.label().to_string(),
+                    values,
+                    diverged,
+                }
+            })
+            .collect();
+        SweepShape::Distribution { controllers }
+    };
+    SweepData {
+        name: table.name.clone(),
+        stem: csv
+            .file_stem()
+            .map_or_else(|| "sweep".to_string(), |s| s.to_string_lossy().into_owned()),
+        preset: spec.preset.clone(),
+        measure: SWEEP_MEASURE.name().to_string(),
+        unit: SWEEP_MEASURE.unit().to_string(),
+        runs: table.rows.len(),
+        runs_planned: table.meta.runs,
+        how: if how.is_empty() {
+            "one run".into()
+        } else {
+            how.join(" ")
+        },
+        shape,
+    }
+}
+
+fn map_cell(c: map::Cell) -> MapCell {
+    match c {
+        map::Cell::Value(v) => MapCell::Value(v),
+        map::Cell::Diverged => MapCell::Diverged,
+        map::Cell::Missing => MapCell::Missing,
+    }
+}
+
+/// The axis name with its unit: `plant.m2 (kg)`.
+fn axis_name(key: &str) -> String {
+    match crate::params::Key::parse(key) {
+        Ok(k) if !k.param.unit.is_empty() => format!("{key} ({})", k.param.unit),
+        _ => key.to_string(),
+    }
+}
+
 fn jobs(source: &Source<'_>) -> Result<Vec<Job>, String> {
     match source {
         Source::Preset { preset, set } => {
@@ -138,6 +331,7 @@ fn jobs(source: &Source<'_>) -> Result<Vec<Job>, String> {
                 scenario: loaded.scenario,
             }])
         }
+        Source::Sweep(_) => Ok(vec![]),
         Source::Paper => preset::TABLED
             .iter()
             .map(|stem| {

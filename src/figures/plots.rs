@@ -212,20 +212,20 @@ fn controller_entries(d: &FigureData, l: &Layout) -> Vec<Entry> {
 // ---------------------------------------------------------------------------------------------
 // Axes and panels
 
-type Lin = Ticks<RangedCoordf64>;
-type Log = Ticks<LogCoord<f64>>;
-type Fmt = Box<dyn Fn(&f64) -> String>;
+pub(super) type Lin = Ticks<RangedCoordf64>;
+pub(super) type Log = Ticks<LogCoord<f64>>;
+pub(super) type Fmt = Box<dyn Fn(&f64) -> String>;
 
 /// An axis with the tick (bold) and grid (light) values given, not searched for. (plotters'
 /// own `WithKeyPoints` drops the value formatter of a linear f64 axis.)
-struct Ticks<R> {
+pub(super) struct Ticks<R> {
     inner: R,
     bold: Vec<f64>,
     light: Vec<f64>,
 }
 
 impl<R: Ranged<ValueType = f64>> Ticks<R> {
-    fn new(inner: impl Into<R>, bold: Vec<f64>, light: Vec<f64>) -> Self {
+    pub(super) fn new(inner: impl Into<R>, bold: Vec<f64>, light: Vec<f64>) -> Self {
         Ticks {
             inner: inner.into(),
             bold,
@@ -261,7 +261,7 @@ impl<R: Ranged<ValueType = f64>> Ranged for Ticks<R> {
 
 /// A linear axis over [lo, hi] with nice ticks only inside `tick_range`, and a formatter that
 /// gives every tick the same decimals.
-fn lin_axis(lo: f64, hi: f64, tick_range: (f64, f64), max_labels: usize) -> (Lin, Fmt) {
+pub(super) fn lin_axis(lo: f64, hi: f64, tick_range: (f64, f64), max_labels: usize) -> (Lin, Fmt) {
     let (a, b) = (tick_range.0.max(lo), tick_range.1.min(hi));
     let step = tick_step(a, b, max_labels.max(2));
     let decimals = decimals_for(step);
@@ -291,7 +291,7 @@ fn multiples(lo: f64, hi: f64, step: f64) -> Vec<f64> {
 
 /// A log axis over decades [10^lo, 10^hi]: labels at powers of ten (every other one when there
 /// are many), minor lines at 2..9 × 10^k when there are few.
-fn log_axis(lo_exp: i32, hi_exp: i32) -> (Log, Fmt) {
+pub(super) fn log_axis(lo_exp: i32, hi_exp: i32) -> (Log, Fmt) {
     let n = (hi_exp - lo_exp).max(1);
     let every = if n > 8 { 2 } else { 1 };
     let ticks: Vec<f64> = (lo_exp..=hi_exp)
@@ -335,11 +335,11 @@ fn log_decades(values: &[f64], max_decades: i32) -> (i32, i32) {
     (lo, hi)
 }
 
-fn max_labels(px: u32, per_label: f64, l: &Layout) -> usize {
+pub(super) fn max_labels(px: u32, per_label: f64, l: &Layout) -> usize {
     ((px as f64 / (per_label * l.s)) as usize).clamp(3, 12)
 }
 
-fn build<'a, DB: DrawingBackend, X: Ranged, Y: Ranged>(
+pub(super) fn build<'a, DB: DrawingBackend, X: Ranged, Y: Ranged>(
     area: &'a DrawingArea<DB, Shift>,
     l: &Layout,
     caption: &str,
@@ -363,7 +363,7 @@ fn build<'a, DB: DrawingBackend, X: Ranged, Y: Ranged>(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn mesh<DB: DrawingBackend, X, Y>(
+pub(super) fn mesh<DB: DrawingBackend, X, Y>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
     l: &Layout,
     x_desc: &str,
@@ -395,7 +395,7 @@ where
 }
 
 /// A note in the middle of a chart's plotting area (for an empty chart).
-fn note<DB: DrawingBackend, X: Ranged, Y: Ranged>(
+pub(super) fn note<DB: DrawingBackend, X: Ranged, Y: Ranged>(
     chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
     l: &Layout,
     text: &str,
@@ -622,7 +622,9 @@ fn lines_of(
         .collect()
 }
 
-fn two_rows<DB: DrawingBackend>(body: &DrawingArea<DB, Shift>) -> Vec<DrawingArea<DB, Shift>> {
+pub(super) fn two_rows<DB: DrawingBackend>(
+    body: &DrawingArea<DB, Shift>,
+) -> Vec<DrawingArea<DB, Shift>> {
     body.split_evenly((2, 1))
 }
 

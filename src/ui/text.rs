@@ -603,7 +603,11 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     if view.app.overlay == crate::app::Overlay::Map {
         let keys = " ←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  Esc close";
-        let line = fit(vec![Span::styled(keys, t.faint())], area.width as usize, t.faint());
+        let line = fit(
+            vec![Span::styled(keys, t.faint())],
+            area.width as usize,
+            t.faint(),
+        );
         Paragraph::new(line).render(area, buf);
         return;
     }
