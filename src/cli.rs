@@ -1,7 +1,8 @@
-//! The headless command line: `armlab run`, `armlab paper`, `armlab sweep` ([`sweep`]). Reads
-//! files, prints, exits with a status: 0 ok, 2 bad input (preset, flags, export target), 3 a
-//! controller diverged, 130 a sweep interrupted.
+//! The headless command line: `armlab run`, `armlab paper`, `armlab sweep` ([`sweep`]),
+//! `armlab figures` ([`figures`]). Reads files, prints, exits with a status: 0 ok, 2 bad input
+//! (preset, flags, export target), 3 a controller diverged, 130 a sweep interrupted.
 
+pub mod figures;
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -139,6 +140,36 @@ pub enum Command {
         /// Colours: none (plain text), 16, 256 or truecolor (ANSI escapes).
         #[arg(long, value_enum, default_value_t = ColorArg::None)]
         color: ColorArg,
+    },
+    /// Render a preset's figures (positions, errors, torques, learning curve, rule surface, FNN)
+    /// as SVG and/or PNG files into a folder; --paper for the three tabled cases and tables.md;
+    /// --sweep for a sweep CSV's robustness maps or distribution.
+    Figures {
+        /// A preset file or built-in stem (not with --paper or --sweep).
+        #[arg(required_unless_present_any = ["paper", "sweep"], conflicts_with_all = ["paper", "sweep"])]
+        preset: Option<String>,
+        /// Override a preset key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep"])]
+        set: Vec<String>,
+        /// The three tabled presets with every controller, and tables.md (the verdict tables).
+        #[arg(long, conflicts_with = "sweep")]
+        paper: bool,
+        /// A sweep CSV (`armlab sweep … --out FILE.csv`, its sidecar beside it): the msse maps
+        /// per controller and computed torque over fuzzy + FNN, or the Monte Carlo distribution.
+        #[arg(long, value_name = "FILE.csv")]
+        sweep: Option<PathBuf>,
+        /// The folder to write into (it must exist).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// File format.
+        #[arg(long, value_enum, default_value_t = figures::FormatArg::Svg)]
+        format: figures::FormatArg,
+        /// Figure size in pixels, width x height (480x360 … 4000x4000).
+        #[arg(long, value_name = "WxH", default_value = "1200x800")]
+        size: String,
+        /// Replace existing files.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -299,7 +330,7 @@ pub fn signal_defs(lab: &Lab) -> ByController<&'static [crate::sim::controller::
 }
 
 /// Runs the three tabled built-in presets with every controller: the paper's two and the
-/// ones it does not have.
+/// ones it does not have; the paper's two carry their verdicts.
 pub fn paper_reports() -> Vec<Report> {
     preset::TABLED
         .iter()
@@ -308,8 +339,11 @@ pub fn paper_reports() -> Vec<Report> {
             let mut scn = preset::parse(text).expect("built-in presets are valid");
             scn.lab.controllers = ControllerKind::ALL.to_vec();
             let mut lab = Lab::new(scn);
-            lab.run_to_end(|_| {});
-            Report::new(stem, &lab)
+            let mut evidence = crate::verdict::Evidence::new(&lab);
+            lab.run_to_end(|s| evidence.push(s));
+            let mut rep = Report::new(stem, &lab);
+            crate::verdict::attach(&mut rep, &evidence);
+            rep
         })
         .collect()
 }

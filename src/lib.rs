@@ -10,6 +10,7 @@
 pub mod app;
 pub mod cli;
 pub mod export;
+pub mod figures;
 pub mod fis;
 pub mod fmt;
 pub mod journal;
@@ -24,3 +25,4 @@ pub mod sweep;
 pub mod term;
 pub mod tui;
 pub mod ui;
+pub mod verdict;

@@ -34,6 +34,26 @@ fn main() -> ExitCode {
             size,
             color,
         }) => cli::frame(&preset, &set, at, &size, color),
+        Some(Command::Figures {
+            preset,
+            set,
+            paper,
+            sweep,
+            out,
+            format,
+            size,
+            force,
+        }) => {
+            let source = match (&preset, paper, &sweep) {
+                (_, _, Some(csv)) => cli::figures::Source::Sweep(csv),
+                (Some(p), false, None) => cli::figures::Source::Preset {
+                    preset: p,
+                    set: &set,
+                },
+                _ => cli::figures::Source::Paper,
+            };
+            cli::figures::run(source, &out, format, &size, force)
+        }
         None => armlab::tui::main(None, &cli.tui),
     }
 }

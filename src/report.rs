@@ -35,6 +35,10 @@ pub struct ControllerReport {
     /// For a fuzzy controller, per joint: which rules fired, how often (`armlab run --json`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rules: Option<[crate::rules::JointRules; 2]>,
+    /// armlab's values against the paper's row, cell by cell (set by [`crate::verdict::attach`]
+    /// for `armlab paper`; absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<crate::verdict::Verdicts>,
 }
 
 /// How a controller's run ended, as reported: the run's own status, or `overflow` when it ran
@@ -167,6 +171,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         status,
         paper: paper_row(lab.scenario(), kind),
         rules: None,
+        verdicts: None,
     }
 }
 
@@ -308,6 +313,9 @@ pub fn paper_table(r: &Report) -> String {
                 ""
             },
         );
+        if let Some(v) = &c.verdicts {
+            s.push_str(&crate::verdict::verdict_row(v));
+        }
     }
     s
 }

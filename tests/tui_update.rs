@@ -669,9 +669,15 @@ fn panels_and_tunables_follow_the_controllers_that_run() {
     let mut a = app_with(&[Fuzzy]);
     assert_eq!(
         a.panels(),
-        [Panel::Errors, Panel::Surface, Panel::Metrics, Panel::Tuning]
+        [
+            Panel::Errors,
+            Panel::Surface,
+            Panel::Rules,
+            Panel::Metrics,
+            Panel::Tuning
+        ]
     );
-    for _ in 0..4 {
+    for _ in 0..5 {
         update(&mut a, Action::FocusNext);
         assert_ne!(a.focus, Panel::Fnn);
     }
