@@ -9,6 +9,7 @@ pub mod lab;
 pub mod metrics;
 pub mod plant;
 pub mod scenario;
+pub mod sugeno;
 pub mod trajectory;
 
 pub use controller::{ByController, Controller, ControllerKind};
