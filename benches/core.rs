@@ -1,13 +1,17 @@
 //! Benchmarks of the simulation core: one plant RK4 step, one fuzzy evaluation, one FNN forward
 //! pass with its update, one full 30 s preset run with the paper's two controllers, with all
-//! four, and with each controller alone (its step cost, plant included).
+//! four, and with each controller alone (its step cost, plant included); fuzzy + FNN alone with an
+//! imported fuzzy controller, evaluated by the built-in table and by the general evaluator.
 //! `cargo bench --bench core`
 
 use std::hint::black_box;
+use std::sync::Arc;
 
+use armlab::fis::SugenoSystem;
 use armlab::preset;
 use armlab::sim::disturbance::Disturbance;
 use armlab::sim::fnn::{Fnn, Teach};
+use armlab::sim::fuzzy::{FuzzyLaw, Imported};
 use armlab::sim::integrator::{ArmState, rk4_step};
 use armlab::sim::{ControllerKind, Lab};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -49,7 +53,7 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
-    let fz = scn.fuzzy;
+    let fz = scn.fuzzy.clone();
     c.bench_function("fuzzy_eval", |b| {
         b.iter(|| fz.eval(black_box(0.013), black_box(-0.21)))
     });
@@ -102,7 +106,49 @@ fn benches(c: &mut Criterion) {
             })
         });
     }
+    // An imported fuzzy controller (`[fuzzy] file`), fuzzy + FNN alone: a copy of the preset's
+    // own (the built-in table evaluates it, so it costs what `fuzzy_fnn_alone` costs), and the
+    // same 49 rules listed in reverse order (the same function, another summation order:
+    // `SugenoSystem::eval` evaluates it, the cost of the general evaluator).
+    for (what, reversed) in [("imported_copy", false), ("imported_general", true)] {
+        let mut one = scn.clone();
+        one.lab.controllers = vec![ControllerKind::FuzzyFnn];
+        import(&mut one, reversed);
+        let general = matches!(one.fuzzy.law(), FuzzyLaw::System(_));
+        assert_eq!(general, reversed, "{what}");
+        g.bench_function(format!("case1-m2-3_30s_fuzzy_fnn_{what}"), |b| {
+            b.iter(|| {
+                let mut lab = Lab::new(one.clone());
+                lab.run_to_end(|_| {});
+                black_box(lab.steps_taken())
+            })
+        });
+    }
     g.finish();
+}
+
+/// Gives `scn` an imported copy of its own fuzzy controller, its rules reversed if asked.
+fn import(scn: &mut armlab::sim::Scenario, reversed: bool) {
+    let own = SugenoSystem::from_fuzzy(&scn.fuzzy).unwrap();
+    let mut rules = own.rules().to_vec();
+    if reversed {
+        rules.reverse();
+    }
+    let sys = SugenoSystem::new(
+        own.name(),
+        own.inputs().clone(),
+        own.output().clone(),
+        rules,
+        own.conjunction(),
+        own.defuzzifier(),
+    )
+    .unwrap();
+    let file = "bench.fll".to_string();
+    scn.fuzzy.file = Some(file.clone());
+    scn.fuzzy.imported = Some(Imported {
+        file,
+        system: Arc::new(sys),
+    });
 }
 
 criterion_group!(core, benches);

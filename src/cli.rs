@@ -1,8 +1,9 @@
 //! The headless command line: `armlab run`, `armlab paper`, `armlab sweep` ([`sweep`]),
-//! `armlab figures` ([`figures`]). Reads files, prints, exits with a status: 0 ok, 2 bad input
+//! `armlab figures` ([`figures`]), `armlab fis` ([`fis`]). Reads files, prints, exits with a status: 0 ok, 2 bad input
 //! (preset, flags, export target), 3 a controller diverged, 130 a sweep interrupted.
 
 pub mod figures;
+pub mod fis;
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -167,6 +168,34 @@ pub enum Command {
         /// Figure size in pixels, width x height (480x360 … 4000x4000).
         #[arg(long, value_name = "WxH", default_value = "1200x800")]
         size: String,
+        /// Replace existing files.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Write the fuzzy controller and each joint's FNN (after running the preset to --at T) as
+    /// fuzzylite .fll and/or MATLAB .fis files into a folder: <stem>-fuzzy, <stem>-fnn1,
+    /// <stem>-fnn2.
+    Fis {
+        /// A preset file or built-in stem.
+        preset: String,
+        /// Override a preset key (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// When the FNNs are taken: simulated time in seconds (0: untrained), or `end` (after
+        /// the whole run). The fuzzy controller does not learn.
+        #[arg(
+            long,
+            value_name = "T|end",
+            default_value = "0",
+            allow_hyphen_values = true
+        )]
+        at: String,
+        /// File format: fuzzylite (fll), MATLAB (fis), or both.
+        #[arg(long, value_enum, default_value_t = fis::FormatArg::Both)]
+        format: fis::FormatArg,
+        /// The folder to write into (it must exist).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
         /// Replace existing files.
         #[arg(long)]
         force: bool,
@@ -395,8 +424,10 @@ pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
             changes: Vec<Entry>,
             steps: u64,
         }
-        let s: Sidecar = serde_json::from_str(&text)
+        let mut s: Sidecar = serde_json::from_str(&text)
             .map_err(|e| format!("{name}: not a journal nor an export sidecar: {e}"))?;
+        presets::read_fuzzy(&mut s.initial_params, Path::new(""))
+            .map_err(|e| format!("{name}: initial_params: {e}"))?;
         if let Some(p) = preset::validate(&s.initial_params).into_iter().next() {
             return Err(format!("{name}: initial_params: {p}"));
         }

@@ -21,6 +21,10 @@
 //!
 //! The same [`apply`] serves the workbench (its own changes, and `tui --replay`) and `armlab
 //! replay`, so the three compute the same run.
+//!
+//! A preset that imports its fuzzy controller (`[fuzzy] file`) is recorded with the file's
+//! absolute path, not its system: [`Journal::parse`] reads the file again
+//! ([`crate::presets::read_fuzzy`]), so a replay needs it where it was.
 
 use serde::{Deserialize, Serialize};
 
@@ -108,7 +112,7 @@ impl Journal {
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty());
         let (_, first) = lines.next().ok_or("line 1: empty journal")?;
-        let header: Header = serde_json::from_str(first)
+        let mut header: Header = serde_json::from_str(first)
             .map_err(|e| format!("line 1: not a journal header: {e}"))?;
         if header.armlab_journal != VERSION {
             return Err(format!(
@@ -116,12 +120,20 @@ impl Journal {
                 header.armlab_journal
             ));
         }
+        let here = std::path::Path::new("");
+        crate::presets::read_fuzzy(&mut header.preset, here)
+            .map_err(|e| format!("line 1: the preset: {e}"))?;
         if let Some(p) = crate::preset::validate(&header.preset).into_iter().next() {
             return Err(format!("line 1: the preset: {p}"));
         }
         let mut entries = Vec::new();
         for (i, l) in lines {
-            let e: Entry = serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1))?;
+            let mut e: Entry =
+                serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1))?;
+            if let Event::Open(scn) = &mut e.event {
+                crate::presets::read_fuzzy(scn, here)
+                    .map_err(|m| format!("line {}: the preset opened: {m}", i + 1))?;
+            }
             if let Event::Set(s) = &e.event {
                 Override::parse(s).map_err(|m| format!("line {}: {s}: {m}", i + 1))?;
             }

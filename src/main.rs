@@ -54,6 +54,21 @@ fn main() -> ExitCode {
             };
             cli::figures::run(source, &out, format, &size, force)
         }
+        Some(Command::Fis {
+            preset,
+            set,
+            at,
+            format,
+            out,
+            force,
+        }) => cli::fis::run(&cli::fis::Args {
+            preset: &preset,
+            set: &set,
+            at: &at,
+            format,
+            out: &out,
+            force,
+        }),
         None => armlab::tui::main(None, &cli.tui),
     }
 }

@@ -175,6 +175,11 @@ enum Access {
     Pair(PairGet, PairSet),
     Count(fn(&Scenario) -> usize, fn(&mut Scenario) -> &mut usize),
     Text(fn(&Scenario) -> &str, fn(&mut Scenario) -> &mut String),
+    /// An optional text: absent is `None`; setting "" makes it absent.
+    OptText(
+        fn(&Scenario) -> Option<&str>,
+        fn(&mut Scenario) -> &mut Option<String>,
+    ),
     Controllers,
     Bool(fn(&Scenario) -> bool, fn(&mut Scenario) -> &mut bool),
     CtModel(ModelField),
@@ -251,6 +256,7 @@ impl Param {
             Access::Pair(g, _) => Value::Pair(g(s)),
             Access::Count(g, _) => Value::Count(g(s)),
             Access::Text(g, _) => Value::Text(g(s).to_string()),
+            Access::OptText(g, _) => g(s).map_or(Value::Absent, |t| Value::Text(t.to_string())),
             Access::Controllers => Value::Controllers(s.lab.controllers.clone()),
             Access::Bool(g, _) => Value::Bool(g(s)),
             Access::CtModel(f) => model_get(&s.computed_torque.model, f),
@@ -283,6 +289,7 @@ impl Param {
                 *set(s) = x as usize
             }
             (Access::Text(_, set), Value::Text(x)) => *set(s) = x,
+            (Access::OptText(_, set), Value::Text(x)) => *set(s) = (!x.is_empty()).then_some(x),
             (Access::Controllers, Value::Controllers(k)) => s.lab.controllers = k,
             (Access::Bool(_, set), Value::Bool(b)) => *set(s) = b,
             (Access::CtModel(f), Value::Number(x)) => model_set(&mut s.computed_torque.model, f, x),
@@ -679,7 +686,19 @@ fn build() -> Vec<Param> {
         .range(Range::Odd(3, 99))
         .default(Value::Count(7))
         .of(FF_FZ)
-        .doc("labels per input (NB NM NS ZO PS PM PB for 7)"),
+        .doc("labels per input (NB NM NS ZO PS PM PB for 7); not used with fuzzy.file"),
+        B::new(
+            "fuzzy.file",
+            Shape::Text,
+            Access::OptText(|s| s.fuzzy.file.as_deref(), |s| &mut s.fuzzy.file),
+        )
+        .default_is(KeyDefault::Absent)
+        .of(FF_FZ)
+        .doc(
+            "a Sugeno fuzzy controller file (.fll fuzzylite, .fis MATLAB) used instead of the \
+             built-in table, relative to the preset's folder (with --set: to the current folder); \
+             ge, gde, gu then only give k1, k2 of the FNN learning law",
+        ),
         B::new(
             "fnn.p",
             Shape::Count,

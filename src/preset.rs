@@ -164,6 +164,10 @@ impl fmt::Display for PresetError {
 impl std::error::Error for PresetError {}
 
 /// Parses and validates preset text. Never panics, whatever the text.
+///
+/// A `[fuzzy] file` is left unread (this module does no I/O): the scenario names it, and
+/// [`crate::presets`], which loads every preset, reads it. [`validate`] refuses a scenario whose
+/// file was not read.
 pub fn parse(text: &str) -> Result<Scenario, PresetError> {
     // First the bare TOML, keeping every key's and value's place in the text.
     let doc = DeTable::parse(text).map_err(|e| toml_error(text, &e))?;
@@ -185,7 +189,7 @@ pub fn parse(text: &str) -> Result<Scenario, PresetError> {
             snippet: at.snippet,
         }
     })?;
-    let mut problems = validate(&scn);
+    let mut problems = ranges(&scn);
     if problems.is_empty() {
         // Resolved: what the computed-torque model leaves out is the plant's, said explicitly.
         let mut scn = scn;
@@ -513,8 +517,24 @@ fn humanise(message: &str) -> String {
         .replace("unknown field", "unknown key")
 }
 
-/// Every out-of-range value of a parsed scenario, in schema order (the registry's ranges).
+/// Every out-of-range value of a parsed scenario, in schema order (the registry's ranges), and
+/// a `fuzzy.file` whose system was not read (or is another file's).
 pub fn validate(s: &Scenario) -> Vec<Invalid> {
+    let mut out = ranges(s);
+    if let (Err(_), Some(file)) = (s.fuzzy.import(), &s.fuzzy.file) {
+        out.push(Invalid {
+            key: "fuzzy.file".into(),
+            message: format!(
+                "{file:?} has not been read (armlab reads it when it loads the preset or a --set)"
+            ),
+            at: None,
+        });
+    }
+    out
+}
+
+/// The registry's range checks alone.
+fn ranges(s: &Scenario) -> Vec<Invalid> {
     params::check(s)
         .into_iter()
         .map(|(key, message)| Invalid {

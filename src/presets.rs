@@ -5,12 +5,20 @@
 use std::io::Read as _;
 use std::path::{Path, PathBuf};
 
+use crate::fis::{self, FisError, SugenoSystem};
 use crate::params::Override;
 use crate::preset::{self, PresetError};
 use crate::sim::Scenario;
+use crate::sim::fuzzy::Imported;
 
 /// The largest preset file read (a preset is about 3 KB).
 pub const MAX_PRESET_BYTES: u64 = 1 << 20;
+
+/// The largest fuzzy controller file read (`[fuzzy] file`; the 7×7 controller is about 5 KB).
+pub const MAX_FUZZY_BYTES: u64 = MAX_PRESET_BYTES;
+
+/// What [`read_text_limited`] calls a fuzzy controller file in its messages.
+const FUZZY_FILE: &str = "a fuzzy controller file";
 
 /// A preset as loaded: where from, its stem, and the scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,10 +85,15 @@ pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded, String> {
     Ok(l)
 }
 
-/// Applies `overrides` to `scn` in order, each validated.
+/// Applies `overrides` to `scn` in order, each validated. `--set fuzzy.file=PATH` reads the file,
+/// relative to the current folder; `--set fuzzy.file=` (empty) goes back to the built-in table.
 pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(), String> {
     for o in overrides {
         o.apply(scn).map_err(|e| format!("--set {}: {e}", o.text))?;
+        if o.key.param.path == "fuzzy.file" {
+            scn.fuzzy.imported = None;
+            read_fuzzy(scn, Path::new("")).map_err(|e| format!("--set {}: {e}", o.text))?;
+        }
         if let Some(p) = preset::validate(scn).into_iter().next() {
             return Err(format!("--set {}: {}", o.text, p));
         }
@@ -95,6 +108,12 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
             let text =
                 preset::builtin(stem).ok_or_else(|| format!("{stem}: no such built-in preset"))?;
             let scenario = preset::parse(text).map_err(|e| preset_message(stem, &e))?;
+            if let Some(f) = &scenario.fuzzy.file {
+                // It would have no folder to be relative to.
+                return Err(format!(
+                    "{stem}: fuzzy.file = {f:?}: a built-in preset cannot name a fuzzy controller file"
+                ));
+            }
             Ok(Loaded {
                 source: source.label(),
                 stem: stem.to_string(),
@@ -104,7 +123,9 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
         }
         Source::File(path) => {
             let text = read_text(path).map_err(|e| format!("{arg}: {e}"))?;
-            let scenario = preset::parse(&text).map_err(|e| preset_message(arg, &e))?;
+            let mut scenario = preset::parse(&text).map_err(|e| preset_message(arg, &e))?;
+            let folder = path.parent().unwrap_or(Path::new(""));
+            read_fuzzy(&mut scenario, folder).map_err(|e| format!("{arg}: {e}"))?;
             let stem = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -117,6 +138,58 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
             })
         }
     }
+}
+
+/// Reads the fuzzy controller `scn.fuzzy.file` names, when it names one (and its system is not
+/// already the one held): relative to `folder` (the preset's; `""` for the current folder)
+/// unless absolute, [`MAX_FUZZY_BYTES`] at most, parsed as fuzzylite (`.fll`) or MATLAB (`.fis`)
+/// by its extension. Then `file` becomes the absolute path of the file read, which is what a
+/// report, a journal or a saved preset carries, and reads again from anywhere; and
+/// `scn.fuzzy.imported` holds its system. The error is whole, led by the key and the file:
+/// `fuzzy.file: presets/ctl.fis: line 3: …`, the unsupported feature named.
+pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
+    let Some(name) = scn.fuzzy.file.clone() else {
+        scn.fuzzy.imported = None;
+        return Ok(());
+    };
+    if scn.fuzzy.import().is_ok() {
+        return Ok(());
+    }
+    let lead = "fuzzy.file";
+    let path = folder.join(&name);
+    let shown = path.display().to_string();
+    let system = read_system(&path).map_err(|e| format!("{lead}: {shown}: {e}"))?;
+    let absolute = std::path::absolute(&path)
+        .map_err(|e| format!("{lead}: {shown}: cannot make the path absolute: {e}"))?;
+    let Some(absolute) = absolute.to_str() else {
+        return Err(format!("{lead}: {shown}: the path is not UTF-8"));
+    };
+    scn.fuzzy.file = Some(absolute.to_string());
+    scn.fuzzy.imported = Some(Imported {
+        file: absolute.to_string(),
+        system: std::sync::Arc::new(system),
+    });
+    Ok(())
+}
+
+/// The system in the file at `path`, by its extension; the error says why (for a refused
+/// feature: `line N: …`).
+pub fn read_system(path: &Path) -> Result<SugenoSystem, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let parse: fn(&str) -> Result<SugenoSystem, FisError> = match ext.as_deref() {
+        Some("fll") => fis::parse_fll,
+        Some("fis") => fis::parse_fis,
+        _ => {
+            return Err(
+                "the extension says the format: .fll (fuzzylite) or .fis (MATLAB)".to_string(),
+            );
+        }
+    };
+    let text = read_text_limited(path, MAX_FUZZY_BYTES, FUZZY_FILE)?;
+    parse(&text).map_err(|e| e.to_string())
 }
 
 /// The default preset of `armlab` and `armlab tui`: the first built-in.
@@ -136,10 +209,16 @@ pub fn read_text(path: &Path) -> Result<String, String> {
 pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, String> {
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let too_big = |len: u64| {
-        format!(
-            "{len} bytes is too large for {what} (at most {limit} bytes; a preset is about 3 KB)"
+    let (typical, kind) = if what == FUZZY_FILE {
+        (
+            "the 7×7 controller is about 5 KB",
+            "fuzzylite and MATLAB files are text",
         )
+    } else {
+        ("a preset is about 3 KB", "presets are UTF-8 TOML")
+    };
+    let too_big = |len: u64| {
+        format!("{len} bytes is too large for {what} (at most {limit} bytes; {typical})")
     };
     if len > limit {
         return Err(too_big(len));
@@ -158,7 +237,7 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, 
         let before = String::from_utf8_lossy(&bytes[..good]);
         let at = preset::Location::of(&before, before.len());
         format!(
-            "line {}, column {}: not UTF-8 text (byte {good} is 0x{:02x}); presets are UTF-8 TOML",
+            "line {}, column {}: not UTF-8 text (byte {good} is 0x{:02x}); {kind}",
             at.line, at.column, bytes[good]
         )
     })

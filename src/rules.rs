@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::fis::SugenoSystem;
-use crate::sim::fuzzy::FuzzyParams;
+use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
 use crate::sim::{ByController, ControllerKind, Lab, LabStep};
 
 /// A rule counts as fired at a step when its strength is at least this.
@@ -39,6 +39,9 @@ pub struct RuleCounter {
 
 struct Counts {
     params: FuzzyParams,
+    /// The controller evaluates the built-in table, whose rule (a, b) is `a·labels + b` of
+    /// `system` (the fast lookup applies); otherwise every rule is looked at.
+    table: bool,
     system: SugenoSystem,
     slots: [usize; 2],
     counts: [Vec<u64>; 2],
@@ -57,14 +60,15 @@ impl RuleCounter {
             let (Some(em), Some(dem)) = (slot("em"), slot("dem")) else {
                 continue;
             };
-            let Ok(system) = SugenoSystem::from_fuzzy(&scn.fuzzy) else {
+            let Some(system) = scn.fuzzy.rule_base() else {
                 continue;
             };
             let n = system.rules().len();
             per.insert(
                 kind,
                 Counts {
-                    params: scn.fuzzy,
+                    params: scn.fuzzy.clone(),
+                    table: matches!(scn.fuzzy.law(), FuzzyLaw::Table(_)),
                     system,
                     slots: [em, dem],
                     counts: [vec![0; n], vec![0; n]],
@@ -75,7 +79,8 @@ impl RuleCounter {
         RuleCounter { per }
     }
 
-    /// Counts one step's firings (the built-in table's at most four active rules per joint).
+    /// Counts one step's firings (the built-in table's at most four active rules per joint; an
+    /// imported system's firing rules, all of them looked at).
     pub fn push(&mut self, step: &LabStep) {
         for (kind, c) in self.per.iter_mut() {
             let Some(r) = step.get(kind) else { continue };
@@ -85,10 +90,18 @@ impl RuleCounter {
                 if !(em.is_finite() && dem.is_finite()) {
                     continue;
                 }
-                let (act, n) = c.params.active_rules(em, dem);
-                for &(a, b, w) in &act[..n] {
-                    if w >= FIRED {
-                        c.counts[j][a * labels + b] += 1;
+                if c.table {
+                    let (act, n) = c.params.active_rules(em, dem);
+                    for &(a, b, w) in &act[..n] {
+                        if w >= FIRED {
+                            c.counts[j][a * labels + b] += 1;
+                        }
+                    }
+                } else {
+                    for f in c.system.firing(em, dem) {
+                        if f.strength >= FIRED {
+                            c.counts[j][f.rule] += 1;
+                        }
                     }
                 }
                 c.steps[j] += 1;

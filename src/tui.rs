@@ -132,10 +132,13 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             Ok(t) => t,
             Err(e) => return fail(&format!("--sweep {}: {e}", file.display())),
         };
-        let base: crate::sim::Scenario = match serde_json::from_value(table.meta.base.clone()) {
+        let mut base: crate::sim::Scenario = match serde_json::from_value(table.meta.base.clone()) {
             Ok(b) => b,
             Err(e) => return fail(&format!("--sweep {}: its base preset: {e}", file.display())),
         };
+        if let Err(e) = presets::read_fuzzy(&mut base, std::path::Path::new("")) {
+            return fail(&format!("--sweep {}: its base preset: {e}", file.display()));
+        }
         let name = table.meta.spec.preset.clone();
         let stem = std::path::Path::new(&name)
             .file_stem()

@@ -55,12 +55,7 @@ fn fuzzy_params() -> Vec<FuzzyParams> {
         .map(|(stem, _)| scenario(stem).fuzzy)
         .collect();
     for labels in [3, 5, 9, 11, 99] {
-        v.push(FuzzyParams {
-            ge: 7.3,
-            gde: 0.41,
-            gu: 123.0,
-            labels,
-        });
+        v.push(FuzzyParams::table(7.3, 0.41, 123.0, labels));
     }
     v
 }
@@ -490,12 +485,7 @@ fn comments_are_in_the_files_and_ignored_by_the_parsers() {
 
 #[test]
 fn numbers_are_written_in_shortest_round_trip_form() {
-    let p = FuzzyParams {
-        ge: 3.0,
-        gde: 7.0,
-        gu: 0.1,
-        labels: 7,
-    };
+    let p = FuzzyParams::table(3.0, 7.0, 0.1, 7);
     let sys = SugenoSystem::from_fuzzy(&p).unwrap();
     let fll = sys.to_fll(&[]);
     // 1/3/3 = 0.1111…: 17 significant digits at most, never a fixed count of decimals.
@@ -519,12 +509,7 @@ fn numbers_are_written_in_shortest_round_trip_form() {
 
 /// The FLL of a small system, to mutate: returns the text and the line of `needle`.
 fn fll_text() -> String {
-    let p = FuzzyParams {
-        ge: 10.0,
-        gde: 1.0,
-        gu: 100.0,
-        labels: 3,
-    };
+    let p = FuzzyParams::table(10.0, 1.0, 100.0, 3);
     SugenoSystem::from_fuzzy(&p).unwrap().to_fll(&[])
 }
 
@@ -808,12 +793,7 @@ fn parse_fll_refuses_what_it_cannot_represent() {
 }
 
 fn fis_text() -> String {
-    let p = FuzzyParams {
-        ge: 10.0,
-        gde: 1.0,
-        gu: 100.0,
-        labels: 3,
-    };
+    let p = FuzzyParams::table(10.0, 1.0, 100.0, 3);
     SugenoSystem::from_fuzzy(&p).unwrap().to_fis(&[])
 }
 
@@ -943,13 +923,7 @@ fn parsers_accept_what_other_tools_write() {
     // fuzzylite's FisExporter starts with a '#' line and writes AggMethod='max' for engines
     // without aggregation; MATLAB may omit NumRules and Version; both may write 1.0-style
     // indices, unquoted strings are what fuzzylite reads too.
-    let sys = SugenoSystem::from_fuzzy(&FuzzyParams {
-        ge: 10.0,
-        gde: 1.0,
-        gu: 100.0,
-        labels: 3,
-    })
-    .unwrap();
+    let sys = SugenoSystem::from_fuzzy(&FuzzyParams::table(10.0, 1.0, 100.0, 3)).unwrap();
     let t = sys.to_fis(&[]);
     let other = format!("#Code automatically generated with fuzzylite 6.0.\n\n{t}")
         .replace("AggMethod='sum'", "AggMethod='max'")

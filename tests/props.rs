@@ -164,7 +164,7 @@ proptest! {
         em in nasty_f64(),
         emd in nasty_f64(),
     ) {
-        let f = FuzzyParams { ge, gde, gu, labels: 2 * half + 1 };
+        let f = FuzzyParams::table(ge, gde, gu, 2 * half + 1);
         let out = f.eval(em, emd);
         prop_assert!(out.is_finite(), "em={em} emd={emd} -> {out}");
         prop_assert!(out.abs() <= gu * (1.0 + 1e-12), "em={em} emd={emd} -> {out} > {gu}");

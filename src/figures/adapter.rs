@@ -375,7 +375,7 @@ impl FigureData {
             lab.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn),
         ) {
             (Some(initial), Some(ff)) => Some(FnnData {
-                fuzzy: *ff.fuzzy(),
+                fuzzy: ff.fuzzy().clone(),
                 operating: [o0.finish(), o1.finish()],
                 tau_fn: [f0.finish(), f1.finish()],
                 initial,

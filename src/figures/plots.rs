@@ -1068,7 +1068,7 @@ fn fnn_output<DB: DrawingBackend>(
 const SURFACE_LEVELS: usize = 21;
 /// Cells across and up the surface's plotting range.
 const SURFACE_CELLS: (usize, usize) = (160, 110);
-/// Samples of `FuzzyParams::surface` over the input universe.
+/// Samples of the surface (`FuzzyLaw::surface`) over the input universe.
 const SURFACE_SAMPLES: usize = 241;
 /// The plotted range, as a multiple of the input universe (beyond it the inputs saturate).
 const SURFACE_MARGIN: f64 = 1.3;
@@ -1114,7 +1114,11 @@ fn surface<DB: DrawingBackend>(
         },
         Entry {
             swatch: Swatch::Line(universe_style, l.px(1.0)),
-            label: "input universe ±1/Ge, ±1/Gde".into(),
+            label: if f.fuzzy.file.is_some() {
+                "the file's input ranges, about zero".into()
+            } else {
+                "input universe ±1/Ge, ±1/Gde".into()
+            },
         },
     ];
     let fz = &f.fuzzy;
@@ -1127,18 +1131,30 @@ fn surface<DB: DrawingBackend>(
         ),
         &subtitle(
             d,
-            Some(format!(
-                "paper Table 1 rules, Figs. 2–3 memberships · Ge = {}, Gde = {}, Gu = {} N·m",
-                fmt_short(fz.ge, 3),
-                fmt_short(fz.gde, 3),
-                fmt_short(fz.gu, 3)
-            )),
+            Some(match &fz.file {
+                // An imported controller: its file, not the paper's table.
+                Some(file) => format!(
+                    "imported from {} · k1, k2 from Ge = {}, Gde = {}, Gu = {} N·m",
+                    std::path::Path::new(file)
+                        .file_name()
+                        .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned()),
+                    fmt_short(fz.ge, 3),
+                    fmt_short(fz.gde, 3),
+                    fmt_short(fz.gu, 3)
+                ),
+                None => format!(
+                    "paper Table 1 rules, Figs. 2–3 memberships · Ge = {}, Gde = {}, Gu = {} N·m",
+                    fmt_short(fz.ge, 3),
+                    fmt_short(fz.gde, 3),
+                    fmt_short(fz.gu, 3)
+                ),
+            }),
         ),
         &legend,
     )?;
     let (w, _) = body.dim_in_pixel();
     let (main, bar) = body.split_horizontally(w.saturating_sub(l.px(130.0)));
-    let s = fz.surface(SURFACE_SAMPLES, SURFACE_SAMPLES);
+    let s = fz.law().surface(SURFACE_SAMPLES, SURFACE_SAMPLES);
     let (ex, ey) = (s.em_max * SURFACE_MARGIN, s.emd_max * SURFACE_MARGIN);
     let (mw, mh) = main.dim_in_pixel();
     let (xc, xf) = lin_axis(-ex, ex, (-ex, ex), max_labels(mw, 90.0, l));

@@ -11,11 +11,21 @@
 //!
 //! which is exactly `Gu (x + y) = Gu Ge em + Gu Gde ėm` wherever no active rule saturates, so the
 //! dynamic gains are `k1 = Gu·Ge` and `k2 = Gu·Gde`.
+//!
+//! A preset may replace that table with a fuzzy controller read from a file (`[fuzzy] file`, a
+//! fuzzylite `.fll` or MATLAB `.fis` Sugeno system; [`crate::presets`] reads it). The controllers
+//! then evaluate it through [`FuzzyLaw`]; Ge, Gde and Gu still give k1 and k2 to the FNN's
+//! learning law, and `labels` is not used.
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-/// Gains and label count of the fuzzy controller.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+use super::sugeno::{Defuzzifier, SugenoSystem};
+
+/// Gains and label count of the fuzzy controller, and the system a preset imports instead of the
+/// built-in table, if any.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FuzzyParams {
     /// Input scaling of em (1/rad): em = ±1/Ge maps to the edge of the universe.
@@ -27,13 +37,85 @@ pub struct FuzzyParams {
     /// Number of labels per input, odd, ≥ 3 (the paper uses 7).
     #[serde(default = "default_labels")]
     pub labels: usize,
+    /// A fuzzylite (`.fll`) or MATLAB (`.fis`) file whose system replaces the built-in table. As
+    /// a preset writes it, relative to the preset's folder; once loaded, the absolute path of the
+    /// file that was read (what reports, journals and saved presets carry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// The system read from `file` (filled in by [`crate::presets`], never serialised: the
+    /// serialised form names the file, which is read again when a scenario is read back).
+    #[serde(skip)]
+    pub imported: Option<Imported>,
 }
+
+/// A fuzzy controller read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    /// The [`FuzzyParams::file`] it was read for (a system read for another name is stale).
+    pub file: String,
+    /// The system.
+    pub system: Arc<SugenoSystem>,
+}
+
+/// [`FuzzyParams::file`] names a file whose system is not (or no longer) the one held.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Unread;
 
 fn default_labels() -> usize {
     7
 }
 
 impl FuzzyParams {
+    /// The built-in table with these gains (no file).
+    pub fn table(ge: f64, gde: f64, gu: f64, labels: usize) -> Self {
+        FuzzyParams {
+            ge,
+            gde,
+            gu,
+            labels,
+            file: None,
+            imported: None,
+        }
+    }
+
+    /// The imported system: `Ok(None)` without a file, `Err(Unread)` when `file` names one that
+    /// was not read (or another one was).
+    pub fn import(&self) -> Result<Option<&Arc<SugenoSystem>>, Unread> {
+        match (&self.file, &self.imported) {
+            (None, _) => Ok(None),
+            (Some(f), Some(i)) if i.file == *f => Ok(Some(&i.system)),
+            (Some(_), _) => Err(Unread),
+        }
+    }
+
+    /// What the fuzzy controllers evaluate (see [`FuzzyLaw`]). Builds the built-in system to
+    /// compare an import with: call it when the parameters change, not per step.
+    pub fn law(&self) -> FuzzyLaw {
+        match self.import() {
+            Ok(None) => FuzzyLaw::Table(self.clone()),
+            Ok(Some(sys)) => {
+                let builtin = SugenoSystem::from_fuzzy(self);
+                if builtin.is_ok_and(|b| b.same_function(sys)) {
+                    FuzzyLaw::Table(self.clone())
+                } else {
+                    FuzzyLaw::System(Arc::clone(sys))
+                }
+            }
+            Err(Unread) => FuzzyLaw::Unread,
+        }
+    }
+
+    /// The rule base the rule panel and the rule statistics show: the imported system, else the
+    /// built-in table as a [`SugenoSystem`]. `None` when a file was not read, or the gains cannot
+    /// make a system (not finite, not positive).
+    pub fn rule_base(&self) -> Option<SugenoSystem> {
+        match self.import() {
+            Ok(Some(sys)) => Some(SugenoSystem::clone(sys)),
+            Ok(None) => SugenoSystem::from_fuzzy(self).ok(),
+            Err(Unread) => None,
+        }
+    }
+
     /// Proportional dynamic gain k1 = Gu·Ge (N·m/rad).
     pub fn k1(&self) -> f64 {
         self.gu * self.ge
@@ -58,14 +140,16 @@ impl FuzzyParams {
         s / h as f64
     }
 
-    /// The controller output τf(em, ėm) (N·m).
+    /// The built-in table's output τf(em, ėm) (N·m). An imported system is not looked at here:
+    /// the controllers evaluate [`FuzzyParams::law`].
     #[inline]
     pub fn eval(&self, em: f64, emd: f64) -> f64 {
         self.gu * self.normalised(self.ge * em, self.gde * emd)
     }
 
-    /// The surface on an `nx × ny` grid over the input universe, em ∈ [−1/Ge, 1/Ge] along x and
-    /// ėm ∈ [−1/Gde, 1/Gde] along y. Row-major with row 0 at the *lowest* ėm; values in N·m.
+    /// The built-in table's surface on an `nx × ny` grid over the input universe, em ∈ [−1/Ge,
+    /// 1/Ge] along x and ėm ∈ [−1/Gde, 1/Gde] along y. Row-major with row 0 at the *lowest* ėm;
+    /// values in N·m. (With an import, [`FuzzyLaw::surface`] of [`FuzzyParams::law`].)
     pub fn surface(&self, nx: usize, ny: usize) -> Surface {
         let (em_max, emd_max) = (1.0 / self.ge, 1.0 / self.gde);
         let coord = |i: usize, n: usize| {
@@ -126,6 +210,106 @@ impl Surface {
     }
 }
 
+/// What a fuzzy controller evaluates, τf(em, ėm) in N·m.
+///
+/// An imported system that computes the very function of the built-in table with the preset's
+/// gains and label count ([`SugenoSystem::same_function`] with [`SugenoSystem::from_fuzzy`]: the
+/// same memberships, constants, rules and operators, names and ranges aside) is evaluated by the
+/// built-in table itself, so a preset run with an imported copy of its own controller *is* the
+/// built-in run, bit for bit. Any other import goes through [`SugenoSystem::eval`] (which agrees
+/// with the table to about 1e-15 relative where both apply, but not bit for bit).
+#[derive(Clone, Debug)]
+pub enum FuzzyLaw {
+    /// The built-in table ([`FuzzyParams::eval`]).
+    Table(FuzzyParams),
+    /// An imported system ([`SugenoSystem::eval`]): NaN where no rule fires.
+    System(Arc<SugenoSystem>),
+    /// A file named but not read: NaN, so a run stops at once as diverged rather than run a
+    /// controller nobody asked for. (Validation refuses such a scenario before it gets here.)
+    Unread,
+}
+
+impl FuzzyLaw {
+    /// τf(em, ėm) (N·m).
+    #[inline]
+    pub fn eval(&self, em: f64, emd: f64) -> f64 {
+        match self {
+            FuzzyLaw::Table(p) => p.eval(em, emd),
+            FuzzyLaw::System(s) => s.eval(em, emd),
+            FuzzyLaw::Unread => f64::NAN,
+        }
+    }
+
+    /// The imported system evaluated, if it is one.
+    pub fn system(&self) -> Option<&SugenoSystem> {
+        match self {
+            FuzzyLaw::System(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The surface on an `nx × ny` grid (see [`FuzzyParams::surface`]). For an imported system the
+    /// window is symmetric about zero and just holds both input ranges (the controller's inputs
+    /// are errors, centred on zero), and `gu` is the largest output magnitude: max |constant| for
+    /// a weighted average, the largest sampled |value| for a weighted sum. Where no rule fires the
+    /// value is NaN.
+    pub fn surface(&self, nx: usize, ny: usize) -> Surface {
+        let sys = match self {
+            FuzzyLaw::Table(p) => return p.surface(nx, ny),
+            FuzzyLaw::System(s) => s,
+            FuzzyLaw::Unread => {
+                return Surface {
+                    nx,
+                    ny,
+                    em_max: 1.0,
+                    emd_max: 1.0,
+                    gu: 1.0,
+                    values: vec![f64::NAN; nx * ny],
+                };
+            }
+        };
+        let half = |k: usize| {
+            let [lo, hi] = sys.inputs()[k].range;
+            lo.abs().max(hi.abs())
+        };
+        let (em_max, emd_max) = (half(0), half(1));
+        let coord = |i: usize, n: usize| {
+            if n <= 1 {
+                0.0
+            } else {
+                -1.0 + 2.0 * i as f64 / (n - 1) as f64
+            }
+        };
+        let mut values = Vec::with_capacity(nx * ny);
+        for r in 0..ny {
+            for c in 0..nx {
+                values.push(sys.eval(em_max * coord(c, nx), emd_max * coord(r, ny)));
+            }
+        }
+        let gu = match sys.defuzzifier() {
+            Defuzzifier::WeightedAverage => sys
+                .output()
+                .terms
+                .iter()
+                .map(|t| t.value.abs())
+                .fold(0.0, f64::max),
+            Defuzzifier::WeightedSum => values
+                .iter()
+                .filter(|v| v.is_finite())
+                .map(|v| v.abs())
+                .fold(0.0, f64::max),
+        };
+        Surface {
+            nx,
+            ny,
+            em_max,
+            emd_max,
+            gu: if gu > 0.0 { gu } else { 1.0 },
+            values,
+        }
+    }
+}
+
 impl FuzzyParams {
     /// The rules that fire at (em, ėm): each as (label of em, label of ėm), 0-based from the
     /// most negative, with its strength μi(x)·μj(y). At most four (two labels per input); rules
@@ -159,6 +343,8 @@ mod tests {
         gde: 2.0,
         gu: 300.0,
         labels: 7,
+        file: None,
+        imported: None,
     };
 
     #[test]
@@ -198,12 +384,7 @@ mod tests {
 
     #[test]
     fn surface_axes_are_not_transposed() {
-        let f = FuzzyParams {
-            ge: 10.0,
-            gde: 1.0,
-            gu: 100.0,
-            labels: 7,
-        };
+        let f = FuzzyParams::table(10.0, 1.0, 100.0, 7);
         let s = f.surface(5, 3);
         assert_eq!(s.values.len(), 15);
         // Column 4 is em = +0.1 (x = 1), row 1 is ėm = 0 (y = 0): Gu·1.

@@ -471,6 +471,32 @@ impl SugenoSystem {
         Ok(self)
     }
 
+    /// True when `self` and `other` compute the same function by the same arithmetic: the same
+    /// membership shapes and parameters per input, in the same order; the same output constants,
+    /// in the same order; the same rules, in the same order; the same AND and defuzzifier. The
+    /// names (system, variables, terms) and the ranges, which [`SugenoSystem::eval`] never reads,
+    /// may differ. Comparisons are bitwise (`==` on f64, so 0.0 and −0.0 are equal).
+    pub fn same_function(&self, other: &Self) -> bool {
+        let inputs = self.inputs.iter().zip(&other.inputs).all(|(a, b)| {
+            a.terms.len() == b.terms.len()
+                && a.terms
+                    .iter()
+                    .zip(&b.terms)
+                    .all(|(s, t)| s.membership == t.membership)
+        });
+        inputs
+            && self.output.terms.len() == other.output.terms.len()
+            && self
+                .output
+                .terms
+                .iter()
+                .zip(&other.output.terms)
+                .all(|(a, b)| a.value == b.value)
+            && self.rules == other.rules
+            && self.conjunction == other.conjunction
+            && self.defuzzifier == other.defuzzifier
+    }
+
     /// The system's name (FLL `Engine:`, .fis `Name=`).
     pub fn name(&self) -> &str {
         &self.name

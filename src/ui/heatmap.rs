@@ -1,6 +1,8 @@
 //! The fuzzy rule surface τf(em, ėm) as a heatmap: em along x (left = −1/Ge), ėm along y
 //! (bottom = −1/Gde), a legend with the numeric scale, and each joint's operating point with a
-//! short trail. The sampled surface is cached until the fuzzy gains or the panel size change.
+//! short trail. The sampled surface is cached until the fuzzy gains or the panel size change. An
+//! imported fuzzy controller (`[fuzzy] file`) is drawn the same way, over a window that holds its
+//! input ranges, its file named in the title.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -20,12 +22,13 @@ pub struct SurfaceCache {
 }
 
 impl SurfaceCache {
-    /// The surface of `f` on an `nx × ny` grid, sampled again only when something changed.
+    /// The surface of `f` (the built-in table, or the system it imports) on an `nx × ny` grid,
+    /// sampled again only when something changed.
     pub fn get(&mut self, f: &FuzzyParams, nx: usize, ny: usize) -> &Surface {
-        let key = (*f, nx, ny);
-        if self.key != Some(key) || self.surface.is_none() {
-            self.surface = Some(f.surface(nx, ny));
-            self.key = Some(key);
+        let fresh = matches!(&self.key, Some((k, x, y)) if k == f && (*x, *y) == (nx, ny));
+        if !fresh || self.surface.is_none() {
+            self.surface = Some(f.law().surface(nx, ny));
+            self.key = Some((f.clone(), nx, ny));
         }
         self.surface.as_ref().expect("just sampled")
     }
@@ -60,11 +63,22 @@ pub fn surface_panel(
 ) {
     let t = view.theme;
     let app = view.app;
-    let fuzzy = app.lab().scenario().fuzzy;
-    let title = Line::from(vec![Span::styled(
+    let fuzzy = &app.lab().scenario().fuzzy;
+    let mut title = vec![Span::styled(
         "Rule surface τf(em, ėm) · x = em, y = ėm",
         t.strong(),
-    )]);
+    )];
+    if let Some(file) = &fuzzy.file {
+        // An imported controller says which file it is.
+        let name = std::path::Path::new(file)
+            .file_name()
+            .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned());
+        title.push(Span::styled(
+            format!(" · {}", crate::fmt::printable(&name)),
+            t.faint(),
+        ));
+    }
+    let title = Line::from(title);
     let b = block(view, title, focused);
     let inner = b.inner(area);
     b.render(area, buf);
@@ -80,7 +94,7 @@ pub fn surface_panel(
         height: inner.height - 2 - point_rows,
     };
     let (nx, ny) = (plot.width as usize, plot.height as usize);
-    let s = cache.get(&fuzzy, nx, ny);
+    let s = cache.get(fuzzy, nx, ny);
     let gu = s.gu.abs().max(f64::MIN_POSITIVE);
 
     // Legend: the scale, low to high, with its numbers.

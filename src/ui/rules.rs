@@ -34,7 +34,7 @@ pub struct Snapshot {
 pub fn snapshot(view: &View) -> Option<Snapshot> {
     let app = view.app;
     let (kind, [em, dem, tau_f]) = view.fuzzy_source()?;
-    let system = SugenoSystem::from_fuzzy(&app.lab().scenario().fuzzy).ok()?;
+    let system = app.lab().scenario().fuzzy.rule_base()?;
     let j = app.joint;
     let rec = app.lab().last_step()?.get(kind)?;
     let input = [rec.signals[em][j], rec.signals[dem][j]];

@@ -1,13 +1,14 @@
 //! The fuzzy controller alone (SPEC §10, the ablation): the PD-like Sugeno controller of the
 //! proposed structure with no FNN, so em = e and τ = τf = F(e, ė). It shares the `[fuzzy]`
-//! parameters with fuzzy + FNN; the gap between the two is what the online compensator adds.
+//! parameters with fuzzy + FNN (an imported system included); the gap between the two is what
+//! the online compensator adds.
 
 use std::any::Any;
 
 use nalgebra::Vector2;
 
 use super::{Controller, Sample, SignalDef, Signals};
-use crate::sim::fuzzy::FuzzyParams;
+use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
 use crate::sim::scenario::Scenario;
 
 /// The signals the fuzzy controller exposes: its inputs and output.
@@ -36,6 +37,7 @@ pub const SIGNALS: &[SignalDef] = &[
 #[derive(Clone, Debug)]
 pub struct FuzzyOnly {
     fuzzy: FuzzyParams,
+    law: FuzzyLaw,
     /// Last sample: e, ė and τf per joint.
     last: [[f64; 2]; 3],
 }
@@ -44,7 +46,8 @@ impl FuzzyOnly {
     /// The controller of `scn`.
     pub fn from_scenario(scn: &Scenario) -> Self {
         FuzzyOnly {
-            fuzzy: scn.fuzzy,
+            fuzzy: scn.fuzzy.clone(),
+            law: scn.fuzzy.law(),
             last: [[0.0; 2]; 3],
         }
     }
@@ -52,6 +55,11 @@ impl FuzzyOnly {
     /// The fuzzy gains in use.
     pub fn fuzzy(&self) -> &FuzzyParams {
         &self.fuzzy
+    }
+
+    /// What it evaluates: the built-in table or an imported system.
+    pub fn law(&self) -> &FuzzyLaw {
+        &self.law
     }
 
     /// The last sample's inputs em = e, ėm = ė (rad, rad/s) and output τf (N·m), per joint.
@@ -68,7 +76,7 @@ impl Controller for FuzzyOnly {
         for i in 0..2 {
             let e = r.q[i] - x.q[i];
             let de = r.dq[i] - x.dq[i];
-            let tau_f = self.fuzzy.eval(e, de);
+            let tau_f = self.law.eval(e, de);
             self.last[0][i] = e;
             self.last[1][i] = de;
             self.last[2][i] = tau_f;
@@ -82,7 +90,10 @@ impl Controller for FuzzyOnly {
     }
 
     fn retune(&mut self, scn: &Scenario) {
-        self.fuzzy = scn.fuzzy;
+        if scn.fuzzy != self.fuzzy {
+            self.fuzzy = scn.fuzzy.clone();
+            self.law = self.fuzzy.law();
+        }
     }
 
     fn signals(&self) -> &'static [SignalDef] {

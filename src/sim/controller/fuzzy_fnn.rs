@@ -14,7 +14,7 @@ use nalgebra::Vector2;
 
 use super::{Controller, Sample, SignalDef, Signals};
 use crate::sim::fnn::{Fnn, FnnParams, Teach};
-use crate::sim::fuzzy::FuzzyParams;
+use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
 use crate::sim::scenario::Scenario;
 
 /// Per-joint signals of the last sample, for display.
@@ -70,7 +70,10 @@ pub const SIGNALS: &[SignalDef] = &[
 /// Fuzzy controller plus one FNN per joint.
 #[derive(Clone, Debug)]
 pub struct FuzzyFnn {
+    /// Gains (k1, k2 of the learning law) and the import, if any.
     fuzzy: FuzzyParams,
+    /// What τf evaluates.
+    law: FuzzyLaw,
     fnn_params: FnnParams,
     fnn: [Fnn; 2],
     dt: f64,
@@ -83,8 +86,14 @@ pub struct FuzzyFnn {
 impl FuzzyFnn {
     /// A fresh controller with untrained networks.
     pub fn new(fuzzy: &FuzzyParams, fnn: &FnnParams, dt: f64) -> Self {
+        Self::with_law(fuzzy, fnn, dt, fuzzy.law())
+    }
+
+    /// [`FuzzyFnn::new`] with `law`, [`FuzzyParams::law`] of `fuzzy`, already made.
+    fn with_law(fuzzy: &FuzzyParams, fnn: &FnnParams, dt: f64, law: FuzzyLaw) -> Self {
         FuzzyFnn {
-            fuzzy: *fuzzy,
+            fuzzy: fuzzy.clone(),
+            law,
             fnn_params: *fnn,
             fnn: [Fnn::new(fnn), Fnn::new(fnn)],
             dt,
@@ -114,6 +123,11 @@ impl FuzzyFnn {
     pub fn fuzzy(&self) -> &FuzzyParams {
         &self.fuzzy
     }
+
+    /// What τf evaluates: the built-in table or an imported system.
+    pub fn law(&self) -> &FuzzyLaw {
+        &self.law
+    }
 }
 
 impl Controller for FuzzyFnn {
@@ -134,7 +148,7 @@ impl Controller for FuzzyFnn {
             let de = r.dq[i] - x.dq[i];
             if !on {
                 // Switched off: the fuzzy controller alone; the networks wait as they are.
-                let tau_f = self.fuzzy.eval(e, de);
+                let tau_f = self.law.eval(e, de);
                 self.tfn_prev2[i] = 0.0;
                 self.tfn_prev[i] = 0.0;
                 self.signals.em[i] = e;
@@ -148,7 +162,7 @@ impl Controller for FuzzyFnn {
             let tfn = self.tfn_prev[i];
             let em = e + tfn;
             let dem = de + (tfn - self.tfn_prev2[i]) / self.dt;
-            let tau_f = self.fuzzy.eval(em, dem);
+            let tau_f = self.law.eval(em, dem);
             let l = k1 * e + k2 * de;
             let teach = Teach {
                 l,
@@ -170,11 +184,15 @@ impl Controller for FuzzyFnn {
     }
 
     fn reset(&mut self) {
-        *self = FuzzyFnn::new(&self.fuzzy, &self.fnn_params, self.dt);
+        let law = self.law.clone();
+        *self = FuzzyFnn::with_law(&self.fuzzy, &self.fnn_params, self.dt, law);
     }
 
     fn retune(&mut self, scn: &Scenario) {
-        self.fuzzy = scn.fuzzy;
+        if scn.fuzzy != self.fuzzy {
+            self.fuzzy = scn.fuzzy.clone();
+            self.law = self.fuzzy.law();
+        }
         self.fnn_params = scn.fnn;
     }
 

@@ -1,0 +1,253 @@
+//! `armlab fis`: a preset's fuzzy controller, and each joint's FNN after running the preset to
+//! simulated time T, as fuzzylite (`.fll`) and/or MATLAB (`.fis`) files in a folder (issue 12,
+//! SPEC §10). Written like exports: the targets and `--at` are checked before anything runs,
+//! then every file goes to a temporary file in the folder and is renamed into place, all or
+//! nothing, never replacing a file without `--force`.
+//!
+//! Files, for a preset of stem `S`: `S-fuzzy`, `S-fnn1`, `S-fnn2`, each `.fll` and/or `.fis`.
+//! They are in real units (em in rad, ėm in rad/s; τf in N·m, τfn in rad): evaluating one at
+//! (em, ėm) gives the controller's output directly. The fuzzy file is the system the controllers
+//! evaluate: the built-in table with the preset's gains folded in, or the system the preset
+//! imports (`[fuzzy] file`), so exporting an imported copy gives the same file again.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::ValueEnum;
+
+use super::{EXIT_DIVERGED, emit, fail, load};
+use crate::export::{check_targets, write_files};
+use crate::fis::SugenoSystem;
+use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
+use crate::sim::fuzzy::FuzzyLaw;
+use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
+
+/// File formats offered on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// The fuzzylite language (fuzzylite 6, pyfuzzylite, QtFuzzyLite).
+    Fll,
+    /// MATLAB's Fuzzy Logic Toolbox text format (readfis; Octave's fuzzy-logic-toolkit).
+    Fis,
+    /// Both.
+    Both,
+}
+
+impl FormatArg {
+    /// The file extensions it writes, in order.
+    pub fn extensions(self) -> &'static [&'static str] {
+        match self {
+            FormatArg::Fll => &["fll"],
+            FormatArg::Fis => &["fis"],
+            FormatArg::Both => &["fll", "fis"],
+        }
+    }
+}
+
+/// `armlab fis`'s arguments.
+#[derive(Debug, Clone)]
+pub struct Args<'a> {
+    /// A preset file or built-in stem.
+    pub preset: &'a str,
+    /// `--set KEY=VALUE` arguments.
+    pub set: &'a [String],
+    /// `--at`: seconds, or `end`.
+    pub at: &'a str,
+    /// The formats.
+    pub format: FormatArg,
+    /// The folder to write into (it must exist).
+    pub out: &'a Path,
+    /// Replace existing files.
+    pub force: bool,
+}
+
+/// The systems' names in the files, without extension, for a preset of stem `stem`: the fuzzy
+/// controller, then joint 1's and joint 2's FNN.
+pub fn file_stems(stem: &str) -> [String; 3] {
+    [
+        format!("{stem}-fuzzy"),
+        format!("{stem}-fnn1"),
+        format!("{stem}-fnn2"),
+    ]
+}
+
+/// The file names `armlab fis` writes for `stem` in `format`: per system, `.fll` before `.fis`.
+pub fn file_names(stem: &str, format: FormatArg) -> Vec<String> {
+    file_stems(stem)
+        .iter()
+        .flat_map(|s| format.extensions().iter().map(move |e| format!("{s}.{e}")))
+        .collect()
+}
+
+/// When the networks are taken: a time in the run (s), `end` (the whole run).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum At {
+    /// After running to this simulated time (s), 0 ≤ T ≤ duration.
+    Time(f64),
+    /// After the whole run.
+    End,
+}
+
+impl At {
+    /// Parses `--at`: `end`, or a number of seconds within the run of `duration_s`.
+    pub fn parse(arg: &str, duration_s: f64) -> Result<At, String> {
+        let arg = arg.trim();
+        if arg == "end" {
+            return Ok(At::End);
+        }
+        let t: f64 = arg.parse().map_err(|_| {
+            format!("--at {arg}: expected a time in seconds (0 … {duration_s}) or `end`")
+        })?;
+        if !t.is_finite() || t < 0.0 || t > duration_s {
+            return Err(format!(
+                "--at {arg}: outside the run (0 … {duration_s} s; `end` for the whole run)"
+            ));
+        }
+        Ok(At::Time(t))
+    }
+
+    /// The steps to take on `scn` to get there.
+    fn steps(self, scn: &Scenario) -> u64 {
+        match self {
+            At::End => scn.sim.steps(),
+            At::Time(t) => ((t / scn.sim.dt_s).round() as u64).min(scn.sim.steps()),
+        }
+    }
+
+    /// The time in words, for the comments: `T = 12.5 s`, `T = 30 s (the end of the run)`.
+    fn words(self, scn: &Scenario) -> String {
+        let t = self.steps(scn) as f64 * scn.sim.dt_s;
+        match self {
+            At::End => format!("T = {} s (the end of the run)", crate::fmt::num(t)),
+            At::Time(_) if self.steps(scn) == 0 => "T = 0 s (untrained)".to_string(),
+            At::Time(_) => format!("T = {} s", crate::fmt::num(t)),
+        }
+    }
+}
+
+/// The three systems of a loaded scenario: the fuzzy controller the controllers evaluate, and
+/// the two FNNs after `at`. `Err((status, message))`: 2 for input that cannot be exported, 3 when
+/// fuzzy + FNN diverged before `at`.
+pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)> {
+    let bad = |m: String| (super::EXIT_BAD_INPUT, m);
+    let fuzzy = match scn.fuzzy.import() {
+        Ok(Some(sys)) => SugenoSystem::clone(sys),
+        Ok(None) => SugenoSystem::from_fuzzy(&scn.fuzzy)
+            .map_err(|e| bad(format!("the fuzzy controller: {e}")))?,
+        Err(_) => return Err(bad("fuzzy.file: not read".into())),
+    };
+    // Fuzzy + FNN alone: each controller drives its own plant, so the others change nothing.
+    let mut s = scn.clone();
+    s.lab.controllers = vec![ControllerKind::FuzzyFnn];
+    let mut lab = Lab::new(s);
+    let n = at.steps(scn);
+    while lab.steps_taken() < n && lab.step().is_some() {}
+    let run = lab.run(ControllerKind::FuzzyFnn).expect("fuzzy + FNN runs");
+    if let RunStatus::Diverged { t_s, cause } = run.status() {
+        return Err((
+            EXIT_DIVERGED,
+            format!(
+                "fuzzy + FNN diverged at t = {t_s:.3} s ({cause}), before {}: no file written",
+                at.words(scn)
+            ),
+        ));
+    }
+    let ff = lab
+        .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
+        .expect("fuzzy + FNN runs");
+    let net = |j: usize| {
+        SugenoSystem::from_fnn(&ff.fnn()[j])
+            .and_then(|s| s.with_name(format!("armlab_fnn{}", j + 1)))
+            .map_err(|e| bad(format!("joint {}'s FNN: {e}", j + 1)))
+    };
+    Ok([fuzzy, net(0)?, net(1)?])
+}
+
+/// The comments of each file: what it is, the preset, armlab's version, T, the units (ASCII of
+/// armlab's own, for MATLAB and Octave on any locale).
+pub fn comments(stem: &str, scn: &Scenario, at: At) -> [Vec<String>; 3] {
+    let version = env!("CARGO_PKG_VERSION");
+    let preset = format!("preset {stem} ({:?})", scn.name);
+    let mut fuzzy = vec![
+        format!("armlab {version}: the fuzzy controller of {preset}"),
+        format!(
+            "it does not learn: the same at any T; exported with {}",
+            at.words(scn)
+        ),
+    ];
+    let f = &scn.fuzzy;
+    if matches!(f.law(), FuzzyLaw::Table(_)) {
+        fuzzy.push(format!(
+            "the built-in table in real units: Ge = {} 1/rad, Gde = {} s/rad, Gu = {} N*m folded in",
+            crate::fmt::num(f.ge),
+            crate::fmt::num(f.gde),
+            crate::fmt::num(f.gu)
+        ));
+    } else {
+        fuzzy.push("the system the preset imports ([fuzzy] file)".to_string());
+    }
+    fuzzy.push("inputs em (rad), dem (rad/s); output tau_f (N*m)".to_string());
+    let net = |j: usize| {
+        vec![
+            format!(
+                "armlab {version}: joint {}'s FNN compensator of {preset} at {}",
+                j + 1,
+                at.words(scn)
+            ),
+            format!(
+                "input scaling [{}, {}] folded in; gaussmf sd = sigma / (scale * sqrt(2))",
+                crate::fmt::num(scn.fnn.input_scale[0]),
+                crate::fmt::num(scn.fnn.input_scale[1])
+            ),
+            "inputs em (rad), dem (rad/s); output tau_fn (rad), added to the reference".to_string(),
+        ]
+    };
+    [fuzzy, net(0), net(1)]
+}
+
+/// `armlab fis`.
+pub fn run(args: &Args<'_>) -> ExitCode {
+    let loaded = match load(args.preset, args.set) {
+        Ok(l) => l,
+        Err(m) => return fail(&m),
+    };
+    let scn = &loaded.scenario;
+    let at = match At::parse(args.at, scn.sim.duration_s) {
+        Ok(a) => a,
+        Err(m) => return fail(&m),
+    };
+    // Refuse a bad target before running anything.
+    let names = file_names(&loaded.stem, args.format);
+    let paths: Vec<PathBuf> = names.iter().map(|n| args.out.join(n)).collect();
+    if let Err(e) = check_targets(args.out, &paths, args.force) {
+        return fail(&e.to_string());
+    }
+    let systems = match systems(scn, at) {
+        Ok(s) => s,
+        Err((status, m)) => {
+            super::diag(&m);
+            return ExitCode::from(status);
+        }
+    };
+    let notes = comments(&loaded.stem, scn, at);
+    let mut files = Vec::with_capacity(names.len());
+    for ((sys, note), stem) in systems.iter().zip(&notes).zip(file_stems(&loaded.stem)) {
+        for ext in args.format.extensions() {
+            let text = match *ext {
+                "fll" => sys.to_fll(note),
+                _ => sys.to_fis(note),
+            };
+            files.push((format!("{stem}.{ext}"), text.into_bytes()));
+        }
+    }
+    match write_files(args.out, &files, args.force) {
+        Ok(written) => {
+            let text: String = written
+                .iter()
+                .map(|p| format!("wrote {}\n", p.display()))
+                .collect();
+            emit(&crate::fmt::printable_lines(&text), ExitCode::SUCCESS)
+        }
+        Err(e) => fail(&e.to_string()),
+    }
+}

@@ -1,0 +1,569 @@
+//! Interchange through the built binary (issue 12): `armlab fis` writes the fuzzy controller and
+//! the FNNs as `.fll` and `.fis` files, which fuzzylite's own command evaluates as armlab does;
+//! a preset reads a fuzzy controller back with `[fuzzy] file`; export → import → export gives the
+//! same files and the same run, bit for bit; what cannot be represented is refused with the file,
+//! the line and the feature.
+
+#[path = "support/fuzzylite.rs"]
+mod fuzzylite;
+
+use std::path::{Path, PathBuf};
+
+use armlab::fis::{SugenoSystem, parse_fis, parse_fll};
+use armlab::preset;
+use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
+use armlab::sim::fnn::{Fnn, Gradients};
+use armlab::sim::{ControllerKind, Lab};
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn armlab() -> Command {
+    Command::cargo_bin("armlab").unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn scenario(stem: &str) -> armlab::sim::Scenario {
+    preset::parse(preset::builtin(stem).unwrap()).unwrap()
+}
+
+/// Names in `dir`, sorted.
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// `armlab fis PRESET ARGS… --out DIR`, which must succeed; returns what it printed.
+fn export(preset: &str, args: &[&str], dir: &Path) -> String {
+    let out = armlab()
+        .arg("fis")
+        .arg(preset)
+        .args(args)
+        .arg("--out")
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "armlab fis {preset} {args:?}: {}",
+        text(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// The preset `stem`'s built-in text with `[fuzzy] file = "<file>"` added, written as
+/// `dir/<stem>.toml` (the same stem, so the same comments in the files it exports).
+fn importing(dir: &Path, stem: &str, file: &str) -> PathBuf {
+    let t = preset::builtin(stem).unwrap();
+    let at = t.find("[fuzzy]\n").expect("a [fuzzy] table") + "[fuzzy]\n".len();
+    let text = format!("{}file = {file:?}\n{}", &t[..at], &t[at..]);
+    let path = dir.join(format!("{stem}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// `armlab run ARGS… --json`, parsed; exit 0 required.
+fn run_json(args: &[&str], cwd: Option<&Path>) -> Value {
+    let mut cmd = armlab();
+    cmd.arg("run").args(args).arg("--json");
+    if let Some(d) = cwd {
+        cmd.current_dir(d);
+    }
+    let out = cmd.output().unwrap();
+    assert!(out.status.success(), "run {args:?}: {}", text(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The networks of `stem` after `steps` steps of fuzzy + FNN.
+fn nets_after(stem: &str, steps: Option<u64>) -> [Fnn; 2] {
+    let mut s = scenario(stem);
+    s.lab.controllers = vec![ControllerKind::FuzzyFnn];
+    let mut lab = Lab::new(s);
+    match steps {
+        None => lab.run_to_end(|_| {}),
+        Some(n) => while lab.steps_taken() < n && lab.step().is_some() {},
+    }
+    lab.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
+        .unwrap()
+        .fnn()
+        .clone()
+}
+
+const SIX: [&str; 6] = [
+    "case1-m2-3-fnn1.fis",
+    "case1-m2-3-fnn1.fll",
+    "case1-m2-3-fnn2.fis",
+    "case1-m2-3-fnn2.fll",
+    "case1-m2-3-fuzzy.fis",
+    "case1-m2-3-fuzzy.fll",
+];
+
+#[test]
+fn fis_writes_three_systems_per_format_named_by_the_stem() {
+    let dir = tempfile::tempdir().unwrap();
+    let said = export("case1-m2-3", &[], dir.path());
+    assert_eq!(names(dir.path()), SIX);
+    assert_eq!(said.lines().count(), 6, "{said}");
+    assert!(said.lines().all(|l| l.starts_with("wrote ")), "{said}");
+    for (fmt, ext) in [("fll", ".fll"), ("fis", ".fis")] {
+        let d = tempfile::tempdir().unwrap();
+        export("case1-m2-3", &["--format", fmt], d.path());
+        let want: Vec<&str> = SIX.iter().copied().filter(|n| n.ends_with(ext)).collect();
+        assert_eq!(names(d.path()), want, "--format {fmt}");
+    }
+    // What they hold: the built-in controller in real units, the untrained networks.
+    let scn = scenario("case1-m2-3");
+    let fuzzy = SugenoSystem::from_fuzzy(&scn.fuzzy).unwrap();
+    let fresh = Fnn::new(&scn.fnn);
+    for (name, parse) in [
+        ("case1-m2-3-fuzzy.fll", parse_fll as fn(&str) -> _),
+        ("case1-m2-3-fuzzy.fis", parse_fis),
+    ] {
+        let t = read(dir.path(), name);
+        assert_eq!(parse(&t).unwrap(), fuzzy, "{name}");
+        let version = format!("armlab {}", env!("CARGO_PKG_VERSION"));
+        let head: String = t.lines().take(4).collect::<Vec<_>>().join("\n");
+        for want in [
+            version.as_str(),
+            "case1-m2-3",
+            "Case 1, m2 = 3 kg",
+            "T = 0 s",
+        ] {
+            assert!(head.contains(want), "{name} lacks {want:?}:\n{head}");
+        }
+    }
+    for j in 0..2 {
+        let want = SugenoSystem::from_fnn(&fresh)
+            .unwrap()
+            .with_name(format!("armlab_fnn{}", j + 1))
+            .unwrap();
+        let t = read(dir.path(), &format!("case1-m2-3-fnn{}.fll", j + 1));
+        assert_eq!(parse_fll(&t).unwrap(), want);
+        assert!(
+            t.lines()
+                .next()
+                .unwrap()
+                .contains(&format!("joint {}", j + 1))
+        );
+        let t = read(dir.path(), &format!("case1-m2-3-fnn{}.fis", j + 1));
+        assert_eq!(parse_fis(&t).unwrap(), want);
+    }
+}
+
+#[test]
+fn fnns_at_the_end_are_the_trained_ones_and_differ_from_t0() {
+    let (zero, mid, end) = (
+        tempfile::tempdir().unwrap(),
+        tempfile::tempdir().unwrap(),
+        tempfile::tempdir().unwrap(),
+    );
+    export("case1-m2-3", &["--at", "0"], zero.path());
+    export("case1-m2-3", &["--at", "12.5"], mid.path());
+    export("case1-m2-3", &["--at", "end"], end.path());
+    let trained = nets_after("case1-m2-3", None);
+    let halfway = nets_after("case1-m2-3", Some(12_500));
+    for j in 0..2 {
+        let name = format!("case1-m2-3-fnn{}.fll", j + 1);
+        let (a, b, c) = (
+            read(zero.path(), &name),
+            read(mid.path(), &name),
+            read(end.path(), &name),
+        );
+        let (sa, sb, sc) = (
+            parse_fll(&a).unwrap(),
+            parse_fll(&b).unwrap(),
+            parse_fll(&c).unwrap(),
+        );
+        assert_ne!(sa, sc, "{name}: learning changed nothing");
+        assert_ne!(sb, sc, "{name}");
+        assert!(sc.same_function(&SugenoSystem::from_fnn(&trained[j]).unwrap()));
+        assert!(sb.same_function(&SugenoSystem::from_fnn(&halfway[j]).unwrap()));
+        assert!(c.contains("T = 30 s (the end of the run)"), "{c}");
+        assert!(b.contains("T = 12.5 s"), "{b}");
+    }
+    // The fuzzy controller does not learn: only its comment says another T.
+    let strip = |t: String| -> String {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(
+        strip(read(zero.path(), "case1-m2-3-fuzzy.fll")),
+        strip(read(end.path(), "case1-m2-3-fuzzy.fll"))
+    );
+}
+
+#[test]
+fn exported_files_evaluate_in_fuzzylite_as_in_armlab() {
+    if !fuzzylite::fuzzylite_present() {
+        return;
+    }
+    let scn = scenario("case1-m2-3");
+    let p = scn.fuzzy.clone();
+    for (at, nets) in [
+        ("0", [Fnn::new(&scn.fnn), Fnn::new(&scn.fnn)]),
+        ("end", nets_after("case1-m2-3", None)),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        export("case1-m2-3", &["--at", at], dir.path());
+        let pair = |stem: &str| {
+            let fll = read(dir.path(), &format!("{stem}.fll"));
+            let fis = read(dir.path(), &format!("{stem}.fis"));
+            let sys = parse_fll(&fll).unwrap();
+            assert_eq!(parse_fis(&fis).unwrap(), sys, "{stem}");
+            (fll, fis, sys)
+        };
+        let (fll, fis, sys) = pair("case1-m2-3-fuzzy");
+        let own = |em: f64, dem: f64| p.eval(em, dem);
+        let rep = fuzzylite::check_texts(&format!("fuzzy at {at}"), &sys, &fll, &fis, Some(&own));
+        assert!(rep.clean >= rep.points - 1000, "{rep:?}");
+        for (j, net) in nets.iter().enumerate() {
+            let (fll, fis, sys) = pair(&format!("case1-m2-3-fnn{}", j + 1));
+            let own = |em: f64, dem: f64| net.forward(em, dem, &mut Gradients::default());
+            let what = format!("fnn{} at {at}", j + 1);
+            let rep = fuzzylite::check_texts(&what, &sys, &fll, &fis, Some(&own));
+            assert!(rep.clean * 2 >= rep.points, "{what}: {rep:?}");
+        }
+    }
+}
+
+#[test]
+fn export_import_export_gives_the_same_files_and_the_paper_runs_bit_for_bit() {
+    for stem in preset::TABLED {
+        let first = tempfile::tempdir().unwrap();
+        export(stem, &["--at", "end"], first.path());
+        let reference = run_json(&[stem], None);
+        for ext in ["fll", "fis"] {
+            let presets = tempfile::tempdir().unwrap();
+            let file = first.path().join(format!("{stem}-fuzzy.{ext}"));
+            let copy = importing(presets.path(), stem, file.to_str().unwrap());
+            let copy = copy.to_str().unwrap();
+            // The same files again, byte for byte.
+            let again = tempfile::tempdir().unwrap();
+            export(copy, &["--at", "end"], again.path());
+            assert_eq!(names(again.path()), names(first.path()));
+            for n in names(first.path()) {
+                assert!(
+                    read(first.path(), &n) == read(again.path(), &n),
+                    "{stem} via .{ext}: {n} differs"
+                );
+            }
+            // The same run: every measure of every controller, bit for bit (JSON numbers are
+            // printed exactly), and the rule usage.
+            let imported = run_json(&[copy], None);
+            assert_eq!(
+                imported["controllers"], reference["controllers"],
+                "{stem} via .{ext}"
+            );
+            assert!(reference["controllers"]["fuzzy_fnn"]["msse"][0].is_number());
+            // The report names the file it read.
+            let named = imported["params"]["fuzzy"]["file"].as_str().unwrap();
+            assert!(Path::new(named).is_absolute(), "{named}");
+            assert!(named.ends_with(&format!("{stem}-fuzzy.{ext}")), "{named}");
+            assert!(reference["params"]["fuzzy"].get("file").is_none());
+        }
+    }
+}
+
+#[test]
+fn set_reads_the_file_relative_to_the_current_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    export("case1-m2-3", &["--format", "fis"], dir.path());
+    let with = run_json(
+        &["case1-m2-3", "--set", "fuzzy.file=case1-m2-3-fuzzy.fis"],
+        Some(dir.path()),
+    );
+    let without = run_json(&["case1-m2-3"], None);
+    assert_eq!(with["controllers"], without["controllers"]);
+    let named = with["params"]["fuzzy"]["file"].as_str().unwrap();
+    let want = dir
+        .path()
+        .canonicalize()
+        .unwrap()
+        .join("case1-m2-3-fuzzy.fis");
+    assert_eq!(Path::new(named).canonicalize().unwrap(), want);
+    // An empty value goes back to the built-in table.
+    let back = run_json(
+        &[
+            "case1-m2-3",
+            "--set",
+            "fuzzy.file=case1-m2-3-fuzzy.fis",
+            "--set",
+            "fuzzy.file=",
+        ],
+        Some(dir.path()),
+    );
+    assert!(back["params"]["fuzzy"].get("file").is_none());
+}
+
+#[test]
+fn another_controller_from_a_file_runs_through_the_general_evaluator() {
+    // The preset's own rules listed in reverse order: the same function, but not the built-in
+    // table's arithmetic, so SugenoSystem::eval evaluates it. The run agrees with the built-in
+    // one closely, not bit for bit; a minimum-AND variant is another controller altogether.
+    let dir = tempfile::tempdir().unwrap();
+    export("case1-m2-3", &["--format", "fll"], dir.path());
+    let fll = read(dir.path(), "case1-m2-3-fuzzy.fll");
+    let (head, rules) = fll.split_at(fll.find("  rule: ").unwrap());
+    let mut reversed: Vec<&str> = rules.lines().collect();
+    reversed.reverse();
+    let reversed = format!("{head}{}\n", reversed.join("\n"));
+    std::fs::write(dir.path().join("reversed.fll"), &reversed).unwrap();
+    std::fs::write(
+        dir.path().join("minimum.fll"),
+        fll.replace("conjunction: AlgebraicProduct", "conjunction: Minimum"),
+    )
+    .unwrap();
+    let builtin = run_json(&["case1-m2-3"], None);
+    let rev = run_json(
+        &["case1-m2-3", "--set", "fuzzy.file=reversed.fll"],
+        Some(dir.path()),
+    );
+    let min = run_json(
+        &["case1-m2-3", "--set", "fuzzy.file=minimum.fll"],
+        Some(dir.path()),
+    );
+    let msse = |v: &Value, k: &str, j: usize| v["controllers"][k]["msse"][j].as_f64().unwrap();
+    for k in ["fuzzy_fnn"] {
+        for j in 0..2 {
+            let (a, b) = (msse(&builtin, k, j), msse(&rev, k, j));
+            assert!(
+                (a - b).abs() <= 1e-6 * a.abs(),
+                "{k} joint {}: {a} vs {b}",
+                j + 1
+            );
+            assert_ne!(msse(&min, k, j), a, "{k} joint {}", j + 1);
+        }
+    }
+    // Computed torque has no fuzzy controller: untouched.
+    assert_eq!(
+        rev["controllers"]["computed_torque"],
+        builtin["controllers"]["computed_torque"]
+    );
+    // Rule usage is counted on the file's rules (49, named as in the file).
+    let fired = rev["controllers"]["fuzzy_fnn"]["rules"][0]["fired"]
+        .as_array()
+        .unwrap();
+    assert!(!fired.is_empty());
+    assert!(
+        fired
+            .iter()
+            .all(|r| r["rule"].as_str().unwrap().contains(" → "))
+    );
+}
+
+#[test]
+fn an_export_sidecar_of_an_imported_run_replays_it() {
+    // The file relative to the preset's folder: ../x from a sibling folder.
+    let root = tempfile::tempdir().unwrap();
+    let (p, x, out) = (
+        root.path().join("p"),
+        root.path().join("x"),
+        root.path().join("out"),
+    );
+    for d in [&p, &x, &out] {
+        std::fs::create_dir(d).unwrap();
+    }
+    export("nominal", &["--format", "fll"], &x);
+    let copy = importing(&p, "nominal", "../x/nominal-fuzzy.fll");
+    let ran = armlab()
+        .args(["run", copy.to_str().unwrap(), "--json", "--export"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(ran.status.success(), "{}", text(&ran.stderr));
+    let ran: Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let sidecar = out.join("nominal.meta.json");
+    let replayed = armlab()
+        .arg("replay")
+        .arg(&sidecar)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(replayed.status.success(), "{}", text(&replayed.stderr));
+    let replayed: Value = serde_json::from_slice(&replayed.stdout).unwrap();
+    assert_eq!(ran["controllers"], replayed["controllers"]);
+    // Without the file, the replay is refused, naming it, rather than run the built-in table.
+    std::fs::remove_file(x.join("nominal-fuzzy.fll")).unwrap();
+    let refused = armlab().arg("replay").arg(&sidecar).output().unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let err = text(&refused.stderr);
+    assert!(
+        err.contains("fuzzy.file") && err.contains("nominal-fuzzy.fll"),
+        "{err}"
+    );
+}
+
+#[test]
+fn fis_refuses_bad_targets_times_and_formats_writing_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let refuse = |args: &[&str], msg: &str| {
+        let out = armlab().arg("fis").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty());
+        let err = text(&out.stderr);
+        assert!(err.contains(msg), "{args:?}: {err}");
+    };
+    let d = dir.path().to_str().unwrap();
+    let missing = dir.path().join("nope");
+    let missing = missing.to_str().unwrap();
+    refuse(&["case1-m2-3", "--out", missing], "no such folder");
+    refuse(&["case1-m2-3", "--out", d, "--at", "31"], "outside the run");
+    refuse(&["case1-m2-3", "--out", d, "--at", "-1"], "outside the run");
+    refuse(
+        &["case1-m2-3", "--out", d, "--at", "soon"],
+        "expected a time",
+    );
+    refuse(
+        &["case1-m2-3", "--out", d, "--at", "nan"],
+        "outside the run",
+    );
+    refuse(&["case1-m2-3", "--out", d, "--format", "xml"], "xml");
+    refuse(&["no-such-preset", "--out", d], "no such file");
+    assert!(names(dir.path()).is_empty(), "{:?}", names(dir.path()));
+    // Never clobbering: one file in the way stops all six.
+    std::fs::write(dir.path().join("case1-m2-3-fnn2.fis"), "mine").unwrap();
+    refuse(&["case1-m2-3", "--out", d], "already exists");
+    assert_eq!(names(dir.path()), ["case1-m2-3-fnn2.fis"]);
+    assert_eq!(read(dir.path(), "case1-m2-3-fnn2.fis"), "mine");
+    // --force replaces it.
+    export("case1-m2-3", &["--force"], dir.path());
+    assert_eq!(names(dir.path()), SIX);
+    // A diverging fuzzy + FNN has no networks to export at the end.
+    let out = armlab()
+        .args(["fis", "diverge-demo", "--at", "end", "--out"])
+        .arg(missing_free(&dir))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("diverged"));
+}
+
+/// An empty folder inside `dir`.
+fn missing_free(dir: &tempfile::TempDir) -> PathBuf {
+    let d = dir.path().join("empty");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A preset importing each unsupported feature, or a malformed or missing file, is refused by
+/// `armlab run` with exit 2, naming the preset, the key, the file, the line and the feature;
+/// nothing runs (stdout stays empty).
+#[test]
+fn imports_of_unsupported_features_and_malformed_files_exit_2_located() {
+    let dir = tempfile::tempdir().unwrap();
+    export("nominal", &["--format", "both"], dir.path());
+    let fll = read(dir.path(), "nominal-fuzzy.fll");
+    let fis = read(dir.path(), "nominal-fuzzy.fis");
+    let line_of = |text: &str, needle: &str| {
+        1 + text
+            .lines()
+            .position(|l| l.contains(needle))
+            .unwrap_or_else(|| panic!("{needle:?} not in the export"))
+    };
+    let first_fll_rule = "rule: if em is NB and dem is NB then tau_f is NB";
+    let first_fis_rule = "1 1, 1 (1) : 1";
+    // (file name, its text, the line the message must name, what the message must say)
+    let cases: Vec<(&str, String, Option<usize>, &str)> = vec![
+        (
+            "mamdani.fll",
+            fll.replace("WeightedAverage TakagiSugeno", "Centroid 100"),
+            Some(line_of(&fll, "defuzzifier:")),
+            "Mamdani",
+        ),
+        (
+            "linear.fll",
+            fll.replace("term: NB Constant -300.0", "term: NB Linear 1 2 3"),
+            Some(line_of(&fll, "term: NB Constant")),
+            "linear consequents",
+        ),
+        (
+            "or.fll",
+            fll.replace(first_fll_rule, &first_fll_rule.replace(" and ", " or ")),
+            Some(line_of(&fll, first_fll_rule)),
+            "OR rules",
+        ),
+        (
+            "hedge.fll",
+            fll.replace(
+                first_fll_rule,
+                &first_fll_rule.replace("is NB and", "is very NB and"),
+            ),
+            Some(line_of(&fll, first_fll_rule)),
+            "hedge 'very'",
+        ),
+        (
+            "mamdani.fis",
+            fis.replace("Type='sugeno'", "Type='mamdani'"),
+            Some(line_of(&fis, "Type=")),
+            "Mamdani",
+        ),
+        (
+            "three.fis",
+            fis.replace("NumInputs=2", "NumInputs=3"),
+            Some(line_of(&fis, "NumInputs=")),
+            "only two-input",
+        ),
+        (
+            "or.fis",
+            fis.replacen(first_fis_rule, "1 1, 1 (1) : 2", 1),
+            Some(line_of(&fis, first_fis_rule)),
+            "OR rules",
+        ),
+        (
+            "linear.fis",
+            fis.replacen("'constant',[-300.0]", "'linear',[1 2 3]", 1),
+            Some(line_of(&fis, "'constant',[-300.0]")),
+            "linear consequents",
+        ),
+        (
+            "rule.fis",
+            fis.replacen(first_fis_rule, "1 1 1, 1 (1) : 1", 1),
+            Some(line_of(&fis, first_fis_rule)),
+            "2 input indices",
+        ),
+        (
+            "garbage.fis",
+            "garbage here\n".into(),
+            Some(1),
+            "does not belong to any section",
+        ),
+        ("missing.fll", String::new(), None, "cannot read"),
+    ];
+    for (name, body, line, what) in cases {
+        if name != "missing.fll" {
+            assert_ne!(body, fll, "{name}: the mutation did not apply");
+            assert_ne!(body, fis, "{name}: the mutation did not apply");
+            std::fs::write(dir.path().join(name), body).unwrap();
+        }
+        let preset = importing(dir.path(), "nominal", name);
+        let out = armlab().arg("run").arg(&preset).output().unwrap();
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(out.stdout.is_empty(), "{name}: ran anyway");
+        assert!(
+            err.contains("nominal.toml") && err.contains("fuzzy.file") && err.contains(name),
+            "{name}: {err}"
+        );
+        if let Some(n) = line {
+            assert!(
+                err.contains(&format!("line {n}:")),
+                "{name}: line {n}: {err}"
+            );
+        }
+        assert!(err.contains(what), "{name}: {what:?}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+    }
+}
