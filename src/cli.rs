@@ -140,6 +140,12 @@ pub enum Command {
         /// Colours: none (plain text), 16, 256 or truecolor (ANSI escapes).
         #[arg(long, value_enum, default_value_t = ColorArg::None)]
         color: ColorArg,
+        /// The focused panel (at small sizes, the tab shown; `rules` or `surface` share a slot).
+        #[arg(long, value_enum, default_value_t = PanelArg::Errors)]
+        focus: PanelArg,
+        /// The selected joint (1 or 2): the surface, rules and FNN panels show it.
+        #[arg(long, value_name = "J", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+        joint: u8,
     },
     /// Render a preset's figures (positions, errors, torques, learning curve, rule surface, FNN)
     /// as SVG and/or PNG files into a folder; --paper for the three tabled cases and tables.md;
@@ -171,6 +177,53 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+}
+
+/// Panels `armlab frame --focus` can focus.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PanelArg {
+    /// Tracking errors and torques.
+    Errors,
+    /// The fuzzy rule surface.
+    Surface,
+    /// The fuzzy rule base.
+    Rules,
+    /// The FNN.
+    Fnn,
+    /// The measures.
+    Metrics,
+    /// Live tuning.
+    Tuning,
+}
+
+impl PanelArg {
+    /// The workbench panel.
+    pub fn panel(self) -> crate::app::Panel {
+        use crate::app::Panel;
+        match self {
+            PanelArg::Errors => Panel::Errors,
+            PanelArg::Surface => Panel::Surface,
+            PanelArg::Rules => Panel::Rules,
+            PanelArg::Fnn => Panel::Fnn,
+            PanelArg::Metrics => Panel::Metrics,
+            PanelArg::Tuning => Panel::Tuning,
+        }
+    }
+}
+
+/// What `armlab frame` shows besides the time: size, colours, focus and joint.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameView {
+    /// Columns.
+    pub w: u16,
+    /// Rows.
+    pub h: u16,
+    /// Colours.
+    pub color: ColorArg,
+    /// The focused panel.
+    pub focus: PanelArg,
+    /// The selected joint, 0-based.
+    pub joint: usize,
 }
 
 /// Colour modes offered on the command line.
@@ -536,7 +589,15 @@ pub fn parse_size(s: &str) -> Result<(u16, u16), String> {
 }
 
 /// `armlab frame`.
-pub fn frame(preset: &str, set: &[String], at: f64, size: &str, color: ColorArg) -> ExitCode {
+pub fn frame(
+    preset: &str,
+    set: &[String],
+    at: f64,
+    size: &str,
+    color: ColorArg,
+    focus: PanelArg,
+    joint: u8,
+) -> ExitCode {
     let (w, h) = match parse_size(size) {
         Ok(s) => s,
         Err(m) => return fail(&m),
@@ -549,13 +610,27 @@ pub fn frame(preset: &str, set: &[String], at: f64, size: &str, color: ColorArg)
     if !at.is_finite() || at < 0.0 || at > duration {
         return fail(&format!("--at {at}: outside the run (0 … {duration} s)"));
     }
-    let text = render_frame(&loaded, at, w, h, color);
+    let view = FrameView {
+        w,
+        h,
+        color,
+        focus,
+        joint: usize::from(joint.clamp(1, 2)) - 1,
+    };
+    let text = render_frame(&loaded, at, view);
     emit(&text, ExitCode::SUCCESS)
 }
 
-/// The workbench on `loaded`, paused at simulated time `at`, drawn `w` × `h`: plain lines for
-/// [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
-pub fn render_frame(loaded: &presets::Loaded, at: f64, w: u16, h: u16, color: ColorArg) -> String {
+/// The workbench on `loaded`, paused at simulated time `at`, drawn as `view` says: plain lines
+/// for [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
+pub fn render_frame(loaded: &presets::Loaded, at: f64, view: FrameView) -> String {
+    let FrameView {
+        w,
+        h,
+        color,
+        focus,
+        joint,
+    } = view;
     use crate::app::{App, Config};
     use crate::ui::{self, Cache, ColorMode, Theme};
     let mut app = App::new(
@@ -566,6 +641,8 @@ pub fn render_frame(loaded: &presets::Loaded, at: f64, w: u16, h: u16, color: Co
     );
     let n = (at / loaded.scenario.sim.dt_s).round() as u64;
     app.paused = true;
+    app.focus = focus.panel();
+    app.joint = joint;
     app.advance(n);
     let mode = match color {
         ColorArg::None => ColorMode::Mono,

@@ -33,7 +33,9 @@ fn main() -> ExitCode {
             at,
             size,
             color,
-        }) => cli::frame(&preset, &set, at, &size, color),
+            focus,
+            joint,
+        }) => cli::frame(&preset, &set, at, &size, color, focus, joint),
         Some(Command::Figures {
             preset,
             set,

@@ -238,7 +238,8 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
     errors_column(view, cache, left, buf);
     let panels = view.app.panels();
-    // The rule surface and the rule base share a place: the rules while they have focus.
+    // The rule surface and the rule base share a place: the rules while they have focus
+    // (Tab moves on to the FNN, which brings the surface back).
     let fuzzy = if view.app.focus == Panel::Rules {
         Panel::Rules
     } else {
@@ -248,6 +249,10 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         panels.contains(&Panel::Surface),
         panels.contains(&Panel::Fnn),
     ) {
+        // The rule base needs the rows of both: it takes the column while it has focus.
+        (true, true) if fuzzy == Panel::Rules && right.width < 100 => {
+            panel(view, fuzzy, cache, right, buf)
+        }
         (true, true) => {
             let [surf, fnn] =
                 Layout::vertical([Constraint::Percentage(55), Constraint::Percentage(45)])

@@ -117,8 +117,11 @@ fn surface_tab_80x24_no_color() {
 fn fnn_tab_80x24_after_eight_seconds() {
     let mut a = app();
     run_paused(&mut a, 8.0);
-    update(&mut a, Action::FocusNext);
-    update(&mut a, Action::FocusNext);
+    // Errors → Rule surface → Rules → FNN.
+    for _ in 0..3 {
+        update(&mut a, Action::FocusNext);
+    }
+    assert_eq!(a.focus, armlab::app::Panel::Fnn);
     insta::assert_snapshot!(frame(&a, &colour(), 80, 24));
 }
 

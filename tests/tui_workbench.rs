@@ -218,7 +218,7 @@ fn the_fnn_panel_shows_weights_signals_and_both_memberships_in_every_colour_mode
         for (w, h) in [(120, 40), (80, 24)] {
             let buf = render(&a, &theme, w, h);
             let t = text(&buf);
-            let rows = block_rows(&buf, "FNN · joint 1");
+            let rows = block_rows(&buf, "▶ FNN");
             let panel: String = t
                 .lines()
                 .skip(rows.start as usize)
@@ -226,7 +226,14 @@ fn the_fnn_panel_shows_weights_signals_and_both_memberships_in_every_colour_mode
                 .collect::<Vec<_>>()
                 .join("\n");
             for want in [
-                "weights", "max ", "min ", "τfn rad", "log|L|", "RMS/", "now", "t=0",
+                "w, firing",
+                "max ",
+                "min ",
+                "τfn rad",
+                "log|L|",
+                "RMS/",
+                "now",
+                "t=0",
             ] {
                 assert!(panel.contains(want), "{mode:?} {w}x{h}: {want}\n{panel}");
             }

@@ -158,6 +158,16 @@ impl Fnn {
         (-d * d).exp()
     }
 
+    /// Each rule's firing strength y3k = μa(x1)·μb(x2) at (em, ėm), in the order of
+    /// [`Fnn::w`] (k = a·p + b): what τfn = Σ wk·y3k weighs.
+    pub fn strengths(&self, em: f64, emd: f64) -> Vec<f64> {
+        let x = [self.input_scale[0] * em, self.input_scale[1] * emd];
+        let p = self.p;
+        (0..p * p)
+            .map(|k| self.membership(0, k / p, x[0]) * self.membership(1, k % p, x[1]))
+            .collect()
+    }
+
     /// Forward pass at (em, ėm): returns τfn and fills `grad` with ∂τfn/∂Φ for every parameter.
     pub fn forward(&self, em: f64, emd: f64, grad: &mut Gradients) -> f64 {
         forward(
@@ -404,6 +414,19 @@ mod tests {
         f.m[0][1] = 0.13;
         f.sigma[1][2] = 0.55;
         f
+    }
+
+    #[test]
+    fn strengths_weigh_to_the_forward_output() {
+        let f = net();
+        for (em, emd) in [(0.0, 0.0), (0.21, -13.0), (-0.4, 40.0)] {
+            let s = f.strengths(em, emd);
+            assert_eq!(s.len(), 9);
+            assert!(s.iter().all(|v| (0.0..=1.0).contains(v)));
+            let weighed: f64 = s.iter().zip(&f.w[..9]).map(|(y, w)| y * w).sum();
+            let tau = f.forward(em, emd, &mut Gradients::default());
+            assert!((weighed - tau).abs() < 1e-15, "{weighed} {tau}");
+        }
     }
 
     #[test]

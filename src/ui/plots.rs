@@ -422,16 +422,23 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let on = app.lab().scenario().fnn.enabled;
     let input = if i == 0 { "em" } else { "ėm" };
     let range = if app.fnn_full_range { "all" } else { "visited" };
+    let mut head = format!(
+        "FNN · joint {} · x{} = {}·{input} ({range})",
+        j + 1,
+        i + 1,
+        fnn.input_scale[i]
+    );
+    // "learning" or "OFF (f)" and the corners need 14 columns; the joint goes short first.
+    if head.chars().count() + 14 > area.width as usize {
+        head = format!(
+            "FNN j{} · x{} = {}·{input} ({range})",
+            j + 1,
+            i + 1,
+            fnn.input_scale[i]
+        );
+    }
     let title = Line::from(vec![
-        Span::styled(
-            format!(
-                "FNN · joint {} · x{} = {}·{input} ({range})",
-                j + 1,
-                i + 1,
-                fnn.input_scale[i]
-            ),
-            t.strong(),
-        ),
+        Span::styled(head, t.strong()),
         if on {
             Span::styled(" learning ", t.ff())
         } else {
@@ -460,7 +467,15 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let grid_rows = (fnn.p as u16 + 1).min(right.height / 2);
     let [grid, charts] =
         Layout::vertical([Constraint::Length(grid_rows), Constraint::Min(0)]).areas(right);
-    weights(view, fnn, grid, buf);
+    // The rules' firing strengths at the last step's (em, ėm).
+    let strengths = app.lab().last_step().and_then(|step| {
+        let rec = step.get(kind)?;
+        let defs = app.lab().run(kind)?.controller().signals();
+        let slot = |key: &str| defs.iter().position(|d| d.key == key);
+        let (em, dem) = (slot("em")?, slot("dem")?);
+        Some(fnn.strengths(rec.signals[em][j], rec.signals[dem][j]))
+    });
+    weights(view, fnn, strengths.as_deref(), grid, buf);
     let [tfn_area, l_area] =
         Layout::vertical([Constraint::Ratio(1, 2), Constraint::Ratio(1, 2)]).areas(charts);
     let pts = samples(view);
@@ -616,9 +631,11 @@ fn memberships(
     }
 }
 
-/// The p × p weights as a heat grid (rows: input-1 label a, columns: input-2 label b), each
-/// cell shaded by w / max |w|, with the extremes as numbers.
-fn weights(view: &View, fnn: &Fnn, area: Rect, buf: &mut Buffer) {
+/// The p × p rules as a grid (rows: input-1 label a, columns: input-2 label b): each cell
+/// shaded by its weight w / max |w|, and its firing strength now as a digit (`·` under 5 %,
+/// 1…9 tenths, `*` from 95 %), so the rules that fire, and so learn, show; with the weights'
+/// extremes as numbers.
+fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let p = fnn.p;
     if area.height == 0 || area.width < 12 {
@@ -638,17 +655,26 @@ fn weights(view: &View, fnn: &Fnn, area: Rect, buf: &mut Buffer) {
             if x + cell_w > area.right() {
                 break;
             }
-            let v = w[a * p + bcol] / scale;
+            let k = a * p + bcol;
+            let v = w[k] / scale;
             let (ch, st) = t.heat(v);
-            for dx in 0..cell_w {
-                buf[(x + dx, area.y + a as u16)].set_char(ch).set_style(st);
+            let y = area.y + a as u16;
+            buf[(x, y)].set_char(ch).set_style(st);
+            match strengths.and_then(|s| s.get(k)) {
+                Some(&s) => {
+                    let d = super::rules::digit(s);
+                    buf[(x + 1, y)].set_char(d).set_style(t.over_heat(v));
+                }
+                None => {
+                    buf[(x + 1, y)].set_char(ch).set_style(st);
+                }
             }
         }
     }
     let gx = area.x + (p as u16 * cell_w).min(area.width) + 2;
     if gx < area.right() {
         let room = (area.right() - gx) as usize;
-        buf.set_stringn(gx, area.y, "weights", room, t.strong());
+        buf.set_stringn(gx, area.y, "w, firing", room, t.strong());
         if room >= 11 {
             buf.set_stringn(
                 gx,

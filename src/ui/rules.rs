@@ -60,7 +60,7 @@ pub fn snapshot(view: &View) -> Option<Snapshot> {
 }
 
 /// The strength `w` as one character: `·` below 5 %, `1`…`9` for tenths, `*` from 95 %.
-fn digit(w: f64) -> char {
+pub fn digit(w: f64) -> char {
     if w < 0.05 {
         '·'
     } else if w >= 0.95 {
@@ -70,17 +70,25 @@ fn digit(w: f64) -> char {
     }
 }
 
-/// The rule panel.
+/// The rule panel. Wide enough, the two grids and a legend share a band with the list below;
+/// narrower, the grid now and its legend, the list, then the trail and its legend are stacked
+/// (the trail only where the rows allow).
 pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
     let who = view.fuzzy_source().map_or("", |(k, _)| k.label());
+    let head = format!("Rules · joint {} · {who}", app.joint + 1);
+    let tail = [
+        " · now and over the last period ",
+        " · now, last period ",
+        " ",
+    ]
+    .into_iter()
+    .find(|s| head.chars().count() + s.chars().count() + 4 <= area.width as usize)
+    .unwrap_or("");
     let title = Line::from(vec![
-        Span::styled(
-            format!("Rules · joint {} · {who}", app.joint + 1),
-            t.strong(),
-        ),
-        Span::styled(" now · trail over the last period ", t.faint()),
+        Span::styled(head, t.strong()),
+        Span::styled(tail, t.faint()),
     ]);
     let b = block(view, title, focused);
     let inner = b.inner(area);
@@ -89,64 +97,129 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         Paragraph::new(Span::styled("rules: after the first step", t.faint())).render(inner, buf);
         return;
     };
-    let n0 = snap.system.inputs()[0].terms.len();
-    let n1 = snap.system.inputs()[1].terms.len();
-    // A grid is its row labels (3) and one 4-column cell per column.
-    let grid_w = 3 + 4 * n1 as u16;
-    let two_grids = inner.width >= 2 * grid_w + 30 && inner.height as usize >= n0 + 2;
-    let [grids, list] = if two_grids {
-        Layout::horizontal([Constraint::Length(2 * grid_w + 2), Constraint::Min(0)]).areas(inner)
+    let n0 = snap.system.inputs()[0].terms.len() as u16;
+    let n1 = snap.system.inputs()[1].terms.len() as u16;
+    // The grid now: row labels (3) and a 4-column cell per column (label and digit); the
+    // trail: row labels and a 3-column cell (two bar glyphs).
+    let (now_w, trail_w, band_h) = (3 + 4 * n1, 3 + 3 * n1, n0 + 1);
+    let used = snap.trail.iter().filter(|v| **v > 0.0).count();
+    let total = snap.system.rules().len();
+    if inner.width >= now_w + 1 + trail_w + 1 + 20 {
+        let [band, list] =
+            Layout::vertical([Constraint::Length(band_h), Constraint::Min(0)]).areas(inner);
+        let [now, trail, key] = Layout::horizontal([
+            Constraint::Length(now_w + 1),
+            Constraint::Length(trail_w + 1),
+            Constraint::Min(0),
+        ])
+        .areas(band);
+        grid(view, &snap, now, buf);
+        trail_grid(view, &snap, trail, buf);
+        let text = vec![
+            "rows em, cols ėm".into(),
+            "now: output and".into(),
+            "strength · <5 %,".into(),
+            "1…9 tenths, * ≥95 %".into(),
+            "Σ: strength summed".into(),
+            "over last period;".into(),
+            "▁…█, · never fired".into(),
+            format!("{used} of {total} fired"),
+        ];
+        legend(view, text, key, buf);
+        let lines = list_lines(view, &snap, list.width as usize);
+        Paragraph::new(super::plots::fit_lines(
+            lines,
+            list.height as usize,
+            t.faint(),
+        ))
+        .render(list, buf);
     } else {
-        Layout::horizontal([Constraint::Length(grid_w + 1), Constraint::Min(0)]).areas(inner)
-    };
-    let [now_area, trail_area] = if two_grids {
-        Layout::horizontal([Constraint::Length(grid_w + 1), Constraint::Min(0)]).areas(grids)
-    } else {
-        [grids, Rect::default()]
-    };
-    grid(view, &snap, false, now_area, buf);
-    if two_grids {
-        grid(view, &snap, true, trail_area, buf);
+        let lines = list_lines(view, &snap, inner.width as usize);
+        let list_h = (lines.len() as u16).min(inner.height.saturating_sub(band_h));
+        let with_trail = inner.height >= 2 * band_h + list_h;
+        let [now_band, list, trail_band] = Layout::vertical([
+            Constraint::Length(band_h),
+            Constraint::Length(list_h),
+            Constraint::Length(if with_trail { band_h } else { 0 }),
+        ])
+        .areas(inner);
+        let [now, now_legend] =
+            Layout::horizontal([Constraint::Length(now_w + 1), Constraint::Min(0)]).areas(now_band);
+        grid(view, &snap, now, buf);
+        let mut text = legend_now();
+        if !with_trail {
+            text.push(format!("{used} of {total} fired"));
+            text.push("over last period".into());
+        }
+        legend(view, text, now_legend, buf);
+        Paragraph::new(super::plots::fit_lines(
+            lines,
+            list.height as usize,
+            t.faint(),
+        ))
+        .render(list, buf);
+        if with_trail {
+            let [trail, trail_legend] =
+                Layout::horizontal([Constraint::Length(trail_w + 1), Constraint::Min(0)])
+                    .areas(trail_band);
+            trail_grid(view, &snap, trail, buf);
+            legend(view, legend_trail(used, total), trail_legend, buf);
+        }
     }
-    let lines = list_lines(view, &snap, list.width as usize);
-    Paragraph::new(super::plots::fit_lines(
-        lines,
-        list.height as usize,
-        t.faint(),
-    ))
-    .render(list, buf);
 }
 
-/// One grid: the rule table, shaded by strength now, or (`trail`) by summed strength over the
-/// last period.
-fn grid(view: &View, snap: &Snapshot, trail: bool, area: Rect, buf: &mut Buffer) {
+/// What the grid now says, in lines of at most 16 characters.
+fn legend_now() -> Vec<String> {
+    vec![
+        "rows em".into(),
+        "columns ėm".into(),
+        "cell: output".into(),
+        "and strength:".into(),
+        "· under 5 %".into(),
+        "1…9 tenths".into(),
+        "* 95 % and up".into(),
+    ]
+}
+
+/// What the trail says.
+fn legend_trail(used: usize, total: usize) -> Vec<String> {
+    vec![
+        "Σ: strength summed".into(),
+        "over the last period".into(),
+        "▁…█ up to the most".into(),
+        "· never fired".into(),
+        format!("{used} of {total} fired"),
+    ]
+}
+
+/// Legend lines, each cut to the width (a cut line ends in `…`), as many as there are rows.
+fn legend(view: &View, text: Vec<String>, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    let sys = &snap.system;
-    let (in0, in1) = (&sys.inputs()[0], &sys.inputs()[1]);
-    let n1 = in1.terms.len();
-    if area.height < 2 {
+    let w = area.width as usize;
+    if w < 6 {
         return;
     }
-    let head = if trail { "last period" } else { "now" };
-    let mut strength = vec![0.0; sys.rules().len()];
-    if trail {
-        let top = snap.trail.iter().cloned().fold(0.0, f64::max);
-        for (r, v) in snap.trail.iter().enumerate() {
-            strength[r] = if top > 0.0 { v / top } else { 0.0 };
-        }
-    } else {
-        for f in &snap.firing {
-            strength[f.rule] = f.strength;
-        }
-    }
-    // Header: ėm's labels.
-    buf.set_stringn(area.x, area.y, format!("{head:<3}"), 3, t.faint());
+    let lines: Vec<Line> = text
+        .into_iter()
+        .take(area.height as usize)
+        .map(|s| fit(vec![Span::styled(s, t.faint())], w, t.faint()))
+        .collect();
+    Paragraph::new(lines).render(area, buf);
+}
+
+/// The label header and row labels of a grid whose cells are `cell` columns wide; the x of
+/// column `c`'s cell.
+fn frame(view: &View, snap: &Snapshot, corner: &str, cell: u16, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let (in0, in1) = (&snap.system.inputs()[0], &snap.system.inputs()[1]);
+    buf.set_stringn(area.x, area.y, format!("{corner:<3}"), 3, t.faint());
     for (c, term) in in1.terms.iter().enumerate() {
-        let x = area.x + 3 + 4 * c as u16;
-        if x + 3 > area.right() {
+        let x = area.x + 3 + cell * c as u16;
+        if x + cell - 1 > area.right() {
             break;
         }
-        buf.set_stringn(x, area.y, format!("{:>3}", short(&term.name)), 3, t.faint());
+        let label = format!("{:>w$}", short(&term.name), w = cell as usize - 1);
+        buf.set_stringn(x, area.y, label, cell as usize - 1, t.faint());
     }
     for (row, term) in in0.terms.iter().enumerate() {
         let y = area.y + 1 + row as u16;
@@ -154,45 +227,85 @@ fn grid(view: &View, snap: &Snapshot, trail: bool, area: Rect, buf: &mut Buffer)
             break;
         }
         buf.set_stringn(area.x, y, format!("{:<3}", short(&term.name)), 3, t.faint());
-        for c in 0..n1 {
-            let x = area.x + 3 + 4 * c as u16;
+    }
+}
+
+/// The rule of cell (`row`, `col`), if the table has one.
+fn rule_at(sys: &SugenoSystem, row: usize, col: usize) -> Option<usize> {
+    sys.rules().iter().position(|r| r.inputs == [row, col])
+}
+
+/// The grid now: each cell its output label and its strength as a digit, shaded by strength.
+fn grid(view: &View, snap: &Snapshot, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let sys = &snap.system;
+    if area.height < 2 {
+        return;
+    }
+    frame(view, snap, "now", 4, area, buf);
+    let mut strength = vec![0.0; sys.rules().len()];
+    for f in &snap.firing {
+        strength[f.rule] = f.strength;
+    }
+    for row in 0..sys.inputs()[0].terms.len() {
+        let y = area.y + 1 + row as u16;
+        if y >= area.bottom() {
+            break;
+        }
+        for col in 0..sys.inputs()[1].terms.len() {
+            let x = area.x + 3 + 4 * col as u16;
             if x + 3 > area.right() {
                 break;
             }
-            let Some(r) = sys.rules().iter().position(|r| r.inputs == [row, c]) else {
+            let Some(r) = rule_at(sys, row, col) else {
                 continue;
             };
             let w = strength[r];
             let out = &sys.output().terms[sys.rules()[r].output].name;
-            let (mark, style) = if trail {
-                let (ch, st) = t.heat(2.0 * w - 1.0);
-                (if snap.trail[r] > 0.0 { ch } else { '·' }, st)
-            } else {
-                let st = if w > 0.0 {
-                    let (_, st) = t.heat(2.0 * w - 1.0);
-                    st.add_modifier(Modifier::BOLD)
-                } else {
-                    Style::new()
-                };
-                (digit(w), st)
-            };
-            let text = format!("{:>2}{mark}", short(out));
-            let style = if !trail && w > 0.0 && t.mode == crate::ui::ColorMode::Mono {
+            let style = if w <= 0.0 {
+                t.faint()
+            } else if t.mode == crate::ui::ColorMode::Mono {
                 Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD)
             } else {
-                style
+                let (_, st) = t.level(w);
+                st.add_modifier(Modifier::BOLD)
             };
-            buf.set_stringn(x, y, text, 3, style);
+            buf.set_stringn(x, y, format!("{:>2}{}", short(out), digit(w)), 3, style);
         }
     }
-    let label_y = area.y + 1 + in0.terms.len() as u16;
-    if label_y < area.bottom() {
-        let note = if trail {
-            "▁…█ share of the period · never"
-        } else {
-            "rows em, columns ėm; digit: strength"
-        };
-        buf.set_stringn(area.x, label_y, note, area.width as usize, t.faint());
+}
+
+/// The trail: each cell two bar glyphs of its strength summed over the last period, against
+/// the most used cell's; `·` for a rule that did not fire.
+fn trail_grid(view: &View, snap: &Snapshot, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let sys = &snap.system;
+    if area.height < 2 {
+        return;
+    }
+    frame(view, snap, "Σ", 3, area, buf);
+    let top = snap.trail.iter().cloned().fold(0.0, f64::max);
+    for row in 0..sys.inputs()[0].terms.len() {
+        let y = area.y + 1 + row as u16;
+        if y >= area.bottom() {
+            break;
+        }
+        for col in 0..sys.inputs()[1].terms.len() {
+            let x = area.x + 3 + 3 * col as u16;
+            if x + 2 > area.right() {
+                break;
+            }
+            let Some(r) = rule_at(sys, row, col) else {
+                continue;
+            };
+            let v = snap.trail[r];
+            if v > 0.0 && top > 0.0 {
+                let (ch, st) = t.level(v / top);
+                buf.set_stringn(x, y, format!("{ch}{ch}"), 2, st);
+            } else {
+                buf.set_stringn(x, y, " ·", 2, t.faint());
+            }
+        }
     }
 }
 
@@ -201,15 +314,26 @@ fn short(name: &str) -> String {
     name.chars().take(2).collect()
 }
 
-/// The firing rules with strength and contribution, their sum against τf, and the degrees.
+/// The sum of the contributions against τf (first, so it stays when rows are short); the firing
+/// rules, strongest first, with strength w, output value z and contribution; and the degrees of
+/// each input (on one line when it fits, else one each).
 fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
     let t = view.theme;
     let sys = &snap.system;
     let mut lines = Vec::new();
     let mut firing = snap.firing.clone();
     firing.sort_by(|a, b| b.strength.total_cmp(&a.strength));
+    let sum: f64 = snap.firing.iter().map(|f| f.contribution).sum();
+    let how = match sys.defuzzifier() {
+        crate::fis::Defuzzifier::WeightedAverage => "Σ w·z/Σ w",
+        crate::fis::Defuzzifier::WeightedSum => "Σ w·z",
+    };
     lines.push(fit(
-        vec![Span::styled("firing   strength  → N·m", t.faint())],
+        vec![
+            Span::styled(format!("{how} = {:+.2} N·m", sum), t.strong()),
+            Span::styled("  τf applied ", t.faint()),
+            Span::raw(format!("{:+.2}", snap.tau_f)),
+        ],
         width,
         t.faint(),
     ));
@@ -217,30 +341,24 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
         let r = &sys.rules()[f.rule];
         let z = sys.output().terms[r.output].value;
         lines.push(fit(
-            vec![Span::raw(format!(
-                "{} {:.3} ×{:+.0} = {:+.1}",
-                sys.rule_name(f.rule),
-                f.strength,
-                z,
-                f.contribution
-            ))],
+            vec![
+                Span::raw(sys.rule_name(f.rule)),
+                Span::styled("  w ", t.faint()),
+                Span::raw(format!("{:.3}", f.strength)),
+                Span::styled("  z ", t.faint()),
+                Span::raw(format!("{z:+.0}")),
+                Span::styled("  → ", t.faint()),
+                Span::raw(format!("{:+.2} N·m", f.contribution)),
+            ],
             width,
             t.faint(),
         ));
     }
-    let sum: f64 = snap.firing.iter().map(|f| f.contribution).sum();
-    lines.push(fit(
-        vec![Span::styled(
-            format!("Σ {:+.2} N·m = τf {:+.2}", sum, snap.tau_f),
-            t.strong(),
-        )],
-        width,
-        t.faint(),
-    ));
+    let mut per_input: Vec<Vec<Span>> = Vec::new();
     for (i, name) in ["em", "ėm"].iter().enumerate() {
         let degrees = sys.degrees(i, snap.input[i]);
         let mut parts = vec![Span::styled(
-            format!("{name} {} ", sci(snap.input[i])),
+            format!("{name} {}: ", sci(snap.input[i])),
             t.faint(),
         )];
         for (k, d) in degrees.iter().enumerate() {
@@ -252,16 +370,18 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
                 )));
             }
         }
-        lines.push(fit(parts, width, t.faint()));
+        per_input.push(parts);
     }
-    let used = snap.trail.iter().filter(|v| **v > 0.0).count();
-    lines.push(fit(
-        vec![Span::styled(
-            format!("last period: {used} of {} rules fired", sys.rules().len()),
-            t.faint(),
-        )],
-        width,
-        t.faint(),
-    ));
+    let one: usize = per_input.iter().flatten().map(Span::width).sum::<usize>() + 2;
+    if one <= width {
+        let mut parts = per_input.remove(0);
+        parts.push(Span::styled("│ ", t.faint()));
+        parts.extend(per_input.remove(0));
+        lines.push(Line::from(parts));
+    } else {
+        for parts in per_input {
+            lines.push(fit(parts, width, t.faint()));
+        }
+    }
     lines
 }

@@ -192,6 +192,39 @@ impl Theme {
         }
     }
 
+    /// A level `u` in [0, 1] (a firing strength, a share): a bar glyph of its height, so it
+    /// reads without colour, coloured from cool to hot where colours are on.
+    pub fn level(&self, u: f64) -> (char, Style) {
+        let u = if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let level = ((u * RAMP.len() as f64) as usize).min(RAMP.len() - 1);
+        let style = match self.mode {
+            ColorMode::Mono => Style::new(),
+            ColorMode::Ansi16 => {
+                const C: [Color; 8] = [
+                    Color::Blue,
+                    Color::LightBlue,
+                    Color::Cyan,
+                    Color::Green,
+                    Color::LightYellow,
+                    Color::Yellow,
+                    Color::LightRed,
+                    Color::Red,
+                ];
+                Style::new().fg(C[level])
+            }
+            ColorMode::Indexed256 => Style::new().fg(Color::Indexed(cube(sequential(u)))),
+            ColorMode::TrueColor => {
+                let (r, g, b) = sequential(u);
+                Style::new().fg(Color::Rgb(r, g, b))
+            }
+        };
+        (RAMP[level], style)
+    }
+
     /// A glyph drawn over heatmap cell `v` (operating points): readable on that cell.
     pub fn over_heat(&self, v: f64) -> Style {
         let (_, bg) = self.heat(v);
@@ -214,6 +247,23 @@ impl Theme {
             }
         }
     }
+}
+
+/// Slate blue (u = 0) through amber (0.5) to red (1): low levels stay dim on a dark or a light
+/// background, high ones stand out.
+pub fn sequential(u: f64) -> (u8, u8, u8) {
+    let lerp = |a: f64, b: f64, t: f64| (a + (b - a) * t).round().clamp(0.0, 255.0) as u8;
+    let (lo, mid, hi) = (
+        (90.0, 110.0, 170.0),
+        (230.0, 170.0, 40.0),
+        (220.0, 40.0, 30.0),
+    );
+    let (a, b, t) = if u < 0.5 {
+        (lo, mid, u / 0.5)
+    } else {
+        (mid, hi, (u - 0.5) / 0.5)
+    };
+    (lerp(a.0, b.0, t), lerp(a.1, b.1, t), lerp(a.2, b.2, t))
 }
 
 /// Blue (u = 0) through near-white (0.5) to red (1).
