@@ -52,6 +52,8 @@ const ALL: &[Panel] = &[];
 const PLOTS: &[Panel] = &[Panel::Errors, Panel::Fnn];
 const TUNE: &[Panel] = &[Panel::Tuning];
 const ARROWS: &[Panel] = &[Panel::Errors, Panel::Fnn, Panel::Tuning];
+/// The panels that show one joint: their footers name the joint keys first.
+const JOINT: &[Panel] = &[Panel::Surface, Panel::Rules];
 
 const fn bind(
     keys: &'static [Key],
@@ -133,7 +135,7 @@ pub const KEYMAP: &[Binding] = &[
         Action::Joint(0),
         "select joint 1",
         Some("/2 joint"),
-        ALL,
+        JOINT,
     ),
     bind(&[ch('2')], Action::Joint(1), "select joint 2", None, ALL),
     bind(
