@@ -47,6 +47,18 @@ fn benches(c: &mut Criterion) {
         })
     });
 
+    // The rule panel in focus: its trail recounts the last period's firings every frame.
+    app.focus = armlab::app::Panel::Rules;
+    c.bench_function("frame_render_120x40_rules_panel", |b| {
+        b.iter(|| {
+            term.draw(|f| {
+                let a = f.area();
+                ui::render(black_box(&app), &theme, &mut cache, a, f.buffer_mut());
+            })
+            .unwrap();
+        })
+    });
+
     for (w, h) in [(120u16, 40u16), (80, 24)] {
         let mut rig = frames::Rig::new(ColorMode::TrueColor, w, h, 12.0);
         c.bench_function(&format!("frame_tick_render_write_{w}x{h}_crossterm"), |b| {
