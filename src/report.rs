@@ -197,6 +197,14 @@ pub fn run_table(r: &Report) -> String {
         fmt::num(r.params.plant.m2),
         fmt::num(r.params.disturbance.b)
     );
+    if let Some(file) = &r.params.fuzzy.file {
+        // Numbers from an imported rule base must say so where they are quoted.
+        let _ = writeln!(
+            s,
+            "fuzzy controller: {} (imported, in place of the built-in table)",
+            fmt::printable(file)
+        );
+    }
     let _ = writeln!(
         s,
         "{:<16} {:>5}  {:>11} {:>11}  {:>11} {:>11}  {:>11} {:>11}  {:>7} {:>7}  {:>8}",

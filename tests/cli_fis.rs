@@ -362,6 +362,27 @@ fn another_controller_from_a_file_runs_through_the_general_evaluator() {
             .iter()
             .all(|r| r["rule"].as_str().unwrap().contains(" → "))
     );
+    // The text table says which fuzzy controller its numbers come from; the built-in's does not.
+    let table = |args: &[&str]| {
+        let out = armlab()
+            .arg("run")
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    let imported = table(&["case1-m2-3", "--set", "fuzzy.file=minimum.fll"]);
+    let said = imported
+        .lines()
+        .find(|l| l.starts_with("fuzzy controller: "))
+        .unwrap_or_else(|| panic!("{imported}"));
+    assert!(
+        said.ends_with("minimum.fll (imported, in place of the built-in table)"),
+        "{said}"
+    );
+    assert!(!table(&["case1-m2-3"]).contains("fuzzy controller:"));
 }
 
 #[test]
