@@ -588,3 +588,27 @@ fn imports_of_unsupported_features_and_malformed_files_exit_2_located() {
         assert!(!err.contains("panicked"), "{name}: {err}");
     }
 }
+
+/// The workbench's surface panel names an imported file whole, at 120×40 and 80×24, shortening
+/// its own title rather than cutting the name at the border.
+#[test]
+fn the_surface_panel_names_an_imported_file_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    export("nominal", &["--format", "fll"], dir.path());
+    let preset = importing(dir.path(), "nominal", "nominal-fuzzy.fll");
+    for size in ["120x40", "80x24"] {
+        let out = armlab()
+            .arg("frame")
+            .arg(&preset)
+            .args(["--at", "1", "--focus", "surface", "--size", size])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let frame = text(&out.stdout);
+        let title = frame
+            .lines()
+            .find(|l| l.contains("τf(em, ėm)"))
+            .unwrap_or_else(|| panic!("{size}: no surface title\n{frame}"));
+        assert!(title.contains("· nominal-fuzzy.fll─"), "{size}: {title}");
+    }
+}

@@ -64,19 +64,31 @@ pub fn surface_panel(
     let t = view.theme;
     let app = view.app;
     let fuzzy = &app.lab().scenario().fuzzy;
-    let mut title = vec![Span::styled(
-        "Rule surface τf(em, ėm) · x = em, y = ėm",
-        t.strong(),
-    )];
-    if let Some(file) = &fuzzy.file {
-        // An imported controller says which file it is.
-        let name = std::path::Path::new(file)
-            .file_name()
-            .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned());
-        title.push(Span::styled(
-            format!(" · {}", crate::fmt::printable(&name)),
-            t.faint(),
-        ));
+    // An imported controller names its file; the title drops the axis note (the axes are
+    // labelled) before the file name would be cut at the border.
+    let room = usize::from(area.width.saturating_sub(4));
+    let mut title = vec![];
+    match &fuzzy.file {
+        None => title.push(Span::styled(
+            "Rule surface τf(em, ėm) · x = em, y = ėm",
+            t.strong(),
+        )),
+        Some(file) => {
+            let name = std::path::Path::new(file)
+                .file_name()
+                .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned());
+            let name = format!(" · {}", crate::fmt::printable(&name));
+            let head = [
+                "Rule surface τf(em, ėm) · x = em, y = ėm",
+                "Rule surface τf(em, ėm)",
+                "τf(em, ėm)",
+            ]
+            .into_iter()
+            .find(|h| h.chars().count() + name.chars().count() <= room)
+            .unwrap_or("τf");
+            title.push(Span::styled(head, t.strong()));
+            title.push(Span::styled(name, t.faint()));
+        }
     }
     let title = Line::from(title);
     let b = block(view, title, focused);
