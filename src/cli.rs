@@ -509,6 +509,10 @@ pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
 /// `armlab replay`.
 pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> ExitCode {
     use crate::journal::{self, Event, Replayed};
+    // Interrupted: an export's part files are removed and the status is 128 + the signal.
+    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
+        return fail(&format!("cannot catch signals: {e}"));
+    }
     let j = match read_session(file) {
         Ok(j) => j,
         Err(m) => return fail(&m),
@@ -523,31 +527,48 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Ex
             return fail(&e.to_string());
         }
     }
-    let mut log: Option<crate::export::StepLog> = None;
+    // The export streams, as `run --export` does (no step cap, no step kept in memory); a
+    // restart in the journal drops what was written so far (its part files go with it) and
+    // starts again, so the files hold the run since the last t = 0.
+    let mut sink: Option<CsvSink> = None;
+    let mut failed: Option<crate::export::ExportError> = None;
     let lab = journal::replay(&j, |lab, r| {
-        if export.is_none() {
+        let Some(dir) = export else { return };
+        if failed.is_some() {
             return;
         }
         match r {
-            Replayed::Step(step) => log
-                .get_or_insert_with(|| {
-                    crate::export::StepLog::new(
-                        lab.scenario().sim.dt_s,
-                        crate::app::MAX_RECORDS,
-                        signal_defs(lab),
-                    )
-                })
-                .push(step),
-            Replayed::Restart => log = None,
+            Replayed::Step(step) => {
+                if sink.is_none() {
+                    let kinds: Vec<ControllerKind> = lab.kinds().collect();
+                    let plan = ExportPlan::new(dir, &j.header.stem, &kinds);
+                    match CsvSink::create(plan, force, &signal_defs(lab)) {
+                        Ok(s) => sink = Some(s),
+                        Err(e) => {
+                            failed = Some(e);
+                            return;
+                        }
+                    }
+                }
+                if let Some(s) = sink.as_mut()
+                    && let Err(e) = s.push(step)
+                {
+                    failed = Some(e);
+                }
+            }
+            Replayed::Restart => sink = None,
         }
     });
+    if let Some(e) = failed {
+        return fail(&e.to_string());
+    }
     let lab = match lab {
         Ok(l) => l,
         Err(m) => return fail(&format!("{}: {m}", file.display())),
     };
     let rep = Report::new(&j.header.source, &lab);
     let mut out = String::new();
-    if let (Some(dir), Some(log)) = (export, &log) {
+    if let Some(sink) = sink {
         // The run's values at its last t = 0 and its changes since, for the sidecar.
         let mut initial = j.header.preset.clone();
         let mut cur = initial.clone();
@@ -577,9 +598,7 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Ex
             initial_params: &initial,
             changes: &changes,
         };
-        let plan = ExportPlan::new(dir, &j.header.stem, &log.kinds());
-        let progress = std::sync::atomic::AtomicU64::new(0);
-        match log.export(plan, force, &rep, Some(&session), &progress) {
+        match sink.finish_with(&rep, Some(&session)) {
             Ok(paths) if !json => {
                 for p in paths {
                     out.push_str(&format!("wrote {}\n", p.display()));

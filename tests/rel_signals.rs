@@ -221,3 +221,86 @@ fn a_signal_ignored_at_start_stays_ignored() {
     assert_eq!(wait(&mut child).code(), Some(130));
     assert!(names(&out).is_empty(), "{:?}", names(&out));
 }
+
+/// The signals that end a process, as a bit mask of `/proc/PID/status`'s `SigCgt` line (the
+/// signals it catches).
+fn caught(pid: u32) -> u64 {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("SigCgt:"))
+                .and_then(|h| u64::from_str_radix(h.trim(), 16).ok())
+        })
+        .unwrap_or(0)
+}
+
+/// `fis`, `figures` and `replay --export` catch the terminating signals as `run` does: each
+/// signal, sent while the command is still simulating an hour-long run, ends it with 128 + n
+/// (an exit of its own, not a death by the signal, which would leave part files if it came
+/// while the files are written) and leaves the target folder as it was: empty.
+#[test]
+fn fis_figures_and_replay_catch_each_signal_and_leave_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = long_preset(dir.path());
+    // A sidecar whose run is an hour long: a 30 s export's, its duration edited.
+    let short = dir.path().join("short");
+    std::fs::create_dir(&short).unwrap();
+    let st = command()
+        .args(["run", "case1-m2-3", "--export", short.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let sidecar = short.join("case1-m2-3.meta.json");
+    let mut meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sidecar).unwrap()).unwrap();
+    for key in ["params", "initial_params"] {
+        meta[key]["sim"]["duration_s"] = serde_json::json!(3600.0);
+    }
+    let long_sidecar = dir.path().join("long.meta.json");
+    std::fs::write(&long_sidecar, meta.to_string()).unwrap();
+    let mask = |sig: i32| 1u64 << (sig - 1);
+    for (what, args) in [
+        ("fis", vec!["fis", &preset, "--at", "end"]),
+        ("figures", vec!["figures", &preset]),
+        (
+            "replay",
+            vec!["replay", long_sidecar.to_str().unwrap(), "--export"],
+        ),
+    ] {
+        for sig in [SIGINT, SIGTERM, SIGHUP, SIGQUIT] {
+            let out = dir.path().join(format!("{what}-{sig}"));
+            std::fs::create_dir(&out).unwrap();
+            let mut cmd = command();
+            cmd.args(&args);
+            if what != "replay" {
+                cmd.arg("--out");
+            }
+            let mut child = cmd
+                .arg(&out)
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap();
+            let until = Instant::now() + PATIENCE;
+            let all = [SIGINT, SIGTERM, SIGHUP, SIGQUIT]
+                .iter()
+                .fold(0, |m, &s| m | mask(s));
+            while caught(child.id()) & all != all {
+                if Instant::now() >= until || child.try_wait().unwrap().is_some() {
+                    let _ = child.kill();
+                    panic!("{what}: the signals are not caught");
+                }
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            signal(&child, sig);
+            let st = wait(&mut child);
+            assert_eq!(st.code(), Some(128 + sig), "{what}, signal {sig}: {st:?}");
+            assert!(
+                names(&out).is_empty(),
+                "{what}, signal {sig} left {:?}",
+                names(&out)
+            );
+        }
+    }
+}

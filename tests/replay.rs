@@ -190,3 +190,42 @@ fn bad_journals_are_refused_by_line() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("already exists"));
     assert_eq!(std::fs::read_to_string(&taken).unwrap(), "x");
 }
+
+/// `replay --export` streams like `run --export`: a run of more steps than the workbench keeps
+/// (400 000) is written whole, and its CSV equals `run --export`'s byte for byte.
+#[test]
+fn replay_export_of_a_long_run_writes_every_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = armlab::preset::builtin("case1-m2-3")
+        .unwrap()
+        .replacen("dt_s = 0.001\n", "dt_s = 0.0001\n", 1)
+        .replacen("duration_s = 30.0\n", "duration_s = 40.01\n", 1)
+        .replacen("[sim]\n", "[lab]\ncontrollers = [\"pid\"]\n\n[sim]\n", 1);
+    let preset = dir.path().join("long.toml");
+    std::fs::write(&preset, text).unwrap();
+    let (ran, replayed) = (dir.path().join("ran"), dir.path().join("replayed"));
+    std::fs::create_dir(&ran).unwrap();
+    std::fs::create_dir(&replayed).unwrap();
+    armlab()
+        .arg("run")
+        .arg(&preset)
+        .arg("--export")
+        .arg(&ran)
+        .assert()
+        .success();
+    armlab()
+        .arg("replay")
+        .arg(ran.join("long.meta.json"))
+        .arg("--export")
+        .arg(&replayed)
+        .assert()
+        .success();
+    let a = std::fs::read(ran.join("long-pid.csv")).unwrap();
+    let b = std::fs::read(replayed.join("long-pid.csv")).unwrap();
+    let rows = a.iter().filter(|&&c| c == b'\n').count() - 1;
+    assert_eq!(rows, 400_100, "run --export rows");
+    assert!(a == b, "replay --export differs from run --export");
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(replayed.join("long.meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["steps"], 400_100);
+}
