@@ -3,6 +3,7 @@
 //! load through here. Messages are whole: print them after `error: `.
 
 use std::io::Read as _;
+use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 
 use crate::fis::{self, FisError, SugenoSystem};
@@ -207,6 +208,26 @@ pub fn read_text(path: &Path) -> Result<String, String> {
 /// [`read_text`] with another size limit, for another kind of file (`what`: journals and
 /// sidecars hold a preset and more).
 pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, String> {
+    // Only regular files (through symlinks): opening a FIFO waits for a writer forever, and a
+    // device (/dev/stdin, /dev/zero) is not a file of text to read whole.
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if !meta.is_file() {
+        let ft = meta.file_type();
+        let kind = if ft.is_dir() {
+            "a folder"
+        } else if ft.is_fifo() {
+            "a named pipe (FIFO)"
+        } else if ft.is_char_device() || ft.is_block_device() {
+            "a device"
+        } else if ft.is_socket() {
+            "a socket"
+        } else {
+            "something else"
+        };
+        return Err(format!(
+            "{kind}, not a regular file ({what} is read from one)"
+        ));
+    }
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
     let (typical, kind) = if what == FUZZY_FILE {

@@ -612,3 +612,29 @@ fn the_surface_panel_names_an_imported_file_whole() {
         assert!(title.contains("· nominal-fuzzy.fll─"), "{size}: {title}");
     }
 }
+
+/// A named pipe or a device given as the fuzzy file is refused at once (exit 2, naming what it
+/// is), never opened: opening a FIFO would wait for a writer forever.
+#[test]
+fn a_fifo_or_a_device_as_the_fuzzy_file_is_refused_not_waited_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.fll");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    std::os::unix::fs::symlink("/dev/zero", dir.path().join("zero.fis")).unwrap();
+    for (name, what) in [("pipe.fll", "a named pipe"), ("zero.fis", "a device")] {
+        let out = armlab()
+            .args(["run", "case1-m2-3", "--set"])
+            .arg(format!("fuzzy.file={name}"))
+            .current_dir(dir.path())
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap();
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name) && err.contains(what), "{name}: {err}");
+    }
+}
