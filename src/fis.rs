@@ -56,14 +56,22 @@ pub(crate) fn num(x: f64) -> String {
     format!("{x:?}")
 }
 
-/// Parses a number as both readers do: decimal or exponent notation, `inf`/`Inf`/`-inf`.
-/// NaN and anything else are refused (`None`).
+/// What [`parse_num`] reads, for messages.
+pub(crate) const NUMBERS: &str =
+    "numbers are decimal or exponent notation within ±1.8e308, or inf, -inf";
+
+/// Parses a number as fuzzylite 6 reads it: decimal or exponent notation, and infinity only as
+/// `inf` or `-inf` (fuzzylite refuses `Inf`, `+inf`, `infinity`, and MATLAB reads `inf` too).
+/// NaN, a finite-looking number too large for an f64 (`1e400`: fuzzylite refuses it, Rust
+/// would round it to infinity) and anything else are refused (`None`).
 pub(crate) fn parse_num(s: &str) -> Option<f64> {
-    let v: f64 = s.parse().ok()?;
-    if v.is_nan() {
-        return None;
+    match s {
+        "inf" => return Some(f64::INFINITY),
+        "-inf" => return Some(f64::NEG_INFINITY),
+        _ => {}
     }
-    // Rust also reads "infinity"; neither fuzzylite nor MATLAB writes that, but both read it
-    // only as inf, so there is nothing to approximate.
-    Some(v)
+    let v: f64 = s.parse().ok()?;
+    // What is left that parses to a non-finite value is another spelling of infinity or NaN,
+    // or an overflow: none is read the same way by fuzzylite.
+    v.is_finite().then_some(v)
 }

@@ -200,3 +200,55 @@ fn files_that_fuzzylite_reads_differently_are_refused() {
         assert!(rel(a[k], sys.eval(x0, x1), scale(&sys)) <= TOL);
     }
 }
+
+/// Numbers fuzzylite does not read (other spellings of infinity, an overflowing `1e400`) are
+/// refused by armlab's parsers too, in both formats, rather than read as infinity: fuzzylite
+/// evaluates nothing from such a file.
+#[test]
+fn numbers_fuzzylite_refuses_are_refused() {
+    if !fuzzylite_present() {
+        return;
+    }
+    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").fuzzy).unwrap();
+    let (fll, fis) = (sys.to_fll(&[]), sys.to_fis(&[]));
+    let evaluates = |text: &str, format: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join(format!("e.{format}"));
+        std::fs::write(&file, text).unwrap();
+        let pts = dir.path().join("p.fld");
+        std::fs::write(&pts, "0.001 0.01\n").unwrap();
+        let out = std::process::Command::new("fuzzylite")
+            .arg("-i")
+            .arg(&file)
+            .args(["-if", format, "-of", "fld", "-dheader", "false", "-d"])
+            .arg(&pts)
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stdout);
+        // A line of three numbers: em, dem and the output (errors are printed as text).
+        said.lines().any(|l| {
+            let v: Vec<&str> = l.split_whitespace().collect();
+            v.len() == 3 && v.iter().all(|t| t.parse::<f64>().is_ok())
+        })
+    };
+    // The exported forms themselves evaluate.
+    assert!(evaluates(&fll, "fll") && evaluates(&fis, "fis"));
+    for bad in ["Inf", "+inf", "INF", "infinity", "1e400", "-1e400"] {
+        let f = fll.replacen("Trapezoid -inf -inf", &format!("Trapezoid {bad} -inf"), 1);
+        let m = fis.replacen("[-inf -inf", &format!("[{bad} -inf"), 1);
+        assert!(f != fll && m != fis, "{bad}: not substituted");
+        for (text, format) in [(&f, "fll"), (&m, "fis")] {
+            assert!(
+                !evaluates(text, format),
+                "fuzzylite read {bad} in .{format}"
+            );
+            let parsed = if format == "fll" {
+                parse_fll(text)
+            } else {
+                parse_fis(text)
+            };
+            let e = parsed.expect_err(bad);
+            assert!(e.message.contains("bad number"), "{bad} .{format}: {e}");
+        }
+    }
+}

@@ -534,7 +534,8 @@ fn expect(value: &str, want: &str, ln: usize, otherwise: &str) -> Result<(), Fis
 }
 
 fn number(tok: &str, ln: usize) -> Result<f64, FisError> {
-    parse_num(tok).ok_or_else(|| FisError::new(ln, format!("bad number {tok:?}")))
+    parse_num(tok)
+        .ok_or_else(|| FisError::new(ln, format!("bad number {tok:?} ({})", super::NUMBERS)))
 }
 
 fn parse_range(value: &str, ln: usize) -> Result<[f64; 2], FisError> {

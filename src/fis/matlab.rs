@@ -617,7 +617,10 @@ fn array(v: &str, ln: usize) -> Result<Vec<f64>, FisError> {
         .ok_or_else(|| FisError::new(ln, format!("expected [numbers], found {v:?}")))?;
     inner
         .split_whitespace()
-        .map(|t| parse_num(t).ok_or_else(|| FisError::new(ln, format!("bad number {t:?}"))))
+        .map(|t| {
+            parse_num(t)
+                .ok_or_else(|| FisError::new(ln, format!("bad number {t:?} ({})", super::NUMBERS)))
+        })
         .collect()
 }
 
