@@ -700,6 +700,21 @@ fn build() -> Vec<Param> {
              ge, gde, gu then only give k1, k2 of the FNN learning law",
         ),
         B::new(
+            "fuzzy.file_digest",
+            Shape::Text,
+            Access::OptText(
+                |s| s.fuzzy.file_digest.as_deref(),
+                |s| &mut s.fuzzy.file_digest,
+            ),
+        )
+        .default_is(KeyDefault::Absent)
+        .of(FF_FZ)
+        .doc(
+            "fnv1a64: and 16 hex digits, the digest of fuzzy.file's bytes, filled in when armlab \
+             reads it; given (exports, journals and saved presets give it), a file whose bytes \
+             differ is refused",
+        ),
+        B::new(
             "fnn.p",
             Shape::Count,
             Access::Count(|s| s.fnn.p, |s| &mut s.fnn.p),

@@ -92,7 +92,9 @@ pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(),
     for o in overrides {
         o.apply(scn).map_err(|e| format!("--set {}: {e}", o.text))?;
         if o.key.param.path == "fuzzy.file" {
+            // Another file: what was read, and the digest recorded of the last one, go.
             scn.fuzzy.imported = None;
+            scn.fuzzy.file_digest = None;
             read_fuzzy(scn, Path::new("")).map_err(|e| format!("--set {}: {e}", o.text))?;
         }
         if let Some(p) = preset::validate(scn).into_iter().next() {
@@ -159,7 +161,19 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
     let lead = "fuzzy.file";
     let path = folder.join(&name);
     let shown = path.display().to_string();
-    let system = read_system(&path).map_err(|e| format!("{lead}: {shown}: {e}"))?;
+    let (system, digest) = read_system(&path).map_err(|e| format!("{lead}: {shown}: {e}"))?;
+    match &scn.fuzzy.file_digest {
+        // Recorded with the run (an export sidecar, a journal, a saved preset): the file must
+        // still be the one that ran, or a replay would run another controller.
+        Some(recorded) if *recorded != digest => {
+            return Err(format!(
+                "{lead}: {shown}: the file has changed since it was recorded (fuzzy.file_digest \
+                 {recorded}, the file now {digest}); restore it, or remove fuzzy.file_digest to \
+                 run the file as it is now"
+            ));
+        }
+        _ => scn.fuzzy.file_digest = Some(digest),
+    }
     let absolute = std::path::absolute(&path)
         .map_err(|e| format!("{lead}: {shown}: cannot make the path absolute: {e}"))?;
     let Some(absolute) = absolute.to_str() else {
@@ -173,9 +187,9 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// The system in the file at `path`, by its extension; the error says why (for a refused
-/// feature: `line N: …`).
-pub fn read_system(path: &Path) -> Result<SugenoSystem, String> {
+/// The system in the file at `path`, by its extension, and the digest of the file's bytes
+/// ([`digest`]); the error says why (for a refused feature: `line N: …`).
+pub fn read_system(path: &Path) -> Result<(SugenoSystem, String), String> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -190,7 +204,20 @@ pub fn read_system(path: &Path) -> Result<SugenoSystem, String> {
         }
     };
     let text = read_text_limited(path, MAX_FUZZY_BYTES, FUZZY_FILE)?;
-    parse(&text).map_err(|e| e.to_string())
+    let system = parse(&text).map_err(|e| e.to_string())?;
+    Ok((system, digest(text.as_bytes())))
+}
+
+/// The digest `fuzzy.file_digest` records of a file's bytes: `fnv1a64:` and the 64-bit FNV-1a
+/// hash in 16 hex digits. It tells a changed file from the one a run used (it is not a
+/// cryptographic hash, and need not be: it guards against edits, not forgeries).
+pub fn digest(bytes: &[u8]) -> String {
+    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    let h = bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME));
+    format!("fnv1a64:{h:016x}")
 }
 
 /// The default preset of `armlab` and `armlab tui`: the first built-in.

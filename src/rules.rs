@@ -64,11 +64,16 @@ impl RuleCounter {
                 continue;
             };
             let n = system.rules().len();
+            let law = scn.fuzzy.law();
             per.insert(
                 kind,
                 Counts {
-                    params: scn.fuzzy.clone(),
-                    table: matches!(scn.fuzzy.law(), FuzzyLaw::Table(_)),
+                    table: matches!(law, FuzzyLaw::Table(_)),
+                    // The table's own parameters (an import's label count, not `labels`).
+                    params: match law {
+                        FuzzyLaw::Table(p) => p,
+                        _ => scn.fuzzy.clone(),
+                    },
                     system,
                     slots: [em, dem],
                     counts: [vec![0; n], vec![0; n]],

@@ -638,3 +638,88 @@ fn a_fifo_or_a_device_as_the_fuzzy_file_is_refused_not_waited_on() {
         assert!(err.contains(name) && err.contains(what), "{name}: {err}");
     }
 }
+
+/// A sidecar records the digest of the fuzzy file its run read: replaying it (`replay`, or
+/// `run` on the sidecar) after the file was edited is refused, naming the file and both
+/// digests, instead of running another controller under the old run's name.
+#[test]
+fn a_replay_after_the_fuzzy_file_changed_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (x, out) = (dir.path().join("x"), dir.path().join("out"));
+    std::fs::create_dir(&x).unwrap();
+    std::fs::create_dir(&out).unwrap();
+    export("nominal", &["--format", "fll"], &x);
+    let preset = importing(dir.path(), "nominal", "x/nominal-fuzzy.fll");
+    let ran = armlab()
+        .arg("run")
+        .arg(&preset)
+        .arg("--export")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(ran.status.success(), "{}", text(&ran.stderr));
+    let sidecar = out.join("nominal.meta.json");
+    let meta: Value = serde_json::from_slice(&std::fs::read(&sidecar).unwrap()).unwrap();
+    let recorded = meta["initial_params"]["fuzzy"]["file_digest"]
+        .as_str()
+        .expect("the sidecar records the digest")
+        .to_string();
+    assert!(
+        recorded.starts_with("fnv1a64:") && recorded.len() == 24,
+        "{recorded}"
+    );
+    // Unchanged, it replays.
+    let again = armlab().arg("replay").arg(&sidecar).output().unwrap();
+    assert!(again.status.success(), "{}", text(&again.stderr));
+    // One constant edited: refused by replay and by run alike.
+    let file = x.join("nominal-fuzzy.fll");
+    let body = read(&x, "nominal-fuzzy.fll");
+    let edited = body.replacen("Constant 300.0", "Constant 250.0", 1);
+    assert_ne!(edited, body);
+    std::fs::write(&file, edited).unwrap();
+    for cmd in ["replay", "run"] {
+        let refused = armlab().arg(cmd).arg(&sidecar).output().unwrap();
+        let err = text(&refused.stderr);
+        assert_eq!(refused.status.code(), Some(2), "{cmd}: {err}");
+        assert!(refused.stdout.is_empty(), "{cmd} ran");
+        assert!(
+            err.contains("nominal-fuzzy.fll")
+                && err.contains("has changed")
+                && err.contains(&recorded),
+            "{cmd}: {err}"
+        );
+    }
+    // The preset itself (no digest in it) runs the file as it is now.
+    let now = armlab().arg("run").arg(&preset).output().unwrap();
+    assert!(now.status.success(), "{}", text(&now.stderr));
+}
+
+/// `fuzzy.labels` is not used with a file: a 9-label export imported into a preset that says 7
+/// runs as the 9-label table does, bit for bit, and its rule usage counts the file's 81 rules.
+#[test]
+fn an_import_is_the_table_of_its_own_label_count() {
+    let dir = tempfile::tempdir().unwrap();
+    export(
+        "case1-m2-3",
+        &["--format", "fll", "--set", "fuzzy.labels=9"],
+        dir.path(),
+    );
+    let nine = run_json(&["case1-m2-3", "--set", "fuzzy.labels=9"], None);
+    let imported = run_json(
+        &["case1-m2-3", "--set", "fuzzy.file=case1-m2-3-fuzzy.fll"],
+        Some(dir.path()),
+    );
+    assert_eq!(imported["params"]["fuzzy"]["labels"], 7);
+    for k in ["fuzzy_fnn", "computed_torque"] {
+        for m in ["msse", "mse", "msat", "ts", "clamped_steps"] {
+            assert_eq!(
+                imported["controllers"][k][m], nine["controllers"][k][m],
+                "{k} {m}"
+            );
+        }
+    }
+    let rules = &imported["controllers"]["fuzzy_fnn"]["rules"][0];
+    let n = rules["fired"].as_array().unwrap().len() + rules["never"].as_array().unwrap().len();
+    assert_eq!(n, 81);
+    assert_eq!(rules, &nine["controllers"]["fuzzy_fnn"]["rules"][0]);
+}

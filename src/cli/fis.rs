@@ -132,8 +132,11 @@ pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)
     let bad = |m: String| (super::EXIT_BAD_INPUT, m);
     let fuzzy = match scn.fuzzy.import() {
         Ok(Some(sys)) => SugenoSystem::clone(sys),
-        Ok(None) => SugenoSystem::from_fuzzy(&scn.fuzzy)
-            .map_err(|e| bad(format!("the fuzzy controller: {e}")))?,
+        Ok(None) => SugenoSystem::from_fuzzy(&scn.fuzzy).map_err(|e| {
+            bad(format!(
+                "the fuzzy controller (fuzzy.ge, fuzzy.gde, fuzzy.gu, fuzzy.labels): {e}"
+            ))
+        })?,
         Err(_) => return Err(bad("fuzzy.file: not read".into())),
     };
     // Fuzzy + FNN alone: each controller drives its own plant, so the others change nothing.

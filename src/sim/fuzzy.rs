@@ -42,6 +42,11 @@ pub struct FuzzyParams {
     /// file that was read (what reports, journals and saved presets carry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
+    /// The digest of `file`'s bytes (`fnv1a64:…`, [`crate::presets::digest`]), filled in when
+    /// the file is read. Given (as sidecars, journals and saved presets give it), a file whose
+    /// bytes differ is refused rather than run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file_digest: Option<String>,
     /// The system read from `file` (filled in by [`crate::presets`], never serialised: the
     /// serialised form names the file, which is read again when a scenario is read back).
     #[serde(skip)]
@@ -74,6 +79,7 @@ impl FuzzyParams {
             gu,
             labels,
             file: None,
+            file_digest: None,
             imported: None,
         }
     }
@@ -94,9 +100,18 @@ impl FuzzyParams {
         match self.import() {
             Ok(None) => FuzzyLaw::Table(self.clone()),
             Ok(Some(sys)) => {
-                let builtin = SugenoSystem::from_fuzzy(self);
-                if builtin.is_ok_and(|b| b.same_function(sys)) {
-                    FuzzyLaw::Table(self.clone())
+                // The table of the file's own label count (`labels` is not used with a file):
+                // a 9-label export imported into a 7-label preset is still the table's function.
+                let n = sys.inputs()[0].terms.len();
+                let table = FuzzyParams {
+                    labels: n,
+                    ..self.clone()
+                };
+                let builtin = (n % 2 == 1 && n >= 3)
+                    .then(|| SugenoSystem::from_fuzzy(&table).ok())
+                    .flatten();
+                if builtin.is_some_and(|b| b.same_function(sys)) {
+                    FuzzyLaw::Table(table)
                 } else {
                     FuzzyLaw::System(Arc::clone(sys))
                 }
@@ -344,6 +359,7 @@ mod tests {
         gu: 300.0,
         labels: 7,
         file: None,
+        file_digest: None,
         imported: None,
     };
 
