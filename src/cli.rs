@@ -287,8 +287,17 @@ pub fn load(preset: &str, set: &[String]) -> Result<presets::Loaded, String> {
 /// never reach the terminal raw). A standard error that cannot be written (`2>/dev/full`, a
 /// closed pipe) is not an error of its own: the exit status still tells.
 pub fn diag(msg: &str) {
+    say("error", msg);
+}
+
+/// A `warning:` line on stderr: the result stands, but something about it needs saying.
+pub fn warn(msg: &str) {
+    say("warning", msg);
+}
+
+fn say(what: &str, msg: &str) {
     use std::io::Write as _;
-    let line = format!("error: {}\n", crate::fmt::printable_lines(msg));
+    let line = format!("{what}: {}\n", crate::fmt::printable_lines(msg));
     let _ = std::io::stderr().lock().write_all(line.as_bytes());
 }
 

@@ -56,6 +56,35 @@ pub(crate) fn num(x: f64) -> String {
     format!("{x:?}")
 }
 
+/// Refuses text that fuzzylite does not read whatever it holds, before parsing: a byte-order
+/// mark (fuzzylite reads it as part of the first key) and line ends of a lone CR (an old Mac
+/// file, which fuzzylite reads as one line and evaluates nothing from).
+pub(crate) fn check_text(text: &str) -> Result<(), FisError> {
+    if text.starts_with('\u{feff}') {
+        return Err(FisError::new(
+            1,
+            "the file starts with a byte-order mark (U+FEFF), which fuzzylite does not read: \
+             save it as UTF-8 without one"
+                .to_string(),
+        ));
+    }
+    let bytes = text.as_bytes();
+    if let Some(i) = bytes
+        .iter()
+        .enumerate()
+        .position(|(i, &b)| b == b'\r' && bytes.get(i + 1) != Some(&b'\n'))
+    {
+        let line = 1 + bytes[..i].iter().filter(|&&b| b == b'\n').count();
+        return Err(FisError::new(
+            line,
+            "a line ends with a lone CR (an old Mac file?): fuzzylite reads lines ended by LF \
+             or CRLF"
+                .to_string(),
+        ));
+    }
+    Ok(())
+}
+
 /// What [`parse_num`] reads, for messages.
 pub(crate) const NUMBERS: &str =
     "numbers are decimal or exponent notation within ±1.8e308, or inf, -inf";

@@ -561,6 +561,22 @@ fn imports_of_unsupported_features_and_malformed_files_exit_2_located() {
             Some(1),
             "does not belong to any section",
         ),
+        ("cr-only.fll", fll.replace('\n', "\r"), Some(1), "lone CR"),
+        (
+            "bom.fis",
+            format!("\u{feff}{fis}"),
+            Some(1),
+            "byte-order mark",
+        ),
+        (
+            "no-rules.fll",
+            fll.lines()
+                .filter(|l| !l.trim_start().starts_with("rule:"))
+                .map(|l| format!("{l}\n"))
+                .collect(),
+            None,
+            "no rules",
+        ),
         ("missing.fll", String::new(), None, "cannot read"),
     ];
     for (name, body, line, what) in cases {
@@ -722,4 +738,104 @@ fn an_import_is_the_table_of_its_own_label_count() {
     let n = rules["fired"].as_array().unwrap().len() + rules["never"].as_array().unwrap().len();
     assert_eq!(n, 81);
     assert_eq!(rules, &nine["controllers"]["fuzzy_fnn"]["rules"][0]);
+}
+
+/// A large Ge puts the fuzzy controller's vertices within reach of fuzzylite's 1e-6 tolerance:
+/// the files are written (exact as ever), and a warning after the results says where fuzzylite
+/// will differ. The paper's gains give none (`export` requires an empty stderr).
+#[test]
+fn vertices_close_to_fuzzylites_tolerance_are_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = armlab()
+        .args([
+            "fis",
+            "case1-m2-3",
+            "--format",
+            "fll",
+            "--set",
+            "fuzzy.ge=1e4",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout).lines().count(), 3);
+    let err = text(&out.stderr);
+    let warnings: Vec<&str> = err.lines().collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(
+        warnings[0].starts_with("warning: armlab_fuzzy: input em: vertices 3.333e-5 apart"),
+        "{err}"
+    );
+    export("case1-m2-3", &["--format", "fll", "--force"], dir.path());
+}
+
+/// An imported controller that leaves part of the window uncovered (no rule fires there, τf is
+/// undefined) is drawn there with its own glyph, named in the legend, never as a colour of the
+/// scale (which would read as some torque, 0 for the middle of the ramp).
+#[test]
+fn the_surface_marks_where_no_rule_fires() {
+    let dir = tempfile::tempdir().unwrap();
+    let fll = "\
+Engine: gap
+InputVariable: em
+  enabled: true
+  range: -0.02 0.02
+  lock-range: false
+  term: LO Trapezoid -inf -inf -0.01 0.0
+  term: HI Trapezoid 0.0 0.01 inf inf
+InputVariable: dem
+  enabled: true
+  range: -0.3 0.3
+  lock-range: false
+  term: A Trapezoid -inf -inf -0.1 0.0
+  term: B Trapezoid 0.1 0.2 inf inf
+OutputVariable: tau_f
+  enabled: true
+  range: -100.0 100.0
+  lock-range: false
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  lock-previous: false
+  term: N Constant -100.0
+  term: P Constant 100.0
+RuleBlock: rules
+  enabled: true
+  conjunction: AlgebraicProduct
+  disjunction: none
+  implication: none
+  activation: General
+  rule: if em is LO and dem is A then tau_f is N
+  rule: if em is HI and dem is A then tau_f is P
+  rule: if em is LO and dem is B then tau_f is N
+  rule: if em is HI and dem is B then tau_f is P
+";
+    std::fs::write(dir.path().join("gap.fll"), fll).unwrap();
+    let out = armlab()
+        .args(["frame", "case1-m2-3", "--at", "0", "--focus", "surface"])
+        .args(["--size", "80x24", "--set", "fuzzy.file=gap.fll"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let frame = text(&out.stdout);
+    assert!(frame.contains("× no rule"), "{frame}");
+    // The band 0 < ėm < 0.1 rad/s is uncovered: whole rows of ×, and rows of the ramp too.
+    let rows: Vec<&str> = frame
+        .lines()
+        .filter(|l| l.starts_with('│') && l.contains('×') && !l.contains("no rule"))
+        .collect();
+    assert!(
+        rows.iter()
+            .any(|l| l.chars().filter(|&c| c == '×').count() >= 60),
+        "{frame}"
+    );
+    assert!(
+        frame
+            .lines()
+            .any(|l| l.contains('█') && l.contains('▁') && !l.contains("N·m")),
+        "{frame}"
+    );
 }

@@ -253,8 +253,56 @@ pub fn run(args: &Args<'_>) -> ExitCode {
                 .iter()
                 .map(|p| format!("wrote {}\n", p.display()))
                 .collect();
-            emit(&crate::fmt::printable_lines(&text), ExitCode::SUCCESS)
+            let status = emit(&crate::fmt::printable_lines(&text), ExitCode::SUCCESS);
+            // After the results, as every diagnostic.
+            for sys in &systems {
+                for w in tolerance_warnings(sys) {
+                    super::warn(&w);
+                }
+            }
+            status
         }
         Err(e) => fail(&e.to_string()),
     }
+}
+
+/// fuzzylite's comparison tolerance (`fuzzylite::macheps`): it takes an input within this of a
+/// vertex as on it.
+pub const FUZZYLITE_MACHEPS: f64 = 1e-6;
+
+/// Where fuzzylite will not evaluate `sys` as armlab does: inputs whose triangle and trapezoid
+/// vertices are so close together that fuzzylite's absolute tolerance ([`FUZZYLITE_MACHEPS`])
+/// is more than 0.1 % of their spacing (a large Ge or Gde). Near those vertices fuzzylite takes
+/// the input as on the vertex; the file is still exact, and other tools read it as armlab does.
+pub fn tolerance_warnings(sys: &SugenoSystem) -> Vec<String> {
+    let mut out = Vec::new();
+    for v in sys.inputs() {
+        let mut xs: Vec<f64> = v
+            .terms
+            .iter()
+            .flat_map(|t| match t.membership {
+                crate::fis::Membership::Triangle(a, b, c) => vec![a, b, c],
+                crate::fis::Membership::Trapezoid(a, b, c, d) => vec![a, b, c, d],
+                crate::fis::Membership::Gaussian { .. } => vec![],
+            })
+            .filter(|x| x.is_finite())
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        let gap = xs
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|&g| g > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        if gap.is_finite() && FUZZYLITE_MACHEPS > 1e-3 * gap {
+            out.push(format!(
+                "{}: input {}: vertices {gap:.3e} apart; fuzzylite takes an input within {} of a \
+                 vertex as on it, so near its vertices fuzzylite's output differs from armlab's \
+                 (the file itself is exact)",
+                sys.name(),
+                v.name,
+                crate::fmt::num(FUZZYLITE_MACHEPS),
+            ));
+        }
+    }
+    out
 }

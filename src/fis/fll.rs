@@ -144,6 +144,7 @@ enum Block {
 /// 1, disabled items, `lock-range: true`, `lock-previous: true`, defaults other than nan,
 /// activation methods other than General, bad numbers and missing items.
 pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
+    super::check_text(text)?;
     let mut engine: Option<String> = None;
     let mut inputs: Vec<VarDraft> = Vec::new();
     let mut output: Option<OutDraft> = None;

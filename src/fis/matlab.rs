@@ -125,6 +125,7 @@ struct SystemDraft {
 /// `prod`/`min` AND and `wtaver`/`wtsum`, bad numbers, unknown keys, counts that disagree
 /// (`NumMFs`, `NumRules`, `NumInputs`, `NumOutputs`) and missing sections or keys.
 pub fn parse_fis(text: &str) -> Result<SugenoSystem, FisError> {
+    super::check_text(text)?;
     let mut sys: Option<SystemDraft> = None;
     let mut vars: [Option<VarDraft>; 3] = [None, None, None]; // Input1, Input2, Output1
     let mut rules_header: Option<usize> = None;

@@ -424,6 +424,10 @@ impl SugenoSystem {
         if rules.len() > MAX_RULES {
             return Err(err(format!("{} rules (at most {MAX_RULES})", rules.len())));
         }
+        if rules.is_empty() {
+            // Its output would be undefined everywhere (fuzzylite's default, nan).
+            return Err(err("no rules: a controller needs at least one".into()));
+        }
         for (k, r) in rules.iter().enumerate() {
             for i in 0..2 {
                 if r.inputs[i] >= inputs[i].terms.len() {

@@ -124,16 +124,28 @@ pub fn surface_panel(
         buf[(x + k, y)].set_char(ch).set_style(st);
     }
     x += steps;
-    buf.set_string(x, y, format!(" {} N·m", compact(s.gu)), Style::new());
+    let scale = format!(" {} N·m", compact(s.gu));
+    buf.set_string(x, y, &scale, Style::new());
+    x += scale.chars().count() as u16;
+    // Where no rule fires (an imported controller that leaves part of the window uncovered)
+    // τf is undefined: drawn as NO_RULE, never as a colour of the scale, which would read 0.
+    let uncovered = s.values.iter().any(|v| v.is_nan());
+    let note = format!(" {NO_RULE} no rule");
+    if uncovered && x + note.chars().count() as u16 <= inner.right() {
+        buf.set_string(x, y, &note, t.faint());
+    }
 
     // The cells.
     for r in 0..ny {
         for c in 0..nx {
-            let v = s.at(c, ny - 1 - r) / gu;
-            let (ch, st) = t.heat(v);
-            buf[(plot.x + c as u16, plot.y + r as u16)]
-                .set_char(ch)
-                .set_style(st);
+            let v = s.at(c, ny - 1 - r);
+            let cell = &mut buf[(plot.x + c as u16, plot.y + r as u16)];
+            if v.is_nan() {
+                cell.set_char(NO_RULE).set_style(t.faint());
+            } else {
+                let (ch, st) = t.heat(v / gu);
+                cell.set_char(ch).set_style(st);
+            }
         }
     }
 
@@ -216,6 +228,9 @@ pub fn surface_panel(
         buf.set_stringn(inner.x, py, point(j), w, Style::new());
     }
 }
+
+/// The glyph of a cell where no rule fires (τf undefined).
+pub const NO_RULE: char = '×';
 
 /// A signed torque: `+55.5`, or `+1.0e8` when large.
 pub fn compact(v: f64) -> String {
