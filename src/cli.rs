@@ -290,6 +290,11 @@ pub fn diag(msg: &str) {
     say("error", msg);
 }
 
+/// A `tip:` line on stderr: how to do what the input seems to want.
+pub fn tip(msg: &str) {
+    say("tip", msg);
+}
+
 /// A `warning:` line on stderr: the result stands, but something about it needs saying.
 pub fn warn(msg: &str) {
     say("warning", msg);

@@ -9,7 +9,23 @@ fn main() -> ExitCode {
         cli::diag("standard output is closed (`>&-`): nothing could be printed");
         return ExitCode::from(cli::EXIT_BAD_INPUT);
     }
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // `armlab case1-m2-7`: a preset where a command goes; say how to open it.
+            let first = std::env::args().nth(1).unwrap_or_default();
+            let preset = armlab::presets::builtin_stem(&first).is_some()
+                || std::path::Path::new(&first).is_file();
+            if e.kind() == clap::error::ErrorKind::InvalidSubcommand && preset {
+                let _ = e.print();
+                cli::tip(&format!(
+                    "to open a preset in the workbench: armlab tui {first}; headless: armlab run {first}"
+                ));
+                return ExitCode::from(cli::EXIT_BAD_INPUT);
+            }
+            e.exit()
+        }
+    };
     match cli.command {
         Some(Command::Run {
             preset,

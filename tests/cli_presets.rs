@@ -353,3 +353,29 @@ fn a_good_preset_exits_0() {
         .code(0)
         .stdout(predicate::str::contains("\"state\": \"ok\""));
 }
+
+/// A preset where a command goes (`armlab case1-m2-7`) is clap's error, exit 2, with a tip that
+/// names the two commands that take it; any other unknown word gets no tip.
+#[test]
+fn a_preset_in_place_of_a_command_gets_a_tip() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
+        .arg("case1-m2-7")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("unrecognized subcommand 'case1-m2-7'"),
+        "{err}"
+    );
+    assert!(
+        err.contains("tip: to open a preset in the workbench: armlab tui case1-m2-7"),
+        "{err}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
+        .arg("bogus")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("tip:"));
+}
