@@ -813,6 +813,23 @@ RuleBlock: rules
   rule: if em is HI and dem is B then tau_f is P
 ";
     std::fs::write(dir.path().join("gap.fll"), fll).unwrap();
+    // A run that reaches the gap stops there, saying so: at t = 0, joint 2's ėm is 0, where
+    // neither A nor B holds.
+    let ran = armlab()
+        .args(["run", "case1-m2-3", "--json", "--set", "fuzzy.file=gap.fll"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(ran.status.code(), Some(3), "{}", text(&ran.stderr));
+    let rep: Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let cause = &rep["controllers"]["fuzzy_fnn"]["status"]["cause"];
+    assert_eq!(cause["kind"], "no_rule_fires", "{cause}");
+    assert_eq!(cause["joint"], 2, "{cause}");
+    assert!(
+        text(&ran.stderr).contains("no rule of the fuzzy controller fires at em = "),
+        "{}",
+        text(&ran.stderr)
+    );
     let out = armlab()
         .args(["frame", "case1-m2-3", "--at", "0", "--focus", "surface"])
         .args(["--size", "80x24", "--set", "fuzzy.file=gap.fll"])

@@ -65,6 +65,13 @@ pub trait Controller: fmt::Debug + Send + Sync + Any {
     /// were clamped (for anti-windup).
     fn applied(&mut self, _tau: &Vector2<f64>, _clamped: [bool; 2]) {}
 
+    /// When the torque it just asked for at `joint` (0-based) is not finite because its fuzzy
+    /// law is undefined there (an imported controller none of whose rules fires), the inputs
+    /// (em, ėm) where that happened; `None` otherwise.
+    fn undefined_at(&self, _joint: usize) -> Option<(f64, f64)> {
+        None
+    }
+
     /// Back to the state at t = 0, keeping the current parameters.
     fn reset(&mut self);
 

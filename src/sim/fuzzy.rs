@@ -255,6 +255,12 @@ impl FuzzyLaw {
         }
     }
 
+    /// True when `tau_f` is this law's output at finite (em, ėm) where it is undefined: an
+    /// imported system none of whose rules fires there (its output is NaN).
+    pub fn undefined(&self, em: f64, emd: f64, tau_f: f64) -> bool {
+        matches!(self, FuzzyLaw::System(_)) && tau_f.is_nan() && em.is_finite() && emd.is_finite()
+    }
+
     /// The imported system evaluated, if it is one.
     pub fn system(&self) -> Option<&SugenoSystem> {
         match self {

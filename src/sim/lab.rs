@@ -45,6 +45,16 @@ pub enum DivergenceCause {
         /// Joint 1 or 2.
         joint: usize,
     },
+    /// The fuzzy controller's law is undefined at the joint's inputs: an imported controller
+    /// none of whose rules fires there.
+    NoRuleFires {
+        /// Joint 1 or 2.
+        joint: usize,
+        /// em (rad).
+        em: f64,
+        /// ėm (rad/s).
+        dem: f64,
+    },
     /// The integrated state is not finite.
     NonFiniteState,
     /// A joint velocity left the accepted range.
@@ -75,6 +85,11 @@ impl fmt::Display for DivergenceCause {
             DivergenceCause::NonFiniteTorque { joint } => {
                 write!(f, "joint {joint} torque is not finite")
             }
+            DivergenceCause::NoRuleFires { joint, em, dem } => write!(
+                f,
+                "joint {joint}: no rule of the fuzzy controller fires at em = {em:.3e} rad, \
+                 ėm = {dem:.3e} rad/s (its output is undefined there)"
+            ),
             DivergenceCause::NonFiniteState => write!(f, "state is not finite"),
             DivergenceCause::Velocity {
                 joint,
@@ -220,7 +235,15 @@ impl Run {
         };
         let requested = self.controller.torque(&sample);
         if let Some(i) = (0..2).find(|&i| !requested[i].is_finite()) {
-            self.diverge(t, DivergenceCause::NonFiniteTorque { joint: i + 1 });
+            let cause = match self.controller.undefined_at(i) {
+                Some((em, dem)) => DivergenceCause::NoRuleFires {
+                    joint: i + 1,
+                    em,
+                    dem,
+                },
+                None => DivergenceCause::NonFiniteTorque { joint: i + 1 },
+            };
+            self.diverge(t, cause);
             return false;
         }
         let (tau, clamped) = clamp_torque(&requested, scn.plant.tau_max);

@@ -89,6 +89,11 @@ impl Controller for FuzzyOnly {
         self.last = [[0.0; 2]; 3];
     }
 
+    fn undefined_at(&self, j: usize) -> Option<(f64, f64)> {
+        let (em, dem, tau_f) = (self.last[0][j], self.last[1][j], self.last[2][j]);
+        self.law.undefined(em, dem, tau_f).then_some((em, dem))
+    }
+
     fn retune(&mut self, scn: &Scenario) {
         if scn.fuzzy != self.fuzzy {
             self.fuzzy = scn.fuzzy.clone();

@@ -183,6 +183,12 @@ impl Controller for FuzzyFnn {
         tau
     }
 
+    fn undefined_at(&self, j: usize) -> Option<(f64, f64)> {
+        let s = &self.signals;
+        let (em, dem) = (s.em[j], s.dem[j]);
+        self.law.undefined(em, dem, s.tau_f[j]).then_some((em, dem))
+    }
+
     fn reset(&mut self) {
         let law = self.law.clone();
         *self = FuzzyFnn::with_law(&self.fuzzy, &self.fnn_params, self.dt, law);
