@@ -777,7 +777,66 @@ fn vertices_close_to_fuzzylites_tolerance_are_warned_about() {
 #[test]
 fn the_surface_marks_where_no_rule_fires() {
     let dir = tempfile::tempdir().unwrap();
-    let fll = "\
+    std::fs::write(dir.path().join("gap.fll"), GAP_FLL).unwrap();
+    // A run that reaches the gap stops there, saying so: at t = 0, joint 2's ėm is 0, where
+    // neither A nor B holds.
+    let ran = armlab()
+        .args(["run", "case1-m2-3", "--json", "--set", "fuzzy.file=gap.fll"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(ran.status.code(), Some(3), "{}", text(&ran.stderr));
+    let rep: Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let cause = &rep["controllers"]["fuzzy_fnn"]["status"]["cause"];
+    assert_eq!(cause["kind"], "no_rule_fires", "{cause}");
+    assert_eq!(cause["joint"], 2, "{cause}");
+    assert!(
+        text(&ran.stderr).contains("no rule of the fuzzy controller fires at em = "),
+        "{}",
+        text(&ran.stderr)
+    );
+    let out = armlab()
+        .args(["frame", "case1-m2-3", "--at", "0", "--focus", "surface"])
+        .args(["--size", "80x24", "--set", "fuzzy.file=gap.fll"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let frame = text(&out.stdout);
+    assert!(frame.contains("× no rule"), "{frame}");
+    // In the narrower 120×40 column too (the ramp gives way to the note).
+    let wide = armlab()
+        .args(["frame", "case1-m2-3", "--at", "0", "--size", "120x40"])
+        .args(["--set", "fuzzy.file=gap.fll"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        text(&wide.stdout).contains("N·m × no rule"),
+        "{}",
+        text(&wide.stdout)
+    );
+    // The band 0 < ėm < 0.1 rad/s is uncovered: whole rows of ×, and rows of the ramp too.
+    let rows: Vec<&str> = frame
+        .lines()
+        .filter(|l| l.starts_with('│') && l.contains('×') && !l.contains("no rule"))
+        .collect();
+    assert!(
+        rows.iter()
+            .any(|l| l.chars().filter(|&c| c == '×').count() >= 60),
+        "{frame}"
+    );
+    assert!(
+        frame
+            .lines()
+            .any(|l| l.contains('█') && l.contains('▁') && !l.contains("N·m")),
+        "{frame}"
+    );
+}
+
+/// A controller that leaves the band 0 ≤ ėm ≤ 0.1 rad/s uncovered (and em = 0): no rule fires
+/// there.
+const GAP_FLL: &str = "\
 Engine: gap
 InputVariable: em
   enabled: true
@@ -812,47 +871,26 @@ RuleBlock: rules
   rule: if em is LO and dem is B then tau_f is N
   rule: if em is HI and dem is B then tau_f is P
 ";
-    std::fs::write(dir.path().join("gap.fll"), fll).unwrap();
-    // A run that reaches the gap stops there, saying so: at t = 0, joint 2's ėm is 0, where
-    // neither A nor B holds.
-    let ran = armlab()
-        .args(["run", "case1-m2-3", "--json", "--set", "fuzzy.file=gap.fll"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    assert_eq!(ran.status.code(), Some(3), "{}", text(&ran.stderr));
-    let rep: Value = serde_json::from_slice(&ran.stdout).unwrap();
-    let cause = &rep["controllers"]["fuzzy_fnn"]["status"]["cause"];
-    assert_eq!(cause["kind"], "no_rule_fires", "{cause}");
-    assert_eq!(cause["joint"], 2, "{cause}");
-    assert!(
-        text(&ran.stderr).contains("no rule of the fuzzy controller fires at em = "),
-        "{}",
-        text(&ran.stderr)
-    );
-    let out = armlab()
-        .args(["frame", "case1-m2-3", "--at", "0", "--focus", "surface"])
-        .args(["--size", "80x24", "--set", "fuzzy.file=gap.fll"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let frame = text(&out.stdout);
-    assert!(frame.contains("× no rule"), "{frame}");
-    // The band 0 < ėm < 0.1 rad/s is uncovered: whole rows of ×, and rows of the ramp too.
-    let rows: Vec<&str> = frame
-        .lines()
-        .filter(|l| l.starts_with('│') && l.contains('×') && !l.contains("no rule"))
-        .collect();
-    assert!(
-        rows.iter()
-            .any(|l| l.chars().filter(|&c| c == '×').count() >= 60),
-        "{frame}"
-    );
-    assert!(
-        frame
+
+/// A diverged controller's mark in the measures table is whole at every size, with the paper's
+/// values beside (it was cut to "di" at 120×40).
+#[test]
+fn the_diverged_mark_is_whole_at_every_size() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("gap.fll"), GAP_FLL).unwrap();
+    for size in ["60x20", "80x24", "120x40", "200x50"] {
+        let out = armlab()
+            .args(["frame", "case1-m2-3", "--at", "3", "--focus", "metrics"])
+            .args(["--size", size, "--set", "fuzzy.file=gap.fll"])
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let frame = text(&out.stdout);
+        let row = frame
             .lines()
-            .any(|l| l.contains('█') && l.contains('▁') && !l.contains("N·m")),
-        "{frame}"
-    );
+            .find(|l| l.contains("│FF 1") || l.contains("│fuzzy + FNN     1"))
+            .unwrap_or_else(|| panic!("{size}: no fuzzy + FNN row\n{frame}"));
+        assert!(row.contains(" diverged "), "{size}: {row}");
+    }
 }

@@ -117,7 +117,17 @@ pub fn surface_panel(
     let low = format!("{} ", compact(-s.gu));
     buf.set_string(x, y, &low, Style::new());
     x += low.chars().count() as u16;
-    let steps = 16u16.min(inner.right().saturating_sub(x + 14));
+    // Where no rule fires (an imported controller that leaves part of the window uncovered)
+    // τf is undefined: drawn as NO_RULE, never as a colour of the scale, which would read 0.
+    // The legend says so, the ramp shortened to make room.
+    let uncovered = s.values.iter().any(|v| v.is_nan());
+    let note = format!(" {NO_RULE} no rule");
+    let reserve = if uncovered {
+        note.chars().count() as u16
+    } else {
+        0
+    };
+    let steps = 16u16.min(inner.right().saturating_sub(x + 14 + reserve));
     for k in 0..steps {
         let v = -1.0 + 2.0 * (f64::from(k) + 0.5) / f64::from(steps);
         let (ch, st) = t.heat(v);
@@ -127,10 +137,6 @@ pub fn surface_panel(
     let scale = format!(" {} N·m", compact(s.gu));
     buf.set_string(x, y, &scale, Style::new());
     x += scale.chars().count() as u16;
-    // Where no rule fires (an imported controller that leaves part of the window uncovered)
-    // τf is undefined: drawn as NO_RULE, never as a colour of the scale, which would read 0.
-    let uncovered = s.values.iter().any(|v| v.is_nan());
-    let note = format!(" {NO_RULE} no rule");
     if uncovered && x + note.chars().count() as u16 <= inner.right() {
         buf.set_string(x, y, &note, t.faint());
     }

@@ -296,6 +296,9 @@ struct Cell {
     paper: Option<String>,
 }
 
+/// What ends the first row of a diverged controller in the measures table.
+const DIVERGED_MARK: &str = " diverged";
+
 /// The measures so far beside the paper's, in the paper's units. The columns size to their
 /// contents; when the paper's values do not fit beside armlab's, they get a row of their own
 /// (or, short of rows, are left out and the note says so); controller names shorten when
@@ -397,8 +400,14 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             })
             .collect()
     };
+    // A diverged controller's first row ends with a mark, which the width must hold too.
+    let mark = if rows.iter().any(|r| r.3) {
+        DIVERGED_MARK.chars().count()
+    } else {
+        0
+    };
     let width_of =
-        |names: usize, cols: &[usize]| names + 2 + cols.iter().map(|c| c + 1).sum::<usize>();
+        |names: usize, cols: &[usize]| names + 2 + cols.iter().map(|c| c + 1).sum::<usize>() + mark;
     let mut chosen = None;
     for (inline, below, long, short_h) in [
         (true, false, true, false),
@@ -449,9 +458,18 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         } else {
             t.series(*kind)
         };
+        let room = w.saturating_sub(text.chars().count());
         let mut spans = vec![Span::styled(text, style)];
         if *diverged && *j == 0 {
-            spans.push(Span::styled(" diverged", t.alarm()));
+            // Whole, or the short mark where even the narrowest layout leaves no room.
+            let m = if room >= DIVERGED_MARK.chars().count() {
+                DIVERGED_MARK
+            } else {
+                " ✗"
+            };
+            if room >= m.chars().count() {
+                spans.push(Span::styled(m, t.alarm()));
+            }
         }
         lines.push(Line::from(spans));
         if below && cells.iter().any(|c| c.paper.is_some()) {
