@@ -574,7 +574,7 @@ fn the_footer_shows_the_focused_panels_keys_and_z_zooms() {
     update(&mut a, Action::FocusTuning);
     let f = footer(&a);
     assert!(
-        f.contains("Enter type") && f.contains("u undo") && !f.contains("v view"),
+        f.contains("Enter type") && f.contains("u preset value") && !f.contains("v view"),
         "{f}"
     );
     a.focus = Panel::Fnn;

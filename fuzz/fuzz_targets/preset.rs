@@ -21,8 +21,13 @@ fuzz_target!(|data: &[u8]| {
     let lines = line_count(text);
     match preset::parse(text) {
         Ok(scn) => {
-            // Accepted means valid: validation agrees and finds nothing.
-            assert!(preset::validate(&scn).is_empty());
+            // Accepted means valid: validation agrees and finds nothing, except a `[fuzzy]
+            // file` that parsing leaves unread (it does no I/O; loading the preset reads it).
+            let problems = preset::validate(&scn);
+            assert!(
+                problems.is_empty()
+                    || (scn.fuzzy.file.is_some() && problems.iter().all(|i| i.key == "fuzzy.file"))
+            );
         }
         Err(PresetError::Syntax { line, column, .. }) => {
             assert!(line >= 1 && line <= lines);

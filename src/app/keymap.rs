@@ -211,7 +211,7 @@ pub const KEYMAP: &[Binding] = &[
         &[ch('u')],
         Action::RestoreParam,
         "tuning: back to the preset's value",
-        Some("undo"),
+        Some("preset value"),
         TUNE,
     ),
     bind(

@@ -183,8 +183,13 @@ pub fn error_chart(
     let app = view.app;
     let (x0, x1) = view.window;
     let sel = if app.joint == j { " ●" } else { "" };
+    // Own scales need two rows a controller; short of them the strips share one scale, and the
+    // title says so (and how to get them).
+    let n_shown = view.shown.len().max(1);
+    let own_fits = usize::from(area.height.saturating_sub(2)) >= 2 * n_shown;
     let mode = match app.error_view {
-        ErrorView::Own => "own scales",
+        ErrorView::Own if own_fits => "own scales",
+        ErrorView::Own => "one scale (z: own)",
         ErrorView::Shared => "one scale",
         ErrorView::Log => "log10 |e|",
     };
@@ -195,7 +200,7 @@ pub fn error_chart(
         {
             " CT/FF … ".into()
         }
-        None => String::new(),
+        None => " ".into(),
     };
     let follow = if app.pan_end_s.is_some() {
         " ◀ back"
@@ -291,7 +296,13 @@ pub fn ratio_text(r: f64) -> String {
 /// then msse and mse (or "settling").
 fn readout<'a>(view: &View, k: ControllerKind, j: usize, rows: u16) -> Vec<Line<'a>> {
     let app = view.app;
-    let e = app.history().last().map_or(f64::NAN, |s| s.e(k, j));
+    // The value now (the last step taken), not the last one plotted (the history samples
+    // every 10 ms).
+    let e = app
+        .lab()
+        .last_step()
+        .and_then(|s| s.get(k))
+        .map_or(f64::NAN, |r| r.e[j]);
     let m = &view.measures_of(k)[j];
     let msse = if view.is_settling(k, j) && m.msse.is_some() {
         "… settling".to_string()
@@ -359,7 +370,7 @@ pub fn torque_chart(
     }
     // Applied torques never pass the limit, so the limit is the top and bottom row: drawn first,
     // the samples that sit on it draw over it.
-    let labels = vec![format!("{:+.0}", -tau_max), format!("{tau_max:+.0}")];
+    let labels = vec![limit_label(-tau_max), limit_label(tau_max)];
     let label_w = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u16 + 1;
     if plot.width > label_w && plot.height >= 2 {
         for y in [plot.y, plot.bottom() - 1] {
@@ -382,10 +393,10 @@ pub fn torque_chart(
         plot,
         buf,
     );
-    let last = view.app.history().last();
+    let last = view.app.lab().last_step();
     let mut lines = Vec::new();
     for &k in &view.shown {
-        let tau = last.map_or(f64::NAN, |s| s.tau(k, j));
+        let tau = last.and_then(|s| s.get(k)).map_or(f64::NAN, |r| r.tau[j]);
         let tau = if tau.is_finite() {
             format!("{tau:+.1}")
         } else {
@@ -398,10 +409,17 @@ pub fn torque_chart(
         ]));
     }
     if side.height as usize > lines.len() {
-        lines.push(Line::from(Span::styled(
-            format!("┄ ±{tau_max:.0} N·m · ✂ clamped"),
-            t.alarm(),
-        )));
+        // The longest wording that fits the column.
+        let lim = limit_label(tau_max);
+        let lim = lim.trim_start_matches('+');
+        let long = format!("┄ ±{lim} N·m · ✂ clamped");
+        let short = format!("┄ ±{lim} N·m ✂");
+        let s = if long.chars().count() <= side.width as usize {
+            long
+        } else {
+            short
+        };
+        lines.push(Line::from(Span::styled(s, t.alarm())));
     }
     Paragraph::new(fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
 }
@@ -437,9 +455,16 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
             fnn.input_scale[i]
         );
     }
+    let diverged = app
+        .lab()
+        .run(ControllerKind::FuzzyFnn)
+        .is_some_and(|r| r.diverged());
     let title = Line::from(vec![
         Span::styled(head, t.strong()),
-        if on {
+        if diverged {
+            // Stopped: what it shows is where it was when it diverged.
+            Span::styled(" diverged ", t.alarm())
+        } else if on {
             Span::styled(" learning ", t.ff())
         } else {
             Span::styled(" OFF (f) ", t.alarm())
@@ -497,7 +522,25 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
                     (s.t_s, if log { v.abs().log10() } else { v })
                 }),
             );
-            mini_chart(view, &cache.fnn_series[n], (lo, hi), log, name, area, buf);
+            // The value now: the last step's, not the last sample plotted.
+            let now = app
+                .lab()
+                .last_step()
+                .and_then(|s| s.get(kind))
+                .map_or(f64::NAN, |r| {
+                    let v = r.signals[slot_i][j];
+                    if log { v.abs().log10() } else { v }
+                });
+            mini_chart(
+                view,
+                &cache.fnn_series[n],
+                (lo, hi),
+                log,
+                name,
+                now,
+                area,
+                buf,
+            );
         }
     }
     period_lines(view, j, text, buf);
@@ -537,7 +580,11 @@ fn memberships(
             vhi = vhi.max(x);
         }
     }
-    let x_now = app.history().last().map_or(f64::NAN, xs);
+    let x_now = app
+        .lab()
+        .last_step()
+        .and_then(|s| s.get(kind))
+        .map_or(f64::NAN, |r| fnn.input_scale[i] * r.signals[slot_in][j]);
     let (lo, hi) = if app.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for net in [fnn, init] {
@@ -705,13 +752,15 @@ fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &
     }
 }
 
-/// A small chart of one series over the window, with its name and its last value.
+/// A small chart of one series over the window, with its name and its value now.
+#[allow(clippy::too_many_arguments)]
 fn mini_chart(
     view: &View,
     pts: &[(f64, f64)],
     range: (f64, f64),
     log: bool,
     name: &str,
+    now: f64,
     area: Rect,
     buf: &mut Buffer,
 ) {
@@ -720,11 +769,12 @@ fn mini_chart(
         return;
     }
     let (lo, hi) = fitted(range.0, range.1);
-    let last = pts.last().map_or(f64::NAN, |p| p.1);
-    let head = if log {
-        format!("{name} {last:+.2}")
+    let head = if !now.is_finite() {
+        format!("{name} n/a")
+    } else if log {
+        format!("{name} {now:+.2}")
     } else {
-        format!("{name} {}", sci(last))
+        format!("{name} {}", sci(now))
     };
     buf.set_stringn(area.x, area.y, &head, area.width as usize, t.faint());
     let plot = Rect {
@@ -748,6 +798,25 @@ fn mini_chart(
 
 /// The RMS error per trajectory period: the first and the latest, and how many times lower
 /// the latest is, one line per controller (as many as there are rows).
+/// The torque limit as a label: whole newtons (`+300`), or scientific from 1e4 on (`+1.0e9`,
+/// not ten digits).
+fn limit_label(v: f64) -> String {
+    if v.abs() >= 1e4 {
+        format!("{v:+.1e}")
+    } else {
+        format!("{v:+.0}")
+    }
+}
+
+/// An RMS error of a period, or n/a when there is none (a diverged controller).
+fn rms(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1e}")
+    } else {
+        "n/a".into()
+    }
+}
+
 fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
@@ -766,8 +835,9 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                 let gain = if l > 0.0 { f[j] / l } else { f64::NAN };
                 parts.push(legend(view, k, k.short().into()));
                 parts.push(Span::raw(format!(
-                    " {:.1e}→{l:.1e} ({}) ",
-                    f[j],
+                    " {}→{} ({}) ",
+                    rms(f[j]),
+                    rms(l),
                     if gain.is_finite() {
                         ratio_text(gain)
                     } else {
@@ -785,7 +855,7 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                 let parts = vec![
                     Span::styled(format!("RMS/{:.2}s ", pr.period_s()), t.faint()),
                     legend(view, k, k.short().into()),
-                    Span::raw(format!(" #1 {f:.1e} → #{} {l:.1e}", pr.count)),
+                    Span::raw(format!(" #1 {} → #{} {}", rms(f), pr.count, rms(l))),
                     Span::styled(
                         if gain.is_finite() {
                             format!(" ({} lower)", ratio_text(gain))
@@ -798,14 +868,27 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                 lines.push(super::text::fit(parts, width, t.faint()));
             }
         }
-        _ => lines.push(Line::from(Span::styled(
-            format!(
-                "RMS e per {:.2} s period j{}: first against latest from the second period",
-                pr.period_s(),
-                j + 1
-            ),
-            t.faint(),
-        ))),
+        _ => {
+            // The longest wording that fits, never one cut at the border.
+            let (p, jj) = (pr.period_s(), j + 1);
+            let say = [
+                format!(
+                    "RMS e per {p:.2} s period j{jj}: first against latest from the second period"
+                ),
+                format!("RMS e per {p:.2} s period j{jj}: first vs latest, from period 2"),
+                format!("RMS e per {p:.2} s period: from period 2"),
+                format!("RMS/{p:.2}s: from period 2"),
+            ];
+            let s = say
+                .iter()
+                .find(|s| s.chars().count() <= width)
+                .unwrap_or(&say[3]);
+            lines.push(super::text::fit(
+                vec![Span::styled(s.clone(), t.faint())],
+                width,
+                t.faint(),
+            ));
+        }
     }
     Paragraph::new(fit_lines(lines, area.height as usize, t.faint())).render(area, buf);
 }

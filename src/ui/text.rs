@@ -187,28 +187,45 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     Paragraph::new(line).render(area, buf);
 }
 
+/// `s` whole if it fits in `w` columns, else cut at the last space that leaves room for `…`.
+fn cut_at_word(s: &str, w: usize) -> String {
+    if s.chars().count() <= w {
+        return s.to_string();
+    }
+    let head: String = s.chars().take(w.saturating_sub(1)).collect();
+    let cut = head.trim_end().rfind(' ').map_or(head.len(), |i| i);
+    format!("{}…", head[..cut].trim_end())
+}
+
 /// The divergence banner (one line per diverged controller would not fit: the first one, and a
 /// count).
 pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let lab = view.app.lab();
-    let mut parts = Vec::new();
+    let w = area.width as usize;
+    let mut long = Vec::new();
+    let mut short = Vec::new();
     for kind in lab.kinds() {
         if let RunStatus::Diverged { t_s, cause } = lab.status(kind) {
-            parts.push(format!(
+            long.push(format!(
                 "{} DIVERGED at t = {t_s:.3} s: {cause}",
                 kind.label()
             ));
+            short.push(format!("{} DIVERGED t = {t_s:.3} s: {cause}", kind.short()));
         }
     }
-    let mut text = format!(" ⚠ {} ", parts.join(" · "));
+    let mut text = format!(" ⚠ {} ", long.join(" · "));
+    if text.chars().count() > w {
+        text = format!(" ⚠ {} ", short.join(" · "));
+    }
     let more = "· its plots end at its last finite sample ";
-    if parts.len() == 1 && text.chars().count() + more.chars().count() <= area.width as usize {
+    if long.len() == 1 && text.chars().count() + more.chars().count() <= w {
         text.push_str(more);
     }
     buf.set_style(area, t.banner());
-    let line = fit(vec![Span::raw(text)], area.width as usize, t.banner());
-    buf.set_line(area.x, area.y, &line, area.width);
+    // Cut between words, never inside a number (`1.026…` would read as 1 where it is 1.026e4).
+    let text = cut_at_word(&text, w);
+    buf.set_line(area.x, area.y, &Line::from(Span::raw(text)), area.width);
 }
 
 /// Three lines of every panel's key numbers (compact layout). Sections that do not fit whole
@@ -216,13 +233,14 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
 pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let last = app.history().last();
+    // Values now: the last step taken (the history samples every 10 ms).
+    let last = app.lab().last_step();
     let width = area.width as usize;
     let mut lines = Vec::with_capacity(3);
     for j in 0..2 {
         let mut groups = vec![vec![Span::styled(format!("j{} e ", j + 1), t.strong())]];
         for &k in &view.shown {
-            let e = last.map_or(f64::NAN, |s| s.e(k, j));
+            let e = last.and_then(|s| s.get(k)).map_or(f64::NAN, |r| r.e[j]);
             groups.push(vec![
                 Span::styled(k.short(), t.series(k)),
                 Span::raw(format!(" {} ", sci(e))),
@@ -499,9 +517,9 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
                 plant.join(", ")
             ));
         }
-    } else if let Some(p) = &scn.paper {
+    } else if let Some(p) = scn.paper.as_ref().filter(|_| any_paper) {
         let t_no = p.table.map(|n| n.to_string()).unwrap_or("-".into());
-        if any_paper && !inline && !below {
+        if !inline && !below {
             notes.push(format!(
                 "paper: Table {t_no} (its values need a wider panel)"
             ));

@@ -1,0 +1,93 @@
+//! Every readout shows the value now, the last step taken, not the last sample the plots keep
+//! (every 10 ms): panels that show the same quantity agree on one screen. And what a panel says
+//! after a divergence is what happened (no raw NaN, no "learning", no number cut mid-way).
+
+fn frame(args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
+        .arg("frame")
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// The number right after `key` in the first line holding it.
+fn number_after(text: &str, key: &str) -> f64 {
+    let at = text
+        .find(key)
+        .unwrap_or_else(|| panic!("no {key:?} in\n{text}"))
+        + key.len();
+    let rest = text[at..].trim_start();
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || "+-.e".contains(c)))
+        .unwrap_or(rest.len());
+    rest[..end]
+        .parse()
+        .unwrap_or_else(|_| panic!("{key:?}: {:?}", &rest[..end]))
+}
+
+#[test]
+fn the_torque_readout_is_the_torque_the_rules_panel_sums_to() {
+    // t = 1 s, fuzzy + FNN unclamped: its applied torque is τf of this step.
+    let f = frame(&["case1-m2-3", "--at", "1", "--focus", "rules"]);
+    let (tau, tau_f) = (number_after(&f, "FF τ"), number_after(&f, "τf applied"));
+    assert!(
+        (tau - tau_f).abs() <= 0.05 + 1e-9,
+        "FF τ {tau} vs τf applied {tau_f}"
+    );
+}
+
+#[test]
+fn the_learning_signal_readouts_agree() {
+    let f = frame(&[
+        "nominal", "--at", "0.05", "--size", "80x24", "--focus", "fnn",
+    ]);
+    let l = number_after(&f, "|L|");
+    let log_l = number_after(&f, "log|L|");
+    assert!(
+        (l.log10() - log_l).abs() <= 0.006,
+        "|L| {l} vs log|L| {log_l}"
+    );
+}
+
+#[test]
+fn after_a_divergence_the_panels_say_so() {
+    let f = frame(&["diverge-demo", "--at", "30", "--size", "120x40"]);
+    assert!(!f.contains("NaN"), "{f}");
+    assert!(f.contains("log|L| n/a"), "{f}");
+    assert!(f.contains("FNN j1") && f.contains(" diverged "), "{f}");
+    assert!(!f.contains("learning"), "{f}");
+    assert!(f.contains("±1.0e9 N·m · ✂ clamped"), "{f}");
+    assert!(f.contains("no paper values for this preset"), "{f}");
+    // The banner at 60×20 is cut between words: the speed keeps its exponent.
+    let small = frame(&["diverge-demo", "--at", "1", "--size", "60x20"]);
+    let banner = small.lines().find(|l| l.contains("DIVERGED")).unwrap();
+    assert!(banner.contains("1.026e4 rad/s"), "{banner}");
+}
+
+#[test]
+fn no_wording_is_cut_at_the_border() {
+    for size in ["120x40", "160x45"] {
+        let f = frame(&["case1-m2-3", "--at", "1", "--size", size, "--focus", "fnn"]);
+        let line = f.lines().find(|l| l.contains("RMS e per")).unwrap();
+        assert!(
+            line.contains("from period 2") || line.contains("from the second period"),
+            "{size}: {line}"
+        );
+    }
+    // Two controllers without the CT/FF pair: the title's parts stay apart.
+    let f = frame(&[
+        "case1-m2-3",
+        "--at",
+        "20",
+        "--set",
+        "lab.controllers=computed_torque,pid",
+    ]);
+    assert!(!f.contains("scalest"), "{f}");
+    assert!(f.contains("own scales t 10.0–20.0 s"), "{f}");
+}
