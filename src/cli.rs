@@ -674,6 +674,42 @@ pub fn frame(
     if !at.is_finite() || at < 0.0 || at > duration {
         return fail(&format!("--at {at}: outside the run (0 … {duration} s)"));
     }
+    // A panel this controller set has (no rule surface without a fuzzy controller, no FNN panel
+    // without fuzzy + FNN), as the workbench's Tab offers them.
+    let panels = crate::app::App::new(
+        loaded.scenario.clone(),
+        &loaded.stem,
+        &loaded.source,
+        crate::app::Config::default(),
+    )
+    .panels();
+    if !panels.contains(&focus.panel()) {
+        let have: Vec<String> = panels
+            .iter()
+            .filter_map(|p| {
+                PanelArg::value_variants()
+                    .iter()
+                    .find(|a| a.panel() == *p)
+                    .and_then(|a| a.to_possible_value())
+                    .map(|v| v.get_name().to_string())
+            })
+            .collect();
+        return fail(&format!(
+            "--focus {}: this run has no such panel (its controllers: {}; panels: {})",
+            focus
+                .to_possible_value()
+                .map_or_else(String::new, |v| v.get_name().to_string()),
+            loaded
+                .scenario
+                .lab
+                .controllers
+                .iter()
+                .map(|k| k.key())
+                .collect::<Vec<_>>()
+                .join(", "),
+            have.join(", ")
+        ));
+    }
     let view = FrameView {
         w,
         h,

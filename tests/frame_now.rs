@@ -91,3 +91,42 @@ fn no_wording_is_cut_at_the_border() {
     assert!(!f.contains("scalest"), "{f}");
     assert!(f.contains("own scales t 10.0–20.0 s"), "{f}");
 }
+
+/// A panel the run does not have (no FNN panel without fuzzy + FNN) is refused, naming the ones
+/// it has, rather than drawing another panel twice or nothing.
+#[test]
+fn a_focus_on_a_panel_the_run_lacks_is_refused() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
+        .args(["frame", "case1-m2-3", "--at", "20", "--focus", "fnn"])
+        .args(["--set", "lab.controllers=computed_torque,pid"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(out.stdout.is_empty());
+    assert!(
+        err.contains("--focus fnn") && err.contains("panels: errors, metrics, tuning"),
+        "{err}"
+    );
+}
+
+/// The tuning list says how many keys are out of sight, and its footer names what ←/→ do there.
+#[test]
+fn the_tuning_list_counts_what_it_hides_and_its_footer_matches_its_title() {
+    let f = frame(&[
+        "case1-m2-3",
+        "--at",
+        "20",
+        "--size",
+        "80x24",
+        "--focus",
+        "tuning",
+    ]);
+    assert!(f.contains("↓ 8 more keys"), "{f}");
+    let footer = f.lines().last().unwrap();
+    assert!(
+        footer.contains("← −10%") && footer.contains("→ +10%"),
+        "{footer}"
+    );
+    assert!(footer.contains("u preset value"), "{footer}");
+}

@@ -571,9 +571,29 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let keys = app.tunables();
     let n = keys.len();
     let sel = app.tune_sel.min(n.saturating_sub(1));
-    let first = if sel >= rows { sel + 1 - rows } else { 0 };
+    // More keys than rows: the last row says how many are out of sight, and where.
+    let vis = if n > rows && rows >= 2 {
+        rows - 1
+    } else {
+        rows
+    };
+    let first = if sel >= vis { sel + 1 - vis } else { 0 };
     let scn = app.lab().scenario();
-    for (row, idx) in (first..n).take(rows).enumerate() {
+    if vis < rows {
+        let (above, below) = (first, n.saturating_sub(first + vis));
+        let more = match (above, below) {
+            (0, b) => format!("  ↓ {b} more keys"),
+            (a, 0) => format!("  ↑ {a} more keys"),
+            (a, b) => format!("  ↑ {a} · ↓ {b} more keys"),
+        };
+        let line = fit(
+            vec![Span::styled(more, t.faint())],
+            inner.width as usize,
+            t.faint(),
+        );
+        buf.set_line(inner.x, inner.y + vis as u16, &line, inner.width);
+    }
+    for (row, idx) in (first..n).take(vis).enumerate() {
         let k = keys[idx];
         let (now, was) = (k.number(scn), k.number(app.preset()));
         let changed = now != was;
@@ -668,7 +688,12 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
         )
     };
     let label = |b: &crate::app::keymap::Binding| {
-        let l = b.footer.unwrap_or("");
+        // ←/→ nudge in the tuning panel (its title says ±10 %) and pan the plots elsewhere.
+        let l = match (focus, &b.action) {
+            (crate::app::Panel::Tuning, crate::app::Action::Left) => "−10%",
+            (crate::app::Panel::Tuning, crate::app::Action::Right) => "+10%",
+            _ => b.footer.unwrap_or(""),
+        };
         let glue = if l.starts_with('/') { "" } else { " " };
         (format!("{}{glue}", key_label(&b.keys[0])), l)
     };
