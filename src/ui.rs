@@ -123,9 +123,13 @@ impl<'a> View<'a> {
     /// controller alone; with the slots of its em, ėm and τf signals.
     pub fn fuzzy_source(&self) -> Option<(ControllerKind, [usize; 3])> {
         let lab = self.app.lab();
-        [ControllerKind::FuzzyFnn, ControllerKind::Fuzzy]
+        // A fuzzy controller still running first: after fuzzy + FNN diverged, fuzzy's.
+        let running = |k: ControllerKind| lab.run(k).is_some_and(|r| !r.diverged());
+        let order = [ControllerKind::FuzzyFnn, ControllerKind::Fuzzy];
+        order
             .into_iter()
-            .find(|k| lab.has(*k))
+            .find(|k| running(*k))
+            .or_else(|| order.into_iter().find(|k| lab.has(*k)))
             .and_then(|k| {
                 let defs = lab.run(k)?.controller().signals();
                 let slot = |key: &str| defs.iter().position(|d| d.key == key);

@@ -130,3 +130,32 @@ fn the_tuning_list_counts_what_it_hides_and_its_footer_matches_its_title() {
     );
     assert!(footer.contains("u preset value"), "{footer}");
 }
+
+/// After fuzzy + FNN diverged, the rule panel says so; with fuzzy still running it shows
+/// fuzzy's rules instead.
+#[test]
+fn the_rule_panel_after_a_divergence() {
+    let f = frame(&["diverge-demo", "--at", "30", "--focus", "rules"]);
+    assert!(
+        f.contains("rules: fuzzy + FNN diverged at t = 0.001 s"),
+        "{f}"
+    );
+    let f = frame(&[
+        "case1-m2-3",
+        "--at",
+        "20",
+        "--size",
+        "80x24",
+        "--focus",
+        "rules",
+        "--set",
+        "lab.controllers=fuzzy_fnn,computed_torque,fuzzy,pid",
+        "--set",
+        "fuzzy.gu=1e6",
+        "--set",
+        "plant.tau_max=1e7",
+    ]);
+    assert!(f.contains("✗ FF diverged"), "{f}");
+    assert!(f.contains("Rules · joint 1 · fuzzy ·"), "{f}");
+    assert!(f.contains("of 49 fired"), "{f}");
+}

@@ -94,7 +94,14 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let inner = b.inner(area);
     b.render(area, buf);
     let Some(snap) = snapshot(view) else {
-        Paragraph::new(Span::styled("rules: after the first step", t.faint())).render(inner, buf);
+        // No step to show: not yet, or its controller has stopped.
+        let why = match view.fuzzy_source().map(|(k, _)| (k, app.lab().status(k))) {
+            Some((k, crate::sim::RunStatus::Diverged { t_s, .. })) => {
+                format!("rules: {} diverged at t = {t_s:.3} s", k.label())
+            }
+            _ => "rules: after the first step".to_string(),
+        };
+        Paragraph::new(Span::styled(why, t.faint())).render(inner, buf);
         return;
     };
     let n0 = snap.system.inputs()[0].terms.len() as u16;
