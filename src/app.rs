@@ -454,6 +454,21 @@ pub struct App {
     lagging: bool,
 }
 
+/// The panels a run of `controllers` has, in focus order: the rule surface and rules only when a
+/// fuzzy controller runs, the FNN panel only when fuzzy + FNN does.
+pub fn panels_of(controllers: &[ControllerKind]) -> Vec<Panel> {
+    let has = |k: ControllerKind| controllers.contains(&k);
+    let fuzzy = has(ControllerKind::FuzzyFnn) || has(ControllerKind::Fuzzy);
+    Panel::ALL
+        .into_iter()
+        .filter(|p| match p {
+            Panel::Surface | Panel::Rules => fuzzy,
+            Panel::Fnn => has(ControllerKind::FuzzyFnn),
+            _ => true,
+        })
+        .collect()
+}
+
 impl App {
     /// A running workbench at t = 0 on `scenario`.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
@@ -604,18 +619,10 @@ impl App {
             .collect()
     }
 
-    /// The panels this run has, in focus order: the rule surface only when a fuzzy controller
+    /// The panels this run has ([`panels_of`] its controllers), in focus order: the rule surface only when a fuzzy controller
     /// runs, the FNN panel only when fuzzy + FNN does.
     pub fn panels(&self) -> Vec<Panel> {
-        let fuzzy = self.lab.has(ControllerKind::FuzzyFnn) || self.lab.has(ControllerKind::Fuzzy);
-        Panel::ALL
-            .into_iter()
-            .filter(|p| match p {
-                Panel::Surface | Panel::Rules => fuzzy,
-                Panel::Fnn => self.lab.has(ControllerKind::FuzzyFnn),
-                _ => true,
-            })
-            .collect()
+        panels_of(&self.lab.kinds().collect::<Vec<_>>())
     }
 
     /// True when `kind` runs and is shown.

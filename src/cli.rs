@@ -332,11 +332,6 @@ pub fn run(
         Ok(l) => l,
         Err(m) => return fail(&m),
     };
-    // Interrupted (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT): the export's part files are removed and
-    // the status is 128 + the signal.
-    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
-        return fail(&format!("cannot catch signals: {e}"));
-    }
     let mut lab = Lab::new(loaded.scenario.clone());
     let mut rules = None;
     let exported = if let Some(dir) = export {
@@ -523,10 +518,6 @@ pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
 /// `armlab replay`.
 pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> ExitCode {
     use crate::journal::{self, Event, Replayed};
-    // Interrupted: an export's part files are removed and the status is 128 + the signal.
-    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
-        return fail(&format!("cannot catch signals: {e}"));
-    }
     let j = match read_session(file) {
         Ok(j) => j,
         Err(m) => return fail(&m),
@@ -676,13 +667,7 @@ pub fn frame(
     }
     // A panel this controller set has (no rule surface without a fuzzy controller, no FNN panel
     // without fuzzy + FNN), as the workbench's Tab offers them.
-    let panels = crate::app::App::new(
-        loaded.scenario.clone(),
-        &loaded.stem,
-        &loaded.source,
-        crate::app::Config::default(),
-    )
-    .panels();
+    let panels = crate::app::panels_of(&loaded.scenario.lab.controllers);
     if !panels.contains(&focus.panel()) {
         let have: Vec<String> = panels
             .iter()

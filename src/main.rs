@@ -26,6 +26,22 @@ fn main() -> ExitCode {
             e.exit()
         }
     };
+    // The headless commands that write files (or may: `run` exports with --export) catch the
+    // terminating signals: the part files are removed and the status is 128 + the signal.
+    // (`sweep` has its own handling, the workbench its terminal guard.)
+    if matches!(
+        cli.command,
+        Some(
+            Command::Run { .. }
+                | Command::Replay { .. }
+                | Command::Figures { .. }
+                | Command::Fis { .. }
+        )
+    ) && let Err(e) = armlab::signals::exit_cleanly_on_signals()
+    {
+        cli::diag(&format!("cannot catch signals: {e}"));
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
     match cli.command {
         Some(Command::Run {
             preset,

@@ -119,8 +119,15 @@ impl<'a> View<'a> {
         (b > 0.0).then(|| a / b).filter(|r| r.is_finite())
     }
 
-    /// The controller whose fuzzy inputs the surface panel marks: fuzzy + FNN, else the fuzzy
-    /// controller alone; with the slots of its em, ėm and τf signals.
+    /// `kind`'s record of the last step taken: what every readout shows (the history the plots
+    /// draw samples every 10 ms, so its last sample can be older). `None` before the first step
+    /// and for a stopped controller.
+    pub fn now(&self, kind: ControllerKind) -> Option<&crate::sim::StepRecord> {
+        self.app.lab().last_step().and_then(|s| s.get(kind))
+    }
+
+    /// The controller whose fuzzy inputs the surface and rule panels show: fuzzy + FNN while it
+    /// runs, else the fuzzy controller alone; with the slots of its em, ėm and τf signals.
     pub fn fuzzy_source(&self) -> Option<(ControllerKind, [usize; 3])> {
         let lab = self.app.lab();
         // A fuzzy controller still running first: after fuzzy + FNN diverged, fuzzy's.

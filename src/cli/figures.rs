@@ -74,10 +74,6 @@ impl Job {
 
 /// `armlab figures`.
 pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force: bool) -> ExitCode {
-    // Interrupted: the part files are removed and the status is 128 + the signal.
-    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
-        return fail(&format!("cannot catch signals: {e}"));
-    }
     let size = match figures::parse_size(size) {
         Ok(s) => s,
         Err(e) => return fail(&format!("--size: {e}")),

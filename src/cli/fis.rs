@@ -210,10 +210,6 @@ pub fn comments(stem: &str, scn: &Scenario, at: At) -> [Vec<String>; 3] {
 
 /// `armlab fis`.
 pub fn run(args: &Args<'_>) -> ExitCode {
-    // Interrupted: the part files are removed and the status is 128 + the signal.
-    if let Err(e) = crate::signals::exit_cleanly_on_signals() {
-        return fail(&format!("cannot catch signals: {e}"));
-    }
     let loaded = match load(args.preset, args.set) {
         Ok(l) => l,
         Err(m) => return fail(&m),

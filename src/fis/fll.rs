@@ -137,6 +137,27 @@ enum Block {
     Rules,
 }
 
+/// Appends term `t` (named `name`) of variable `var` (an `input` or `output`, by `what`),
+/// refusing more than `limit` terms and a name used twice; the message, for the line's error.
+fn push_term<T>(
+    terms: &mut Vec<T>,
+    t: T,
+    name: &str,
+    name_of: impl Fn(&T) -> &String,
+    limit: usize,
+    what: &str,
+    var: &str,
+) -> Result<(), String> {
+    if terms.len() == limit {
+        return Err(format!("more than {limit} terms in {what} {var}"));
+    }
+    if terms.iter().any(|o| name_of(o) == name) {
+        return Err(format!("term name {name:?} is used twice in {var}"));
+    }
+    terms.push(t);
+    Ok(())
+}
+
 /// Parses fuzzylite-language text into a [`SugenoSystem`], refusing (with the 1-based line)
 /// whatever the model cannot represent exactly: Mamdani or Tsukamoto outputs, linear or function
 /// consequents, other than two inputs and one output, OR, hedges, parentheses, rule weights other
@@ -267,20 +288,9 @@ pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
                     }
                     "term" => {
                         let t = parse_input_term(value, ln)?;
-                        if v.terms.len() == super::MAX_INPUT_TERMS {
-                            return Err(e(format!(
-                                "more than {} terms in input {}",
-                                super::MAX_INPUT_TERMS,
-                                v.name
-                            )));
-                        }
-                        if v.terms.iter().any(|o| o.name == t.name) {
-                            return Err(e(format!(
-                                "term name {:?} is used twice in {}",
-                                t.name, v.name
-                            )));
-                        }
-                        v.terms.push(t);
+                        let (name, limit) = (t.name.clone(), super::MAX_INPUT_TERMS);
+                        push_term(&mut v.terms, t, &name, |o| &o.name, limit, "input", &v.name)
+                            .map_err(e)?;
                     }
                     _ => return Err(e(format!("unknown key '{key}' in InputVariable"))),
                 }
@@ -339,20 +349,17 @@ pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
                     }
                     "term" => {
                         let t = parse_output_term(value, ln)?;
-                        if o.terms.len() == super::MAX_OUTPUT_TERMS {
-                            return Err(e(format!(
-                                "more than {} terms in output {}",
-                                super::MAX_OUTPUT_TERMS,
-                                o.name
-                            )));
-                        }
-                        if o.terms.iter().any(|x| x.name == t.name) {
-                            return Err(e(format!(
-                                "term name {:?} is used twice in {}",
-                                t.name, o.name
-                            )));
-                        }
-                        o.terms.push(t);
+                        let (name, limit) = (t.name.clone(), super::MAX_OUTPUT_TERMS);
+                        push_term(
+                            &mut o.terms,
+                            t,
+                            &name,
+                            |x| &x.name,
+                            limit,
+                            "output",
+                            &o.name,
+                        )
+                        .map_err(e)?;
                     }
                     _ => return Err(e(format!("unknown key '{key}' in OutputVariable"))),
                 }

@@ -202,7 +202,7 @@ pub fn surface_panel(
         }
     }
     // The operating point now: the last sample taken, not the last one plotted.
-    let last = app.lab().last_step().and_then(|s| s.get(kind));
+    let last = view.now(kind);
     let sig = |slot: usize, j: usize| last.map_or(f64::NAN, |r| r.signals[slot][j]);
     for j in order {
         if let Some((c, r)) = cell_of(s, sig(em_i, j), sig(dem_i, j), nx, ny) {

@@ -295,14 +295,7 @@ pub fn ratio_text(r: f64) -> String {
 /// The readout of one controller's joint-`j` error in `rows` lines (1 to 3): legend and e now,
 /// then msse and mse (or "settling").
 fn readout<'a>(view: &View, k: ControllerKind, j: usize, rows: u16) -> Vec<Line<'a>> {
-    let app = view.app;
-    // The value now (the last step taken), not the last one plotted (the history samples
-    // every 10 ms).
-    let e = app
-        .lab()
-        .last_step()
-        .and_then(|s| s.get(k))
-        .map_or(f64::NAN, |r| r.e[j]);
+    let e = view.now(k).map_or(f64::NAN, |r| r.e[j]);
     let m = &view.measures_of(k)[j];
     let msse = if view.is_settling(k, j) && m.msse.is_some() {
         "… settling".to_string()
@@ -393,10 +386,9 @@ pub fn torque_chart(
         plot,
         buf,
     );
-    let last = view.app.lab().last_step();
     let mut lines = Vec::new();
     for &k in &view.shown {
-        let tau = last.and_then(|s| s.get(k)).map_or(f64::NAN, |r| r.tau[j]);
+        let tau = view.now(k).map_or(f64::NAN, |r| r.tau[j]);
         let tau = if tau.is_finite() {
             format!("{tau:+.1}")
         } else {
@@ -493,8 +485,7 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let [grid, charts] =
         Layout::vertical([Constraint::Length(grid_rows), Constraint::Min(0)]).areas(right);
     // The rules' firing strengths at the last step's (em, ėm).
-    let strengths = app.lab().last_step().and_then(|step| {
-        let rec = step.get(kind)?;
+    let strengths = view.now(kind).and_then(|rec| {
         let defs = app.lab().run(kind)?.controller().signals();
         let slot = |key: &str| defs.iter().position(|d| d.key == key);
         let (em, dem) = (slot("em")?, slot("dem")?);
@@ -522,15 +513,10 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
                     (s.t_s, if log { v.abs().log10() } else { v })
                 }),
             );
-            // The value now: the last step's, not the last sample plotted.
-            let now = app
-                .lab()
-                .last_step()
-                .and_then(|s| s.get(kind))
-                .map_or(f64::NAN, |r| {
-                    let v = r.signals[slot_i][j];
-                    if log { v.abs().log10() } else { v }
-                });
+            let now = view.now(kind).map_or(f64::NAN, |r| {
+                let v = r.signals[slot_i][j];
+                if log { v.abs().log10() } else { v }
+            });
             mini_chart(
                 view,
                 &cache.fnn_series[n],
@@ -580,10 +566,8 @@ fn memberships(
             vhi = vhi.max(x);
         }
     }
-    let x_now = app
-        .lab()
-        .last_step()
-        .and_then(|s| s.get(kind))
+    let x_now = view
+        .now(kind)
         .map_or(f64::NAN, |r| fnn.input_scale[i] * r.signals[slot_in][j]);
     let (lo, hi) = if app.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

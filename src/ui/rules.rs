@@ -36,7 +36,7 @@ pub fn snapshot(view: &View) -> Option<Snapshot> {
     let (kind, [em, dem, tau_f]) = view.fuzzy_source()?;
     let system = app.lab().scenario().fuzzy.rule_base()?;
     let j = app.joint;
-    let rec = app.lab().last_step()?.get(kind)?;
+    let rec = view.now(kind)?;
     let input = [rec.signals[em][j], rec.signals[dem][j]];
     let firing = system.firing(input[0], input[1]);
     let mut trail = vec![0.0; system.rules().len()];

@@ -233,14 +233,12 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
 pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    // Values now: the last step taken (the history samples every 10 ms).
-    let last = app.lab().last_step();
     let width = area.width as usize;
     let mut lines = Vec::with_capacity(3);
     for j in 0..2 {
         let mut groups = vec![vec![Span::styled(format!("j{} e ", j + 1), t.strong())]];
         for &k in &view.shown {
-            let e = last.and_then(|s| s.get(k)).map_or(f64::NAN, |r| r.e[j]);
+            let e = view.now(k).map_or(f64::NAN, |r| r.e[j]);
             groups.push(vec![
                 Span::styled(k.short(), t.series(k)),
                 Span::raw(format!(" {} ", sci(e))),
@@ -274,7 +272,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
     }
     let j = app.joint;
     if let Some((kind, [em, dem, _])) = view.fuzzy_source() {
-        let now = app.lab().last_step().and_then(|s| s.get(kind));
+        let now = view.now(kind);
         let sig = |slot: usize, jj: usize| now.map_or(f64::NAN, |r| r.signals[slot][jj]);
         if let Some(l) = app
             .lab()
