@@ -2,6 +2,7 @@
 
 pub mod controller;
 pub mod disturbance;
+pub mod fastmath;
 pub mod fnn;
 pub mod fuzzy;
 pub mod integrator;

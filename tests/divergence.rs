@@ -1,7 +1,14 @@
 //! Divergence detection is part of the results: every cause must be found at the same step
-//! with the same payload, whatever the step loop does to be fast. The expected statuses were
-//! recorded before the speed-ups (PERF.md) and are compared exactly (time and values as
-//! printed with `{:?}`, which round-trips f64).
+//! with the same payload, whatever the step loop does to be fast. The expected statuses are
+//! compared exactly (time and values as printed with `{:?}`, which round-trips f64).
+//!
+//! They were recorded before the first speed-ups (PERF.md), which left every one bit for bit,
+//! and recorded again after the inlined sin/cos and the FNN's one division per membership,
+//! which round differently: every step and cause stayed; three payloads moved in their last
+//! digits (1, 10 and 1 ulp). One outcome changed, for the better: with η_w = 1e200 and no
+//! limits the widths grow past 1e154, where the old gradient formed σ², which overflowed to
+//! ∞ and made ∞/∞ = NaN (non-finite learning after 5 samples); the gradient is now formed
+//! with 1/σ and stays finite. The largest rate, 1e308, still ends in non-finite learning.
 
 use armlab::preset;
 use armlab::sim::{ControllerKind, Lab, Scenario};
@@ -38,6 +45,11 @@ fn cases() -> Vec<(&'static str, Scenario)> {
     s.limits.max_dq_rad_s = f64::INFINITY;
     s.limits.max_q_rad = f64::INFINITY;
     v.push(("huge weight rate, no limits", s));
+    let mut s = base("case1-m2-3");
+    s.fnn.eta_w = 1e308;
+    s.limits.max_dq_rad_s = f64::INFINITY;
+    s.limits.max_q_rad = f64::INFINITY;
+    v.push(("largest weight rate, no limits", s));
     let mut s = base("case1-m2-3");
     s.pid.kd = [1e308, 1e308];
     s.plant.tau_max = f64::INFINITY;
@@ -93,11 +105,11 @@ diverge-demo fuzzy: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 10
 diverge-demo pid: Ok after 30000 samples
 diverge-demo: 30000 lockstep steps
 velocity fuzzy_fnn: Diverged { t_s: 0.013000000000000001, cause: Velocity { joint: 2, value: 0.8251402340143021, limit: 0.8 } } after 13 samples
-velocity computed_torque: Diverged { t_s: 0.022000000000000002, cause: Velocity { joint: 2, value: 0.8037667903528799, limit: 0.8 } } after 22 samples
+velocity computed_torque: Diverged { t_s: 0.022000000000000002, cause: Velocity { joint: 2, value: 0.80376679035288, limit: 0.8 } } after 22 samples
 velocity fuzzy: Diverged { t_s: 0.267, cause: Velocity { joint: 1, value: 0.802294773400594, limit: 0.8 } } after 267 samples
 velocity pid: Diverged { t_s: 0.015, cause: Velocity { joint: 2, value: 0.8247387252356322, limit: 0.8 } } after 15 samples
 velocity: 267 lockstep steps
-position fuzzy_fnn: Diverged { t_s: 0.14, cause: Position { joint: 2, value: 0.45098980720088794, limit: 0.45 } } after 140 samples
+position fuzzy_fnn: Diverged { t_s: 0.14, cause: Position { joint: 2, value: 0.4509898072008885, limit: 0.45 } } after 140 samples
 position computed_torque: Diverged { t_s: 0.241, cause: Position { joint: 2, value: 0.45028280171393165, limit: 0.45 } } after 241 samples
 position fuzzy: Diverged { t_s: 0.7040000000000001, cause: Position { joint: 1, value: 0.45005928542388873, limit: 0.45 } } after 704 samples
 position pid: Diverged { t_s: 0.179, cause: Position { joint: 2, value: 0.45070797975698085, limit: 0.45 } } after 179 samples
@@ -117,11 +129,16 @@ huge centre rates computed_torque: Ok after 30000 samples
 huge centre rates fuzzy: Ok after 30000 samples
 huge centre rates pid: Ok after 30000 samples
 huge centre rates: 30000 lockstep steps
-huge weight rate, no limits fuzzy_fnn: Diverged { t_s: 0.005, cause: NonFiniteLearning } after 5 samples
+huge weight rate, no limits fuzzy_fnn: Ok after 30000 samples
 huge weight rate, no limits computed_torque: Ok after 30000 samples
 huge weight rate, no limits fuzzy: Ok after 30000 samples
 huge weight rate, no limits pid: Ok after 30000 samples
 huge weight rate, no limits: 30000 lockstep steps
+largest weight rate, no limits fuzzy_fnn: Diverged { t_s: 0.002, cause: NonFiniteLearning } after 2 samples
+largest weight rate, no limits computed_torque: Ok after 30000 samples
+largest weight rate, no limits fuzzy: Ok after 30000 samples
+largest weight rate, no limits pid: Ok after 30000 samples
+largest weight rate, no limits: 30000 lockstep steps
 infinite pid torque fuzzy_fnn: Ok after 30000 samples
 infinite pid torque computed_torque: Ok after 30000 samples
 infinite pid torque fuzzy: Ok after 30000 samples
@@ -133,7 +150,7 @@ overflowing gains fuzzy: Ok after 30000 samples
 overflowing gains pid: Diverged { t_s: 0.002, cause: NonFiniteState } after 2 samples
 overflowing gains: 30000 lockstep steps
 huge disturbance fuzzy_fnn: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 25431.22596675741, limit: 1000.0 } } after 1 samples
-huge disturbance computed_torque: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 18162.458768542267, limit: 1000.0 } } after 1 samples
+huge disturbance computed_torque: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 18162.45876854227, limit: 1000.0 } } after 1 samples
 huge disturbance fuzzy: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 25431.22596675741, limit: 1000.0 } } after 1 samples
 huge disturbance pid: Diverged { t_s: 0.001, cause: Velocity { joint: 1, value: 32604.014496425727, limit: 1000.0 } } after 1 samples
 huge disturbance: 1 lockstep steps

@@ -4,6 +4,7 @@
 //! D(q, q̇, t) = [ b q1 q̇1 sin t ;  b q2 q̇2 cos t ]
 //! ```
 
+use super::fastmath::sin_cos;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +37,7 @@ impl Disturbance {
         let h2 = 0.5 * dt;
         StepLoad {
             b: self.b,
-            sin_cos: [t.sin_cos(), (t + h2).sin_cos(), (t + dt).sin_cos()],
+            sin_cos: [sin_cos(t), sin_cos(t + h2), sin_cos(t + dt)],
         }
     }
 }

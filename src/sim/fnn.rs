@@ -154,8 +154,8 @@ impl Fnn {
     /// Membership degree of input `i`'s label `j` at scaled input `x`.
     #[inline]
     pub fn membership(&self, i: usize, j: usize, x: f64) -> f64 {
-        let d = (x - self.m[i][j]) / self.sigma[i][j];
-        (-d * d).exp()
+        let u = (x - self.m[i][j]) * (1.0 / self.sigma[i][j]);
+        (-u * u).exp()
     }
 
     /// Each rule's firing strength y3k = μa(x1)·μb(x2) at (em, ėm), in the order of
@@ -258,11 +258,15 @@ fn forward(
     grad: &mut Gradients,
 ) -> f64 {
     let x = [input_scale[0] * em, input_scale[1] * emd];
+    // One division per membership: u = (x − m)/σ as (x − m)·(1/σ), and 1/σ reused below.
     let mut mu = [[0.0; MAX_P]; 2];
+    let mut u = [[0.0; MAX_P]; 2];
+    let mut inv = [[0.0; MAX_P]; 2];
     for i in 0..2 {
         for j in 0..p {
-            let d = (x[i] - m[i][j]) / sigma[i][j];
-            mu[i][j] = (-d * d).exp();
+            inv[i][j] = 1.0 / sigma[i][j];
+            u[i][j] = (x[i] - m[i][j]) * inv[i][j];
+            mu[i][j] = (-u[i][j] * u[i][j]).exp();
         }
     }
     // s[i][j] = Σ_{k uses ij} wk y3k
@@ -281,11 +285,10 @@ fn forward(
     }
     for i in 0..2 {
         for j in 0..p {
-            let sg = sigma[i][j];
-            let d = x[i] - m[i][j];
-            let t = s[i][j] * 2.0 * d / (sg * sg);
+            // ∂/∂m = s·2(x − m)/σ², ∂/∂σ = (∂/∂m)·(x − m)/σ.
+            let t = s[i][j] * 2.0 * u[i][j] * inv[i][j];
             grad.m[i][j] = t;
-            grad.sigma[i][j] = t * d / sg;
+            grad.sigma[i][j] = t * u[i][j];
         }
     }
     out
@@ -325,11 +328,15 @@ fn fused_step_dyn(f: &mut Fnn, x: [f64; 2], r: &Rates, first: bool) -> f64 {
 #[inline(always)]
 fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: bool) -> f64 {
     let p = p.min(N);
+    // As in `forward`: one division per membership.
     let mut mu = [[0.0; N]; 2];
+    let mut u = [[0.0; N]; 2];
+    let mut inv = [[0.0; N]; 2];
     for i in 0..2 {
         for j in 0..p {
-            let d = (x[i] - f.m[i][j]) / f.sigma[i][j];
-            mu[i][j] = (-d * d).exp();
+            inv[i][j] = 1.0 / f.sigma[i][j];
+            u[i][j] = (x[i] - f.m[i][j]) * inv[i][j];
+            mu[i][j] = (-u[i][j] * u[i][j]).exp();
         }
     }
     // Σ (v − v) over the new parameters: +0 exactly while all are finite, NaN once any is not
@@ -356,9 +363,8 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
     for i in 0..2 {
         for j in 0..p {
             let sg = f.sigma[i][j];
-            let d = x[i] - f.m[i][j];
-            let gm = s[i][j] * 2.0 * d / (sg * sg);
-            let gs = gm * d / sg;
+            let gm = s[i][j] * 2.0 * u[i][j] * inv[i][j];
+            let gs = gm * u[i][j];
             let (pm, ps) = if first {
                 (gm, gs)
             } else {

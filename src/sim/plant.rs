@@ -13,6 +13,7 @@
 //! Point masses m1, m2 at the link ends, joint-side inertias J1, J2, angles from the horizontal
 //! with q2 relative to link 1, gravity along −y.
 
+use super::fastmath::sin_cos;
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -168,12 +169,13 @@ impl PlantParams {
             r0 -= load[0];
             r1 -= load[1];
         }
-        let det = m11 * m22 - m12 * m12;
-        Vector2::new((m22 * r0 - m12 * r1) / det, (m11 * r1 - m12 * r0) / det)
+        // One division: by det once, then two products.
+        let inv = 1.0 / (m11 * m22 - m12 * m12);
+        Vector2::new((m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv)
     }
 }
 
-/// sin and cos of both joint angles and of their sum: one `sin_cos` per angle, the sum by the
+/// sin and cos of both joint angles and of their sum: one [`sin_cos`] per angle, the sum by the
 /// addition theorems. Computed once per state and shared by every term that needs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trig {
@@ -193,10 +195,10 @@ pub struct Trig {
 
 impl Trig {
     /// The trigonometry of `q`.
-    #[inline]
+    #[inline(always)]
     pub fn of(q: &Vector2<f64>) -> Trig {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
+        let (s1, c1) = sin_cos(q[0]);
+        let (s2, c2) = sin_cos(q[1]);
         Trig {
             s1,
             c1,

@@ -1,6 +1,7 @@
 //! The desired trajectory: per joint `qd_i(t) = offset_i + amplitude_i · sin(omega_i t + phase_i)`.
 //! The paper's is `qd = [0.7 sin t ; 0.5 cos t]` rad (phase π/2 on joint 2), with q̇d and q̈d analytic.
 
+use super::fastmath::sin_cos;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -49,7 +50,7 @@ impl Trajectory {
         };
         for i in 0..2 {
             let (a, w) = (self.amplitude_rad[i], self.omega_rad_s[i]);
-            let (s, c) = (w * t + self.phase_rad[i]).sin_cos();
+            let (s, c) = sin_cos(w * t + self.phase_rad[i]);
             r.q[i] = self.offset_rad[i] + a * s;
             r.dq[i] = a * w * c;
             r.ddq[i] = -a * w * w * s;
