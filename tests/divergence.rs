@@ -3,9 +3,9 @@
 //! compared exactly (time and values as printed with `{:?}`, which round-trips f64).
 //!
 //! They were recorded before the first speed-ups (PERF.md), which left every one bit for bit,
-//! and recorded again after the inlined sin/cos and the FNN's one division per membership,
-//! which round differently: every step and cause stayed; three payloads moved in their last
-//! digits (1, 10 and 1 ulp). One outcome changed, for the better: with η_w = 1e200 and no
+//! and recorded again after the inlined sin/cos and exp and the FNN's one division per
+//! membership, which round differently: every step and cause stayed; three payloads moved in
+//! their last digits (1, 6 and 1 ulp). One outcome changed, for the better: with η_w = 1e200 and no
 //! limits the widths grow past 1e154, where the old gradient formed σ², which overflowed to
 //! ∞ and made ∞/∞ = NaN (non-finite learning after 5 samples); the gradient is now formed
 //! with 1/σ and stays finite. The largest rate, 1e308, still ends in non-finite learning.
@@ -109,7 +109,7 @@ velocity computed_torque: Diverged { t_s: 0.022000000000000002, cause: Velocity 
 velocity fuzzy: Diverged { t_s: 0.267, cause: Velocity { joint: 1, value: 0.802294773400594, limit: 0.8 } } after 267 samples
 velocity pid: Diverged { t_s: 0.015, cause: Velocity { joint: 2, value: 0.8247387252356322, limit: 0.8 } } after 15 samples
 velocity: 267 lockstep steps
-position fuzzy_fnn: Diverged { t_s: 0.14, cause: Position { joint: 2, value: 0.4509898072008885, limit: 0.45 } } after 140 samples
+position fuzzy_fnn: Diverged { t_s: 0.14, cause: Position { joint: 2, value: 0.45098980720088827, limit: 0.45 } } after 140 samples
 position computed_torque: Diverged { t_s: 0.241, cause: Position { joint: 2, value: 0.45028280171393165, limit: 0.45 } } after 241 samples
 position fuzzy: Diverged { t_s: 0.7040000000000001, cause: Position { joint: 1, value: 0.45005928542388873, limit: 0.45 } } after 704 samples
 position pid: Diverged { t_s: 0.179, cause: Position { joint: 2, value: 0.45070797975698085, limit: 0.45 } } after 179 samples

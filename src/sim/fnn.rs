@@ -18,6 +18,7 @@
 //! Time derivatives are backward differences over one sample. The rates are given normalised,
 //! `μ = η / k1²`, so one η serves any fuzzy gain.
 
+use super::fastmath::{exp, exp_lanes};
 use serde::{Deserialize, Serialize};
 
 /// The largest number of memberships per input.
@@ -155,7 +156,7 @@ impl Fnn {
     #[inline]
     pub fn membership(&self, i: usize, j: usize, x: f64) -> f64 {
         let u = (x - self.m[i][j]) * (1.0 / self.sigma[i][j]);
-        (-u * u).exp()
+        exp(-u * u)
     }
 
     /// Each rule's firing strength y3k = μa(x1)·μb(x2) at (em, ėm), in the order of
@@ -266,7 +267,7 @@ fn forward(
         for j in 0..p {
             inv[i][j] = 1.0 / sigma[i][j];
             u[i][j] = (x[i] - m[i][j]) * inv[i][j];
-            mu[i][j] = (-u[i][j] * u[i][j]).exp();
+            mu[i][j] = exp(-u[i][j] * u[i][j]);
         }
     }
     // s[i][j] = Σ_{k uses ij} wk y3k
@@ -336,7 +337,18 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
         for j in 0..p {
             inv[i][j] = 1.0 / f.sigma[i][j];
             u[i][j] = (x[i] - f.m[i][j]) * inv[i][j];
-            mu[i][j] = (-u[i][j] * u[i][j]).exp();
+            mu[i][j] = -u[i][j] * u[i][j];
+        }
+    }
+    // The Gaussians of one input side by side when the labels fill the arrays (the fixed-p
+    // paths); the same values as `exp` one at a time.
+    if p == N {
+        mu = mu.map(exp_lanes);
+    } else {
+        for row in &mut mu {
+            for v in &mut row[..p] {
+                *v = exp(*v);
+            }
         }
     }
     // Σ (v − v) over the new parameters: +0 exactly while all are finite, NaN once any is not
