@@ -323,11 +323,18 @@ pub fn exp_lanes<const N: usize>(x: [f64; N]) -> [f64; N] {
     for v in x {
         inline &= v.abs() <= 700.0;
     }
+    // Loops rather than `map`, which the compiler leaves as a call.
+    let mut out = [0.0; N];
     if inline {
-        x.map(exp_inline)
+        for (o, v) in out.iter_mut().zip(x) {
+            *o = exp_inline(v);
+        }
     } else {
-        x.map(exp)
+        for (o, v) in out.iter_mut().zip(x) {
+            *o = exp(v);
+        }
     }
+    out
 }
 
 #[cfg(test)]

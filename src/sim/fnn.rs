@@ -343,7 +343,7 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
     // The Gaussians of one input side by side when the labels fill the arrays (the fixed-p
     // paths); the same values as `exp` one at a time.
     if p == N {
-        mu = mu.map(exp_lanes);
+        mu = [exp_lanes(mu[0]), exp_lanes(mu[1])];
     } else {
         for row in &mut mu {
             for v in &mut row[..p] {
