@@ -87,6 +87,16 @@ fn exponent(v: f64) -> i32 {
     ((v.to_bits() >> 52) & 0x7ff) as i32
 }
 
+/// One more round of the reduction from the previous remainder `t`, with the next 33 bits of
+/// π/2 (`part`) and the rest (`tail`): the new (r, w, y0 = r − w).
+#[inline(always)]
+fn next_round(fnv: f64, t: f64, part: f64, tail: f64) -> (f64, f64, f64) {
+    let p = fnv * part;
+    let r = t - p;
+    let w = fnv * tail - ((t - r) - p);
+    (r, w, r - w)
+}
+
 /// (sin x, cos x), bit for bit musl's `sincos(x)` for |x| < 2²⁰·π/2; `f64::sin_cos` beyond
 /// and for NaN and ±∞.
 #[inline(always)]
@@ -110,17 +120,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let ex = (high >> 20) as i32;
     if ex - exponent(y0) > 16 {
         // x is close to a multiple of π/2: 33 more bits of π/2 (and then 33 more).
-        let t = r;
-        w = fnv * PIO2_2;
-        r = t - w;
-        w = fnv * PIO2_2T - ((t - r) - w);
-        y0 = r - w;
+        (r, w, y0) = next_round(fnv, r, PIO2_2, PIO2_2T);
         if ex - exponent(y0) > 49 {
-            let t = r;
-            w = fnv * PIO2_3;
-            r = t - w;
-            w = fnv * PIO2_3T - ((t - r) - w);
-            y0 = r - w;
+            (r, w, y0) = next_round(fnv, r, PIO2_3, PIO2_3T);
         }
     }
     let y1 = (r - y0) - w;
