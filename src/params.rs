@@ -899,8 +899,14 @@ pub fn find(path: &str) -> Option<&'static Param> {
     all().iter().find(|p| p.path == path)
 }
 
+static TABLES: LazyLock<Vec<&'static str>> = LazyLock::new(build_tables);
+
 /// Every table path the schema has (`plant`, `computed_torque.model`, `paper.fuzzy_fnn`, …).
-pub fn tables() -> Vec<&'static str> {
+pub fn tables() -> &'static [&'static str] {
+    &TABLES
+}
+
+fn build_tables() -> Vec<&'static str> {
     let mut out: Vec<&'static str> = Vec::new();
     for p in all() {
         let mut t = p.table();

@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use crate::fis::SugenoSystem;
-use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
+use crate::sim::fuzzy::{Fuzzifier, FuzzyLaw, FuzzyParams};
 use crate::sim::{ByController, ControllerKind, Lab, LabStep};
 
 /// A rule counts as fired at a step when its strength is at least this.
@@ -38,7 +38,9 @@ pub struct RuleCounter {
 }
 
 struct Counts {
-    params: FuzzyParams,
+    /// The table's input side and its row length (labels of ėm), for the fast lookup.
+    fuzzifier: Fuzzifier,
+    stride: usize,
     /// The controller evaluates the built-in table, whose rule (a, b) is `a·labels + b` of
     /// `system` (the fast lookup applies); otherwise every rule is looked at.
     table: bool,
@@ -65,15 +67,17 @@ impl RuleCounter {
             };
             let n = system.rules().len();
             let law = scn.fuzzy.law();
+            // The table's own parameters (an import's label count, not `labels`).
+            let params: &FuzzyParams = match &law {
+                FuzzyLaw::Table(p) => p,
+                _ => &scn.fuzzy,
+            };
             per.insert(
                 kind,
                 Counts {
                     table: matches!(law, FuzzyLaw::Table(_)),
-                    // The table's own parameters (an import's label count, not `labels`).
-                    params: match law {
-                        FuzzyLaw::Table(p) => p,
-                        _ => scn.fuzzy.clone(),
-                    },
+                    fuzzifier: params.fuzzifier(),
+                    stride: params.labels.max(3),
                     system,
                     slots: [em, dem],
                     counts: [vec![0; n], vec![0; n]],
@@ -89,17 +93,21 @@ impl RuleCounter {
     pub fn push(&mut self, step: &LabStep) {
         for (kind, c) in self.per.iter_mut() {
             let Some(r) = step.get(kind) else { continue };
-            let labels = c.params.labels.max(3);
+            let stride = c.stride;
             for j in 0..2 {
                 let (em, dem) = (r.signals[c.slots[0]][j], r.signals[c.slots[1]][j]);
                 if !(em.is_finite() && dem.is_finite()) {
                     continue;
                 }
                 if c.table {
-                    let (act, n) = c.params.active_rules(em, dem);
-                    for &(a, b, w) in &act[..n] {
-                        if w >= FIRED {
-                            c.counts[j][a * labels + b] += 1;
+                    // The block's four rules, counted without branches: a rule of strength 0
+                    // is below FIRED, and a + 1, b + 1 are labels of the table.
+                    let cell = c.fuzzifier.cell(em, dem);
+                    let row = &mut c.counts[j];
+                    for (di, wa) in cell.wa.into_iter().enumerate() {
+                        for (dj, wb) in cell.wb.into_iter().enumerate() {
+                            row[(cell.a + di) * stride + cell.b + dj] +=
+                                u64::from(wa * wb >= FIRED);
                         }
                     }
                 } else {

@@ -19,24 +19,32 @@ pub fn exit_status(sig: i32) -> i32 {
     128 + sig
 }
 
-/// True when `sig` was ignored when this process started (inherited `SIG_IGN`, as `nohup` or
-/// `trap '' HUP` leave it), read from `/proc/self/status`. False where that cannot be read.
-pub fn ignored_on_entry(sig: i32) -> bool {
-    let Ok(status) = std::fs::read_to_string("/proc/self/status") else {
-        return false;
-    };
+/// The signals this process ignored when it started (inherited `SIG_IGN`, as `nohup` or
+/// `trap '' HUP` leave them), as the `SigIgn` mask of `/proc/self/status`; None where that
+/// cannot be read.
+fn ignored_mask() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
     status
         .lines()
         .find_map(|l| l.strip_prefix("SigIgn:"))
         .and_then(|hex| u64::from_str_radix(hex.trim(), 16).ok())
-        .is_some_and(|mask| (1..=64).contains(&sig) && mask & (1 << (sig - 1)) != 0)
 }
 
-/// The signals of `sigs` not ignored on entry.
+fn in_mask(mask: Option<u64>, sig: i32) -> bool {
+    mask.is_some_and(|m| (1..=64).contains(&sig) && m & (1 << (sig - 1)) != 0)
+}
+
+/// True when `sig` was ignored when this process started. False where that cannot be read.
+pub fn ignored_on_entry(sig: i32) -> bool {
+    in_mask(ignored_mask(), sig)
+}
+
+/// The signals of `sigs` not ignored on entry (the mask read once).
 pub fn catchable(sigs: &[i32]) -> Vec<i32> {
+    let mask = ignored_mask();
     sigs.iter()
         .copied()
-        .filter(|&s| !ignored_on_entry(s))
+        .filter(|&s| !in_mask(mask, s))
         .collect()
 }
 

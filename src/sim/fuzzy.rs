@@ -331,22 +331,75 @@ impl FuzzyLaw {
     }
 }
 
+/// The 2×2 block of rules that may fire at one (em, ėm): the lower labels `a` of em and `b` of
+/// ėm (0-based from the most negative) and the memberships of labels a, a + 1 and b, b + 1.
+/// Rule (a + i, b + j) fires with strength `wa[i]·wb[j]`; `a + 1` and `b + 1` are always labels
+/// of the table, also where their membership is 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActiveCell {
+    /// Lower label of em.
+    pub a: usize,
+    /// Lower label of ėm.
+    pub b: usize,
+    /// Memberships of em in labels a and a + 1.
+    pub wa: [f64; 2],
+    /// Memberships of ėm in labels b and b + 1.
+    pub wb: [f64; 2],
+}
+
+/// The input side of a built-in table, for looking up many points: the gains and the label
+/// half-count, taken from [`FuzzyParams`] once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fuzzifier {
+    ge: f64,
+    gde: f64,
+    h: i64,
+}
+
+impl Fuzzifier {
+    /// The block of rules that may fire at (em, ėm) (see [`ActiveCell`]).
+    #[inline]
+    pub fn cell(&self, em: f64, emd: f64) -> ActiveCell {
+        let h = self.h;
+        let (ia, fa) = fuzzify(self.ge * em, h);
+        let (ib, fb) = fuzzify(self.gde * emd, h);
+        ActiveCell {
+            a: (ia + h) as usize,
+            b: (ib + h) as usize,
+            wa: [1.0 - fa, fa],
+            wb: [1.0 - fb, fb],
+        }
+    }
+}
+
 impl FuzzyParams {
+    /// The table's input side (see [`Fuzzifier`]).
+    pub fn fuzzifier(&self) -> Fuzzifier {
+        Fuzzifier {
+            ge: self.ge,
+            gde: self.gde,
+            h: ((self.labels.max(3) - 1) / 2) as i64,
+        }
+    }
+
+    /// The block of rules that may fire at (em, ėm) (see [`ActiveCell`]).
+    pub fn active_cell(&self, em: f64, emd: f64) -> ActiveCell {
+        self.fuzzifier().cell(em, emd)
+    }
+
     /// The rules that fire at (em, ėm): each as (label of em, label of ėm), 0-based from the
     /// most negative, with its strength μi(x)·μj(y). At most four (two labels per input); rules
     /// of strength 0 are left out. The rule of (i, j) is index `i·labels + j` in
     /// [`crate::fis::SugenoSystem::from_fuzzy`]'s table.
     pub fn active_rules(&self, em: f64, emd: f64) -> ([(usize, usize, f64); 4], usize) {
-        let h = ((self.labels.max(3) - 1) / 2) as i64;
-        let (ia, fa) = fuzzify(self.ge * em, h);
-        let (ib, fb) = fuzzify(self.gde * emd, h);
+        let c = self.active_cell(em, emd);
         let mut out = [(0, 0, 0.0); 4];
         let mut n = 0;
-        for (di, wa) in [(0, 1.0 - fa), (1, fa)] {
-            for (dj, wb) in [(0, 1.0 - fb), (1, fb)] {
+        for (di, wa) in c.wa.into_iter().enumerate() {
+            for (dj, wb) in c.wb.into_iter().enumerate() {
                 let w = wa * wb;
                 if w > 0.0 {
-                    out[n] = ((ia + h + di) as usize, (ib + h + dj) as usize, w);
+                    out[n] = (c.a + di, c.b + dj, w);
                     n += 1;
                 }
             }
