@@ -101,6 +101,21 @@ fn next_round(fnv: f64, t: f64, part: f64, tail: f64) -> (f64, f64, f64) {
 /// and for NaN and ±∞.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    sin_cos_with::<false>(x)
+}
+
+/// [`sin_cos`], bit for bit, with its rare path (the system's libm) kept behind its branch.
+/// `f64::sin_cos` is an intrinsic the optimiser may compute ahead of the branch that needs it:
+/// in the one-plant RK4 step it did, a `sincos` call for every angle, its result unused. Kept
+/// behind an opaque value it cannot move; where the code around is larger (two plants or more)
+/// that costs registers instead, so each caller takes the one measured faster (PERF.md).
+#[inline(always)]
+pub fn sin_cos_kept(x: f64) -> (f64, f64) {
+    sin_cos_with::<true>(x)
+}
+
+#[inline(always)]
+fn sin_cos_with<const KEPT: bool>(x: f64) -> (f64, f64) {
     let high = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
     if high <= HIGH_WORD_PIO4 {
         if high < HIGH_WORD_TINY {
@@ -109,7 +124,11 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         return (kernel_sin(x, 0.0, false), kernel_cos(x, 0.0));
     }
     if high >= HIGH_WORD_LIMIT {
-        return x.sin_cos();
+        return if KEPT {
+            std::hint::black_box(x).sin_cos()
+        } else {
+            x.sin_cos()
+        };
     }
     // x = n·π/2 + (y0 + y1), |y0 + y1| ≤ π/4.
     let fnv = x * INV_PIO2 + TOINT - TOINT;

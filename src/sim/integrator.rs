@@ -150,7 +150,7 @@ fn rk4_lanes<const N: usize, const LOADED: bool>(
     }
     for i in 0..N {
         let (s, tau) = (&starts[i].state, &starts[i].tau);
-        k2v[i] = accel::<LOADED>(plant, load, 1, &s2[i], &Trig::of(&s2[i].q), tau);
+        k2v[i] = accel::<LOADED>(plant, load, 1, &s2[i], &Trig::of_lanes(&s2[i].q, N), tau);
         // k2q = s2.dq
         s3[i] = ArmState {
             q: s.q + s2[i].dq * h2,
@@ -159,7 +159,7 @@ fn rk4_lanes<const N: usize, const LOADED: bool>(
     }
     for i in 0..N {
         let tau = &starts[i].tau;
-        k3v[i] = accel::<LOADED>(plant, load, 1, &s3[i], &Trig::of(&s3[i].q), tau);
+        k3v[i] = accel::<LOADED>(plant, load, 1, &s3[i], &Trig::of_lanes(&s3[i].q, N), tau);
     }
     let w = dt / 6.0;
     for i in 0..N {
@@ -169,7 +169,7 @@ fn rk4_lanes<const N: usize, const LOADED: bool>(
             q: s.q + s3[i].dq * dt,
             dq: s.dq + k3v[i] * dt,
         };
-        let k4v = accel::<LOADED>(plant, load, 2, &s4, &Trig::of(&s4.q), tau);
+        let k4v = accel::<LOADED>(plant, load, 2, &s4, &Trig::of_lanes(&s4.q, N), tau);
         // k4q = s4.dq
         out[i] = ArmState {
             q: s.q + (s.dq + 2.0 * s2[i].dq + 2.0 * s3[i].dq + s4.dq) * w,

@@ -13,7 +13,7 @@
 //! Point masses m1, m2 at the link ends, joint-side inertias J1, J2, angles from the horizontal
 //! with q2 relative to link 1, gravity along −y.
 
-use super::fastmath::sin_cos;
+use super::fastmath::{sin_cos, sin_cos_kept};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
@@ -197,8 +197,22 @@ impl Trig {
     /// The trigonometry of `q`.
     #[inline(always)]
     pub fn of(q: &Vector2<f64>) -> Trig {
-        let (s1, c1) = sin_cos(q[0]);
-        let (s2, c2) = sin_cos(q[1]);
+        Trig::from_parts(sin_cos(q[0]), sin_cos(q[1]))
+    }
+
+    /// [`Trig::of`], bit for bit, for a stage of `lanes` plants integrated side by side: with
+    /// one, the angles go through [`sin_cos_kept`] (see there why).
+    #[inline(always)]
+    pub fn of_lanes(q: &Vector2<f64>, lanes: usize) -> Trig {
+        if lanes == 1 {
+            Trig::from_parts(sin_cos_kept(q[0]), sin_cos_kept(q[1]))
+        } else {
+            Trig::of(q)
+        }
+    }
+
+    #[inline(always)]
+    fn from_parts((s1, c1): (f64, f64), (s2, c2): (f64, f64)) -> Trig {
         Trig {
             s1,
             c1,
