@@ -16,7 +16,7 @@ use crate::params::Override;
 use crate::preset;
 use crate::presets;
 use crate::report::{self, Report};
-use crate::sim::{ByController, ControllerKind, Lab};
+use crate::sim::{ByController, ControllerKind, Lab, Scenario};
 
 /// Exit status for bad input.
 pub const EXIT_BAD_INPUT: u8 = 2;
@@ -92,6 +92,12 @@ pub enum Command {
         /// Replace existing export files.
         #[arg(long, requires = "export")]
         force: bool,
+        /// Threads for the controllers (default: the number of cores). 1 steps them in lockstep
+        /// on one thread, which takes the least CPU; more run groups of them side by side, which
+        /// takes the least time. The results are the same bit for bit. With --export they step
+        /// in lockstep.
+        #[arg(long, value_name = "J", value_parser = clap::value_parser!(u16).range(1..=1024))]
+        jobs: Option<u16>,
     },
     /// Run the three tabled presets and print the paper's Tables 2–4 beside armlab's.
     Paper {
@@ -318,6 +324,7 @@ pub fn run(
     json: bool,
     export: Option<&Path>,
     force: bool,
+    jobs: Option<u16>,
 ) -> ExitCode {
     if preset.ends_with(".json") || preset.ends_with(".jsonl") {
         // An export sidecar or a recorded session: replayed, changes at their steps.
@@ -332,9 +339,8 @@ pub fn run(
         Ok(l) => l,
         Err(m) => return fail(&m),
     };
-    let mut lab = Lab::new(loaded.scenario.clone());
-    let mut rules = None;
-    let exported = if let Some(dir) = export {
+    let (rep, exported) = if let Some(dir) = export {
+        let mut lab = Lab::new(loaded.scenario.clone());
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let plan = ExportPlan::new(dir, &loaded.stem, &kinds);
         let signals = signal_defs(&lab);
@@ -353,22 +359,14 @@ pub fn run(
         }
         let rep = Report::new(preset, &lab);
         match sink.finish(&rep) {
-            Ok(paths) => Some(paths),
+            Ok(paths) => (rep, Some(paths)),
             Err(e) => return fail(&e.to_string()),
         }
-    } else if json {
-        let mut counter = crate::rules::RuleCounter::new(&lab);
-        lab.run_to_end(|s| counter.push(s));
-        rules = Some(counter.report());
-        None
     } else {
-        lab.run_to_end(|_| {});
-        None
+        // Nothing kept per step: the controllers may run apart, on the cores there are.
+        let jobs = jobs.map_or_else(default_jobs, usize::from);
+        (run_report(preset, &loaded.scenario, json, jobs), None)
     };
-    let mut rep = Report::new(preset, &lab);
-    if let Some(r) = rules {
-        rep = rep.with_rules(r);
-    }
     let mut out = String::new();
     if json {
         out = serde_json::to_string_pretty(&rep).expect("a report serialises");
@@ -393,6 +391,68 @@ pub fn run(
     } else {
         emit(&out, ExitCode::SUCCESS)
     }
+}
+
+/// The report of a whole run of `scenario`, with each fuzzy controller's rule usage when
+/// `rules` is set, and no records kept, on up to `jobs` threads. With one job every controller
+/// steps in lockstep on the calling thread (the least CPU time: the plants' arithmetic overlaps
+/// in one core). With more, the controllers are dealt round-robin into that many groups, each
+/// group's lab steps on a thread of its own, and the reports are put together (the least
+/// wall-clock time). A plant's arithmetic does not depend on the plants beside it, so every
+/// grouping gives the same report bit for bit (tests/determinism.rs). Where a thread cannot be
+/// started, its group runs on the calling thread.
+pub fn run_report(preset: &str, scenario: &Scenario, rules: bool, jobs: usize) -> Report {
+    let one = |kinds: Vec<ControllerKind>| -> Report {
+        let mut scn = scenario.clone();
+        scn.lab.controllers = kinds;
+        let mut lab = Lab::new(scn);
+        if rules {
+            let mut counter = crate::rules::RuleCounter::new(&lab);
+            lab.run_to_end(|s| counter.push(s));
+            Report::new(preset, &lab).with_rules(counter.report())
+        } else {
+            lab.run_to_end(|_| {});
+            Report::new(preset, &lab)
+        }
+    };
+    let kinds = Lab::kinds_of(scenario);
+    let n = jobs.clamp(1, kinds.len().max(1));
+    let groups: Vec<Vec<ControllerKind>> = (0..n)
+        .map(|g| kinds.iter().copied().skip(g).step_by(n).collect())
+        .collect();
+    let parts: Vec<Report> = if n == 1 {
+        groups.into_iter().map(one).collect()
+    } else {
+        std::thread::scope(|s| {
+            let one = &one;
+            let started: Vec<_> = groups
+                .into_iter()
+                .enumerate()
+                .map(|(g, group)| {
+                    let spawned = std::thread::Builder::new()
+                        .name(format!("armlab-run-{g}"))
+                        .spawn_scoped(s, {
+                            let group = group.clone();
+                            move || one(group)
+                        });
+                    (group, spawned)
+                })
+                .collect();
+            started
+                .into_iter()
+                .map(|(group, spawned)| match spawned {
+                    Ok(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                    Err(_) => one(group),
+                })
+                .collect()
+        })
+    };
+    Report::join(preset, scenario, parts)
+}
+
+/// Threads `armlab run` uses by default: the cores there are.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// `armlab sweep` and `armlab sweep merge`.

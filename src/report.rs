@@ -85,6 +85,22 @@ impl Report {
         }
     }
 
+    /// One report of `params` from reports of its controllers run apart (each part's
+    /// controllers taken as they are; a later part's replaces an earlier one's of the same kind).
+    pub fn join(preset: &str, params: &Scenario, parts: Vec<Report>) -> Self {
+        let mut controllers = ByController::new();
+        for part in parts {
+            for (kind, c) in part.controllers.iter() {
+                controllers.insert(kind, c.clone());
+            }
+        }
+        Report {
+            preset: preset.to_string(),
+            params: params.clone(),
+            controllers,
+        }
+    }
+
     /// The report with each fuzzy controller's rule usage.
     pub fn with_rules(mut self, rules: ByController<[crate::rules::JointRules; 2]>) -> Self {
         for (kind, r) in rules.iter() {

@@ -186,3 +186,33 @@ fn an_unknown_controller_in_a_preset_is_located() {
         "{err}"
     );
 }
+
+/// `run --jobs`: one thread (lockstep) or several (controllers side by side) print the same
+/// bytes, table and JSON; a count out of range is refused, naming the flag and the range.
+#[test]
+fn run_jobs_change_the_threads_not_the_results() {
+    let four = r#"lab.controllers=["fuzzy_fnn","computed_torque","fuzzy","pid"]"#;
+    let base = ["run", "nominal", "--set", "sim.duration_s=3", "--set", four];
+    let out = |extra: &[&str]| {
+        let o = armlab().args(base).args(extra).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o.stdout
+    };
+    for json in [&[][..], &["--json"][..]] {
+        let one = out(&[json, &["--jobs", "1"]].concat());
+        assert!(!one.is_empty());
+        for jobs in ["2", "4", "1024"] {
+            assert_eq!(
+                out(&[json, &["--jobs", jobs]].concat()),
+                one,
+                "--jobs {jobs}"
+            );
+        }
+        assert_eq!(out(json), one, "the default --jobs");
+    }
+    for bad in ["0", "1025", "two", "-1"] {
+        let err = refused(&["run", "nominal", &format!("--jobs={bad}")]);
+        assert!(err.contains("--jobs"), "{err}");
+    }
+    assert!(refused(&["run", "nominal", "--jobs", "0"]).contains("1..=1024"));
+}

@@ -45,3 +45,49 @@ fn two_runs_give_identical_csv() {
         assert_eq!(lines.count(), 30_000);
     }
 }
+
+/// `armlab run` without `--export` may step the controllers in groups on threads of their own
+/// (`--jobs`): every grouping gives the lockstep report bit for bit, rule usage included, for
+/// diverging runs too.
+#[test]
+fn runs_apart_report_what_lockstep_does() {
+    use armlab::rules::RuleCounter;
+    let all = vec![
+        ControllerKind::FuzzyFnn,
+        ControllerKind::ComputedTorque,
+        ControllerKind::Fuzzy,
+        ControllerKind::Pid,
+    ];
+    let cases: Vec<(&str, Vec<ControllerKind>, f64)> = vec![
+        // The paper's two over a whole paper run.
+        ("case1-m2-3", vec![], 30.0),
+        ("case2-b150", all.clone(), 4.0),
+        (
+            "nominal",
+            vec![ControllerKind::Pid, ControllerKind::Fuzzy],
+            4.0,
+        ),
+        // Two controllers diverge at once, the others run on.
+        ("diverge-demo", all.clone(), 2.0),
+    ];
+    for (stem, kinds, secs) in cases {
+        let mut scn = preset::parse(preset::builtin(stem).unwrap()).unwrap();
+        scn.lab.controllers = kinds;
+        scn.sim.duration_s = secs;
+        // The lockstep run, with its rule counter, as `run --json` did it on one thread.
+        let mut lab = Lab::new(scn.clone());
+        let mut counter = RuleCounter::new(&lab);
+        lab.run_to_end(|s| counter.push(s));
+        let lockstep = Report::new(stem, &lab).with_rules(counter.report());
+        let want = serde_json::to_string(&lockstep).unwrap();
+        assert!(want.contains("\"fired\""), "{stem}: no rule usage");
+        for jobs in 1..=4 {
+            let got =
+                serde_json::to_string(&armlab::cli::run_report(stem, &scn, true, jobs)).unwrap();
+            assert_eq!(got, want, "{stem} with {jobs} jobs");
+        }
+        if stem == "diverge-demo" {
+            assert!(lockstep.any_failed() && !lockstep.failures().is_empty());
+        }
+    }
+}

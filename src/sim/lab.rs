@@ -391,10 +391,7 @@ impl Lab {
     /// A lab at t = 0 for `scenario` (taken as given; validate presets before), running the
     /// controllers its `[lab]` names (at least one: an empty set runs the paper's two).
     pub fn new(scenario: Scenario) -> Self {
-        let mut kinds = scenario.lab.controllers.clone();
-        if kinds.is_empty() {
-            kinds = ControllerKind::PAPER.to_vec();
-        }
+        let kinds = Lab::kinds_of(&scenario);
         let runs = ByController::from_kinds(kinds.iter().copied(), |k| Run::new(k, &scenario));
         let last = LabStep {
             k: 0,
@@ -409,6 +406,16 @@ impl Lab {
             last,
             starts: [StepStart::ZERO; KINDS],
             scenario,
+        }
+    }
+
+    /// The controllers a lab of `scenario` runs, in the order its `[lab]` names them (the
+    /// paper's two when it names none).
+    pub fn kinds_of(scenario: &Scenario) -> Vec<ControllerKind> {
+        if scenario.lab.controllers.is_empty() {
+            ControllerKind::PAPER.to_vec()
+        } else {
+            scenario.lab.controllers.clone()
         }
     }
 
