@@ -86,6 +86,18 @@ fn benches(c: &mut Criterion) {
         });
     }
     let scn = scenario("case1-m2-3");
+    // `armlab run`'s own path: the report, with the rule counts of `--json` or without, on one
+    // thread (lockstep) or with the controllers on two.
+    for (what, rules, jobs) in [
+        ("report_1_thread", false, 1),
+        ("report_2_threads", false, 2),
+        ("report_rules_1_thread", true, 1),
+        ("report_rules_2_threads", true, 2),
+    ] {
+        g.bench_function(format!("case1-m2-3_30s_both_{what}"), |b| {
+            b.iter(|| black_box(armlab::cli::run_report("case1-m2-3", &scn, rules, jobs)))
+        });
+    }
     let mut all = scn.clone();
     all.lab.controllers = ControllerKind::ALL.to_vec();
     g.bench_function("case1-m2-3_30s_four_controllers", |b| {
