@@ -92,11 +92,17 @@ pub enum Command {
         /// Replace existing export files.
         #[arg(long, requires = "export")]
         force: bool,
-        /// Threads for the controllers (default: the number of cores). 1 steps them in lockstep
-        /// on one thread, which takes the least CPU; more run groups of them side by side, which
-        /// takes the least time. The results are the same bit for bit. With --export they step
-        /// in lockstep.
-        #[arg(long, value_name = "J", value_parser = clap::value_parser!(u16).range(1..=1024))]
+        /// Threads to step the controllers on (default: the cores, one per controller at most).
+        ///
+        /// 1 steps them in lockstep on one thread, which takes the least CPU; more run groups of
+        /// them side by side, which takes the least time. The results are the same bit for bit.
+        /// Not with --export, which records the lockstep steps.
+        #[arg(
+            long,
+            value_name = "J",
+            value_parser = clap::value_parser!(u16).range(1..=1024),
+            conflicts_with = "export"
+        )]
         jobs: Option<u16>,
     },
     /// Run the three tabled presets and print the paper's Tables 2–4 beside armlab's.
@@ -333,6 +339,11 @@ pub fn run(
                 "{preset}: a recorded run replays as recorded; --set does not apply (use `armlab replay`)"
             ));
         }
+        if jobs.is_some() {
+            return fail(&format!(
+                "{preset}: a recorded run replays in lockstep, as recorded; --jobs does not apply"
+            ));
+        }
         return replay(Path::new(preset), json, export, force);
     }
     let loaded = match load(preset, set) {
@@ -348,19 +359,29 @@ pub fn run(
             Ok(s) => s,
             Err(e) => return fail(&e.to_string()),
         };
+        // `--json` reports rule usage here too, counted from the same steps.
+        let mut counter = json.then(|| crate::rules::RuleCounter::new(&lab));
         let mut err = None;
         lab.run_to_end(|s| {
             if err.is_none() {
                 err = sink.push(s).err();
             }
+            if let Some(c) = &mut counter {
+                c.push(s);
+            }
         });
         if let Some(e) = err {
             return fail(&e.to_string());
         }
+        // The sidecar is the run's, whatever is printed: without the rule counts.
         let rep = Report::new(preset, &lab);
-        match sink.finish(&rep) {
-            Ok(paths) => (rep, Some(paths)),
+        let paths = match sink.finish(&rep) {
+            Ok(paths) => paths,
             Err(e) => return fail(&e.to_string()),
+        };
+        match counter {
+            Some(c) => (rep.with_rules(c.report()), Some(paths)),
+            None => (rep, Some(paths)),
         }
     } else {
         // Nothing kept per step: the controllers may run apart, on the cores there are.
@@ -420,33 +441,32 @@ pub fn run_report(preset: &str, scenario: &Scenario, rules: bool, jobs: usize) -
     let groups: Vec<Vec<ControllerKind>> = (0..n)
         .map(|g| kinds.iter().copied().skip(g).step_by(n).collect())
         .collect();
-    let parts: Vec<Report> = if n == 1 {
-        groups.into_iter().map(one).collect()
-    } else {
-        std::thread::scope(|s| {
-            let one = &one;
-            let started: Vec<_> = groups
-                .into_iter()
-                .enumerate()
-                .map(|(g, group)| {
-                    let spawned = std::thread::Builder::new()
-                        .name(format!("armlab-run-{g}"))
-                        .spawn_scoped(s, {
-                            let group = group.clone();
-                            move || one(group)
-                        });
-                    (group, spawned)
-                })
-                .collect();
-            started
-                .into_iter()
-                .map(|(group, spawned)| match spawned {
-                    Ok(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                    Err(_) => one(group),
-                })
-                .collect()
-        })
-    };
+    // The first group on the calling thread, the others each on a thread of its own.
+    let mut groups = groups.into_iter();
+    let first = groups.next().unwrap_or_default();
+    let parts: Vec<Report> = std::thread::scope(|s| {
+        let one = &one;
+        let started: Vec<_> = groups
+            .enumerate()
+            .map(|(g, group)| {
+                let spawned = std::thread::Builder::new()
+                    .name(format!("armlab-run-{}", g + 1))
+                    .spawn_scoped(s, {
+                        let group = group.clone();
+                        move || one(group)
+                    });
+                (group, spawned)
+            })
+            .collect();
+        let mut parts = vec![one(first)];
+        for (group, spawned) in started {
+            parts.push(match spawned {
+                Ok(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                Err(_) => one(group),
+            });
+        }
+        parts
+    });
     Report::join(preset, scenario, parts)
 }
 

@@ -38,11 +38,11 @@ pub struct RuleCounter {
 }
 
 struct Counts {
-    /// The table's input side and its row length (labels of ėm), for the fast lookup.
+    /// The table's input side, for the fast lookup.
     fuzzifier: Fuzzifier,
-    stride: usize,
-    /// The controller evaluates the built-in table, whose rule (a, b) is `a·labels + b` of
-    /// `system` (the fast lookup applies); otherwise every rule is looked at.
+    /// The controller evaluates the built-in table, whose rule (a, b) is
+    /// [`Fuzzifier::rule`] of `system` (the fast lookup applies); otherwise every rule is looked
+    /// at.
     table: bool,
     system: SugenoSystem,
     slots: [usize; 2],
@@ -77,7 +77,6 @@ impl RuleCounter {
                 Counts {
                     table: matches!(law, FuzzyLaw::Table(_)),
                     fuzzifier: params.fuzzifier(),
-                    stride: params.labels.max(3),
                     system,
                     slots: [em, dem],
                     counts: [vec![0; n], vec![0; n]],
@@ -93,23 +92,13 @@ impl RuleCounter {
     pub fn push(&mut self, step: &LabStep) {
         for (kind, c) in self.per.iter_mut() {
             let Some(r) = step.get(kind) else { continue };
-            let stride = c.stride;
             for j in 0..2 {
                 let (em, dem) = (r.signals[c.slots[0]][j], r.signals[c.slots[1]][j]);
                 if !(em.is_finite() && dem.is_finite()) {
                     continue;
                 }
                 if c.table {
-                    // The block's four rules, counted without branches: a rule of strength 0
-                    // is below FIRED, and a + 1, b + 1 are labels of the table.
-                    let cell = c.fuzzifier.cell(em, dem);
-                    let row = &mut c.counts[j];
-                    for (di, wa) in cell.wa.into_iter().enumerate() {
-                        for (dj, wb) in cell.wb.into_iter().enumerate() {
-                            row[(cell.a + di) * stride + cell.b + dj] +=
-                                u64::from(wa * wb >= FIRED);
-                        }
-                    }
+                    count_cell(&c.fuzzifier, em, dem, &mut c.counts[j]);
                 } else {
                     for f in c.system.firing(em, dem) {
                         if f.strength >= FIRED {
@@ -153,40 +142,67 @@ impl RuleCounter {
     }
 }
 
+/// Counts the firings of the built-in table at (em, ėm) into `row` (one count per rule): the
+/// block's four rules without branches (a rule of strength 0 is below [`FIRED`], and the
+/// block's labels are always the table's).
+#[inline]
+fn count_cell(fz: &Fuzzifier, em: f64, dem: f64, row: &mut [u64]) {
+    let cell = fz.cell(em, dem);
+    for (di, wa) in cell.wa.into_iter().enumerate() {
+        for (dj, wb) in cell.wb.into_iter().enumerate() {
+            row[fz.rule(cell.a + di, cell.b + dj)] += u64::from(wa * wb >= FIRED);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_fast_lookup_is_the_systems_firing() {
-        let p = crate::preset::parse(crate::preset::builtin("case1-m2-3").unwrap())
+    fn the_fast_lookup_counts_what_the_systems_firing_does() {
+        let base = crate::preset::parse(crate::preset::builtin("case1-m2-3").unwrap())
             .unwrap()
             .fuzzy;
-        let sys = SugenoSystem::from_fuzzy(&p).unwrap();
-        let n = p.labels;
-        for (em, dem) in [
-            (0.0, 0.0),
-            (3e-3, -1e-2),
-            (-0.015, 0.2),
-            (1.0, -9.0),
-            (0.0117, 0.05),
-        ] {
-            let (act, k) = p.active_rules(em, dem);
-            let mut fast: Vec<(usize, f64)> =
-                act[..k].iter().map(|&(a, b, w)| (a * n + b, w)).collect();
-            let mut full: Vec<(usize, f64)> = sys
-                .firing(em, dem)
-                .iter()
-                .map(|f| (f.rule, f.strength))
-                .collect();
-            fast.sort_by_key(|x| x.0);
-            full.sort_by_key(|x| x.0);
-            assert_eq!(fast.len(), full.len(), "{em} {dem}");
-            for (a, b) in fast.iter().zip(&full) {
-                assert_eq!(a.0, b.0);
-                assert!((a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
+        // Every label count, even ones and those below 3 too (validation refuses them; the
+        // library does not).
+        for labels in 1..=15 {
+            let p = FuzzyParams {
+                labels,
+                ..base.clone()
+            };
+            let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+            let fz = p.fuzzifier();
+            assert_eq!(sys.rules().len(), fz.side() * fz.side(), "labels {labels}");
+            let (mut fast, mut full) = (vec![0; sys.rules().len()], vec![0; sys.rules().len()]);
+            // A grid over twice the universe, its vertices exactly, and the edges.
+            let (em_max, emd_max) = (1.0 / p.ge, 1.0 / p.gde);
+            let mut points = Vec::new();
+            for i in -40..=40 {
+                for k in -40..=40 {
+                    points.push((i as f64 / 20.0 * em_max, k as f64 / 20.0 * emd_max));
+                }
             }
+            points.extend([(0.0, 0.0), (em_max, -emd_max), (1e9, -1e9), (-0.0, 3e-3)]);
+            let mut looked = 0;
+            for (em, dem) in points {
+                let firing = sys.firing(em, dem);
+                // Where a strength is the threshold itself, the two computations of it may
+                // round to either side: such points say nothing about the lookup.
+                if firing.iter().any(|f| (f.strength - FIRED).abs() < 1e-12) {
+                    continue;
+                }
+                looked += 1;
+                count_cell(&fz, em, dem, &mut fast);
+                for f in firing {
+                    full[f.rule] += u64::from(f.strength >= FIRED);
+                }
+            }
+            assert!(looked > 6000, "labels {labels}: {looked} points");
+            assert_eq!(fast, full, "labels {labels}");
+            assert!(fast.iter().sum::<u64>() >= looked, "labels {labels}");
         }
-        assert_eq!(sys.rule_name(3 * n + 3), "ZO·ZO → ZO");
+        let sys = SugenoSystem::from_fuzzy(&base).unwrap();
+        assert_eq!(sys.rule_name(base.fuzzifier().rule(3, 3)), "ZO·ZO → ZO");
     }
 }

@@ -405,7 +405,13 @@ fn an_export_sidecar_of_an_imported_run_replays_it() {
         .output()
         .unwrap();
     assert!(ran.status.success(), "{}", text(&ran.stderr));
-    let ran: Value = serde_json::from_slice(&ran.stdout).unwrap();
+    let mut ran: Value = serde_json::from_slice(&ran.stdout).unwrap();
+    // `run --json` has the rule usage, a replay's JSON the measures only.
+    let rules = ran["controllers"]["fuzzy_fnn"]
+        .as_object_mut()
+        .unwrap()
+        .remove("rules");
+    assert!(rules.is_some_and(|r| r[0]["fired"].is_array()));
     let sidecar = out.join("nominal.meta.json");
     let replayed = armlab()
         .arg("replay")

@@ -215,4 +215,56 @@ fn run_jobs_change_the_threads_not_the_results() {
         assert!(err.contains("--jobs"), "{err}");
     }
     assert!(refused(&["run", "nominal", "--jobs", "0"]).contains("1..=1024"));
+    // An export records the lockstep steps, a recorded run replays as recorded.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let err = refused(&["run", "nominal", "--jobs", "2", "--export", d]);
+    assert!(
+        err.contains("'--jobs <J>' cannot be used with '--export <DIR>'"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_dir(d).unwrap().count(), 0);
+    let status = armlab()
+        .args(["run", "nominal", "--set", "sim.duration_s=1", "--export", d])
+        .output()
+        .unwrap();
+    assert!(status.status.success());
+    let sidecar = dir.path().join("nominal.meta.json");
+    let err = refused(&["run", sidecar.to_str().unwrap(), "--jobs", "2"]);
+    assert!(
+        err.contains("nominal.meta.json: a recorded run replays in lockstep"),
+        "{err}"
+    );
+    assert!(err.contains("--jobs does not apply"), "{err}");
+}
+
+/// `run --json` prints the same object with `--export` as without, rule usage included; the
+/// sidecar is the same either way (it carries no rule counts).
+#[test]
+fn an_exporting_run_prints_the_same_json_and_writes_the_same_sidecar() {
+    let base = ["run", "nominal", "--set", "sim.duration_s=2"];
+    let plain = json(&[&base[..], &["--json"]].concat());
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (da, db) = (a.path().to_str().unwrap(), b.path().to_str().unwrap());
+    let exported = json(&[&base[..], &["--json", "--export", da]].concat());
+    assert_eq!(exported, plain);
+    // Per joint: the rules that fired, and those that never did.
+    assert!(
+        plain["controllers"]["fuzzy_fnn"]["rules"][1]["fired"].is_array(),
+        "{plain}"
+    );
+    let out = armlab().args(base).args(["--export", db]).output().unwrap();
+    assert!(out.status.success());
+    for f in [
+        "nominal.meta.json",
+        "nominal-fuzzy_fnn.csv",
+        "nominal-computed_torque.csv",
+    ] {
+        let (x, y) = (a.path().join(f), b.path().join(f));
+        assert_eq!(
+            std::fs::read(&x).unwrap(),
+            std::fs::read(&y).unwrap(),
+            "{f}"
+        );
+    }
 }

@@ -144,7 +144,7 @@ impl FuzzyParams {
     /// Evaluates the normalised surface at scaled inputs `x`, `y` (clamped to [−1, 1]); in [−1, 1].
     #[inline]
     pub fn normalised(&self, x: f64, y: f64) -> f64 {
-        let h = ((self.labels.max(3) - 1) / 2) as i64;
+        let h = self.half_labels() as i64;
         let (ia, fa) = fuzzify(x, h);
         let (ib, fb) = fuzzify(y, h);
         let rule = |i: i64, j: i64| (i + j).clamp(-h, h) as f64;
@@ -370,41 +370,35 @@ impl Fuzzifier {
             wb: [1.0 - fb, fb],
         }
     }
+
+    /// Labels per input, 2h + 1 (odd: an even `labels` has the labels of the odd count below).
+    #[inline]
+    pub fn side(&self) -> usize {
+        2 * self.h as usize + 1
+    }
+
+    /// The index of rule (label a of em, label b of ėm) in
+    /// [`crate::fis::SugenoSystem::from_fuzzy`]'s table: `a·side + b`.
+    #[inline]
+    pub fn rule(&self, a: usize, b: usize) -> usize {
+        a * self.side() + b
+    }
 }
 
 impl FuzzyParams {
+    /// The label half-count h: the table has labels −h … h per input (2h + 1 of them; `labels`
+    /// below 3 counts as 3, an even count as the odd one below).
+    pub fn half_labels(&self) -> usize {
+        (self.labels.max(3) - 1) / 2
+    }
+
     /// The table's input side (see [`Fuzzifier`]).
     pub fn fuzzifier(&self) -> Fuzzifier {
         Fuzzifier {
             ge: self.ge,
             gde: self.gde,
-            h: ((self.labels.max(3) - 1) / 2) as i64,
+            h: self.half_labels() as i64,
         }
-    }
-
-    /// The block of rules that may fire at (em, ėm) (see [`ActiveCell`]).
-    pub fn active_cell(&self, em: f64, emd: f64) -> ActiveCell {
-        self.fuzzifier().cell(em, emd)
-    }
-
-    /// The rules that fire at (em, ėm): each as (label of em, label of ėm), 0-based from the
-    /// most negative, with its strength μi(x)·μj(y). At most four (two labels per input); rules
-    /// of strength 0 are left out. The rule of (i, j) is index `i·labels + j` in
-    /// [`crate::fis::SugenoSystem::from_fuzzy`]'s table.
-    pub fn active_rules(&self, em: f64, emd: f64) -> ([(usize, usize, f64); 4], usize) {
-        let c = self.active_cell(em, emd);
-        let mut out = [(0, 0, 0.0); 4];
-        let mut n = 0;
-        for (di, wa) in c.wa.into_iter().enumerate() {
-            for (dj, wb) in c.wb.into_iter().enumerate() {
-                let w = wa * wb;
-                if w > 0.0 {
-                    out[n] = (c.a + di, c.b + dj, w);
-                    n += 1;
-                }
-            }
-        }
-        (out, n)
     }
 }
 

@@ -298,6 +298,32 @@ mod tests {
     }
 
     #[test]
+    fn one_lanes_trig_is_the_plain_one_on_every_path() {
+        // Tiny, within π/4, reduced, beyond 2²⁰·π/2 (the libm fallback), and not finite.
+        let xs = [
+            0.0,
+            -1e-300,
+            0.2,
+            -2.9,
+            1e5,
+            2e6,
+            -7.5e12,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for &a in &xs {
+            for &b in &xs {
+                let q = Vector2::new(a, b);
+                let (x, y) = (Trig::of_lanes(&q, 1), Trig::of(&q));
+                let bits = |t: &Trig| [t.s1, t.c1, t.s2, t.c2, t.s12, t.c12].map(f64::to_bits);
+                assert_eq!(bits(&x), bits(&y), "{a} {b}");
+                assert_eq!(bits(&Trig::of_lanes(&q, 2)), bits(&y), "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
     fn solve2_inverts() {
         let m = Matrix2::new(4.0, 1.0, 1.0, 3.0);
         let x = Vector2::new(0.3, -2.0);

@@ -681,7 +681,7 @@ impl SugenoSystem {
                 return Err(err(format!("fuzzy.{k} = {v}: must be finite and > 0")));
             }
         }
-        let h = (p.labels.max(3) - 1) / 2;
+        let h = p.half_labels();
         let n = 2 * h + 1;
         if n > MAX_INPUT_TERMS {
             return Err(err(format!(
