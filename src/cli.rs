@@ -470,7 +470,7 @@ pub fn run_report(preset: &str, scenario: &Scenario, rules: bool, jobs: usize) -
     Report::join(preset, scenario, parts)
 }
 
-/// Threads `armlab run` uses by default: the cores there are.
+/// Threads `armlab run` and `armlab sweep` use by default: the cores there are.
 pub fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }

@@ -89,9 +89,11 @@ impl Report {
     /// controllers taken as they are; a later part's replaces an earlier one's of the same kind).
     pub fn join(preset: &str, params: &Scenario, parts: Vec<Report>) -> Self {
         let mut controllers = ByController::new();
-        for part in parts {
-            for (kind, c) in part.controllers.iter() {
-                controllers.insert(kind, c.clone());
+        for mut part in parts {
+            for &kind in ControllerKind::ALL {
+                if let Some(c) = part.controllers.remove(kind) {
+                    controllers.insert(kind, c);
+                }
             }
         }
         Report {

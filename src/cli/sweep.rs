@@ -315,10 +315,7 @@ fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
     let stop = Arc::new(AtomicBool::new(false));
     let signals = Signals::register(&stop);
     let todo = all.skip(done);
-    let jobs = a.jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        usize::from,
-    );
+    let jobs = a.jobs.map_or_else(super::default_jobs, usize::from);
     let tty = std::io::stderr().is_terminal();
     let pb = progress_bar(todo.len(), tty && !a.quiet);
     let t0 = Instant::now();
