@@ -7,8 +7,8 @@
 //! registry (`pid.kp=[6000, 3000]`, `lab.controllers=fuzzy,pid`), validated the same way.
 use std::process::ExitCode;
 
-use armlab::params::Override;
-use armlab::presets;
+use armlab::preset;
+use armlab::schema::Override;
 use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
 use armlab::sim::fnn::Fnn;
 use armlab::sim::{ControllerKind, Lab};
@@ -23,7 +23,7 @@ fn main() -> ExitCode {
         .iter()
         .map(|a| Override::parse(a).map_err(|e| format!("{a}: {e}")))
         .collect();
-    let loaded = match overrides.and_then(|o| presets::load_with(preset, &o)) {
+    let loaded = match overrides.and_then(|o| preset::load_with(preset, &o)) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");

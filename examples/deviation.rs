@@ -3,7 +3,7 @@
 //! column's full scale (the test's limit is 1e-12).
 //!
 //! `cargo run --release --example deviation`
-use armlab::export::{CsvSink, ExportPlan};
+use armlab::files::export::{CsvSink, ExportPlan};
 use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::Lab;

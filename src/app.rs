@@ -9,17 +9,18 @@
 
 pub mod history;
 pub mod keymap;
+pub mod map;
 
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::export::{ExportPlan, StepLog};
-use crate::journal::{self, Event};
-use crate::params::Key;
-use crate::presets::{Entry, Loaded, Source};
+use crate::files::export::{ExportPlan, StepLog};
+use crate::files::journal::{self, Event};
+use crate::preset::{Entry, Loaded, Source};
 use crate::report::Report;
+use crate::schema::Key;
 use crate::sim::fnn::Fnn;
 use crate::sim::{ByController, ControllerKind, Lab, LabStep, Scenario};
 use history::{PeriodRms, Sample, Trace};
@@ -218,7 +219,7 @@ impl ExportJob {
     pub fn run(&self) -> Result<Vec<PathBuf>, String> {
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let plan = ExportPlan::unique(&self.dir, &self.stem, &self.log.kinds());
-        let session = crate::export::Session {
+        let session = crate::files::export::Session {
             initial_params: &self.initial,
             changes: &self.changes,
         };
@@ -446,7 +447,7 @@ pub struct App {
     /// Recorded events still to apply (`tui --replay`), in order.
     replay: VecDeque<journal::Entry>,
     /// The sweep given with `tui --sweep`, and where its map stands.
-    sweep: Option<Box<(crate::ui::map::SweepTable, crate::ui::map::MapState)>>,
+    sweep: Option<Box<(crate::sweep::table::SweepTable, crate::app::map::MapState)>>,
     /// Set once the run since t = 0 has used a parameter that differs from the preset; only a
     /// reset (or restart) with every value back at the preset's clears it. See [`App::tuned`].
     tuned_since_reset: bool,
@@ -538,14 +539,14 @@ impl App {
     }
 
     /// Takes a sweep's table for the robustness map, and opens the map.
-    pub fn set_sweep(&mut self, table: crate::ui::map::SweepTable) {
-        let state = crate::ui::map::MapState::new(&table);
+    pub fn set_sweep(&mut self, table: crate::sweep::table::SweepTable) {
+        let state = crate::app::map::MapState::new(&table);
         self.sweep = Some(Box::new((table, state)));
         self.overlay = Overlay::Map;
     }
 
     /// The sweep and its map's state, when one was given.
-    pub fn sweep(&self) -> Option<&(crate::ui::map::SweepTable, crate::ui::map::MapState)> {
+    pub fn sweep(&self) -> Option<&(crate::sweep::table::SweepTable, crate::app::map::MapState)> {
         self.sweep.as_deref()
     }
 
@@ -696,7 +697,7 @@ impl App {
     /// The plant and disturbance keys whose values differ from the preset's, as
     /// `m2 = 6 kg`: when any does, the paper's numbers are not this run's case.
     pub fn plant_changes(&self) -> Vec<String> {
-        crate::params::all()
+        crate::schema::all()
             .iter()
             .filter(|p| p.path.starts_with("plant.") || p.path.starts_with("disturbance."))
             .filter_map(|p| {
@@ -1094,7 +1095,7 @@ impl App {
             ),
             format!("# armlab {}", self.config.version),
         ];
-        let changed: Vec<String> = crate::params::all()
+        let changed: Vec<String> = crate::schema::all()
             .iter()
             .filter_map(|p| {
                 let (now, was) = (p.get(&scn), p.get(&self.preset));
@@ -1292,7 +1293,7 @@ impl App {
 
 /// True when any live key differs between `a` and `b`.
 fn differs(a: &Scenario, b: &Scenario) -> bool {
-    crate::params::all()
+    crate::schema::all()
         .iter()
         .filter(|p| p.live)
         .any(|p| p.get(a) != p.get(b))

@@ -11,11 +11,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::export::{CsvSink, ExportPlan};
-use crate::params::Override;
+use crate::files::export::{CsvSink, ExportPlan};
 use crate::preset;
-use crate::presets;
 use crate::report::{self, Report};
+use crate::schema::Override;
 use crate::sim::{ByController, ControllerKind, Lab, Scenario};
 
 /// Exit status for bad input.
@@ -290,9 +289,9 @@ pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, String> {
 }
 
 /// Loads `preset` with the `--set` overrides `set` applied and validated.
-pub fn load(preset: &str, set: &[String]) -> Result<presets::Loaded, String> {
+pub fn load(preset: &str, set: &[String]) -> Result<preset::Loaded, String> {
     let overrides = parse_overrides(set)?;
-    presets::load_with(preset, &overrides)
+    preset::load_with(preset, &overrides)
 }
 
 /// Prints `error: <msg>` on standard error, its control characters escaped (a preset's bytes
@@ -360,7 +359,7 @@ pub fn run(
             Err(e) => return fail(&e.to_string()),
         };
         // `--json` reports rule usage here too, counted from the same steps.
-        let mut counter = json.then(|| crate::rules::RuleCounter::new(&lab));
+        let mut counter = json.then(|| crate::report::rules::RuleCounter::new(&lab));
         let mut err = None;
         lab.run_to_end(|s| {
             if err.is_none() {
@@ -428,7 +427,7 @@ pub fn run_report(preset: &str, scenario: &Scenario, rules: bool, jobs: usize) -
         scn.lab.controllers = kinds;
         let mut lab = Lab::new(scn);
         if rules {
-            let mut counter = crate::rules::RuleCounter::new(&lab);
+            let mut counter = crate::report::rules::RuleCounter::new(&lab);
             lab.run_to_end(|s| counter.push(s));
             Report::new(preset, &lab).with_rules(counter.report())
         } else {
@@ -510,10 +509,10 @@ pub fn paper_reports() -> Vec<Report> {
             let mut scn = preset::parse(text).expect("built-in presets are valid");
             scn.lab.controllers = ControllerKind::ALL.to_vec();
             let mut lab = Lab::new(scn);
-            let mut evidence = crate::verdict::Evidence::new(&lab);
+            let mut evidence = crate::report::verdict::Evidence::new(&lab);
             lab.run_to_end(|s| evidence.push(s));
             let mut rep = Report::new(stem, &lab);
-            crate::verdict::attach(&mut rep, &evidence);
+            crate::report::verdict::attach(&mut rep, &evidence);
             rep
         })
         .collect()
@@ -545,10 +544,10 @@ pub fn paper(json: bool) -> ExitCode {
 }
 
 /// A journal or an export sidecar, read and parsed; `name` for messages.
-pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
-    use crate::journal::{Entry, Event, Header, Journal, VERSION};
+pub fn read_session(file: &Path) -> Result<crate::files::journal::Journal, String> {
+    use crate::files::journal::{Entry, Event, Header, Journal, VERSION};
     let name = file.display();
-    let text = presets::read_text_limited(file, 64 << 20, "a journal")
+    let text = preset::read_text_limited(file, 64 << 20, "a journal")
         .map_err(|e| format!("{name}: {e}"))?;
     let first = text.trim_start();
     if first.starts_with('{')
@@ -568,7 +567,7 @@ pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
         }
         let mut s: Sidecar = serde_json::from_str(&text)
             .map_err(|e| format!("{name}: not a journal nor an export sidecar: {e}"))?;
-        presets::read_fuzzy(&mut s.initial_params, Path::new(""))
+        preset::read_fuzzy(&mut s.initial_params, Path::new(""))
             .map_err(|e| format!("{name}: initial_params: {e}"))?;
         if let Some(p) = preset::validate(&s.initial_params).into_iter().next() {
             return Err(format!("{name}: initial_params: {p}"));
@@ -597,7 +596,7 @@ pub fn read_session(file: &Path) -> Result<crate::journal::Journal, String> {
 
 /// `armlab replay`.
 pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> ExitCode {
-    use crate::journal::{self, Event, Replayed};
+    use crate::files::journal::{self, Event, Replayed};
     let j = match read_session(file) {
         Ok(j) => j,
         Err(m) => return fail(&m),
@@ -616,7 +615,7 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Ex
     // restart in the journal drops what was written so far (its part files go with it) and
     // starts again, so the files hold the run since the last t = 0.
     let mut sink: Option<CsvSink> = None;
-    let mut failed: Option<crate::export::ExportError> = None;
+    let mut failed: Option<crate::files::export::ExportError> = None;
     let lab = journal::replay(&j, |lab, r| {
         let Some(dir) = export else { return };
         if failed.is_some() {
@@ -661,7 +660,7 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Ex
         for e in &j.entries {
             match &e.event {
                 Event::Set(s) => {
-                    if let Ok(o) = crate::params::Override::parse(s) {
+                    if let Ok(o) = crate::schema::Override::parse(s) {
                         let _ = o.apply(&mut cur);
                     }
                     changes.push(e.clone());
@@ -679,7 +678,7 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Ex
                 Event::Export(_) => {}
             }
         }
-        let session = crate::export::Session {
+        let session = crate::files::export::Session {
             initial_params: &initial,
             changes: &changes,
         };
@@ -788,7 +787,7 @@ pub fn frame(
 
 /// The workbench on `loaded`, paused at simulated time `at`, drawn as `view` says: plain lines
 /// for [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
-pub fn render_frame(loaded: &presets::Loaded, at: f64, view: FrameView) -> String {
+pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String {
     let FrameView {
         w,
         h,

@@ -8,7 +8,7 @@
 //! [`FisError`]): Mamdani systems, linear consequents, other input or output counts, OR rules,
 //! hedges, NOT, weights other than 1, other membership kinds. They never approximate.
 //!
-//! Pure: no I/O. Writers return text, parsers take text; [`crate::presets`] reads the files a
+//! Pure: no I/O. Writers return text, parsers take text; [`crate::preset`] reads the files a
 //! preset names (`[fuzzy] file`), `armlab fis` ([`crate::cli::fis`]) writes them.
 
 mod fll;

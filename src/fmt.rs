@@ -97,6 +97,48 @@ pub fn compact_signed(v: f64) -> String {
     }
 }
 
+/// `101×`, `1.2×`.
+pub fn ratio(r: f64) -> String {
+    if r >= 100.0 {
+        format!("{r:.0}×")
+    } else if r >= 10.0 {
+        format!("{r:.1}×")
+    } else {
+        format!("{r:.2}×")
+    }
+}
+
+/// The strength `w` as one character: `·` below 5 %, `1`…`9` for tenths, `*` from 95 %.
+pub fn strength_digit(w: f64) -> char {
+    if w < 0.05 {
+        '·'
+    } else if w >= 0.95 {
+        '*'
+    } else {
+        char::from_digit(((w * 10.0).round() as u32).clamp(1, 9), 10).unwrap_or('?')
+    }
+}
+
+/// A value in at most 8 characters: `1.23e-4`, `150`, `0.25`, `∞`.
+pub fn short(v: f64) -> String {
+    if v.is_infinite() {
+        return "∞".into();
+    }
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-2..1e5).contains(&a) {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.chars().take(8).collect()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 /// True for the characters [`printable`] escapes: every control character (C0, DEL, C1) and
 /// the bidirectional overrides and isolates, which reorder what a terminal shows.
 fn hostile(c: char) -> bool {

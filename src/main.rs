@@ -14,7 +14,7 @@ fn main() -> ExitCode {
         Err(e) => {
             // `armlab case1-m2-7`: a preset where a command goes; say how to open it.
             let first = std::env::args().nth(1).unwrap_or_default();
-            let preset = armlab::presets::builtin_stem(&first).is_some()
+            let preset = armlab::preset::builtin_stem(&first).is_some()
                 || std::path::Path::new(&first).is_file();
             if e.kind() == clap::error::ErrorKind::InvalidSubcommand && preset {
                 let _ = e.print();

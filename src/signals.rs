@@ -1,10 +1,10 @@
 //! Signals that end the process, for every command: SIGINT, SIGTERM, SIGHUP and SIGQUIT are
 //! caught on a thread of their own, which removes this process's temporary export files
-//! ([`crate::export::abandon`]) and exits with 128 + the signal's number, as a shell reports
+//! ([`crate::files::export::abandon`]) and exits with 128 + the signal's number, as a shell reports
 //! a process killed by it (130 for Ctrl-C, 143 for SIGTERM). The workbench adds its terminal
-//! to this (`crate::term`). A signal that was ignored when armlab started (`nohup`, a shell's
+//! to this (`crate::tui::term`). A signal that was ignored when armlab started (`nohup`, a shell's
 //! background job) stays ignored. SIGKILL cannot be caught: what a `kill -9` leaves, the next
-//! export into the same folder removes ([`crate::export::remove_stale_parts`]).
+//! export into the same folder removes ([`crate::files::export::remove_stale_parts`]).
 
 use std::io;
 
@@ -56,7 +56,7 @@ pub fn exit_cleanly_on_signals() -> io::Result<()> {
         .name("armlab-signals".into())
         .spawn(move || {
             if let Some(sig) = signals.forever().next() {
-                crate::export::abandon();
+                crate::files::export::abandon();
                 std::process::exit(exit_status(sig));
             }
         })?;

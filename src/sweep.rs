@@ -19,16 +19,19 @@
 
 pub mod engine;
 pub mod rows;
+pub mod shard;
 pub mod spec;
 pub mod summary;
+pub mod table;
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-pub use engine::{Todo, execute};
+pub use engine::execute;
 pub use rows::{Columns, Outcome, Row, Status};
-pub use spec::{Plan, Shard, Spec, SpecArgs};
+pub use shard::{Shard, Todo};
+pub use spec::{Plan, Spec, SpecArgs};
 pub use summary::Summary;
 
 /// The sidecar of a sweep CSV: what made it, and how far it got.

@@ -19,6 +19,7 @@
 //! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
 
 pub mod ansi;
+pub mod fit;
 pub mod heatmap;
 pub mod map;
 pub mod overlay;
@@ -83,7 +84,7 @@ impl<'a> View<'a> {
         if self.is_settling(kind, j) && v.is_some() {
             "…".into()
         } else {
-            crate::ui::plots::sci_opt(v)
+            crate::fmt::sci_opt(v)
         }
     }
 

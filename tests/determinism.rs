@@ -1,6 +1,6 @@
 //! Two replays of the same preset give bit-identical exports.
 
-use armlab::export::{CsvSink, ExportPlan};
+use armlab::files::export::{CsvSink, ExportPlan};
 use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::{ControllerKind, Lab};
@@ -51,7 +51,7 @@ fn two_runs_give_identical_csv() {
 /// diverging runs too.
 #[test]
 fn runs_apart_report_what_lockstep_does() {
-    use armlab::rules::RuleCounter;
+    use armlab::report::rules::RuleCounter;
     let all = vec![
         ControllerKind::FuzzyFnn,
         ControllerKind::ComputedTorque,

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use armlab::export::{CsvSink, ExportError, ExportPlan};
+use armlab::files::export::{CsvSink, ExportError, ExportPlan};
 use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::Lab;

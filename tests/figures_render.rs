@@ -658,7 +658,7 @@ fn sweep(dir: &std::path::Path, name: &str, args: &[&str]) -> figures::SweepData
         .args(args)
         .assert()
         .code(0);
-    let table = armlab::ui::map::SweepTable::load(&csv).expect("the sweep reads back");
+    let table = armlab::sweep::table::SweepTable::load(&csv).expect("the sweep reads back");
     armlab::cli::figures::sweep_data(&table, &csv)
 }
 

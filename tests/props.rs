@@ -2,8 +2,8 @@
 //! fuzzy output stays within ±Gu; the FNN stays finite for bounded inputs; the applied torque
 //! never exceeds tau_max. Case counts are modest so the suite stays fast in debug builds.
 
-use armlab::params::{self, Key, Shape};
 use armlab::preset::{self, PresetError};
+use armlab::schema::{self, Key, Shape};
 use armlab::sim::Scenario;
 use armlab::sim::fnn::{Fnn, FnnParams, Teach};
 use armlab::sim::fuzzy::FuzzyParams;
@@ -21,7 +21,7 @@ fn slots() -> &'static [Key] {
     static SLOTS: std::sync::LazyLock<Vec<Key>> = std::sync::LazyLock::new(|| {
         let s = nominal();
         let mut out = Vec::new();
-        for p in params::all() {
+        for p in schema::all() {
             let elems: Vec<Option<usize>> = match p.shape {
                 Shape::Number => vec![None],
                 Shape::Pair => vec![Some(0), Some(1)],

@@ -19,7 +19,7 @@ fn readme_table() -> String {
 
 #[test]
 fn the_schema_table_is_the_registrys() {
-    let want = armlab::params::markdown_table();
+    let want = armlab::schema::markdown_table();
     let got = readme_table();
     if got != want {
         let keys = |t: &str| -> Vec<String> {

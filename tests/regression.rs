@@ -6,7 +6,7 @@
 //! derivative times k2 ≈ 945 N·m·s/rad), so a one-ulp change in the state moves it by ~1e-10
 //! N·m, 5e-13 of its ±300 N·m scale.
 
-use armlab::export::{CsvSink, ExportPlan};
+use armlab::files::export::{CsvSink, ExportPlan};
 use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::Lab;

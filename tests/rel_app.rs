@@ -3,7 +3,7 @@
 //! (repro 11), an export in flight kept across opening another preset (repro 13).
 
 use armlab::app::{Action, App, Config, Effect, update};
-use armlab::presets::Loaded;
+use armlab::preset::Loaded;
 use armlab::ui::theme::{ColorMode, Theme};
 use armlab::ui::{self, Cache};
 use ratatui::buffer::Buffer;

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use armlab::app::{Action, App, Config, Effect, update};
-use armlab::journal::{self, Header};
+use armlab::files::journal::{self, Header};
 use armlab::report::Report;
 use assert_cmd::Command;
 

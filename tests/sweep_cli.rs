@@ -499,7 +499,8 @@ fn progress_goes_to_stderr_as_one_line_and_quiet_silences_it() {
 
 #[test]
 fn the_map_reads_what_the_binary_wrote_and_enter_reproduces_the_row() {
-    use armlab::ui::map::{MapState, SweepTable};
+    use armlab::app::map::MapState;
+    use armlab::sweep::table::SweepTable;
     let dir = tempfile::tempdir().unwrap();
     sweep(
         dir.path(),

@@ -2,10 +2,12 @@
 //! whose values grow fast along x (plant.m2) and slowly along y (disturbance.b), so a
 //! transposed map would show. Snapshot text has no colours: the cells' styles are asserted.
 
+use armlab::app::map::{Cell, MapState, Measure, OpenPoint, Shown};
 use armlab::sim::{ByController, ControllerKind};
 use armlab::sweep::rows::{Outcome, Row, Status, csv_writer};
+use armlab::sweep::table::SweepTable;
 use armlab::sweep::{Meta, Plan, SpecArgs};
-use armlab::ui::map::{Cell, MapState, Measure, OpenPoint, Shown, SweepTable, render};
+use armlab::ui::map::render;
 use armlab::ui::theme::{ColorMode, Theme};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;

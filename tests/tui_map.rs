@@ -3,7 +3,7 @@
 //! point (the preset plus its `--set` overrides) in the workbench.
 
 use armlab::app::{Action, App, Config, Effect, Overlay, update};
-use armlab::ui::map::SweepTable;
+use armlab::sweep::table::SweepTable;
 use armlab::ui::theme::{ColorMode, Theme};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;

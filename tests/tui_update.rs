@@ -1,7 +1,7 @@
 //! The workbench's one update function: each action's effect on the state.
 
 use armlab::app::{Action, App, Config, DEFAULT_SPEED, Overlay, Panel, SPEEDS};
-use armlab::params::Key;
+use armlab::schema::Key;
 use armlab::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
 use armlab::sim::controller::computed_torque::ComputedTorque;
 use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
@@ -603,7 +603,7 @@ fn export_is_an_effect_carried_out_by_the_edge() {
 #[test]
 fn the_picker_and_preset_loading_are_effects() {
     use armlab::app::{Effect, update as pure};
-    use armlab::presets::Source;
+    use armlab::preset::Source;
     let mut a = app();
     let effects = pure(&mut a, Action::OpenPicker);
     assert!(matches!(
@@ -611,7 +611,7 @@ fn the_picker_and_preset_loading_are_effects() {
         [Effect::ListPresets { dir: None }]
     ));
     assert_eq!(a.overlay, Overlay::None, "open once the list arrives");
-    pure(&mut a, Action::PresetsListed(armlab::presets::list(None)));
+    pure(&mut a, Action::PresetsListed(armlab::preset::list(None)));
     assert!(matches!(a.overlay, Overlay::Picker { .. }));
     pure(&mut a, Action::Down);
     let effects = pure(&mut a, Action::Confirm);
@@ -625,7 +625,7 @@ fn the_picker_and_preset_loading_are_effects() {
     );
     pure(
         &mut a,
-        Action::PresetLoaded(Box::new(armlab::presets::load("case1-m2-2"))),
+        Action::PresetLoaded(Box::new(armlab::preset::load("case1-m2-2"))),
     );
     assert_eq!(a.stem, "case1-m2-2");
     pure(

@@ -4,7 +4,7 @@
 //! lost by accident, focus that means something.
 
 use armlab::app::{Action, App, Config, ErrorView, Overlay, Panel};
-use armlab::report::fmt_sig;
+use armlab::fmt;
 use armlab::sim::ControllerKind::{self, ComputedTorque as CT, FuzzyFnn as FF};
 use armlab::ui::theme::{ColorMode, Theme};
 use armlab::ui::{self, Cache};
@@ -313,7 +313,7 @@ fn measures_text(a: &App) -> Vec<String> {
                 if let Some(v) = v
                     && !(steady && settling)
                 {
-                    out.push(fmt_sig(v * k));
+                    out.push(fmt::sig3(v * k));
                 }
             }
             out.push(c[j].to_string());
@@ -552,7 +552,7 @@ fn saved_presets_never_clobber_and_run_from_t_0() {
     assert!(text.contains("#   fnn.enabled: true -> false"), "{text}");
     assert!(!a.unsaved());
     // The file is a preset: it loads, with the tuned values.
-    let l = armlab::presets::load(first.to_str().unwrap()).unwrap();
+    let l = armlab::preset::load(first.to_str().unwrap()).unwrap();
     assert_eq!(l.scenario.fuzzy.ge, a.lab().scenario().fuzzy.ge);
     assert!(!l.scenario.fnn.enabled);
     // No temporary file stays.

@@ -6,8 +6,8 @@ use std::sync::OnceLock;
 
 use armlab::cli::paper_reports;
 use armlab::report::Report;
+use armlab::report::verdict::{self, Cell, Reason, Verdict, Verdicts};
 use armlab::sim::ControllerKind;
-use armlab::verdict::{self, Cell, Reason, Verdict, Verdicts};
 
 fn reports() -> &'static [Report] {
     static R: OnceLock<Vec<Report>> = OnceLock::new();
@@ -144,7 +144,7 @@ fn no_run_beats_the_torque_limit_bound() {
 /// reason is one the measure can have.
 #[test]
 fn every_departure_has_a_documented_reason() {
-    use armlab::verdict::Measure;
+    use armlab::report::verdict::Measure;
     let mut departures = 0;
     for r in reports() {
         for kind in ControllerKind::PAPER {

@@ -1,5 +1,5 @@
 //! Fuzzes `--set` parsing: any bytes, split at newlines into `KEY=VALUE` arguments, are parsed
-//! (`params::Override::parse`), applied to a built-in preset and validated, as `armlab run
+//! (`schema::Override::parse`), applied to a built-in preset and validated, as `armlab run
 //! --set …` does. Never a panic; an accepted set leaves a scenario that validates; every
 //! message stays short (numbers in scientific form, not hundreds of digits) and, once escaped
 //! for the terminal, holds no control character. Run: `cargo +nightly fuzz run set`.
@@ -7,7 +7,7 @@
 
 use std::sync::OnceLock;
 
-use armlab::params::Override;
+use armlab::schema::Override;
 use armlab::sim::Scenario;
 use armlab::{fmt, preset, presets};
 use libfuzzer_sys::fuzz_target;
@@ -57,7 +57,7 @@ fuzz_target!(|data: &[u8]| {
     }
     // All in order, as the command line applies them: Ok means the result validates.
     let mut scn = base.clone();
-    match presets::apply_overrides(&mut scn, &parsed) {
+    match preset::apply_overrides(&mut scn, &parsed) {
         Ok(()) => assert!(preset::validate(&scn).is_empty()),
         Err(e) => check_message(text, &e),
     }

@@ -5,7 +5,7 @@
 //! Run: `cargo +nightly fuzz run sweep_spec`.
 #![no_main]
 
-use armlab::params::Override;
+use armlab::schema::Override;
 use armlab::preset;
 use armlab::sweep::{Plan, Shard, SpecArgs};
 use libfuzzer_sys::fuzz_target;
@@ -40,7 +40,7 @@ fuzz_target!(|data: &[u8]| {
         .expect("a valid built-in");
     let mut scn = base;
     let overrides: Vec<Override> = set.iter().filter_map(|s| Override::parse(s).ok()).collect();
-    if armlab::presets::apply_overrides(&mut scn, &overrides).is_err() {
+    if armlab::preset::apply_overrides(&mut scn, &overrides).is_err() {
         return;
     }
     let args = SpecArgs {

@@ -10,14 +10,15 @@ use std::process::ExitCode;
 use clap::ValueEnum;
 
 use super::{EXIT_DIVERGED, emit, fail, load, paper_reports};
-use crate::export::{check_targets, write_files};
+use crate::app::map::{self, MapState, Measure, Shown};
 use crate::figures::{
     self, FigureData, Format, MapCell, Options, SweepAxis, SweepData, SweepDistribution, SweepMap,
     SweepShape,
 };
+use crate::files::export::{check_targets, write_files};
 use crate::preset;
 use crate::sim::{ControllerKind, Scenario};
-use crate::ui::map::{self, MapState, Measure, Shown, SweepTable};
+use crate::sweep::table::SweepTable;
 
 /// The name of the verdict tables `--paper` writes beside the figures.
 pub const TABLES_FILE: &str = "tables.md";
@@ -117,7 +118,7 @@ pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force:
         }
     }
     if matches!(source, Source::Paper) {
-        let md = crate::verdict::markdown(&paper_reports());
+        let md = crate::report::table::markdown(&paper_reports());
         files.push((TABLES_FILE.to_string(), md.into_bytes()));
     }
     let written = match write_files(out, &files, force) {
@@ -316,7 +317,7 @@ fn map_cell(c: map::Cell) -> MapCell {
 
 /// The axis name with its unit: `plant.m2 (kg)`.
 fn axis_name(key: &str) -> String {
-    match crate::params::Key::parse(key) {
+    match crate::schema::Key::parse(key) {
         Ok(k) if !k.param.unit.is_empty() => format!("{key} ({})", k.param.unit),
         _ => key.to_string(),
     }
@@ -338,7 +339,7 @@ fn jobs(source: &Source<'_>) -> Result<Vec<Job>, String> {
                 let text = preset::builtin(stem)
                     .ok_or_else(|| format!("{stem}: the tabled preset is not built in"))?;
                 let mut scn =
-                    preset::parse(text).map_err(|e| crate::presets::preset_message(stem, &e))?;
+                    preset::parse(text).map_err(|e| crate::preset::preset_message(stem, &e))?;
                 scn.lab.controllers = ControllerKind::ALL.to_vec();
                 Ok(Job {
                     stem: stem.to_string(),

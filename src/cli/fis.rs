@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use clap::ValueEnum;
 
 use super::{EXIT_DIVERGED, emit, fail, load};
-use crate::export::{check_targets, write_files};
+use crate::files::export::{check_targets, write_files};
 use crate::fis::SugenoSystem;
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fuzzy::FuzzyLaw;

@@ -15,9 +15,10 @@ use std::time::Instant;
 
 use clap::Subcommand;
 
-use crate::export;
-use crate::sweep::engine::{Done, Todo, execute};
+use crate::files::export;
+use crate::sweep::engine::{Done, execute};
 use crate::sweep::rows::{Columns, csv_reader, csv_writer, for_each_row, scan_for_resume};
+use crate::sweep::shard::Todo;
 use crate::sweep::summary::{Builder, Summary};
 use crate::sweep::{Meta, Plan, Shard, SpecArgs, dir_of, meta_path, now_utc};
 

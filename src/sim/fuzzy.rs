@@ -13,7 +13,7 @@
 //! dynamic gains are `k1 = Gu·Ge` and `k2 = Gu·Gde`.
 //!
 //! A preset may replace that table with a fuzzy controller read from a file (`[fuzzy] file`, a
-//! fuzzylite `.fll` or MATLAB `.fis` Sugeno system; [`crate::presets`] reads it). The controllers
+//! fuzzylite `.fll` or MATLAB `.fis` Sugeno system; [`crate::preset`] reads it). The controllers
 //! then evaluate it through [`FuzzyLaw`]; Ge, Gde and Gu still give k1 and k2 to the FNN's
 //! learning law, and `labels` is not used.
 
@@ -42,12 +42,12 @@ pub struct FuzzyParams {
     /// file that was read (what reports, journals and saved presets carry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
-    /// The digest of `file`'s bytes (`fnv1a64:…`, [`crate::presets::digest`]), filled in when
+    /// The digest of `file`'s bytes (`fnv1a64:…`, [`crate::preset::digest`]), filled in when
     /// the file is read. Given (as sidecars, journals and saved presets give it), a file whose
     /// bytes differ is refused rather than run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file_digest: Option<String>,
-    /// The system read from `file` (filled in by [`crate::presets`], never serialised: the
+    /// The system read from `file` (filled in by [`crate::preset`], never serialised: the
     /// serialised form names the file, which is read again when a scenario is read back).
     #[serde(skip)]
     pub imported: Option<Imported>,

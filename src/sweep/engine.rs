@@ -12,72 +12,12 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 
 use super::rows::Row;
-use super::spec::{Plan, Shard};
+use super::shard::Todo;
+use super::spec::Plan;
 use crate::sim::Lab;
 
 /// Steps between two looks at the stop flag inside a run.
 const STOP_CHECK_STEPS: u64 = 2048;
-
-/// The runs to do, in order: `first`, `first + step`, … below `end`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Todo {
-    /// The first run index.
-    pub first: u64,
-    /// The distance between two runs (a shard's count).
-    pub step: u64,
-    /// One past the last run index of the sweep.
-    pub end: u64,
-}
-
-impl Todo {
-    /// Every run of a sweep of `total` runs, or one shard of them.
-    pub fn of(total: u64, shard: Option<Shard>) -> Todo {
-        match shard {
-            Some(s) => Todo {
-                first: s.index,
-                step: s.count,
-                end: total,
-            },
-            None => Todo {
-                first: 0,
-                step: 1,
-                end: total,
-            },
-        }
-    }
-
-    /// Runs in it.
-    pub fn len(&self) -> u64 {
-        if self.first >= self.end {
-            0
-        } else {
-            (self.end - self.first).div_ceil(self.step)
-        }
-    }
-
-    /// True when it has no run.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The run index at position `pos`.
-    pub fn index(&self, pos: u64) -> u64 {
-        self.first + pos * self.step
-    }
-
-    /// The same runs without the first `n`.
-    pub fn skip(&self, n: u64) -> Todo {
-        Todo {
-            first: self.first.saturating_add(n.saturating_mul(self.step)),
-            ..*self
-        }
-    }
-
-    /// The run indices, in order.
-    pub fn indices(&self) -> impl Iterator<Item = u64> + '_ {
-        (0..self.len()).map(|p| self.index(p))
-    }
-}
 
 /// Runs run `index` of `plan` to its end and returns its row; `None` when `stop` was set
 /// meanwhile (the run is dropped whole).
@@ -182,6 +122,7 @@ pub fn execute<E>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::shard::Shard;
 
     #[test]
     fn shards_cover_every_run_once() {

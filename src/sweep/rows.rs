@@ -15,7 +15,7 @@ use std::fs::File;
 use std::io::{Read as _, Seek as _, SeekFrom};
 use std::path::Path;
 
-use super::engine::Todo;
+use super::shard::Todo;
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
 
 /// How one controller's run ended.
@@ -170,8 +170,8 @@ impl Columns {
         let whole = keys
             .iter()
             .map(|k| {
-                crate::params::Key::parse(k)
-                    .is_ok_and(|k| k.param.shape == crate::params::Shape::Count)
+                crate::schema::Key::parse(k)
+                    .is_ok_and(|k| k.param.shape == crate::schema::Shape::Count)
             })
             .collect();
         let c = Columns { keys, whole, kinds };

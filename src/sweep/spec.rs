@@ -13,16 +13,13 @@
 //! again alone from its seed, and any run reproduces with `armlab run PRESET --set …` from
 //! the values its row holds ([`Plan::reproduce`]).
 
-use std::fmt;
-
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use super::rows::Columns;
-use crate::params::{Key, Override, Shape};
 use crate::preset;
-use crate::presets;
+use crate::schema::{Key, Override, Shape};
 use crate::sim::{ControllerKind, Scenario};
 
 /// The most runs one sweep may have.
@@ -75,39 +72,6 @@ pub struct Dist {
     pub arg: String,
     /// The distribution.
     pub law: Law,
-}
-
-/// `--shard I/N`: the runs whose index is ≡ I (mod N).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Shard {
-    /// I, 0 ≤ I < N.
-    pub index: u64,
-    /// N ≥ 1.
-    pub count: u64,
-}
-
-impl fmt::Display for Shard {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
-impl Shard {
-    /// Parses `I/N` (0 ≤ I < N). The error is the message after `--shard I/N: `.
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let (i, n) = text
-            .split_once('/')
-            .ok_or_else(|| "expected I/N, e.g. 0/4".to_string())?;
-        let (i, n): (u64, u64) = match (i.trim().parse(), n.trim().parse()) {
-            (Ok(i), Ok(n)) => (i, n),
-            _ => return Err("expected I/N with whole numbers, e.g. 0/4".into()),
-        };
-        if n == 0 || i >= n {
-            return Err(format!("expected 0 <= I < N (got I = {i}, N = {n})"));
-        }
-        Ok(Shard { index: i, count: n })
-    }
 }
 
 /// What a sweep is: everything that decides its runs (not `--jobs`, not `--shard`).
@@ -487,7 +451,7 @@ impl Plan {
             .iter()
             .map(|a| Override::parse(a).map_err(|e| format!("--set {a}: {e}")))
             .collect::<Result<Vec<_>, _>>()?;
-        let loaded = presets::load_with(args.preset, &overrides)?;
+        let loaded = preset::load_with(args.preset, &overrides)?;
         Plan::compile(args, loaded.scenario)
     }
 
@@ -508,7 +472,7 @@ impl Plan {
             }
             let o = Override::parse(&format!("lab.controllers={c}"))
                 .map_err(|e| format!("--controllers {c}: {e}"))?;
-            presets::apply_overrides(&mut base, std::slice::from_ref(&o))
+            preset::apply_overrides(&mut base, std::slice::from_ref(&o))
                 .map_err(|e| format!("--controllers {c}: {}", strip_set(&e)))?;
         }
         let mut keys: Vec<Key> = Vec::new();
@@ -764,6 +728,7 @@ fn strip_set(e: &str) -> &str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::shard::Shard;
 
     fn base() -> Scenario {
         preset::parse(preset::builtin("case1-m2-3").unwrap()).unwrap()

@@ -10,7 +10,6 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use super::plots::sci;
 use super::{View, block};
 use crate::sim::fuzzy::{FuzzyParams, Surface};
 
@@ -220,8 +219,8 @@ pub fn surface_panel(
             "{}{} em {} ėm {} τf {}",
             j + 1,
             if app.joint == j { "●" } else { " " },
-            sci(sig(em_i, j)),
-            sci(sig(dem_i, j)),
+            crate::fmt::sci_signed(sig(em_i, j)),
+            crate::fmt::sci_signed(sig(dem_i, j)),
             compact(sig(tau_i, j))
         )
     };

@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
 use super::{MIN_SIZE, View};
 use crate::app::keymap::{KEYMAP, keys_label};
-use crate::presets::{Entry, Source};
+use crate::preset::{Entry, Source};
 
 /// A rectangle of at most `w × h` centred in `area`.
 pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
@@ -317,7 +317,7 @@ pub fn controllers(view: &View, cursor: usize, area: Rect, buf: &mut Buffer) {
 }
 
 /// The tuning panel's input line for an exact value.
-pub fn input(view: &View, key: &crate::params::Key, text: &str, area: Rect, buf: &mut Buffer) {
+pub fn input(view: &View, key: &crate::schema::Key, text: &str, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let w = area.width.saturating_sub(4).min(76);
     let r = centred(area, w, 5);
@@ -365,7 +365,7 @@ pub fn input(view: &View, key: &crate::params::Key, text: &str, area: Rect, buf:
 pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let changed: Vec<String> = crate::params::all()
+    let changed: Vec<String> = crate::schema::all()
         .iter()
         .filter(|p| p.live)
         .filter_map(|p| {

@@ -10,6 +10,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 
+use super::fit;
 use super::{View, block};
 use crate::app::ErrorView;
 use crate::app::history::Sample;
@@ -45,16 +46,6 @@ const CURVE_POINTS: usize = 64;
 /// Columns of the readouts beside a chart.
 const SIDE_W: u16 = 27;
 
-/// A number in compact scientific notation, signed: `+1.23e-4`.
-pub fn sci(v: f64) -> String {
-    crate::fmt::sci_signed(v)
-}
-
-/// An optional non-negative number: `1.23e-4` or `n/a`.
-pub fn sci_opt(v: Option<f64>) -> String {
-    crate::fmt::sci_opt(v)
-}
-
 /// The glyph a marker draws, for legends.
 pub fn marker_glyph(m: Marker) -> &'static str {
     match m {
@@ -74,23 +65,6 @@ pub fn legend<'a>(view: &View, kind: ControllerKind, text: String) -> Span<'a> {
         format!("{} {text}", marker_glyph(t.series_marker(kind))),
         t.series(kind),
     )
-}
-
-/// The part of `lines` that fits `rows`; when some do not, the last row says how many were
-/// left out (`+2 more`), so nothing reads as if it were all.
-pub fn fit_lines<'a>(mut lines: Vec<Line<'a>>, rows: usize, style: Style) -> Vec<Line<'a>> {
-    if lines.len() > rows && rows > 0 {
-        let kept = rows - 1;
-        let more = lines.len() - kept;
-        lines.truncate(kept);
-        lines.push(Line::from(Span::styled(
-            format!("+{more} more (z zooms)"),
-            style,
-        )));
-    } else if rows == 0 {
-        lines.clear();
-    }
-    lines
 }
 
 fn fill(buf: &mut Vec<(f64, f64)>, pts: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
@@ -194,7 +168,7 @@ pub fn error_chart(
         ErrorView::Log => "log10 |e|",
     };
     let ratio = match view.ratio(j) {
-        Some(r) => format!(" CT/FF {} ", ratio_text(r)),
+        Some(r) => format!(" CT/FF {} ", crate::fmt::ratio(r)),
         None if app.lab().has(ControllerKind::ComputedTorque)
             && app.lab().has(ControllerKind::FuzzyFnn) =>
         {
@@ -246,7 +220,7 @@ pub fn error_chart(
             let sides = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(side);
             for (i, &(k, (lo, hi))) in ranges.iter().enumerate() {
                 let (lo, hi) = fitted(lo, hi);
-                let labels = y_labels(lo, hi, strips[i].height, sci);
+                let labels = y_labels(lo, hi, strips[i].height, crate::fmt::sci_signed);
                 let series = [(k, bufs[slot(k)].as_slice())];
                 chart(view, &series, (x0, x1), (lo, hi), labels, strips[i], buf);
                 let lines = readout(view, k, j, sides[i].height);
@@ -263,7 +237,7 @@ pub fn error_chart(
             let labels = if log {
                 y_labels(lo, hi, plot.height, |v| format!("{v:+.1}"))
             } else {
-                y_labels(lo, hi, plot.height, sci)
+                y_labels(lo, hi, plot.height, crate::fmt::sci_signed)
             };
             let series: Vec<(ControllerKind, &[(f64, f64)])> = view
                 .shown
@@ -276,19 +250,9 @@ pub fn error_chart(
             for &k in &view.shown {
                 lines.extend(readout(view, k, j, rows_each as u16));
             }
-            Paragraph::new(fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
+            Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint()))
+                .render(side, buf);
         }
-    }
-}
-
-/// `101×`, `1.2×`.
-pub fn ratio_text(r: f64) -> String {
-    if r >= 100.0 {
-        format!("{r:.0}×")
-    } else if r >= 10.0 {
-        format!("{r:.1}×")
-    } else {
-        format!("{r:.2}×")
     }
 }
 
@@ -300,28 +264,28 @@ fn readout<'a>(view: &View, k: ControllerKind, j: usize, rows: u16) -> Vec<Line<
     let msse = if view.is_settling(k, j) && m.msse.is_some() {
         "… settling".to_string()
     } else {
-        sci_opt(m.msse)
+        crate::fmt::sci_opt(m.msse)
     };
     match rows {
         0 => Vec::new(),
         1 => vec![Line::from(vec![
             legend(view, k, k.short().into()),
-            Span::raw(format!(" {}", sci(e))),
+            Span::raw(format!(" {}", crate::fmt::sci_signed(e))),
         ])],
         2 => vec![
             Line::from(vec![
                 legend(view, k, k.short().into()),
-                Span::raw(format!(" e {}", sci(e))),
+                Span::raw(format!(" e {}", crate::fmt::sci_signed(e))),
             ]),
             Line::from(format!("  msse {msse}")),
         ],
         _ => vec![
             Line::from(vec![
                 legend(view, k, k.label().into()),
-                Span::raw(format!(" {}", sci(e))),
+                Span::raw(format!(" {}", crate::fmt::sci_signed(e))),
             ]),
             Line::from(format!("  msse {msse}")),
-            Line::from(format!("  mse  {}", sci_opt(m.mse))),
+            Line::from(format!("  mse  {}", crate::fmt::sci_opt(m.mse))),
         ],
     }
 }
@@ -413,7 +377,7 @@ pub fn torque_chart(
         };
         lines.push(Line::from(Span::styled(s, t.alarm())));
     }
-    Paragraph::new(fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
+    Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
 }
 
 /// The FNN of the selected joint: the memberships of the selected input now (bright) and at
@@ -677,7 +641,11 @@ fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &
         (a.0.min(v), a.1.max(v))
     });
     let scale = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
-    let label = format!("w {}…{}", sci(lo), sci(hi));
+    let label = format!(
+        "w {}…{}",
+        crate::fmt::sci_signed(lo),
+        crate::fmt::sci_signed(hi)
+    );
     let rows = (area.height as usize - 1).min(p);
     let cell_w = 2u16;
     for a in 0..rows {
@@ -693,7 +661,7 @@ fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &
             buf[(x, y)].set_char(ch).set_style(st);
             match strengths.and_then(|s| s.get(k)) {
                 Some(&s) => {
-                    let d = super::rules::digit(s);
+                    let d = crate::fmt::strength_digit(s);
                     buf[(x + 1, y)].set_char(d).set_style(t.over_heat(v));
                 }
                 None => {
@@ -710,7 +678,7 @@ fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &
             buf.set_stringn(
                 gx,
                 area.y + 1,
-                format!("max {}", sci(hi)),
+                format!("max {}", crate::fmt::sci_signed(hi)),
                 room,
                 Style::new(),
             );
@@ -719,7 +687,7 @@ fn weights(view: &View, fnn: &Fnn, strengths: Option<&[f64]>, area: Rect, buf: &
             buf.set_stringn(
                 gx,
                 area.y + 2,
-                format!("min {}", sci(lo)),
+                format!("min {}", crate::fmt::sci_signed(lo)),
                 room,
                 Style::new(),
             );
@@ -758,7 +726,7 @@ fn mini_chart(
     } else if log {
         format!("{name} {now:+.2}")
     } else {
-        format!("{name} {}", sci(now))
+        format!("{name} {}", crate::fmt::sci_signed(now))
     };
     buf.set_stringn(area.x, area.y, &head, area.width as usize, t.faint());
     let plot = Rect {
@@ -823,13 +791,13 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                     rms(f[j]),
                     rms(l),
                     if gain.is_finite() {
-                        ratio_text(gain)
+                        crate::fmt::ratio(gain)
                     } else {
                         "n/a".into()
                     }
                 )));
             }
-            lines.push(super::text::fit(parts, width, t.faint()));
+            lines.push(super::fit::fit(parts, width, t.faint()));
         }
         (Some(first), Some(last)) if pr.count >= 2 => {
             for (k, f) in first.iter() {
@@ -842,14 +810,14 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                     Span::raw(format!(" #1 {} → #{} {}", rms(f), pr.count, rms(l))),
                     Span::styled(
                         if gain.is_finite() {
-                            format!(" ({} lower)", ratio_text(gain))
+                            format!(" ({} lower)", crate::fmt::ratio(gain))
                         } else {
                             " (n/a)".into()
                         },
                         t.strong(),
                     ),
                 ];
-                lines.push(super::text::fit(parts, width, t.faint()));
+                lines.push(super::fit::fit(parts, width, t.faint()));
             }
         }
         _ => {
@@ -867,14 +835,14 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                 .iter()
                 .find(|s| s.chars().count() <= width)
                 .unwrap_or(&say[3]);
-            lines.push(super::text::fit(
+            lines.push(super::fit::fit(
                 vec![Span::styled(s.clone(), t.faint())],
                 width,
                 t.faint(),
             ));
         }
     }
-    Paragraph::new(fit_lines(lines, area.height as usize, t.faint())).render(area, buf);
+    Paragraph::new(fit::fit_lines(lines, area.height as usize, t.faint())).render(area, buf);
 }
 
 fn curves(bufs: &mut Vec<Vec<(f64, f64)>>, net: &Fnn, i: usize, lo: f64, hi: f64, n: usize) {

@@ -11,8 +11,7 @@ use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use super::plots::sci;
-use super::text::fit;
+use super::fit;
 use super::{View, block};
 use crate::fis::{Firing, SugenoSystem};
 
@@ -57,17 +56,6 @@ pub fn snapshot(view: &View) -> Option<Snapshot> {
         firing,
         trail,
     })
-}
-
-/// The strength `w` as one character: `·` below 5 %, `1`…`9` for tenths, `*` from 95 %.
-pub fn digit(w: f64) -> char {
-    if w < 0.05 {
-        '·'
-    } else if w >= 0.95 {
-        '*'
-    } else {
-        char::from_digit(((w * 10.0).round() as u32).clamp(1, 9), 10).unwrap_or('?')
-    }
 }
 
 /// The rule panel. Wide enough, the two grids and a legend share a band with the list below;
@@ -134,7 +122,7 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         ];
         legend(view, text, key, buf);
         let lines = list_lines(view, &snap, list.width as usize);
-        Paragraph::new(super::plots::fit_lines(
+        Paragraph::new(super::fit::fit_lines(
             lines,
             list.height as usize,
             t.faint(),
@@ -159,7 +147,7 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             text.push("over last period".into());
         }
         legend(view, text, now_legend, buf);
-        Paragraph::new(super::plots::fit_lines(
+        Paragraph::new(super::fit::fit_lines(
             lines,
             list.height as usize,
             t.faint(),
@@ -209,7 +197,7 @@ fn legend(view: &View, text: Vec<String>, area: Rect, buf: &mut Buffer) {
     let lines: Vec<Line> = text
         .into_iter()
         .take(area.height as usize)
-        .map(|s| fit(vec![Span::styled(s, t.faint())], w, t.faint()))
+        .map(|s| fit::fit(vec![Span::styled(s, t.faint())], w, t.faint()))
         .collect();
     Paragraph::new(lines).render(area, buf);
 }
@@ -277,7 +265,13 @@ fn grid(view: &View, snap: &Snapshot, area: Rect, buf: &mut Buffer) {
                 let (_, st) = t.level(w);
                 st.add_modifier(Modifier::BOLD)
             };
-            buf.set_stringn(x, y, format!("{:>2}{}", short(out), digit(w)), 3, style);
+            buf.set_stringn(
+                x,
+                y,
+                format!("{:>2}{}", short(out), crate::fmt::strength_digit(w)),
+                3,
+                style,
+            );
         }
     }
 }
@@ -335,7 +329,7 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
         crate::fis::Defuzzifier::WeightedAverage => "Σ w·z/Σ w",
         crate::fis::Defuzzifier::WeightedSum => "Σ w·z",
     };
-    lines.push(fit(
+    lines.push(fit::fit(
         vec![
             Span::styled(format!("{how} = {:+.2} N·m", sum), t.strong()),
             Span::styled("  τf applied ", t.faint()),
@@ -347,7 +341,7 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
     for f in &firing {
         let r = &sys.rules()[f.rule];
         let z = sys.output().terms[r.output].value;
-        lines.push(fit(
+        lines.push(fit::fit(
             vec![
                 Span::raw(sys.rule_name(f.rule)),
                 Span::styled("  w ", t.faint()),
@@ -365,7 +359,7 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
     for (i, name) in ["em", "ėm"].iter().enumerate() {
         let degrees = sys.degrees(i, snap.input[i]);
         let mut parts = vec![Span::styled(
-            format!("{name} {}: ", sci(snap.input[i])),
+            format!("{name} {}: ", crate::fmt::sci_signed(snap.input[i])),
             t.faint(),
         )];
         for (k, d) in degrees.iter().enumerate() {
@@ -387,7 +381,7 @@ fn list_lines<'a>(view: &View, snap: &Snapshot, width: usize) -> Vec<Line<'a>> {
         lines.push(Line::from(parts));
     } else {
         for parts in per_input {
-            lines.push(fit(parts, width, t.faint()));
+            lines.push(fit::fit(parts, width, t.faint()));
         }
     }
     lines

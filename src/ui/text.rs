@@ -8,12 +8,13 @@ use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use super::plots::{sci, sci_opt};
+use super::fit;
 use super::{View, block};
 use crate::app::keymap::{KEYMAP, key_label};
 use crate::app::{SPEEDS, fmt_value};
-use crate::params::Key;
-use crate::report::{fmt_sig, paper_row};
+use crate::fmt;
+use crate::report::paper_row;
+use crate::schema::Key;
 use crate::sim::{ControllerKind, RunStatus};
 
 /// The speed setting as shown.
@@ -42,53 +43,6 @@ fn fmt_speed(s: f64) -> String {
     } else {
         format!("{s:.1}")
     }
-}
-
-/// The parts that fit `width` whole, in order; when one does not, it and the rest are left
-/// out and a `…` (in `mark`) ends the line.
-pub fn fit<'a>(parts: Vec<Span<'a>>, width: usize, mark: Style) -> Line<'a> {
-    let total: usize = parts.iter().map(Span::width).sum();
-    if total <= width {
-        return Line::from(parts);
-    }
-    let mut out = Vec::new();
-    let mut used = 0;
-    for p in parts {
-        if used + p.width() < width {
-            used += p.width();
-            out.push(p);
-            continue;
-        }
-        if out.is_empty() {
-            // Text only (a note, a message): cut it, visibly.
-            let keep: String = p.content.chars().take(width.saturating_sub(1)).collect();
-            out.push(Span::styled(keep, p.style));
-        }
-        break;
-    }
-    out.push(Span::styled("…", mark));
-    Line::from(out)
-}
-
-/// Groups of spans kept or dropped whole, in order, each group only if it fits after the ones
-/// before; a `…` marks that some were dropped.
-fn fit_groups<'a>(groups: Vec<Vec<Span<'a>>>, width: usize, mark: Style) -> Line<'a> {
-    let mut out: Vec<Span<'a>> = Vec::new();
-    let mut used = 0;
-    let mut dropped = false;
-    for g in groups {
-        let w: usize = g.iter().map(Span::width).sum();
-        if used + w < width {
-            used += w;
-            out.extend(g);
-        } else {
-            dropped = true;
-        }
-    }
-    if dropped {
-        out.push(Span::styled("…", mark));
-    }
-    Line::from(out)
 }
 
 /// The header line.
@@ -183,7 +137,7 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
         spans = build(layout);
     }
     spans.extend(tail);
-    let line = fit(spans, area.width as usize, t.faint());
+    let line = fit::fit(spans, area.width as usize, t.faint());
     Paragraph::new(line).render(area, buf);
 }
 
@@ -241,7 +195,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
             let e = view.now(k).map_or(f64::NAN, |r| r.e[j]);
             groups.push(vec![
                 Span::styled(k.short(), t.series(k)),
-                Span::raw(format!(" {} ", sci(e))),
+                Span::raw(format!(" {} ", crate::fmt::sci_signed(e))),
             ]);
         }
         groups.push(vec![Span::styled("│ msse ", t.faint())]);
@@ -256,11 +210,11 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
         }
         if let Some(r) = view.ratio(j) {
             groups.push(vec![Span::styled(
-                format!("│ CT/FF {}", super::plots::ratio_text(r)),
+                format!("│ CT/FF {}", crate::fmt::ratio(r)),
                 t.marker_style(),
             )]);
         }
-        lines.push(fit_groups(groups, width, t.faint()));
+        lines.push(fit::fit_groups(groups, width, t.faint()));
     }
     let mut groups = vec![vec![Span::styled("clamped ", t.faint())]];
     for &k in &view.shown {
@@ -283,14 +237,18 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
                 Span::styled("│ |L| ", t.faint()),
                 Span::raw(format!(
                     "{} {} ",
-                    sci_opt(Some(sig(l, 0).abs())),
-                    sci_opt(Some(sig(l, 1).abs()))
+                    crate::fmt::sci_opt(Some(sig(l, 0).abs())),
+                    crate::fmt::sci_opt(Some(sig(l, 1).abs()))
                 )),
             ]);
         }
         groups.push(vec![
             Span::styled(format!("│ j{} em,ėm ", j + 1), t.faint()),
-            Span::raw(format!("{} {} ", sci(sig(em, j)), sci(sig(dem, j)))),
+            Span::raw(format!(
+                "{} {} ",
+                crate::fmt::sci_signed(sig(em, j)),
+                crate::fmt::sci_signed(sig(dem, j))
+            )),
         ]);
     }
     let p = app.tunable();
@@ -302,7 +260,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
             fmt_value(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
         )),
     ]);
-    lines.push(fit_groups(groups, width, t.faint()));
+    lines.push(fit::fit_groups(groups, width, t.faint()));
     Paragraph::new(lines).render(area, buf);
 }
 
@@ -353,10 +311,10 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             let settle = view.is_settling(kind, j);
             let live = |v: Option<f64>, k: f64, steady: bool| match v {
                 Some(_) if steady && settle => "…".to_string(),
-                Some(x) => fmt_sig(x * k),
+                Some(x) => fmt::sig3(x * k),
                 None => "n/a".into(),
             };
-            let pv = |v: Option<f64>, k: f64| v.map(|x| fmt_sig(x * k));
+            let pv = |v: Option<f64>, k: f64| v.map(|x| fmt::sig3(x * k));
             let paper_ts = if j == 0 { paper.map(|p| p.ts) } else { None };
             rows.push((
                 kind,
@@ -528,14 +486,14 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         notes.push("no paper values for this preset".into());
     }
     let room = h.saturating_sub(lines.len());
-    let mut lines = super::plots::fit_lines(lines, h, t.faint());
+    let mut lines = super::fit::fit_lines(lines, h, t.faint());
     // The notes, one a line when there is room, else together on the last line.
     if room >= notes.len() {
         for n in notes {
-            lines.push(fit(vec![Span::styled(n, t.faint())], w, t.faint()));
+            lines.push(fit::fit(vec![Span::styled(n, t.faint())], w, t.faint()));
         }
     } else if room > 0 {
-        lines.push(fit(
+        lines.push(fit::fit(
             vec![Span::styled(notes.join(" · "), t.faint())],
             w,
             t.faint(),
@@ -584,7 +542,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             (a, 0) => format!("  ↑ {a} more keys"),
             (a, b) => format!("  ↑ {a} · ↓ {b} more keys"),
         };
-        let line = fit(
+        let line = fit::fit(
             vec![Span::styled(more, t.faint())],
             inner.width as usize,
             t.faint(),
@@ -615,7 +573,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             Style::new()
         };
         let y = inner.y + row as u16;
-        let line = fit(
+        let line = fit::fit(
             vec![Span::styled(text, style)],
             inner.width as usize,
             t.faint(),
@@ -639,15 +597,15 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
             if let Some(s) = status.as_ref().filter(|s| s.text != "exporting…") {
                 text.push_str(&format!(" · {}", s.text));
             }
-            fit(vec![Span::raw(text)], w, t.faint())
+            fit::fit(vec![Span::raw(text)], w, t.faint())
         }
-        (_, Some(s)) if s.error => fit(
+        (_, Some(s)) if s.error => fit::fit(
             vec![Span::styled(format!(" ✗ {}", s.text), t.alarm())],
             w,
             t.alarm(),
         ),
-        (_, Some(s)) => fit(vec![Span::raw(format!(" {}", s.text))], w, t.faint()),
-        (_, None) => fit(
+        (_, Some(s)) => fit::fit(vec![Span::raw(format!(" {}", s.text))], w, t.faint()),
+        (_, None) => fit::fit(
             vec![Span::styled(
                 format!(
                     " speed {}× … {}× real time, then max · focus: {}",
@@ -670,7 +628,7 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     if view.app.overlay == crate::app::Overlay::Map {
         let keys = " ←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  Esc close";
-        let line = fit(
+        let line = fit::fit(
             vec![Span::styled(keys, t.faint())],
             area.width as usize,
             t.faint(),

@@ -6,9 +6,10 @@ use std::io::Read as _;
 use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 
+use super::builtin;
+use super::text::{self, Location, PresetError};
 use crate::fis::{self, FisError, SugenoSystem};
-use crate::params::Override;
-use crate::preset::{self, PresetError};
+use crate::schema::Override;
 use crate::sim::Scenario;
 use crate::sim::fuzzy::Imported;
 
@@ -66,7 +67,7 @@ pub fn load(arg: &str) -> Result<Loaded, String> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => match builtin_stem(arg) {
             Some(stem) => load_source(&Source::Builtin(stem), arg),
             None => {
-                let names: Vec<&str> = preset::BUILTIN.iter().map(|(s, _)| *s).collect();
+                let names: Vec<&str> = builtin::BUILTIN.iter().map(|(s, _)| *s).collect();
                 Err(format!(
                     "{arg}: no such file, and no built-in preset of that name (built-in: {})",
                     names.join(", ")
@@ -97,7 +98,7 @@ pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(),
             scn.fuzzy.file_digest = None;
             read_fuzzy(scn, Path::new("")).map_err(|e| format!("--set {}: {e}", o.text))?;
         }
-        if let Some(p) = preset::validate(scn).into_iter().next() {
+        if let Some(p) = text::validate(scn).into_iter().next() {
             return Err(format!("--set {}: {}", o.text, p));
         }
     }
@@ -109,8 +110,8 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
     match source {
         Source::Builtin(stem) => {
             let text =
-                preset::builtin(stem).ok_or_else(|| format!("{stem}: no such built-in preset"))?;
-            let scenario = preset::parse(text).map_err(|e| preset_message(stem, &e))?;
+                builtin::builtin(stem).ok_or_else(|| format!("{stem}: no such built-in preset"))?;
+            let scenario = text::parse(text).map_err(|e| preset_message(stem, &e))?;
             if let Some(f) = &scenario.fuzzy.file {
                 // It would have no folder to be relative to.
                 return Err(format!(
@@ -126,7 +127,7 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
         }
         Source::File(path) => {
             let text = read_text(path).map_err(|e| format!("{arg}: {e}"))?;
-            let mut scenario = preset::parse(&text).map_err(|e| preset_message(arg, &e))?;
+            let mut scenario = text::parse(&text).map_err(|e| preset_message(arg, &e))?;
             let folder = path.parent().unwrap_or(Path::new(""));
             read_fuzzy(&mut scenario, folder).map_err(|e| format!("{arg}: {e}"))?;
             let stem = path
@@ -222,7 +223,7 @@ pub fn digest(bytes: &[u8]) -> String {
 
 /// The default preset of `armlab` and `armlab tui`: the first built-in.
 pub fn default_preset() -> Loaded {
-    let (stem, _) = preset::BUILTIN[0];
+    let (stem, _) = builtin::BUILTIN[0];
     load_source(&Source::Builtin(stem), stem).expect("the built-in presets are valid")
 }
 
@@ -283,7 +284,7 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, 
         let good = e.utf8_error().valid_up_to();
         let bytes = e.as_bytes();
         let before = String::from_utf8_lossy(&bytes[..good]);
-        let at = preset::Location::of(&before, before.len());
+        let at = Location::of(&before, before.len());
         format!(
             "line {}, column {}: not UTF-8 text (byte {good} is 0x{:02x}); {kind}",
             at.line, at.column, bytes[good]
@@ -297,7 +298,7 @@ pub fn builtin_stem(arg: &str) -> Option<&'static str> {
         return None;
     }
     let stem = arg.strip_suffix(".toml").unwrap_or(arg);
-    preset::BUILTIN
+    builtin::BUILTIN
         .iter()
         .find(|(s, _)| *s == stem)
         .map(|(s, _)| *s)
@@ -355,7 +356,7 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
             }
         })
         .collect();
-    for (stem, _) in preset::BUILTIN {
+    for (stem, _) in builtin::BUILTIN {
         let shadowed = files.iter().any(|p| stem_of(p).as_deref() == Some(*stem));
         if !shadowed {
             out.push(Entry {

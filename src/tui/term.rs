@@ -130,7 +130,7 @@ pub fn leave() {
 /// Restores the terminal and exits with `code`, abandoning exports first (their part files are
 /// removed). Safe from any thread.
 pub fn shutdown(code: i32) -> ! {
-    crate::export::abandon();
+    crate::files::export::abandon();
     // Wait for a frame being drawn; if it cannot finish (the terminal stopped reading), restore
     // anyway.
     let _screen = screen_within(Duration::from_secs(1));

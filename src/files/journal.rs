@@ -24,11 +24,11 @@
 //!
 //! A preset that imports its fuzzy controller (`[fuzzy] file`) is recorded with the file's
 //! absolute path, not its system: [`Journal::parse`] reads the file again
-//! ([`crate::presets::read_fuzzy`]), so a replay needs it where it was.
+//! ([`crate::preset::read_fuzzy`]), so a replay needs it where it was.
 
 use serde::{Deserialize, Serialize};
 
-use crate::params::Override;
+use crate::schema::Override;
 use crate::sim::{Lab, Scenario};
 
 /// The journal format's version.
@@ -121,7 +121,7 @@ impl Journal {
             ));
         }
         let here = std::path::Path::new("");
-        crate::presets::read_fuzzy(&mut header.preset, here)
+        crate::preset::read_fuzzy(&mut header.preset, here)
             .map_err(|e| format!("line 1: the preset: {e}"))?;
         if let Some(p) = crate::preset::validate(&header.preset).into_iter().next() {
             return Err(format!("line 1: the preset: {p}"));
@@ -131,7 +131,7 @@ impl Journal {
             let mut e: Entry =
                 serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1))?;
             if let Event::Open(scn) = &mut e.event {
-                crate::presets::read_fuzzy(scn, here)
+                crate::preset::read_fuzzy(scn, here)
                     .map_err(|m| format!("line {}: the preset opened: {m}", i + 1))?;
             }
             if let Event::Set(s) = &e.event {

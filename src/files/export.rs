@@ -10,7 +10,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use serde::Serialize;
 use tempfile::{NamedTempFile, TempPath};
 
-use crate::journal::Entry;
+use crate::files::journal::Entry;
 use crate::report::Report;
 use crate::sim::Scenario;
 use crate::sim::controller::SignalDef;

@@ -1,0 +1,447 @@
+//! The workbench's edge, with [`term`] the only code that touches the terminal: sets it up
+//! (raw mode, alternate screen, bracketed paste, a panic hook that restores it), turns terminal
+//! events into [`Action`]s, feeds the wall clock in as [`Action::Tick`], draws frames at most
+//! `--fps` times a second, and restores the terminal on quit, on error, on panic and on signals
+//! ([`term`]). While paused (or finished) it waits for input, waking four times a second (to
+//! redraw after SIGCONT): no busy loop.
+
+use std::io;
+use std::process::ExitCode;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use ratatui::backend::CrosstermBackend;
+use ratatui::crossterm::event::{self, Event};
+use ratatui::crossterm::terminal::{Clear, ClearType};
+use ratatui::symbols::Marker;
+use ratatui::{DefaultTerminal, Terminal};
+
+use crate::app::keymap::action_for;
+use crate::app::{Action, App, Config, Effect, update};
+use crate::cli::{self, MarkerArg, TuiArgs};
+use crate::preset::{self, Loaded};
+use crate::tui::term;
+use crate::ui::{self, Cache, ColorMode, Theme};
+
+/// The marker of a `--marker` choice.
+pub fn marker(m: MarkerArg) -> Marker {
+    match m {
+        MarkerArg::Braille => Marker::Braille,
+        MarkerArg::Dot => Marker::Dot,
+        MarkerArg::Block => Marker::HalfBlock,
+    }
+}
+
+/// The theme for this environment (NO_COLOR, COLORTERM, TERM) and marker.
+pub fn theme_from_env(m: MarkerArg) -> Theme {
+    let var = |k: &str| std::env::var(k).ok();
+    let mode = ColorMode::detect(
+        var("NO_COLOR").as_deref(),
+        var("COLORTERM").as_deref(),
+        var("TERM").as_deref(),
+    );
+    Theme::new(mode, marker(m))
+}
+
+/// The preset to open: the named one, or the built-in default, with `--set` overrides.
+pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
+    match preset {
+        Some(p) => cli::load(p, set),
+        None => {
+            let mut l = preset::default_preset();
+            let overrides = cli::parse_overrides(set)?;
+            preset::apply_overrides(&mut l.scenario, &overrides)?;
+            Ok(l)
+        }
+    }
+}
+
+/// Carries out one effect, blocking, and returns the action that reports its result (none for
+/// a journal line, which only the event loop, holding the journal, writes). The event loop runs
+/// exports on a worker thread instead; tests call this directly.
+pub fn perform(effect: Effect) -> Option<Action> {
+    Some(match effect {
+        Effect::Export(job) => Action::ExportDone(job.run()),
+        Effect::ListPresets { dir } => Action::PresetsListed(preset::list(dir.as_deref())),
+        Effect::LoadPreset(source) => {
+            let arg = source.label();
+            Action::PresetLoaded(Box::new(preset::load_source(&source, &arg)))
+        }
+        Effect::SavePreset { dir, stem, text } => {
+            Action::PresetSaved(save_preset(&dir, &stem, &text))
+        }
+        Effect::LoadPoint { preset, set } => {
+            Action::PresetLoaded(Box::new(cli::load(&preset, &set)))
+        }
+        Effect::Record(_) => return None,
+    })
+}
+
+/// Writes `text` as `<dir>/<stem>.toml`, else `<stem>-2.toml`, `<stem>-3.toml`, …: atomic, and
+/// never replacing a file.
+pub fn save_preset(
+    dir: &std::path::Path,
+    stem: &str,
+    text: &str,
+) -> Result<std::path::PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for n in 1..10_000 {
+        let name = if n == 1 {
+            format!("{stem}.toml")
+        } else {
+            format!("{stem}-{n}.toml")
+        };
+        if std::fs::symlink_metadata(dir.join(&name)).is_ok() {
+            continue;
+        }
+        match crate::files::export::write_files(dir, &[(name, text.as_bytes().to_vec())], false) {
+            Ok(mut paths) => return Ok(paths.remove(0)),
+            // Taken between the look and the rename: try the next name.
+            Err(crate::files::export::ExportError::Exists(_)) => continue,
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    Err(format!("{}: no free name for {stem}", dir.display()))
+}
+
+/// Applies `action` and carries out the effects it asks for, blocking, until none is left.
+pub fn update_and_perform(app: &mut App, action: Action) {
+    let mut queue = vec![action];
+    while let Some(a) = queue.pop() {
+        for e in update(app, a) {
+            queue.extend(perform(e));
+        }
+    }
+}
+
+/// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
+pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
+    let fail = |m: &str| {
+        cli::diag(m);
+        ExitCode::from(cli::EXIT_BAD_INPUT)
+    };
+    let config = Config {
+        recording: args.record.is_some(),
+        ..Config::default()
+    };
+    let mut app = if let Some(file) = &args.sweep {
+        if preset.is_some() || !args.set.is_empty() {
+            return fail("--sweep opens the sweep's own preset: give no PRESET and no --set");
+        }
+        let table = match crate::sweep::table::SweepTable::load(file) {
+            Ok(t) => t,
+            Err(e) => return fail(&format!("--sweep {}: {e}", file.display())),
+        };
+        let mut base: crate::sim::Scenario = match serde_json::from_value(table.meta.base.clone()) {
+            Ok(b) => b,
+            Err(e) => return fail(&format!("--sweep {}: its base preset: {e}", file.display())),
+        };
+        if let Err(e) = preset::read_fuzzy(&mut base, std::path::Path::new("")) {
+            return fail(&format!("--sweep {}: its base preset: {e}", file.display()));
+        }
+        let name = table.meta.spec.preset.clone();
+        let stem = std::path::Path::new(&name)
+            .file_stem()
+            .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+        let mut app = App::new(base, &stem, &name, config);
+        app.paused = true;
+        app.set_sweep(table);
+        app
+    } else if let Some(file) = &args.replay {
+        if preset.is_some() || !args.set.is_empty() {
+            return fail("--replay plays the recorded preset: give no PRESET and no --set");
+        }
+        let j = match std::fs::read_to_string(file)
+            .map_err(|e| e.to_string())
+            .and_then(|t| crate::files::journal::Journal::parse(&t))
+        {
+            Ok(j) => j,
+            Err(e) => return fail(&format!("--replay {}: {e}", file.display())),
+        };
+        let h = &j.header;
+        let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
+        app.play(j.entries);
+        app
+    } else {
+        let loaded = match load(preset, &args.set) {
+            Ok(l) => l,
+            Err(m) => return fail(&m),
+        };
+        App::new(loaded.scenario, &loaded.stem, &loaded.source, config)
+    };
+    let mut journal = None;
+    if let Some(file) = &args.record {
+        match open_journal(file, &app) {
+            Ok(w) => journal = Some((file.clone(), w)),
+            Err(e) => return fail(&format!("--record {}: {e}", file.display())),
+        }
+    }
+    // The preset, the journal and the overrides first: a bad one is reported the same with or
+    // without a terminal.
+    if let Err(m) = term::check() {
+        cli::diag(&m);
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
+    let theme = theme_from_env(args.marker);
+    if let Err(e) = term::supervise() {
+        cli::diag(&format!("cannot watch signals and the terminal: {e}"));
+        return ExitCode::from(cli::EXIT_BAD_INPUT);
+    }
+    // A panic leaves the terminal first, then reports.
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        term::leave();
+        previous(info);
+    }));
+    let entered = {
+        let _screen = term::screen();
+        term::enter()
+    };
+    let result = entered
+        .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
+        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
+    match result {
+        Ok(()) => {
+            // Quitting during an export abandons it: no part file outlives the process.
+            crate::files::export::abandon();
+            let _screen = term::screen();
+            term::leave();
+            ExitCode::SUCCESS
+        }
+        // A terminal that fails to take a frame or give an event is, in practice, gone.
+        Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),
+    }
+}
+
+/// Creates the session journal (never over an existing file) and writes its header.
+fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::fs::File>, String> {
+    use std::io::Write as _;
+    let f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(file)
+        .map_err(|e| match e.kind() {
+            io::ErrorKind::AlreadyExists => "already exists (not replacing it)".to_string(),
+            _ => e.to_string(),
+        })?;
+    let mut w = io::BufWriter::new(f);
+    let header = crate::files::journal::Header {
+        armlab_journal: crate::files::journal::VERSION,
+        armlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        source: app.source.clone(),
+        stem: app.stem.clone(),
+        preset: app.lab().scenario().clone(),
+    };
+    writeln!(w, "{}", crate::files::journal::header_line(&header))
+        .and_then(|()| w.flush())
+        .map_err(|e| e.to_string())?;
+    Ok(w)
+}
+
+/// What the event loop holds for the effects: the channel results come back on, and the
+/// session journal (`--record`), if one is open.
+pub struct Edge {
+    done: mpsc::Sender<Action>,
+    journal: Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
+}
+
+/// Applies an action; effects go to a worker thread (exports), to the journal, or are carried
+/// out at once (listing, reading and saving presets: small), their results queued on `done`.
+fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
+    let mut queue = vec![action];
+    while let Some(a) = queue.pop() {
+        for e in update(app, a) {
+            match e {
+                Effect::Export(job) => {
+                    let tx = edge.done.clone();
+                    std::thread::spawn(move || {
+                        let _ = tx.send(Action::ExportDone(job.run()));
+                    });
+                }
+                Effect::Record(line) => {
+                    if let Some((path, w)) = &mut edge.journal {
+                        use std::io::Write as _;
+                        if let Err(e) = writeln!(w, "{line}").and_then(|()| w.flush()) {
+                            queue.push(Action::Notice {
+                                text: format!("journal {}: cannot write: {e}", path.display()),
+                                error: true,
+                            });
+                        }
+                    }
+                }
+                other => queue.extend(perform(other)),
+            }
+        }
+    }
+}
+
+fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
+    match ev {
+        Event::Key(k) => {
+            let a = if app.wants_text() {
+                text_action(k)
+            } else {
+                action_for(k)
+            };
+            if let Some(a) = a {
+                dispatch(app, a, edge);
+            }
+        }
+        Event::Paste(text) => dispatch(
+            app,
+            Action::Pasted {
+                chars: text.chars().count(),
+            },
+            edge,
+        ),
+        // Resize (and anything else) only needs a redraw, which follows.
+        _ => {}
+    }
+}
+
+/// A key while an input line or dialog is open: characters are typed, not bound.
+pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
+    use ratatui::crossterm::event::{KeyCode, KeyEventKind, KeyModifiers};
+    if k.kind == KeyEventKind::Release {
+        return None;
+    }
+    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
+    Some(match k.code {
+        KeyCode::Char('c') if ctrl => Action::Interrupt,
+        KeyCode::Char(_) if ctrl => return None,
+        KeyCode::Char(c) => Action::TextKey(c),
+        KeyCode::Backspace => Action::TextBackspace,
+        KeyCode::Up => Action::Up,
+        KeyCode::Down => Action::Down,
+        KeyCode::Left => Action::Left,
+        KeyCode::Right => Action::Right,
+        KeyCode::Enter => Action::Confirm,
+        KeyCode::Esc => Action::Back,
+        _ => return None,
+    })
+}
+
+/// The longest wall-clock interval one tick accounts for: two frames, and at least half a
+/// second. At any `--fps` a normal frame is advanced in full (simulated time follows the wall
+/// clock times the speed); a longer gap (the process was stopped) is not caught up.
+pub fn tick_wall(elapsed: Duration, frame: Duration) -> Duration {
+    elapsed.min(frame.max(Duration::from_millis(250)) * 2)
+}
+
+/// How long the loop waits for input while paused: it wakes this often to redraw after the
+/// terminal was entered again (SIGCONT), and otherwise sleeps.
+const IDLE_WAIT: Duration = Duration::from_millis(250);
+
+/// The event loop.
+pub fn run(
+    terminal: &mut DefaultTerminal,
+    app: &mut App,
+    theme: &Theme,
+    fps: u32,
+    journal: &mut Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
+) -> io::Result<()> {
+    let frame = Duration::from_secs_f64(1.0 / f64::from(fps.max(1)));
+    let mut cache = Cache::default();
+    let mut last_tick = Instant::now();
+    let (done_tx, done_rx) = mpsc::channel::<Action>();
+    let mut edge = Edge {
+        done: done_tx,
+        journal: journal.take(),
+    };
+    // Steps one tick may take: adapted to this machine so that a tick costs about half a frame.
+    let mut max_steps: u64 = 20_000;
+    loop {
+        while let Ok(a) = done_rx.try_recv() {
+            dispatch(app, a, &mut edge);
+        }
+        {
+            // No frame while the supervisor restores or re-enters the terminal.
+            let _screen = term::screen();
+            if term::take_redraw() {
+                // A fresh terminal object draws the next frame whole. (Terminal::clear would
+                // ask the terminal for the cursor position, and wait for an answer.)
+                crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
+                *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
+                // Stopped for a while: the clock does not catch up on the stop.
+                last_tick = Instant::now();
+            }
+            terminal.draw(|f| {
+                let area = f.area();
+                ui::render(app, theme, &mut cache, area, f.buffer_mut());
+            })?;
+        }
+        if app.quit {
+            return Ok(());
+        }
+        if !app.running() {
+            // Paused or finished: sleep until the user does something (or, while an export is
+            // written, redraw its progress a few times a second).
+            let wait = if app.exporting().is_some() {
+                Duration::from_millis(100)
+            } else {
+                IDLE_WAIT
+            };
+            if !event::poll(wait)? {
+                continue;
+            }
+            while event::poll(Duration::ZERO)? {
+                handle(app, &event::read()?, &mut edge);
+            }
+            last_tick = Instant::now();
+            continue;
+        }
+        let deadline = last_tick + frame;
+        let timeout = deadline.saturating_duration_since(Instant::now());
+        if event::poll(timeout)? {
+            while event::poll(Duration::ZERO)? {
+                handle(app, &event::read()?, &mut edge);
+            }
+            if Instant::now() < deadline || !app.running() {
+                // Redraw at once for the key; the clock ticks on at the next deadline.
+                if !app.running() {
+                    last_tick = Instant::now();
+                }
+                continue;
+            }
+        }
+        let now = Instant::now();
+        let dt = tick_wall(now.duration_since(last_tick), frame);
+        last_tick = now;
+        let before = app.lab().steps_taken();
+        let t0 = Instant::now();
+        dispatch(
+            app,
+            Action::Tick {
+                dt_wall_s: dt.as_secs_f64(),
+                max_steps,
+            },
+            &mut edge,
+        );
+        let took = t0.elapsed().as_secs_f64();
+        let taken = app.lab().steps_taken() - before;
+        if taken >= 100 && took > 0.0 {
+            let rate = taken as f64 / took;
+            let target = (rate * frame.as_secs_f64() * 0.5) as u64;
+            max_steps = target.clamp(1_000, 2_000_000);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_slow_frame_rate_advances_the_whole_frame() {
+        let s = Duration::from_secs;
+        // --fps 1: a one-second frame is one second of wall clock, not 250 ms.
+        assert_eq!(tick_wall(s(1), s(1)), s(1));
+        assert_eq!(
+            tick_wall(Duration::from_millis(33), s(1) / 30),
+            Duration::from_millis(33)
+        );
+        // A stop of a minute is not caught up.
+        assert_eq!(tick_wall(s(60), s(1)), s(2));
+        assert_eq!(tick_wall(s(60), s(1) / 30), Duration::from_millis(500));
+    }
+}
