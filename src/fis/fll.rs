@@ -1,6 +1,9 @@
 //! The fuzzylite language (FLL) as fuzzylite 6.0 writes and reads it (`FllExporter`,
 //! `FllImporter`): `key: value` lines, `#` starts a comment anywhere on a line, blocks
 //! `InputVariable:`, `OutputVariable:`, `RuleBlock:` after an `Engine:` line.
+//!
+//! The parser reads the text line by line into a draft of each block, then builds the system
+//! once the whole text is read, so that the rules are checked against every variable's terms.
 
 use std::fmt::Write as _;
 
@@ -108,33 +111,552 @@ const FUZZYLITE_TERMS: &[&str] = &[
 /// The hedges fuzzylite 6.0 knows.
 const HEDGES: &[&str] = &["not", "any", "very", "somewhat", "seldom", "extremely"];
 
+/// Parses fuzzylite-language text into a [`SugenoSystem`], refusing (with the 1-based line)
+/// whatever the model cannot represent exactly: Mamdani or Tsukamoto outputs, linear or function
+/// consequents, other than two inputs and one output, OR, hedges, parentheses, rule weights other
+/// than 1, membership kinds other than Triangle, Trapezoid and Gaussian, term heights other than
+/// 1, disabled items, `lock-range: true`, `lock-previous: true`, defaults other than nan,
+/// activation methods other than General, bad numbers and missing items.
+pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
+    super::check_text(text)?;
+    let mut parser = Parser::default();
+    let mut last_line = 1;
+    for (i, raw) in text.lines().enumerate() {
+        last_line = i + 1;
+        parser.read_line(raw, last_line)?;
+    }
+    parser.finish(last_line)
+}
+
+/// The block that the `key: value` lines being read belong to.
+#[derive(Clone, Copy, Default)]
+enum Block {
+    /// Before the first block.
+    #[default]
+    None,
+    /// The first (0) or second (1) `InputVariable:`.
+    Input(usize),
+    Output,
+    Rules,
+}
+
+/// What [`parse_fll`] has read so far: the engine's name, the blocks as drafts, and the block
+/// that the next `key: value` line belongs to.
+#[derive(Default)]
+struct Parser {
+    engine: Option<String>,
+    inputs: Vec<VarDraft>,
+    output: Option<OutDraft>,
+    rules: Option<RulesDraft>,
+    block: Block,
+    seen: SeenKeys,
+}
+
+impl Parser {
+    /// Reads line `ln` (1-based): blank and comment-only lines are skipped, `Engine:` names the
+    /// system, a block's header opens that block, and any other `key: value` belongs to the open
+    /// block.
+    fn read_line(&mut self, raw: &str, ln: usize) -> Result<(), FisError> {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            return Ok(());
+        }
+        let Some((key, value)) = line.split_once(':') else {
+            return Err(FisError::new(
+                ln,
+                format!("expected 'key: value', found {line:?}"),
+            ));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        match key {
+            "Engine" => self.read_engine(value, ln),
+            "description" => Ok(()), // free text, no effect on evaluation
+            "InputVariable" => self.open_input(value, ln),
+            "OutputVariable" => self.open_output(value, ln),
+            "RuleBlock" => self.open_rule_block(ln),
+            _ => self.read_block_key(key, value, ln),
+        }
+    }
+
+    /// `Engine: name`: given once, before any block.
+    fn read_engine(&mut self, name: &str, ln: usize) -> Result<(), FisError> {
+        let e = |m: String| FisError::new(ln, m);
+        if self.engine.is_some() {
+            return Err(e("a second 'Engine:' line".into()));
+        }
+        if !matches!(self.block, Block::None) {
+            return Err(e("'Engine:' must come before the blocks".into()));
+        }
+        if !is_valid_system_name(name) {
+            return Err(e(format!(
+                "engine name {name:?}: use 1 to 200 of A-Z a-z 0-9 space _ . , : ; ( ) + -"
+            )));
+        }
+        self.engine = Some(name.to_string());
+        Ok(())
+    }
+
+    /// `InputVariable: name` opens the block of the first or the second input.
+    fn open_input(&mut self, name: &str, ln: usize) -> Result<(), FisError> {
+        self.require_engine(ln)?;
+        if self.inputs.len() == 2 {
+            return Err(FisError::new(
+                ln,
+                "a third input variable: only two-input systems are supported".to_string(),
+            ));
+        }
+        self.check_var_name(name, ln)?;
+        self.inputs.push(VarDraft {
+            name: name.into(),
+            line: ln,
+            range: None,
+            terms: Vec::new(),
+        });
+        self.enter(Block::Input(self.inputs.len() - 1));
+        Ok(())
+    }
+
+    /// `OutputVariable: name` opens the block of the one output.
+    fn open_output(&mut self, name: &str, ln: usize) -> Result<(), FisError> {
+        self.require_engine(ln)?;
+        if self.output.is_some() {
+            return Err(FisError::new(
+                ln,
+                "a second output variable: only one-output systems are supported".to_string(),
+            ));
+        }
+        self.check_var_name(name, ln)?;
+        self.output = Some(OutDraft {
+            name: name.into(),
+            line: ln,
+            range: None,
+            defuzzifier: None,
+            terms: Vec::new(),
+        });
+        self.enter(Block::Output);
+        Ok(())
+    }
+
+    /// `RuleBlock: name` opens the one rule block (its name is not kept).
+    fn open_rule_block(&mut self, ln: usize) -> Result<(), FisError> {
+        self.require_engine(ln)?;
+        if self.rules.is_some() {
+            return Err(FisError::new(
+                ln,
+                "a second rule block: only one is supported".to_string(),
+            ));
+        }
+        self.rules = Some(RulesDraft {
+            line: ln,
+            conjunction: None,
+            rules: Vec::new(),
+        });
+        self.enter(Block::Rules);
+        Ok(())
+    }
+
+    /// Refuses a block's header (at line `ln`) before the `Engine:` line.
+    fn require_engine(&self, ln: usize) -> Result<(), FisError> {
+        if self.engine.is_none() {
+            return Err(FisError::new(
+                ln,
+                "missing 'Engine:' line before the first block".to_string(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Refuses a new variable's `name` that is not an identifier or that a variable read so far
+    /// already has.
+    fn check_var_name(&self, name: &str, ln: usize) -> Result<(), FisError> {
+        if !is_valid_identifier(name) {
+            return Err(FisError::new(
+                ln,
+                format!(
+                    "variable name {name:?} is not an identifier ([A-Za-z_][A-Za-z0-9_]*, not a keyword)"
+                ),
+            ));
+        }
+        let output = self.output.as_ref();
+        if self.inputs.iter().any(|v| v.name == name) || output.is_some_and(|o| o.name == name) {
+            return Err(FisError::new(
+                ln,
+                format!("variable name {name:?} is used twice"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Makes `block` the one the following lines belong to, with none of its keys seen yet.
+    fn enter(&mut self, block: Block) {
+        self.block = block;
+        self.seen = SeenKeys::default();
+    }
+
+    /// Reads a `key: value` line of the open block.
+    fn read_block_key(&mut self, key: &str, value: &str, ln: usize) -> Result<(), FisError> {
+        let seen = &mut self.seen;
+        match self.block {
+            Block::None => Err(FisError::new(ln, format!("'{key}:' outside any block"))),
+            Block::Input(k) => self.inputs[k].read_key(key, value, ln, seen),
+            Block::Output => {
+                let o = self.output.as_mut().expect("in an output block");
+                o.read_key(key, value, ln, seen)
+            }
+            Block::Rules => {
+                let r = self.rules.as_mut().expect("in a rule block");
+                r.read_key(key, value, ln, seen)
+            }
+        }
+    }
+
+    /// At the end of the text (line `last_line`): checks that the engine and every block were
+    /// given, completely, and builds the system, reading the rules against the variables' terms.
+    fn finish(self, last_line: usize) -> Result<SugenoSystem, FisError> {
+        let end = |m: String| FisError::new(last_line, m);
+        let Some(name) = self.engine else {
+            return Err(end("missing 'Engine:' line".into()));
+        };
+        if self.inputs.len() != 2 {
+            return Err(end(format!(
+                "{} input variable(s): only two-input systems are supported",
+                self.inputs.len()
+            )));
+        }
+        let Some(output) = self.output else {
+            return Err(end("missing OutputVariable block".into()));
+        };
+        let Some(rules) = self.rules else {
+            return Err(end("missing RuleBlock".into()));
+        };
+        let inputs: Vec<InputVariable> = self
+            .inputs
+            .into_iter()
+            .map(VarDraft::finish)
+            .collect::<Result<_, _>>()?;
+        let inputs: [InputVariable; 2] = inputs.try_into().expect("two inputs");
+        let (output, defuzzifier) = output.finish()?;
+        let (conjunction, rules) = rules.finish(&inputs, &output)?;
+        SugenoSystem::new(name, inputs, output, rules, conjunction, defuzzifier)
+            .map_err(|e| FisError::new(last_line, e.message))
+    }
+}
+
+/// The keys that a block may give only once, as far as the open block has given them.
+#[derive(Default)]
+struct SeenKeys(Vec<&'static str>);
+
+impl SeenKeys {
+    /// Notes key `k` (at line `ln`), refusing it if the block has already given it.
+    fn once(&mut self, k: &'static str, ln: usize) -> Result<(), FisError> {
+        if self.0.contains(&k) {
+            Err(FisError::new(ln, format!("'{k}' given twice in one block")))
+        } else {
+            self.0.push(k);
+            Ok(())
+        }
+    }
+}
+
+/// An `InputVariable:` block as read so far.
 struct VarDraft {
     name: String,
+    /// The line of the block's header.
     line: usize,
     range: Option<[f64; 2]>,
     terms: Vec<Term>,
 }
 
+impl VarDraft {
+    /// Reads a `key: value` line of the block.
+    fn read_key(
+        &mut self,
+        key: &str,
+        value: &str,
+        ln: usize,
+        seen: &mut SeenKeys,
+    ) -> Result<(), FisError> {
+        match key {
+            "enabled" => {
+                seen.once("enabled", ln)?;
+                expect(value, "true", ln, "disabled variables are not supported")
+            }
+            "range" => {
+                seen.once("range", ln)?;
+                self.range = Some(parse_range(value, ln)?);
+                Ok(())
+            }
+            "lock-range" => {
+                seen.once("lock-range", ln)?;
+                expect(
+                    value,
+                    "false",
+                    ln,
+                    "lock-range: true (inputs clamped to the range) is not supported",
+                )
+            }
+            "term" => self.add_term(value, ln),
+            _ => Err(FisError::new(
+                ln,
+                format!("unknown key '{key}' in InputVariable"),
+            )),
+        }
+    }
+
+    /// `term: name Class parameters`: appends the term.
+    fn add_term(&mut self, value: &str, ln: usize) -> Result<(), FisError> {
+        let t = parse_input_term(value, ln)?;
+        let (name, limit) = (t.name.clone(), super::MAX_INPUT_TERMS);
+        push_term(
+            &mut self.terms,
+            t,
+            &name,
+            |o| &o.name,
+            limit,
+            "input",
+            &self.name,
+        )
+        .map_err(|m| FisError::new(ln, m))
+    }
+
+    /// The input, refusing (at the block's header) one without a range or terms.
+    fn finish(self) -> Result<InputVariable, FisError> {
+        let Some(range) = self.range else {
+            return Err(FisError::new(
+                self.line,
+                format!("input {}: missing range", self.name),
+            ));
+        };
+        if self.terms.is_empty() {
+            return Err(FisError::new(
+                self.line,
+                format!("input {}: no terms", self.name),
+            ));
+        }
+        Ok(InputVariable {
+            name: self.name,
+            range,
+            terms: self.terms,
+        })
+    }
+}
+
+/// The `OutputVariable:` block as read so far.
 struct OutDraft {
     name: String,
+    /// The line of the block's header.
     line: usize,
     range: Option<[f64; 2]>,
     defuzzifier: Option<Defuzzifier>,
     terms: Vec<OutputTerm>,
 }
 
+impl OutDraft {
+    /// Reads a `key: value` line of the block.
+    fn read_key(
+        &mut self,
+        key: &str,
+        value: &str,
+        ln: usize,
+        seen: &mut SeenKeys,
+    ) -> Result<(), FisError> {
+        match key {
+            "enabled" => {
+                seen.once("enabled", ln)?;
+                expect(value, "true", ln, "disabled variables are not supported")
+            }
+            "range" => {
+                seen.once("range", ln)?;
+                self.range = Some(parse_range(value, ln)?);
+                Ok(())
+            }
+            "lock-range" => {
+                seen.once("lock-range", ln)?;
+                expect(
+                    value,
+                    "false",
+                    ln,
+                    "lock-range: true (output clamped to the range) is not supported",
+                )
+            }
+            "lock-previous" | "lock-valid" => {
+                seen.once("lock-previous", ln)?;
+                expect(
+                    value,
+                    "false",
+                    ln,
+                    "lock-previous: true (the output keeps its last value) is not supported",
+                )
+            }
+            "default" => {
+                seen.once("default", ln)?;
+                expect(
+                    value,
+                    "nan",
+                    ln,
+                    "a default value other than nan is not supported",
+                )
+            }
+            "aggregation" | "accumulation" => {
+                seen.once("aggregation", ln)?;
+                // fuzzylite 6.0's weighted defuzzifiers sum every activated term on their own;
+                // these three leave that unchanged.
+                let allowed = ["none", "UnboundedSum", "Maximum"];
+                one_of(
+                    "aggregation",
+                    value,
+                    &allowed,
+                    "none, UnboundedSum or Maximum",
+                    ln,
+                )
+            }
+            "defuzzifier" => {
+                seen.once("defuzzifier", ln)?;
+                self.defuzzifier = Some(parse_defuzzifier(value, ln)?);
+                Ok(())
+            }
+            "term" => self.add_term(value, ln),
+            _ => Err(FisError::new(
+                ln,
+                format!("unknown key '{key}' in OutputVariable"),
+            )),
+        }
+    }
+
+    /// `term: name Constant value`: appends the term.
+    fn add_term(&mut self, value: &str, ln: usize) -> Result<(), FisError> {
+        let t = parse_output_term(value, ln)?;
+        let (name, limit) = (t.name.clone(), super::MAX_OUTPUT_TERMS);
+        push_term(
+            &mut self.terms,
+            t,
+            &name,
+            |x| &x.name,
+            limit,
+            "output",
+            &self.name,
+        )
+        .map_err(|m| FisError::new(ln, m))
+    }
+
+    /// The output and its defuzzifier, refusing (at the block's header) an output without a
+    /// range, a defuzzifier or terms.
+    fn finish(self) -> Result<(OutputVariable, Defuzzifier), FisError> {
+        let e = |m: String| FisError::new(self.line, m);
+        let Some(range) = self.range else {
+            return Err(e(format!("output {}: missing range", self.name)));
+        };
+        let Some(defuzzifier) = self.defuzzifier else {
+            return Err(e(format!("output {}: missing defuzzifier", self.name)));
+        };
+        if self.terms.is_empty() {
+            return Err(e(format!("output {}: no terms", self.name)));
+        }
+        let output = OutputVariable {
+            name: self.name,
+            range,
+            terms: self.terms,
+        };
+        Ok((output, defuzzifier))
+    }
+}
+
+/// The `RuleBlock:` as read so far. The rules are kept as text (with their lines) until both
+/// variables' terms are known.
 struct RulesDraft {
+    /// The line of the block's header.
     line: usize,
     conjunction: Option<Conjunction>,
     rules: Vec<(usize, String)>,
 }
 
-#[derive(Clone, Copy)]
-enum Block {
-    None,
-    Input(usize),
-    Output,
-    Rules,
+impl RulesDraft {
+    /// Reads a `key: value` line of the block.
+    fn read_key(
+        &mut self,
+        key: &str,
+        value: &str,
+        ln: usize,
+        seen: &mut SeenKeys,
+    ) -> Result<(), FisError> {
+        match key {
+            "enabled" => {
+                seen.once("enabled", ln)?;
+                expect(value, "true", ln, "a disabled rule block is not supported")
+            }
+            "conjunction" => {
+                seen.once("conjunction", ln)?;
+                self.conjunction = Some(parse_conjunction(value, ln)?);
+                Ok(())
+            }
+            "disjunction" => {
+                seen.once("disjunction", ln)?;
+                // Unused (no OR rules), so any of the usual ones is harmless.
+                let allowed = ["none", "Maximum", "AlgebraicSum"];
+                one_of(
+                    "disjunction",
+                    value,
+                    &allowed,
+                    "none, Maximum or AlgebraicSum",
+                    ln,
+                )
+            }
+            "implication" => {
+                seen.once("implication", ln)?;
+                // Constant consequents take the rule's degree whatever the implication.
+                let allowed = ["none", "AlgebraicProduct", "Minimum"];
+                one_of(
+                    "implication",
+                    value,
+                    &allowed,
+                    "none, AlgebraicProduct or Minimum",
+                    ln,
+                )
+            }
+            "activation" => {
+                seen.once("activation", ln)?;
+                one_of(
+                    "activation",
+                    value,
+                    &["General", "none"],
+                    "General only",
+                    ln,
+                )
+            }
+            "rule" => {
+                if self.rules.len() == super::MAX_RULES {
+                    return Err(FisError::new(
+                        ln,
+                        format!("more than {} rules", super::MAX_RULES),
+                    ));
+                }
+                self.rules.push((ln, value.to_string()));
+                Ok(())
+            }
+            _ => Err(FisError::new(
+                ln,
+                format!("unknown key '{key}' in RuleBlock"),
+            )),
+        }
+    }
+
+    /// The conjunction, refused missing (at the block's header), and the rules, read against
+    /// the variables.
+    fn finish(
+        self,
+        inputs: &[InputVariable; 2],
+        output: &OutputVariable,
+    ) -> Result<(Conjunction, Vec<Rule>), FisError> {
+        let Some(conjunction) = self.conjunction else {
+            return Err(FisError::new(self.line, "missing conjunction".to_string()));
+        };
+        let rules = self
+            .rules
+            .iter()
+            .map(|(ln, text)| parse_rule(text, *ln, inputs, output))
+            .collect::<Result<_, _>>()?;
+        Ok((conjunction, rules))
+    }
 }
 
 /// Appends term `t` (named `name`) of variable `var` (an `input` or `output`, by `what`),
@@ -158,374 +680,39 @@ fn push_term<T>(
     Ok(())
 }
 
-/// Parses fuzzylite-language text into a [`SugenoSystem`], refusing (with the 1-based line)
-/// whatever the model cannot represent exactly: Mamdani or Tsukamoto outputs, linear or function
-/// consequents, other than two inputs and one output, OR, hedges, parentheses, rule weights other
-/// than 1, membership kinds other than Triangle, Trapezoid and Gaussian, term heights other than
-/// 1, disabled items, `lock-range: true`, `lock-previous: true`, defaults other than nan,
-/// activation methods other than General, bad numbers and missing items.
-pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
-    super::check_text(text)?;
-    let mut engine: Option<String> = None;
-    let mut inputs: Vec<VarDraft> = Vec::new();
-    let mut output: Option<OutDraft> = None;
-    let mut rb: Option<RulesDraft> = None;
-    let mut block = Block::None;
-    let mut last_line = 1;
-    let mut seen: Vec<&'static str> = Vec::new(); // keys seen in the current block
-
-    for (i, raw) in text.lines().enumerate() {
-        let ln = i + 1;
-        last_line = ln;
-        let e = |m: String| FisError::new(ln, m);
-        let line = raw.split('#').next().unwrap_or("").trim();
-        if line.is_empty() {
-            continue;
-        }
-        let Some((key, value)) = line.split_once(':') else {
-            return Err(e(format!("expected 'key: value', found {line:?}")));
-        };
-        let (key, value) = (key.trim(), value.trim());
-        match key {
-            "Engine" => {
-                if engine.is_some() {
-                    return Err(e("a second 'Engine:' line".into()));
-                }
-                if !matches!(block, Block::None) {
-                    return Err(e("'Engine:' must come before the blocks".into()));
-                }
-                if !is_valid_system_name(value) {
-                    return Err(e(format!(
-                        "engine name {value:?}: use 1 to 200 of A-Z a-z 0-9 space _ . , : ; ( ) + -"
-                    )));
-                }
-                engine = Some(value.to_string());
-                continue;
-            }
-            "description" => continue, // free text, no effect on evaluation
-            "InputVariable" => {
-                if engine.is_none() {
-                    return Err(e("missing 'Engine:' line before the first block".into()));
-                }
-                if inputs.len() == 2 {
-                    return Err(e(
-                        "a third input variable: only two-input systems are supported".into(),
-                    ));
-                }
-                check_var_name(value, ln, &inputs, output.as_ref())?;
-                inputs.push(VarDraft {
-                    name: value.into(),
-                    line: ln,
-                    range: None,
-                    terms: Vec::new(),
-                });
-                block = Block::Input(inputs.len() - 1);
-                seen.clear();
-                continue;
-            }
-            "OutputVariable" => {
-                if engine.is_none() {
-                    return Err(e("missing 'Engine:' line before the first block".into()));
-                }
-                if output.is_some() {
-                    return Err(e(
-                        "a second output variable: only one-output systems are supported".into(),
-                    ));
-                }
-                check_var_name(value, ln, &inputs, None)?;
-                output = Some(OutDraft {
-                    name: value.into(),
-                    line: ln,
-                    range: None,
-                    defuzzifier: None,
-                    terms: Vec::new(),
-                });
-                block = Block::Output;
-                seen.clear();
-                continue;
-            }
-            "RuleBlock" => {
-                if engine.is_none() {
-                    return Err(e("missing 'Engine:' line before the first block".into()));
-                }
-                if rb.is_some() {
-                    return Err(e("a second rule block: only one is supported".into()));
-                }
-                rb = Some(RulesDraft {
-                    line: ln,
-                    conjunction: None,
-                    rules: Vec::new(),
-                });
-                block = Block::Rules;
-                seen.clear();
-                continue;
-            }
-            _ => {}
-        }
-        match block {
-            Block::None => {
-                return Err(e(format!("'{key}:' outside any block")));
-            }
-            Block::Input(k) => {
-                let v = &mut inputs[k];
-                match key {
-                    "enabled" => {
-                        once(&mut seen, "enabled", ln)?;
-                        expect(value, "true", ln, "disabled variables are not supported")?;
-                    }
-                    "range" => {
-                        once(&mut seen, "range", ln)?;
-                        v.range = Some(parse_range(value, ln)?);
-                    }
-                    "lock-range" => {
-                        once(&mut seen, "lock-range", ln)?;
-                        expect(
-                            value,
-                            "false",
-                            ln,
-                            "lock-range: true (inputs clamped to the range) is not supported",
-                        )?;
-                    }
-                    "term" => {
-                        let t = parse_input_term(value, ln)?;
-                        let (name, limit) = (t.name.clone(), super::MAX_INPUT_TERMS);
-                        push_term(&mut v.terms, t, &name, |o| &o.name, limit, "input", &v.name)
-                            .map_err(e)?;
-                    }
-                    _ => return Err(e(format!("unknown key '{key}' in InputVariable"))),
-                }
-            }
-            Block::Output => {
-                let o = output.as_mut().expect("in an output block");
-                match key {
-                    "enabled" => {
-                        once(&mut seen, "enabled", ln)?;
-                        expect(value, "true", ln, "disabled variables are not supported")?;
-                    }
-                    "range" => {
-                        once(&mut seen, "range", ln)?;
-                        o.range = Some(parse_range(value, ln)?);
-                    }
-                    "lock-range" => {
-                        once(&mut seen, "lock-range", ln)?;
-                        expect(
-                            value,
-                            "false",
-                            ln,
-                            "lock-range: true (output clamped to the range) is not supported",
-                        )?;
-                    }
-                    "lock-previous" | "lock-valid" => {
-                        once(&mut seen, "lock-previous", ln)?;
-                        expect(
-                            value,
-                            "false",
-                            ln,
-                            "lock-previous: true (the output keeps its last value) is not supported",
-                        )?;
-                    }
-                    "default" => {
-                        once(&mut seen, "default", ln)?;
-                        expect(
-                            value,
-                            "nan",
-                            ln,
-                            "a default value other than nan is not supported",
-                        )?;
-                    }
-                    "aggregation" | "accumulation" => {
-                        once(&mut seen, "aggregation", ln)?;
-                        // fuzzylite 6.0's weighted defuzzifiers sum every activated term on
-                        // their own; these three leave that unchanged.
-                        if !["none", "UnboundedSum", "Maximum"].contains(&value) {
-                            return Err(e(format!(
-                                "aggregation '{value}' is not supported (none, UnboundedSum or Maximum)"
-                            )));
-                        }
-                    }
-                    "defuzzifier" => {
-                        once(&mut seen, "defuzzifier", ln)?;
-                        o.defuzzifier = Some(parse_defuzzifier(value, ln)?);
-                    }
-                    "term" => {
-                        let t = parse_output_term(value, ln)?;
-                        let (name, limit) = (t.name.clone(), super::MAX_OUTPUT_TERMS);
-                        push_term(
-                            &mut o.terms,
-                            t,
-                            &name,
-                            |x| &x.name,
-                            limit,
-                            "output",
-                            &o.name,
-                        )
-                        .map_err(e)?;
-                    }
-                    _ => return Err(e(format!("unknown key '{key}' in OutputVariable"))),
-                }
-            }
-            Block::Rules => {
-                let r = rb.as_mut().expect("in a rule block");
-                match key {
-                    "enabled" => {
-                        once(&mut seen, "enabled", ln)?;
-                        expect(value, "true", ln, "a disabled rule block is not supported")?;
-                    }
-                    "conjunction" => {
-                        once(&mut seen, "conjunction", ln)?;
-                        r.conjunction = Some(match value {
-                            "AlgebraicProduct" => Conjunction::Product,
-                            "Minimum" => Conjunction::Minimum,
-                            "none" => {
-                                return Err(e(
-                                    "conjunction: none: the rules join both inputs with 'and'"
-                                        .into(),
-                                ));
-                            }
-                            _ => {
-                                return Err(e(format!(
-                                    "conjunction '{value}' is not supported (AlgebraicProduct or Minimum)"
-                                )));
-                            }
-                        });
-                    }
-                    "disjunction" => {
-                        once(&mut seen, "disjunction", ln)?;
-                        // Unused (no OR rules), so any of the usual ones is harmless.
-                        if !["none", "Maximum", "AlgebraicSum"].contains(&value) {
-                            return Err(e(format!(
-                                "disjunction '{value}' is not supported (none, Maximum or AlgebraicSum)"
-                            )));
-                        }
-                    }
-                    "implication" => {
-                        once(&mut seen, "implication", ln)?;
-                        // Constant consequents take the rule's degree whatever the implication.
-                        if !["none", "AlgebraicProduct", "Minimum"].contains(&value) {
-                            return Err(e(format!(
-                                "implication '{value}' is not supported (none, AlgebraicProduct or Minimum)"
-                            )));
-                        }
-                    }
-                    "activation" => {
-                        once(&mut seen, "activation", ln)?;
-                        if !["General", "none"].contains(&value) {
-                            return Err(e(format!(
-                                "activation '{value}' is not supported (General only)"
-                            )));
-                        }
-                    }
-                    "rule" => {
-                        if r.rules.len() == super::MAX_RULES {
-                            return Err(e(format!("more than {} rules", super::MAX_RULES)));
-                        }
-                        r.rules.push((ln, value.to_string()));
-                    }
-                    _ => return Err(e(format!("unknown key '{key}' in RuleBlock"))),
-                }
-            }
-        }
-    }
-
-    let end = |m: String| FisError::new(last_line, m);
-    let Some(name) = engine else {
-        return Err(end("missing 'Engine:' line".into()));
-    };
-    if inputs.len() != 2 {
-        return Err(end(format!(
-            "{} input variable(s): only two-input systems are supported",
-            inputs.len()
-        )));
-    }
-    let Some(out) = output else {
-        return Err(end("missing OutputVariable block".into()));
-    };
-    let Some(rb) = rb else {
-        return Err(end("missing RuleBlock".into()));
-    };
-    let mut vars = Vec::with_capacity(2);
-    for v in inputs {
-        let Some(range) = v.range else {
-            return Err(FisError::new(
-                v.line,
-                format!("input {}: missing range", v.name),
-            ));
-        };
-        if v.terms.is_empty() {
-            return Err(FisError::new(v.line, format!("input {}: no terms", v.name)));
-        }
-        vars.push(InputVariable {
-            name: v.name,
-            range,
-            terms: v.terms,
-        });
-    }
-    let Some(range) = out.range else {
-        return Err(FisError::new(
-            out.line,
-            format!("output {}: missing range", out.name),
-        ));
-    };
-    let Some(defuzzifier) = out.defuzzifier else {
-        return Err(FisError::new(
-            out.line,
-            format!("output {}: missing defuzzifier", out.name),
-        ));
-    };
-    if out.terms.is_empty() {
-        return Err(FisError::new(
-            out.line,
-            format!("output {}: no terms", out.name),
-        ));
-    }
-    let output = OutputVariable {
-        name: out.name,
-        range,
-        terms: out.terms,
-    };
-    let Some(conjunction) = rb.conjunction else {
-        return Err(FisError::new(rb.line, "missing conjunction".to_string()));
-    };
-    let [a, b]: [InputVariable; 2] = vars.try_into().expect("two inputs");
-    let inputs = [a, b];
-    let mut rules = Vec::with_capacity(rb.rules.len());
-    for (ln, text) in &rb.rules {
-        rules.push(parse_rule(text, *ln, &inputs, &output)?);
-    }
-    SugenoSystem::new(name, inputs, output, rules, conjunction, defuzzifier)
-        .map_err(|e| FisError::new(last_line, e.message))
-}
-
-fn once(seen: &mut Vec<&'static str>, k: &'static str, ln: usize) -> Result<(), FisError> {
-    if seen.contains(&k) {
-        Err(FisError::new(ln, format!("'{k}' given twice in one block")))
-    } else {
-        seen.push(k);
-        Ok(())
-    }
-}
-
-fn check_var_name(
-    name: &str,
+/// Accepts a setting `what` whose `value` is one of `allowed` and refuses any other as not
+/// supported, `hint` saying what is: for settings that change nothing the model computes.
+fn one_of(
+    what: &str,
+    value: &str,
+    allowed: &[&str],
+    hint: &str,
     ln: usize,
-    inputs: &[VarDraft],
-    output: Option<&OutDraft>,
 ) -> Result<(), FisError> {
-    if !is_valid_identifier(name) {
-        return Err(FisError::new(
+    if allowed.contains(&value) {
+        Ok(())
+    } else {
+        Err(FisError::new(
             ln,
-            format!(
-                "variable name {name:?} is not an identifier ([A-Za-z_][A-Za-z0-9_]*, not a keyword)"
-            ),
-        ));
+            format!("{what} '{value}' is not supported ({hint})"),
+        ))
     }
-    if inputs.iter().any(|v| v.name == name) || output.is_some_and(|o| o.name == name) {
-        return Err(FisError::new(
+}
+
+/// The rule block's `conjunction`: `AlgebraicProduct` or `Minimum`.
+fn parse_conjunction(value: &str, ln: usize) -> Result<Conjunction, FisError> {
+    match value {
+        "AlgebraicProduct" => Ok(Conjunction::Product),
+        "Minimum" => Ok(Conjunction::Minimum),
+        "none" => Err(FisError::new(
             ln,
-            format!("variable name {name:?} is used twice"),
-        ));
+            "conjunction: none: the rules join both inputs with 'and'".to_string(),
+        )),
+        _ => Err(FisError::new(
+            ln,
+            format!("conjunction '{value}' is not supported (AlgebraicProduct or Minimum)"),
+        )),
     }
-    Ok(())
 }
 
 fn expect(value: &str, want: &str, ln: usize, otherwise: &str) -> Result<(), FisError> {
