@@ -53,11 +53,11 @@ fn benches(c: &mut Criterion) {
             )
         })
     });
-    let fz = scn.fuzzy.clone();
+    let fz = scn.ctl.fuzzy.clone();
     c.bench_function("fuzzy_eval", |b| {
         b.iter(|| fz.eval(black_box(0.013), black_box(-0.21)))
     });
-    let mut fnn = Fnn::new(&scn.fnn);
+    let mut fnn = Fnn::new(&scn.ctl.fnn);
     let teach = Teach {
         l: 0.5,
         k1: fz.k1(),
@@ -65,9 +65,9 @@ fn benches(c: &mut Criterion) {
         dt: 1e-3,
     };
     c.bench_function("fnn_forward_and_update_p3", |b| {
-        b.iter(|| fnn.step(black_box(1e-3), black_box(-0.02), &teach, &scn.fnn))
+        b.iter(|| fnn.step(black_box(1e-3), black_box(-0.02), &teach, &scn.ctl.fnn))
     });
-    let mut p7 = scn.fnn;
+    let mut p7 = scn.ctl.fnn;
     p7.p = 7;
     let mut fnn7 = Fnn::new(&p7);
     c.bench_function("fnn_forward_and_update_p7", |b| {
@@ -126,7 +126,7 @@ fn benches(c: &mut Criterion) {
         let mut one = scn.clone();
         one.lab.controllers = vec![ControllerKind::FuzzyFnn];
         import(&mut one, reversed);
-        let general = matches!(one.fuzzy.law(), FuzzyLaw::System(_));
+        let general = matches!(one.ctl.fuzzy.law(), FuzzyLaw::System(_));
         assert_eq!(general, reversed, "{what}");
         g.bench_function(format!("case1-m2-3_30s_fuzzy_fnn_{what}"), |b| {
             b.iter(|| {
@@ -141,7 +141,7 @@ fn benches(c: &mut Criterion) {
 
 /// Gives `scn` an imported copy of its own fuzzy controller, its rules reversed if asked.
 fn import(scn: &mut armlab::sim::Scenario, reversed: bool) {
-    let own = SugenoSystem::from_fuzzy(&scn.fuzzy).unwrap();
+    let own = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
     let mut rules = own.rules().to_vec();
     if reversed {
         rules.reverse();
@@ -156,8 +156,8 @@ fn import(scn: &mut armlab::sim::Scenario, reversed: bool) {
     )
     .unwrap();
     let file = "bench.fll".to_string();
-    scn.fuzzy.file = Some(file.clone());
-    scn.fuzzy.imported = Some(Imported {
+    scn.ctl.fuzzy.file = Some(file.clone());
+    scn.ctl.fuzzy.imported = Some(Imported {
         file,
         system: Arc::new(sys),
     });

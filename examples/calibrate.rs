@@ -34,7 +34,7 @@ fn main() -> ExitCode {
     let mut lab = Lab::new(scn.clone());
     lab.run_to_end(|_| {});
     if let Some(ff) = lab.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn) {
-        let fresh = Fnn::new(&scn.fnn);
+        let fresh = Fnn::new(&scn.ctl.fnn);
         for (j, f) in ff.fnn().iter().enumerate() {
             let mut dm: f64 = 0.0;
             let mut ds: f64 = 0.0;

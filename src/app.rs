@@ -495,7 +495,7 @@ impl App {
             log: StepLog::new(dt, MAX_RECORDS, signals),
             fnn_initial: lab
                 .has(ControllerKind::FuzzyFnn)
-                .then(|| Fnn::new(&scenario.fnn)),
+                .then(|| Fnn::new(&scenario.ctl.fnn)),
             lab,
             initial: scenario.clone(),
             preset: scenario,
@@ -990,7 +990,7 @@ impl App {
             self.say("f: fuzzy + FNN does not run in this preset", false);
             return Vec::new();
         }
-        let on = !self.lab.scenario().fnn.enabled;
+        let on = !self.lab.scenario().ctl.fnn.enabled;
         let set = format!("fnn.enabled={on}");
         match self.apply_set(&set, true) {
             Ok(()) => {

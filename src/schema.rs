@@ -9,10 +9,10 @@
 use std::fmt;
 use std::sync::LazyLock;
 
+use crate::sim::ControllerKind;
 use crate::sim::Scenario;
-use crate::sim::controller::ControllerKind;
-use crate::sim::controller::computed_torque::ModelParams;
 use crate::sim::fnn::MAX_P;
+use crate::sim::model::ModelParams;
 use crate::sim::scenario::{MAX_STEPS, PaperRow};
 
 /// What kind of value a key holds.
@@ -259,8 +259,9 @@ impl Param {
             Access::OptText(g, _) => g(s).map_or(Value::Absent, |t| Value::Text(t.to_string())),
             Access::Controllers => Value::Controllers(s.lab.controllers.clone()),
             Access::Bool(g, _) => Value::Bool(g(s)),
-            Access::CtModel(f) => model_get(&s.computed_torque.model, f),
+            Access::CtModel(f) => model_get(&s.ctl.computed_torque.model, f),
             Access::PidModel(f) => s
+                .ctl
                 .pid
                 .model
                 .as_ref()
@@ -292,10 +293,12 @@ impl Param {
             (Access::OptText(_, set), Value::Text(x)) => *set(s) = (!x.is_empty()).then_some(x),
             (Access::Controllers, Value::Controllers(k)) => s.lab.controllers = k,
             (Access::Bool(_, set), Value::Bool(b)) => *set(s) = b,
-            (Access::CtModel(f), Value::Number(x)) => model_set(&mut s.computed_torque.model, f, x),
+            (Access::CtModel(f), Value::Number(x)) => {
+                model_set(&mut s.ctl.computed_torque.model, f, x)
+            }
             (Access::PidModel(f), Value::Number(x)) => {
-                let base = s.computed_torque.model;
-                model_set(s.pid.model.get_or_insert(base), f, x)
+                let base = s.ctl.computed_torque.model;
+                model_set(s.ctl.pid.model.get_or_insert(base), f, x)
             }
             (Access::PaperTable, Value::Count(x)) => {
                 paper(s)?.table = Some(u32::try_from(x).map_err(|_| "too large".to_string())?)
@@ -600,8 +603,8 @@ fn build() -> Vec<Param> {
         .doc("gain of D = [b q1 q̇1 sin t ; b q2 q̇2 cos t] (paper eq. 15); 0 is none"),
         B::pair(
             "computed_torque.kp",
-            |s| s.computed_torque.kp,
-            |s| &mut s.computed_torque.kp,
+            |s| s.ctl.computed_torque.kp,
+            |s| &mut s.ctl.computed_torque.kp,
         )
         .unit("1/s²")
         .range(Range::NonNegative)
@@ -610,8 +613,8 @@ fn build() -> Vec<Param> {
         .doc("computed-torque position gain per joint"),
         B::pair(
             "computed_torque.kv",
-            |s| s.computed_torque.kv,
-            |s| &mut s.computed_torque.kv,
+            |s| s.ctl.computed_torque.kv,
+            |s| &mut s.ctl.computed_torque.kv,
         )
         .unit("1/s")
         .range(Range::NonNegative)
@@ -623,21 +626,21 @@ fn build() -> Vec<Param> {
     model_keys(&mut out, "computed_torque.model", Access::CtModel, CT_PID);
     let pid_default = crate::sim::controller::pid::PidParams::default();
     let mut more: Vec<B> = vec![
-        B::pair("pid.kp", |s| s.pid.kp, |s| &mut s.pid.kp)
+        B::pair("pid.kp", |s| s.ctl.pid.kp, |s| &mut s.ctl.pid.kp)
             .unit("N·m/rad")
             .range(Range::NonNegative)
             .default(P(pid_default.kp))
             .live()
             .of(PID)
             .doc("PID proportional gain per joint"),
-        B::pair("pid.ki", |s| s.pid.ki, |s| &mut s.pid.ki)
+        B::pair("pid.ki", |s| s.ctl.pid.ki, |s| &mut s.ctl.pid.ki)
             .unit("N·m/(rad·s)")
             .range(Range::NonNegative)
             .default(P(pid_default.ki))
             .live()
             .of(PID)
             .doc("PID integral gain per joint (no integration while the joint is clamped)"),
-        B::pair("pid.kd", |s| s.pid.kd, |s| &mut s.pid.kd)
+        B::pair("pid.kd", |s| s.ctl.pid.kd, |s| &mut s.ctl.pid.kd)
             .unit("N·m·s/rad")
             .range(Range::NonNegative)
             .default(P(pid_default.kd))
@@ -659,20 +662,21 @@ fn build() -> Vec<Param> {
             };
         }
     }
-    let mut more: Vec<B> = vec![
-        B::num("fuzzy.ge", |s| s.fuzzy.ge, |s| &mut s.fuzzy.ge)
+    let mut more: Vec<B> =
+        vec![
+        B::num("fuzzy.ge", |s| s.ctl.fuzzy.ge, |s| &mut s.ctl.fuzzy.ge)
             .unit("1/rad")
             .range(Range::Positive)
             .live()
             .of(FF_FZ)
             .doc("input scaling of em: em = ±1/Ge is the edge of the universe"),
-        B::num("fuzzy.gde", |s| s.fuzzy.gde, |s| &mut s.fuzzy.gde)
+        B::num("fuzzy.gde", |s| s.ctl.fuzzy.gde, |s| &mut s.ctl.fuzzy.gde)
             .unit("s/rad")
             .range(Range::Positive)
             .live()
             .of(FF_FZ)
             .doc("input scaling of ėm"),
-        B::num("fuzzy.gu", |s| s.fuzzy.gu, |s| &mut s.fuzzy.gu)
+        B::num("fuzzy.gu", |s| s.ctl.fuzzy.gu, |s| &mut s.ctl.fuzzy.gu)
             .unit("N·m")
             .range(Range::Positive)
             .live()
@@ -681,7 +685,7 @@ fn build() -> Vec<Param> {
         B::new(
             "fuzzy.labels",
             Shape::Count,
-            Access::Count(|s| s.fuzzy.labels, |s| &mut s.fuzzy.labels),
+            Access::Count(|s| s.ctl.fuzzy.labels, |s| &mut s.ctl.fuzzy.labels),
         )
         .range(Range::Odd(3, 99))
         .default(Value::Count(7))
@@ -690,7 +694,7 @@ fn build() -> Vec<Param> {
         B::new(
             "fuzzy.file",
             Shape::Text,
-            Access::OptText(|s| s.fuzzy.file.as_deref(), |s| &mut s.fuzzy.file),
+            Access::OptText(|s| s.ctl.fuzzy.file.as_deref(), |s| &mut s.ctl.fuzzy.file),
         )
         .default_is(KeyDefault::Absent)
         .of(FF_FZ)
@@ -703,8 +707,8 @@ fn build() -> Vec<Param> {
             "fuzzy.file_digest",
             Shape::Text,
             Access::OptText(
-                |s| s.fuzzy.file_digest.as_deref(),
-                |s| &mut s.fuzzy.file_digest,
+                |s| s.ctl.fuzzy.file_digest.as_deref(),
+                |s| &mut s.ctl.fuzzy.file_digest,
             ),
         )
         .default_is(KeyDefault::Absent)
@@ -717,50 +721,50 @@ fn build() -> Vec<Param> {
         B::new(
             "fnn.p",
             Shape::Count,
-            Access::Count(|s| s.fnn.p, |s| &mut s.fnn.p),
+            Access::Count(|s| s.ctl.fnn.p, |s| &mut s.ctl.fnn.p),
         )
         .range(Range::Whole(2, MAX_P))
         .of(FF)
         .doc("Gaussian memberships per FNN input (p² rules)"),
         B::pair(
             "fnn.input_scale",
-            |s| s.fnn.input_scale,
-            |s| &mut s.fnn.input_scale,
+            |s| s.ctl.fnn.input_scale,
+            |s| &mut s.ctl.fnn.input_scale,
         )
         .range(Range::Positive)
         .of(FF)
         .doc("FNN inputs x1 = s1·em, x2 = s2·ėm"),
         B::pair(
             "fnn.centre_span",
-            |s| s.fnn.centre_span,
-            |s| &mut s.fnn.centre_span,
+            |s| s.ctl.fnn.centre_span,
+            |s| &mut s.ctl.fnn.centre_span,
         )
         .range(Range::NonNegative)
         .of(FF)
         .doc("initial centres evenly on ±centre_span (scaled units)"),
-        B::pair("fnn.width", |s| s.fnn.width, |s| &mut s.fnn.width)
+        B::pair("fnn.width", |s| s.ctl.fnn.width, |s| &mut s.ctl.fnn.width)
             .range(Range::Positive)
             .of(FF)
             .doc("initial widths σ (scaled units)"),
-        B::num("fnn.weight0", |s| s.fnn.weight0, |s| &mut s.fnn.weight0)
+        B::num("fnn.weight0", |s| s.ctl.fnn.weight0, |s| &mut s.ctl.fnn.weight0)
             .unit("rad")
             .default(N(0.0))
             .of(FF)
             .doc("initial rule weight"),
-        B::num("fnn.eta_w", |s| s.fnn.eta_w, |s| &mut s.fnn.eta_w)
+        B::num("fnn.eta_w", |s| s.ctl.fnn.eta_w, |s| &mut s.ctl.fnn.eta_w)
             .range(Range::NonNegative)
             .live()
             .of(FF)
             .doc("normalised learning rate of the weights, μw = eta_w / k1²"),
-        B::num("fnn.eta_m", |s| s.fnn.eta_m, |s| &mut s.fnn.eta_m)
+        B::num("fnn.eta_m", |s| s.ctl.fnn.eta_m, |s| &mut s.ctl.fnn.eta_m)
             .range(Range::NonNegative)
             .live()
             .of(FF)
             .doc("normalised learning rate of the centres"),
         B::num(
             "fnn.eta_sigma",
-            |s| s.fnn.eta_sigma,
-            |s| &mut s.fnn.eta_sigma,
+            |s| s.ctl.fnn.eta_sigma,
+            |s| &mut s.ctl.fnn.eta_sigma,
         )
         .range(Range::NonNegative)
         .live()
@@ -768,8 +772,8 @@ fn build() -> Vec<Param> {
         .doc("normalised learning rate of the widths"),
         B::num(
             "fnn.sigma_min",
-            |s| s.fnn.sigma_min,
-            |s| &mut s.fnn.sigma_min,
+            |s| s.ctl.fnn.sigma_min,
+            |s| &mut s.ctl.fnn.sigma_min,
         )
         .range(Range::Positive)
         .live()
@@ -778,7 +782,7 @@ fn build() -> Vec<Param> {
         B::new(
             "fnn.enabled",
             Shape::Bool,
-            Access::Bool(|s| s.fnn.enabled, |s| &mut s.fnn.enabled),
+            Access::Bool(|s| s.ctl.fnn.enabled, |s| &mut s.ctl.fnn.enabled),
         )
         .default(Value::Bool(true))
         .live()
@@ -1317,9 +1321,9 @@ mod tests {
             Override::parse(arg).unwrap().apply(&mut s).unwrap();
         }
         assert_eq!(s.plant.m2, 6.0);
-        assert_eq!(s.computed_torque.kv, [1.0, 2.5]);
-        assert_eq!(s.computed_torque.kp[1], 300.0);
-        assert_eq!(s.fnn.p, 4);
+        assert_eq!(s.ctl.computed_torque.kv, [1.0, 2.5]);
+        assert_eq!(s.ctl.computed_torque.kp[1], 300.0);
+        assert_eq!(s.ctl.fnn.p, 4);
         assert_eq!(s.name, "hello");
         assert_eq!(
             s.lab.controllers,

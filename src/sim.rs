@@ -6,13 +6,16 @@ pub mod fastmath;
 pub mod fnn;
 pub mod fuzzy;
 pub mod integrator;
+pub mod kind;
 pub mod lab;
 pub mod metrics;
+pub mod model;
 pub mod plant;
 pub mod scenario;
 pub mod sugeno;
 pub mod trajectory;
 
-pub use controller::{ByController, Controller, ControllerKind};
+pub use controller::Controller;
+pub use kind::{ByController, ControllerKind};
 pub use lab::{DivergenceCause, Lab, LabStep, Run, RunStatus, StepRecord};
 pub use scenario::Scenario;

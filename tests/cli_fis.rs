@@ -124,8 +124,8 @@ fn fis_writes_three_systems_per_format_named_by_the_stem() {
     }
     // What they hold: the built-in controller in real units, the untrained networks.
     let scn = scenario("case1-m2-3");
-    let fuzzy = SugenoSystem::from_fuzzy(&scn.fuzzy).unwrap();
-    let fresh = Fnn::new(&scn.fnn);
+    let fuzzy = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
+    let fresh = Fnn::new(&scn.ctl.fnn);
     for (name, parse) in [
         ("case1-m2-3-fuzzy.fll", parse_fll as fn(&str) -> _),
         ("case1-m2-3-fuzzy.fis", parse_fis),
@@ -211,9 +211,9 @@ fn exported_files_evaluate_in_fuzzylite_as_in_armlab() {
         return;
     }
     let scn = scenario("case1-m2-3");
-    let p = scn.fuzzy.clone();
+    let p = scn.ctl.fuzzy.clone();
     for (at, nets) in [
-        ("0", [Fnn::new(&scn.fnn), Fnn::new(&scn.fnn)]),
+        ("0", [Fnn::new(&scn.ctl.fnn), Fnn::new(&scn.ctl.fnn)]),
         ("end", nets_after("case1-m2-3", None)),
     ] {
         let dir = tempfile::tempdir().unwrap();

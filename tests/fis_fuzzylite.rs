@@ -72,7 +72,7 @@ fn fuzzy_controllers_of_the_presets_match_fuzzylite() {
     }
     let mut seen: Vec<FuzzyParams> = Vec::new();
     for (stem, _) in preset::BUILTIN {
-        let p = scenario(stem).fuzzy;
+        let p = scenario(stem).ctl.fuzzy;
         if seen.contains(&p) {
             continue;
         }
@@ -84,7 +84,7 @@ fn fuzzy_controllers_of_the_presets_match_fuzzylite() {
         // within 1e-6 of a vertex and no degree below 1e-6); only random points may not be.
         assert!(rep.clean >= rep.points - 1000, "{rep:?}");
     }
-    assert!(seen.iter().any(|p| *p == scenario("case1-m2-3").fuzzy));
+    assert!(seen.iter().any(|p| *p == scenario("case1-m2-3").ctl.fuzzy));
     // Other label counts.
     for labels in [3, 5, 9] {
         let p = FuzzyParams::table(12.0, 0.8, 50.0, labels);
@@ -100,10 +100,10 @@ fn fnns_fresh_and_trained_match_fuzzylite() {
         return;
     }
     let scn = scenario("case1-m2-3");
-    let mut nets = vec![("fnn fresh case1-m2-3".to_string(), Fnn::new(&scn.fnn))];
+    let mut nets = vec![("fnn fresh case1-m2-3".to_string(), Fnn::new(&scn.ctl.fnn))];
     // Fresh networks start with zero weights (an all-zero output); one with weight0 = 0.01 shows
     // the initial memberships in the output.
-    let mut p = scn.fnn;
+    let mut p = scn.ctl.fnn;
     p.weight0 = 0.01;
     nets.push(("fnn fresh case1-m2-3 weight0=0.01".into(), Fnn::new(&p)));
     let [j1, j2] = trained_fnns("case1-m2-3");
@@ -122,7 +122,7 @@ fn fnns_fresh_and_trained_match_fuzzylite() {
         );
         // A trained network has moved: its file is not the fresh one.
         if what.contains("trained") {
-            let fresh = SugenoSystem::from_fnn(&Fnn::new(&scn.fnn)).unwrap();
+            let fresh = SugenoSystem::from_fnn(&Fnn::new(&scn.ctl.fnn)).unwrap();
             assert_ne!(sys, fresh);
             assert!(f.w[..f.p * f.p].iter().any(|w| *w != 0.0));
         }
@@ -186,7 +186,7 @@ fn files_that_fuzzylite_reads_differently_are_refused() {
     if !fuzzylite_present() {
         return;
     }
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").fuzzy).unwrap();
+    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
     let fll = sys.to_fll(&[]);
     let broken = fll.replacen("then tau_f is NB", "then tau_f is XX", 1);
     let e: FisError = parse_fll(&broken).unwrap_err();
@@ -209,7 +209,7 @@ fn numbers_fuzzylite_refuses_are_refused() {
     if !fuzzylite_present() {
         return;
     }
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").fuzzy).unwrap();
+    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
     let (fll, fis) = (sys.to_fll(&[]), sys.to_fis(&[]));
     let evaluates = |text: &str, format: &str| {
         let dir = tempfile::tempdir().unwrap();

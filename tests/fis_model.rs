@@ -52,7 +52,7 @@ fn trained_fnns(stem: &str) -> [Fnn; 2] {
 fn fuzzy_params() -> Vec<FuzzyParams> {
     let mut v: Vec<FuzzyParams> = preset::BUILTIN
         .iter()
-        .map(|(stem, _)| scenario(stem).fuzzy)
+        .map(|(stem, _)| scenario(stem).ctl.fuzzy)
         .collect();
     for labels in [3, 5, 9, 11, 99] {
         v.push(FuzzyParams::table(7.3, 0.41, 123.0, labels));
@@ -137,7 +137,7 @@ fn from_fuzzy_equals_fuzzy_params_eval() {
 fn from_fuzzy_is_the_pd_law_near_the_centre_and_saturates_beyond_the_range() {
     // SPEC §4: τf = k1 em + k2 ėm wherever the active labels satisfy |i + j| ≤ h, and beyond the
     // range the shoulders hold the outer label at 1 (the output is that of the edge).
-    let p = scenario("case1-m2-3").fuzzy;
+    let p = scenario("case1-m2-3").ctl.fuzzy;
     let sys = SugenoSystem::from_fuzzy(&p).unwrap();
     let (re, rd) = (1.0 / p.ge, 1.0 / p.gde);
     for &(u, w) in &[
@@ -199,13 +199,13 @@ fn fnns() -> Vec<(String, Fnn)> {
     let mut v = Vec::new();
     for stem in ["case1-m2-3", "case2-b100"] {
         let scn = scenario(stem);
-        v.push((format!("{stem} fresh"), Fnn::new(&scn.fnn)));
+        v.push((format!("{stem} fresh"), Fnn::new(&scn.ctl.fnn)));
     }
     let [a, b] = trained_fnns("case1-m2-3");
     v.push(("case1-m2-3 trained j1".into(), a));
     v.push(("case1-m2-3 trained j2".into(), b));
     // A fresh p = 7 network with non-zero, varied weights.
-    let mut p7 = scenario("case2-b100").fnn;
+    let mut p7 = scenario("case2-b100").ctl.fnn;
     p7.p = 7;
     p7.weight0 = 0.01;
     let mut f = Fnn::new(&p7);
@@ -471,7 +471,7 @@ fn fll_and_fis_round_trip_byte_for_byte() {
 
 #[test]
 fn comments_are_in_the_files_and_ignored_by_the_parsers() {
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").fuzzy).unwrap();
+    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
     let c = comments();
     let fll = sys.to_fll(&c);
     assert!(fll.starts_with("# preset: case1-m2-3 (Case 1, m2 = 3 kg)\n# armlab "));
@@ -514,7 +514,7 @@ fn fll_text() -> String {
 }
 
 fn fnn_fll_text() -> String {
-    let f = Fnn::new(&scenario("case1-m2-3").fnn);
+    let f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
     SugenoSystem::from_fnn(&f).unwrap().to_fll(&[])
 }
 
@@ -976,15 +976,15 @@ fn new_refuses_invalid_systems_and_builders_refuse_bad_parameters() {
     assert!(e.message.contains("used twice"));
     assert!(sys.clone().with_name("a#b").is_err());
     assert_eq!(sys.clone().with_name("joint 1").unwrap().name(), "joint 1");
-    let mut p = scenario("case1-m2-3").fuzzy;
+    let mut p = scenario("case1-m2-3").ctl.fuzzy;
     p.ge = 0.0;
     assert!(SugenoSystem::from_fuzzy(&p).is_err());
     p.ge = f64::NAN;
     assert!(SugenoSystem::from_fuzzy(&p).is_err());
-    let mut f = Fnn::new(&scenario("case1-m2-3").fnn);
+    let mut f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
     f.sigma[0][1] = 0.0;
     assert!(SugenoSystem::from_fnn(&f).is_err());
-    let mut f = Fnn::new(&scenario("case1-m2-3").fnn);
+    let mut f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
     f.w[2] = f64::INFINITY;
     assert!(SugenoSystem::from_fnn(&f).is_err());
 }

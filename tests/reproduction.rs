@@ -74,8 +74,8 @@ fn memberships_learn_in_every_preset() {
             continue;
         }
         let scn = preset::parse(text).unwrap();
-        assert!(scn.fnn.eta_m > 0.0 && scn.fnn.eta_sigma > 0.0 && scn.fnn.eta_w > 0.0);
-        let fresh = Fnn::new(&scn.fnn);
+        assert!(scn.ctl.fnn.eta_m > 0.0 && scn.ctl.fnn.eta_sigma > 0.0 && scn.ctl.fnn.eta_w > 0.0);
+        let fresh = Fnn::new(&scn.ctl.fnn);
         let mut lab = Lab::new(scn);
         lab.run_to_end(|_| {});
         assert_eq!(

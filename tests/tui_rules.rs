@@ -163,7 +163,7 @@ fn sum_line(frame: &str) -> (f64, f64) {
 #[test]
 fn the_listed_contributions_sum_to_the_surface() {
     let scn = armlab::preset::parse(CASE).unwrap();
-    let p = scn.fuzzy;
+    let p = scn.ctl.fuzzy;
     let sys = SugenoSystem::from_fuzzy(&p).unwrap();
     // Across the universe and past its edges (the shoulders saturate).
     let (em_max, dem_max) = (1.0 / p.ge, 1.0 / p.gde);
@@ -227,7 +227,7 @@ fn at_steady_state_only_the_centre_of_the_table_is_used() {
     // Over the last period at t = 20 s, joint 1's fuzzy + FNN fires a handful of rules around
     // ZO·ZO; the trail says how many, and the panel's count is the recount's.
     let a = app_at(20.0);
-    let p = armlab::preset::parse(CASE).unwrap().fuzzy;
+    let p = armlab::preset::parse(CASE).unwrap().ctl.fuzzy;
     let sys = SugenoSystem::from_fuzzy(&p).unwrap();
     let (em, dem, _) = inputs(&a, 0);
     let now: Vec<String> = sys
@@ -289,7 +289,7 @@ fn run_json_reports_rule_usage_per_fuzzy_controller_and_joint() {
         ControllerKind::ComputedTorque,
         ControllerKind::Fuzzy,
     ];
-    let sys = SugenoSystem::from_fuzzy(&scn.fuzzy).unwrap();
+    let sys = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
     let mut lab = armlab::sim::Lab::new(scn);
     let kinds = [ControllerKind::FuzzyFnn, ControllerKind::Fuzzy];
     let mut counts = vec![[vec![0u64; 49], vec![0u64; 49]]; 2];

@@ -247,7 +247,7 @@ fn heatmap_without_colour_uses_the_glyph_ramp() {
 
 #[test]
 fn operating_points_are_not_transposed() {
-    let f = armlab::preset::parse(CASE).unwrap().fuzzy;
+    let f = armlab::preset::parse(CASE).unwrap().ctl.fuzzy;
     let s = f.surface(21, 11);
     // em at +half range, ėm near the bottom: right of centre, low on screen.
     let (c, r) = cell_of(&s, 0.5 * s.em_max, -0.9 * s.emd_max, 21, 11).unwrap();

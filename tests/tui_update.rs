@@ -225,7 +225,7 @@ fn tuning_selects_nudges_and_restores() {
     update(&mut a, Action::Down);
     assert_eq!(a.tunable(), a.tunables()[0]);
     select(&mut a, "fuzzy.gu");
-    let gu = a.preset().fuzzy.gu;
+    let gu = a.preset().ctl.fuzzy.gu;
     update(
         &mut a,
         Action::Nudge {
@@ -233,7 +233,7 @@ fn tuning_selects_nudges_and_restores() {
             big: false,
         },
     );
-    assert!((a.lab().scenario().fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    assert!((a.lab().scenario().ctl.fuzzy.gu - gu * 1.1).abs() < 1e-9);
     // The controller sees it at once.
     assert!((a.lab().controller::<FuzzyFnn>(FF).unwrap().fuzzy().gu - gu * 1.1).abs() < 1e-9);
     assert!(a.tuned());
@@ -245,9 +245,9 @@ fn tuning_selects_nudges_and_restores() {
             big: true,
         },
     );
-    assert!((a.lab().scenario().fuzzy.gu - gu * 0.55).abs() < 1e-9);
+    assert!((a.lab().scenario().ctl.fuzzy.gu - gu * 0.55).abs() < 1e-9);
     update(&mut a, Action::RestoreParam);
-    assert_eq!(a.lab().scenario().fuzzy.gu, gu);
+    assert_eq!(a.lab().scenario().ctl.fuzzy.gu, gu);
     assert!(!a.tuned());
     // b starts at 0: up gives a first step, down goes back to 0.
     select(&mut a, "disturbance.b");
@@ -270,7 +270,7 @@ fn tuning_selects_nudges_and_restores() {
     }
     assert_eq!(a.lab().scenario().disturbance.b, 0.0);
     // The preset itself is never touched.
-    assert_eq!(a.preset().fuzzy.gu, gu);
+    assert_eq!(a.preset().ctl.fuzzy.gu, gu);
 }
 
 #[test]
@@ -451,7 +451,7 @@ fn doubling_or_halving_forever_never_leaves_the_valid_finite_range() {
     for _ in 0..100 {
         nudge(&mut a, true, true);
     }
-    assert!(a.lab().scenario().fuzzy.ge > 1e11);
+    assert!(a.lab().scenario().ctl.fuzzy.ge > 1e11);
     update(&mut a, Action::Step { ms: 200 });
     assert_eq!(a.lab().steps_taken(), 200);
     assert!(
@@ -474,11 +474,11 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     for _ in 0..200 {
         nudge(&mut a, false, true);
     }
-    let floor = a.lab().scenario().computed_torque.kp[0];
+    let floor = a.lab().scenario().ctl.computed_torque.kp[0];
     assert!((armlab::app::TUNE_FLOOR..2.0 * armlab::app::TUNE_FLOOR).contains(&floor));
     a.status = None;
     nudge(&mut a, false, true);
-    assert_eq!(a.lab().scenario().computed_torque.kp[0], floor);
+    assert_eq!(a.lab().scenario().ctl.computed_torque.kp[0], floor);
     assert_eq!(
         a.lab().controller::<ComputedTorque>(CT).unwrap().kp()[0],
         floor
@@ -492,7 +492,7 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     );
     // Upwards it still moves; at the ceiling it stops the same way.
     nudge(&mut a, true, true);
-    assert_eq!(a.lab().scenario().computed_torque.kp[0], 2.0 * floor);
+    assert_eq!(a.lab().scenario().ctl.computed_torque.kp[0], 2.0 * floor);
     assert!(!a.status.as_ref().unwrap().error);
     select(&mut a, "plant.m2");
     for _ in 0..200 {

@@ -276,7 +276,7 @@ fn the_compensator_switches_off_and_on_mid_run() {
     run_to(&mut a, 5.0);
     assert!(!a.tuned());
     update(&mut a, Action::ToggleCompensator);
-    assert!(!a.lab().scenario().fnn.enabled);
+    assert!(!a.lab().scenario().ctl.fnn.enabled);
     assert!(a.tuned(), "the run counts as tuned");
     let t = text(&render(&a, &colour(), 120, 40));
     assert!(t.contains("FNN off") && t.contains("OFF (f)"), "{t}");
@@ -285,7 +285,7 @@ fn the_compensator_switches_off_and_on_mid_run() {
     let ff = step.get(FF).unwrap();
     assert_eq!(ff.signals[3], [0.0, 0.0], "τfn = 0 while off");
     update(&mut a, Action::ToggleCompensator);
-    assert!(a.lab().scenario().fnn.enabled);
+    assert!(a.lab().scenario().ctl.fnn.enabled);
     a.advance(100);
     assert_ne!(
         a.lab().last_step().unwrap().get(FF).unwrap().signals[3],
@@ -465,7 +465,7 @@ fn typed_values_are_validated_and_located() {
     );
     update(&mut a, Action::Back);
     assert_eq!(a.overlay, Overlay::None);
-    assert_eq!(a.lab().scenario().fuzzy.ge, a.preset().fuzzy.ge);
+    assert_eq!(a.lab().scenario().ctl.fuzzy.ge, a.preset().ctl.fuzzy.ge);
     // An exact value goes in exactly.
     update(&mut a, Action::Confirm);
     for _ in 0..10 {
@@ -475,7 +475,7 @@ fn typed_values_are_validated_and_located() {
         update(&mut a, Action::TextKey(c));
     }
     update(&mut a, Action::Confirm);
-    assert_eq!(a.lab().scenario().fuzzy.ge, 47.125);
+    assert_eq!(a.lab().scenario().ctl.fuzzy.ge, 47.125);
 }
 
 #[test]
@@ -553,8 +553,8 @@ fn saved_presets_never_clobber_and_run_from_t_0() {
     assert!(!a.unsaved());
     // The file is a preset: it loads, with the tuned values.
     let l = armlab::preset::load(first.to_str().unwrap()).unwrap();
-    assert_eq!(l.scenario.fuzzy.ge, a.lab().scenario().fuzzy.ge);
-    assert!(!l.scenario.fnn.enabled);
+    assert_eq!(l.scenario.ctl.fuzzy.ge, a.lab().scenario().ctl.fuzzy.ge);
+    assert!(!l.scenario.ctl.fnn.enabled);
     // No temporary file stays.
     let names: Vec<_> = std::fs::read_dir(&presets)
         .unwrap()

@@ -130,9 +130,9 @@ impl At {
 /// fuzzy + FNN diverged before `at`.
 pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)> {
     let bad = |m: String| (super::EXIT_BAD_INPUT, m);
-    let fuzzy = match scn.fuzzy.import() {
+    let fuzzy = match scn.ctl.fuzzy.import() {
         Ok(Some(sys)) => SugenoSystem::clone(sys),
-        Ok(None) => SugenoSystem::from_fuzzy(&scn.fuzzy).map_err(|e| {
+        Ok(None) => SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).map_err(|e| {
             bad(format!(
                 "the fuzzy controller (fuzzy.ge, fuzzy.gde, fuzzy.gu, fuzzy.labels): {e}"
             ))
@@ -178,7 +178,7 @@ pub fn comments(stem: &str, scn: &Scenario, at: At) -> [Vec<String>; 3] {
             at.words(scn)
         ),
     ];
-    let f = &scn.fuzzy;
+    let f = &scn.ctl.fuzzy;
     if matches!(f.law(), FuzzyLaw::Table(_)) {
         fuzzy.push(format!(
             "the built-in table in real units: Ge = {} 1/rad, Gde = {} s/rad, Gu = {} N*m folded in",
@@ -199,8 +199,8 @@ pub fn comments(stem: &str, scn: &Scenario, at: At) -> [Vec<String>; 3] {
             ),
             format!(
                 "input scaling [{}, {}] folded in; gaussmf sd = sigma / (scale * sqrt(2))",
-                crate::fmt::num(scn.fnn.input_scale[0]),
-                crate::fmt::num(scn.fnn.input_scale[1])
+                crate::fmt::num(scn.ctl.fnn.input_scale[0]),
+                crate::fmt::num(scn.ctl.fnn.input_scale[1])
             ),
             "inputs em (rad), dem (rad/s); output tau_fn (rad), added to the reference".to_string(),
         ]

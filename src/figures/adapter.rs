@@ -332,7 +332,7 @@ impl FigureData {
         let d = || MinMaxDecimator::new(n, POINTS_PER_SERIES);
         let mut q_ref = [d(), d()];
         let mut tau_fn = [d(), d()];
-        let universe = (scn.fuzzy.ge, scn.fuzzy.gde);
+        let universe = (scn.ctl.fuzzy.ge, scn.ctl.fuzzy.gde);
         let mut op = [
             PathDecimator::new(universe, 2 * POINTS_PER_SERIES),
             PathDecimator::new(universe, 2 * POINTS_PER_SERIES),

@@ -94,8 +94,8 @@ pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(),
         o.apply(scn).map_err(|e| format!("--set {}: {e}", o.text))?;
         if o.key.param.path == "fuzzy.file" {
             // Another file: what was read, and the digest recorded of the last one, go.
-            scn.fuzzy.imported = None;
-            scn.fuzzy.file_digest = None;
+            scn.ctl.fuzzy.imported = None;
+            scn.ctl.fuzzy.file_digest = None;
             read_fuzzy(scn, Path::new("")).map_err(|e| format!("--set {}: {e}", o.text))?;
         }
         if let Some(p) = text::validate(scn).into_iter().next() {
@@ -112,7 +112,7 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
             let text =
                 builtin::builtin(stem).ok_or_else(|| format!("{stem}: no such built-in preset"))?;
             let scenario = text::parse(text).map_err(|e| preset_message(stem, &e))?;
-            if let Some(f) = &scenario.fuzzy.file {
+            if let Some(f) = &scenario.ctl.fuzzy.file {
                 // It would have no folder to be relative to.
                 return Err(format!(
                     "{stem}: fuzzy.file = {f:?}: a built-in preset cannot name a fuzzy controller file"
@@ -152,18 +152,18 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
 /// `scn.fuzzy.imported` holds its system. The error is whole, led by the key and the file:
 /// `fuzzy.file: presets/ctl.fis: line 3: …`, the unsupported feature named.
 pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
-    let Some(name) = scn.fuzzy.file.clone() else {
-        scn.fuzzy.imported = None;
+    let Some(name) = scn.ctl.fuzzy.file.clone() else {
+        scn.ctl.fuzzy.imported = None;
         return Ok(());
     };
-    if scn.fuzzy.import().is_ok() {
+    if scn.ctl.fuzzy.import().is_ok() {
         return Ok(());
     }
     let lead = "fuzzy.file";
     let path = folder.join(&name);
     let shown = path.display().to_string();
     let (system, digest) = read_system(&path).map_err(|e| format!("{lead}: {shown}: {e}"))?;
-    match &scn.fuzzy.file_digest {
+    match &scn.ctl.fuzzy.file_digest {
         // Recorded with the run (an export sidecar, a journal, a saved preset): the file must
         // still be the one that ran, or a replay would run another controller.
         Some(recorded) if *recorded != digest => {
@@ -173,15 +173,15 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
                  run the file as it is now"
             ));
         }
-        _ => scn.fuzzy.file_digest = Some(digest),
+        _ => scn.ctl.fuzzy.file_digest = Some(digest),
     }
     let absolute = std::path::absolute(&path)
         .map_err(|e| format!("{lead}: {shown}: cannot make the path absolute: {e}"))?;
     let Some(absolute) = absolute.to_str() else {
         return Err(format!("{lead}: {shown}: the path is not UTF-8"));
     };
-    scn.fuzzy.file = Some(absolute.to_string());
-    scn.fuzzy.imported = Some(Imported {
+    scn.ctl.fuzzy.file = Some(absolute.to_string());
+    scn.ctl.fuzzy.imported = Some(Imported {
         file: absolute.to_string(),
         system: std::sync::Arc::new(system),
     });

@@ -172,10 +172,7 @@ pub fn parse(text: &str) -> Result<Scenario, PresetError> {
     if problems.is_empty() {
         // Resolved: what the computed-torque model leaves out is the plant's, said explicitly.
         let mut scn = scn;
-        scn.computed_torque.model = scn.computed_torque.model.filled(&scn.plant);
-        if let Some(m) = &mut scn.pid.model {
-            *m = m.filled(&scn.plant);
-        }
+        scn.resolve();
         return Ok(scn);
     }
     for p in &mut problems {
@@ -500,7 +497,7 @@ fn humanise(message: &str) -> String {
 /// a `fuzzy.file` whose system was not read (or is another file's).
 pub fn validate(s: &Scenario) -> Vec<Invalid> {
     let mut out = ranges(s);
-    if let (Err(_), Some(file)) = (s.fuzzy.import(), &s.fuzzy.file) {
+    if let (Err(_), Some(file)) = (s.ctl.fuzzy.import(), &s.ctl.fuzzy.file) {
         out.push(Invalid {
             key: "fuzzy.file".into(),
             message: format!(
@@ -532,7 +529,7 @@ mod tests {
     #[test]
     fn the_parsed_model_is_resolved_against_the_plant() {
         let scn = parse(builtin("case1-m2-7").unwrap()).unwrap();
-        let m = scn.computed_torque.model;
+        let m = scn.ctl.computed_torque.model;
         assert_eq!((m.m1, m.m2), (0.5, 1.5));
         assert_eq!(m.r1, Some(scn.plant.r1));
         assert_eq!(m.j2, Some(scn.plant.j2));

@@ -62,15 +62,15 @@ impl RuleCounter {
             let (Some(em), Some(dem)) = (slot("em"), slot("dem")) else {
                 continue;
             };
-            let Some(system) = scn.fuzzy.rule_base() else {
+            let Some(system) = scn.ctl.fuzzy.rule_base() else {
                 continue;
             };
             let n = system.rules().len();
-            let law = scn.fuzzy.law();
+            let law = scn.ctl.fuzzy.law();
             // The table's own parameters (an import's label count, not `labels`).
             let params: &FuzzyParams = match &law {
                 FuzzyLaw::Table(p) => p,
-                _ => &scn.fuzzy,
+                _ => &scn.ctl.fuzzy,
             };
             per.insert(
                 kind,
@@ -163,6 +163,7 @@ mod tests {
     fn the_fast_lookup_counts_what_the_systems_firing_does() {
         let base = crate::preset::parse(crate::preset::builtin("case1-m2-3").unwrap())
             .unwrap()
+            .ctl
             .fuzzy;
         // Every label count, even ones and those below 3 too (validation refuses them; the
         // library does not).

@@ -25,7 +25,7 @@ pub fn run_table(r: &Report) -> String {
         fmt::num(r.params.plant.m2),
         fmt::num(r.params.disturbance.b)
     );
-    if let Some(file) = &r.params.fuzzy.file {
+    if let Some(file) = &r.params.ctl.fuzzy.file {
         // Numbers from an imported rule base must say so where they are quoted.
         let _ = writeln!(
             s,

@@ -366,7 +366,7 @@ impl Evidence {
         Evidence {
             dt: scn.sim.dt_s,
             opening_steps: (OPENING_S / scn.sim.dt_s).round() as u64,
-            ge: scn.fuzzy.ge,
+            ge: scn.ctl.fuzzy.ge,
             band_rel: scn.measures.band_rel,
             band_msse: scn.measures.band_msse,
             runs,
@@ -682,7 +682,7 @@ fn why_ts(
                     trim(scn.measures.band_rel * 100.0),
                     fmt_e(floor),
                     a - end,
-                    trim(1.0 / scn.fuzzy.ge),
+                    trim(1.0 / scn.ctl.fuzzy.ge),
                     trim(end),
                     trim(jev.tau_fn_peak),
                     j1 = j + 1,

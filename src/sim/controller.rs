@@ -1,7 +1,9 @@
-//! The controllers compared, behind one small interface, and the one registry of their kinds.
+//! The controllers compared, behind one small interface: [`Controller`] is what the lab steps,
+//! [`Kind`] what the registry ([`super::kind`]) knows of each kind — its names, its colours, its
+//! parameter table and how to build it from that table and a small [`Context`].
 //!
-//! Adding a controller takes one new file in `controller/` (its parameters, its state and an
-//! `impl Controller`) and one line in [`controller_kinds!`] below.
+//! Adding a controller takes one new file in `controller/` (its parameters, its state, an
+//! `impl Controller` and an `impl Kind`) and one line in the registry (`sim/kind.rs`).
 
 pub mod computed_torque;
 pub mod fuzzy;
@@ -11,14 +13,14 @@ pub mod pid;
 use std::any::Any;
 use std::fmt;
 
-use enum_map::{Enum, EnumMap};
 use nalgebra::Vector2;
-use serde::ser::SerializeMap;
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
+use super::fuzzy::FuzzyParams;
 use super::integrator::ArmState;
-use super::plant::Trig;
-use super::scenario::Scenario;
+use super::model::ModelParams;
+use super::plant::{PlantParams, Trig};
 use super::trajectory::Reference;
 
 /// What a controller sees at sample k: the time, the measured state (with the trigonometry of
@@ -75,10 +77,6 @@ pub trait Controller: fmt::Debug + Send + Sync + Any {
     /// Back to the state at t = 0, keeping the current parameters.
     fn reset(&mut self);
 
-    /// Takes the parameters of `scn` (gains, rates, model) from the next sample on, keeping what
-    /// was learned or accumulated.
-    fn retune(&mut self, scn: &Scenario);
-
     /// The named signals this controller exposes, in the order [`Controller::signal_values`]
     /// writes them.
     fn signals(&self) -> &'static [SignalDef] {
@@ -95,253 +93,109 @@ pub trait Controller: fmt::Debug + Send + Sync + Any {
 
     /// For downcasting to the concrete controller (per-controller panels and figures).
     fn as_any(&self) -> &dyn Any;
+
+    /// For downcasting mutably (the registry's retune).
+    fn as_any_mut(&mut self) -> &mut dyn Any;
 }
 
-/// The registry of controller kinds: variant, machine key (files, JSON, presets), display
-/// label, short label (legends), and the constructor from a scenario. One line per kind; the
-/// order of the lines is the order in which controllers are listed everywhere.
-macro_rules! controller_kinds {
-    ($($variant:ident => $key:literal, $label:literal, $short:literal, $build:path;)+) => {
-        /// Which controller.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Enum)]
-        pub enum ControllerKind {
-            $(
-                #[doc = $label]
-                $variant,
-            )+
-        }
-
-        impl ControllerKind {
-            /// Every kind, in the one display order.
-            pub const ALL: &'static [ControllerKind] = &[$(ControllerKind::$variant),+];
-
-            /// The machine name used in files, JSON and presets (`fuzzy_fnn`, …).
-            pub fn key(self) -> &'static str {
-                match self { $(ControllerKind::$variant => $key),+ }
-            }
-
-            /// The human name.
-            pub fn label(self) -> &'static str {
-                match self { $(ControllerKind::$variant => $label),+ }
-            }
-
-            /// A short name for legends (`FF`, `CT`, …).
-            pub fn short(self) -> &'static str {
-                match self { $(ControllerKind::$variant => $short),+ }
-            }
-
-            /// A controller of this kind at t = 0 for `scn`.
-            pub fn build(self, scn: &Scenario) -> Box<dyn Controller> {
-                match self { $(ControllerKind::$variant => Box::new($build(scn))),+ }
-            }
-        }
-    };
+/// What every controller may read besides its own table: the plant, the sample time, and the
+/// two tables the paper's structure shares between kinds — the nominal model of the arm (the
+/// model-based controllers', `[computed_torque.model]`) and the fuzzy controller (`[fuzzy]`,
+/// which fuzzy + FNN wraps).
+#[derive(Clone, Copy, Debug)]
+pub struct Context<'a> {
+    /// The true plant (its parameters fill what a nominal model leaves out).
+    pub plant: &'a PlantParams,
+    /// Sample time of controllers and integrator (s).
+    pub dt_s: f64,
+    /// The arm as the model-based controllers believe it.
+    pub nominal: &'a ModelParams,
+    /// The PD-like fuzzy controller.
+    pub fuzzy: &'a FuzzyParams,
 }
 
-controller_kinds! {
-    FuzzyFnn => "fuzzy_fnn", "fuzzy + FNN", "FF", fuzzy_fnn::FuzzyFnn::from_scenario;
-    ComputedTorque => "computed_torque", "computed torque", "CT", computed_torque::ComputedTorque::from_scenario;
-    Fuzzy => "fuzzy", "fuzzy", "FZ", fuzzy::FuzzyOnly::from_scenario;
-    Pid => "pid", "PID", "PID", pid::Pid::from_scenario;
+/// A kind of controller, as the registry knows it: one `impl` per controller file.
+pub trait Kind: Controller + Sized {
+    /// Names and style.
+    const INFO: Info;
+
+    /// Its own parameter table (`[<table>]` in a preset; the registry line names the table).
+    type Params: Clone + fmt::Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync;
+
+    /// The table's value when a preset leaves it out; `None` when the table is required.
+    fn default_params() -> Option<Self::Params> {
+        None
+    }
+
+    /// Fills in what the table leaves to the plant (a nominal model's lengths and inertias), so
+    /// that the resolved preset says it explicitly.
+    fn resolve(_params: &mut Self::Params, _plant: &PlantParams) {}
+
+    /// A controller at t = 0.
+    fn build(params: &Self::Params, ctx: &Context<'_>) -> Self;
+
+    /// Takes new parameters from the next sample on, keeping what was learned or accumulated.
+    fn retune(&mut self, params: &Self::Params, ctx: &Context<'_>);
 }
 
-impl ControllerKind {
-    /// The kind with machine name `key`.
-    pub fn from_key(key: &str) -> Option<ControllerKind> {
-        Self::ALL.iter().copied().find(|k| k.key() == key)
-    }
-
-    /// The machine names of every kind, comma-separated (for messages).
-    pub fn keys() -> String {
-        Self::ALL
-            .iter()
-            .map(|k| k.key())
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
-
-    /// The paper's two, in the default order of a preset without `[lab] controllers`.
-    pub const PAPER: [ControllerKind; 2] =
-        [ControllerKind::FuzzyFnn, ControllerKind::ComputedTorque];
+/// What the registry shows of a kind: its names and how it is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Info {
+    /// The machine name used in files, JSON and presets (`fuzzy_fnn`).
+    pub key: &'static str,
+    /// The human name (`fuzzy + FNN`).
+    pub label: &'static str,
+    /// A short name for legends (`FF`).
+    pub short: &'static str,
+    /// How its series are drawn.
+    pub style: Style,
 }
 
-impl fmt::Display for ControllerKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
+/// How one controller's series are drawn, in the workbench and in figures. Every kind differs
+/// from every other in each field, so that series read apart in colour, in 16 colours, without
+/// colour and in greyscale print (a test of the registry checks it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Style {
+    /// The workbench's colour (true colour; the 256-colour cube nearest it otherwise).
+    pub rgb: [u8; 3],
+    /// The workbench's colour among the 16 ANSI colours.
+    pub ansi: Ansi,
+    /// The figures' colour (sRGB).
+    pub figure: [u8; 3],
+    /// The figures' dash pattern: on/off lengths in px at scale 1; empty is solid.
+    pub dash: &'static [u32],
+    /// The figures' marker shape.
+    pub marker: Shape,
 }
 
-impl Serialize for ControllerKind {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.key())
-    }
+/// The 16-colour palette entries the workbench uses for series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ansi {
+    /// Green.
+    Green,
+    /// Magenta.
+    Magenta,
+    /// Light blue.
+    LightBlue,
+    /// Yellow.
+    Yellow,
+    /// Light cyan.
+    LightCyan,
+    /// Light red.
+    LightRed,
 }
 
-impl<'de> Deserialize<'de> for ControllerKind {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let s = String::deserialize(d)?;
-        ControllerKind::from_key(&s).ok_or_else(|| {
-            serde::de::Error::custom(format!(
-                "unknown controller `{s}` (known: {})",
-                ControllerKind::keys()
-            ))
-        })
-    }
-}
-
-/// Per-controller data, keyed by kind: the one map type every layer uses for anything per
-/// controller. Iteration is in [`ControllerKind::ALL`] order over the kinds present. Fixed
-/// size, no heap: stepping through it never allocates.
-#[derive(Clone, PartialEq)]
-pub struct ByController<T>(EnumMap<ControllerKind, Option<T>>);
-
-impl<T> Default for ByController<T> {
-    fn default() -> Self {
-        ByController(EnumMap::from_fn(|_| None))
-    }
-}
-
-impl<T> ByController<T> {
-    /// An empty map.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// `f(kind)` for each of `kinds`.
-    pub fn from_kinds(
-        kinds: impl IntoIterator<Item = ControllerKind>,
-        mut f: impl FnMut(ControllerKind) -> T,
-    ) -> Self {
-        let mut m = Self::default();
-        for k in kinds {
-            m.0[k] = Some(f(k));
-        }
-        m
-    }
-
-    /// The value of `kind`, if present.
-    pub fn get(&self, kind: ControllerKind) -> Option<&T> {
-        self.0[kind].as_ref()
-    }
-
-    /// The value of `kind`, mutably.
-    pub fn get_mut(&mut self, kind: ControllerKind) -> Option<&mut T> {
-        self.0[kind].as_mut()
-    }
-
-    /// Sets (or replaces) the value of `kind`.
-    pub fn insert(&mut self, kind: ControllerKind, v: T) {
-        self.0[kind] = Some(v);
-    }
-
-    /// Removes the value of `kind`.
-    pub fn remove(&mut self, kind: ControllerKind) -> Option<T> {
-        self.0[kind].take()
-    }
-
-    /// True when `kind` is present.
-    pub fn contains(&self, kind: ControllerKind) -> bool {
-        self.0[kind].is_some()
-    }
-
-    /// The kinds present, in display order.
-    pub fn kinds(&self) -> impl Iterator<Item = ControllerKind> + '_ {
-        self.0.iter().filter(|(_, v)| v.is_some()).map(|(k, _)| k)
-    }
-
-    /// The entries present, in display order.
-    pub fn iter(&self) -> impl Iterator<Item = (ControllerKind, &T)> + '_ {
-        self.0
-            .iter()
-            .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))
-    }
-
-    /// The entries present, mutably.
-    pub fn iter_mut(&mut self) -> impl Iterator<Item = (ControllerKind, &mut T)> + '_ {
-        self.0
-            .iter_mut()
-            .filter_map(|(k, v)| v.as_mut().map(|v| (k, v)))
-    }
-
-    /// The values present.
-    pub fn values(&self) -> impl Iterator<Item = &T> + '_ {
-        self.0.values().filter_map(Option::as_ref)
-    }
-
-    /// Number of entries present.
-    pub fn len(&self) -> usize {
-        self.0.values().filter(|v| v.is_some()).count()
-    }
-
-    /// True when no entry is present.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The same kinds with `f` applied to each value.
-    pub fn map<U>(&self, mut f: impl FnMut(ControllerKind, &T) -> U) -> ByController<U> {
-        ByController(EnumMap::from_fn(|k| self.0[k].as_ref().map(|v| f(k, v))))
-    }
-
-    /// Removes every entry.
-    pub fn clear(&mut self) {
-        for v in self.0.values_mut() {
-            *v = None;
-        }
-    }
-}
-
-impl<T: fmt::Debug> fmt::Debug for ByController<T> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_map().entries(self.iter()).finish()
-    }
-}
-
-/// As a map from machine key to value, in display order (the JSON `controllers` object).
-impl<T: Serialize> Serialize for ByController<T> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(self.len()))?;
-        for (k, v) in self.iter() {
-            m.serialize_entry(k.key(), v)?;
-        }
-        m.end()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn keys_round_trip_and_are_unique() {
-        for &k in ControllerKind::ALL {
-            assert_eq!(ControllerKind::from_key(k.key()), Some(k));
-        }
-        let mut keys: Vec<_> = ControllerKind::ALL.iter().map(|k| k.key()).collect();
-        keys.sort();
-        keys.dedup();
-        assert_eq!(keys.len(), ControllerKind::ALL.len());
-        assert_eq!(ControllerKind::from_key("lqr"), None);
-    }
-
-    #[test]
-    fn the_map_iterates_in_display_order() {
-        let m = ByController::from_kinds([ControllerKind::Pid, ControllerKind::FuzzyFnn], |k| {
-            k.short()
-        });
-        let got: Vec<_> = m.iter().map(|(k, v)| (k, *v)).collect();
-        assert_eq!(
-            got,
-            [
-                (ControllerKind::FuzzyFnn, "FF"),
-                (ControllerKind::Pid, "PID")
-            ]
-        );
-        assert_eq!(
-            serde_json::to_string(&m).unwrap(),
-            r#"{"fuzzy_fnn":"FF","pid":"PID"}"#
-        );
-        assert_eq!(m.len(), 2);
-        assert!(!m.contains(ControllerKind::ComputedTorque));
-    }
+/// A figure marker's outline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// A circle.
+    Circle,
+    /// A square.
+    Square,
+    /// A triangle, point up.
+    Triangle,
+    /// A diamond.
+    Diamond,
+    /// A triangle, point down.
+    TriangleDown,
 }

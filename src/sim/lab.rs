@@ -8,8 +8,9 @@ use std::fmt;
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use super::controller::{ByController, Controller, ControllerKind, Sample, Signals};
+use super::controller::{Controller, Sample, Signals};
 use super::integrator::{ArmState, StepStart, rk4_steps_with};
+use super::kind::{ByController, ControllerKind};
 use super::metrics::{JointAccumulator, JointMeasures};
 use super::plant::{Trig, clamp_torque};
 use super::scenario::Scenario;
@@ -144,7 +145,7 @@ impl Run {
         let cap = (scn.sim.steps() + 1).min(RESERVED_SAMPLES) as usize;
         let dt = scn.sim.dt_s;
         Run {
-            controller: kind.build(scn),
+            controller: kind.build(&scn.ctl, &scn.context()),
             state: initial_state(scn),
             metrics: [
                 JointAccumulator::new(dt, cap),
@@ -577,8 +578,9 @@ impl Lab {
         );
         self.scenario = scenario.clone();
         (self.scenario.sim, self.scenario.initial, self.scenario.lab) = keep;
-        for (_, run) in self.runs.iter_mut() {
-            run.controller.retune(&self.scenario);
+        let ctx = self.scenario.context();
+        for (kind, run) in self.runs.iter_mut() {
+            kind.retune(run.controller.as_mut(), &self.scenario.ctl, &ctx);
         }
     }
 

@@ -6,12 +6,9 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use super::controller::computed_torque::ComputedTorqueParams;
-use super::controller::pid::PidParams;
-use super::controller::{ByController, ControllerKind};
+use super::controller::Context;
 use super::disturbance::Disturbance;
-use super::fnn::FnnParams;
-use super::fuzzy::FuzzyParams;
+use super::kind::{ByController, ControllerKind, ControllerTables};
 use super::metrics::MeasureParams;
 use super::plant::PlantParams;
 use super::trajectory::Trajectory;
@@ -172,9 +169,9 @@ impl Default for LabParams {
     }
 }
 
-/// A complete, resolved run description.
+/// A complete, resolved run description. Unknown keys are refused (by the controller tables,
+/// which read every key the scenario's own fields do not).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Short human name.
     pub name: String,
@@ -195,15 +192,10 @@ pub struct Scenario {
     /// Plant-side load disturbance.
     #[serde(default)]
     pub disturbance: Disturbance,
-    /// The baseline controller.
-    pub computed_torque: ComputedTorqueParams,
-    /// The PID baseline.
-    #[serde(default)]
-    pub pid: PidParams,
-    /// The fuzzy controller of the proposed structure (and of the fuzzy-only ablation).
-    pub fuzzy: FuzzyParams,
-    /// The FNN compensators of the proposed structure.
-    pub fnn: FnnParams,
+    /// Every controller's parameter table (`[computed_torque]`, `[pid]`, `[fuzzy]`, `[fnn]`,
+    /// …), written as top-level tables.
+    #[serde(flatten)]
+    pub ctl: ControllerTables,
     /// How the measures are taken.
     #[serde(default)]
     pub measures: MeasureParams,
@@ -213,4 +205,18 @@ pub struct Scenario {
     /// The paper's numbers for this case, where it reports them.
     #[serde(default)]
     pub paper: Option<PaperRef>,
+}
+
+impl Scenario {
+    /// What the controllers read besides their own tables: the plant, the sample time, the
+    /// nominal model and the fuzzy table.
+    pub fn context(&self) -> Context<'_> {
+        self.ctl.context(&self.plant, self.sim.dt_s)
+    }
+
+    /// Fills in what the controller tables leave to the plant (a nominal model's lengths,
+    /// inertias and g0), so that the resolved scenario says it explicitly.
+    pub fn resolve(&mut self) {
+        self.ctl.resolve(&self.plant);
+    }
 }

@@ -62,7 +62,7 @@ pub fn surface_panel(
 ) {
     let t = view.theme;
     let app = view.app;
-    let fuzzy = &app.lab().scenario().fuzzy;
+    let fuzzy = &app.lab().scenario().ctl.fuzzy;
     // An imported controller names its file; the title drops the axis note (the axes are
     // labelled) before the file name would be cut at the border.
     let room = usize::from(area.width.saturating_sub(4));

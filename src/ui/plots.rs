@@ -393,7 +393,7 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
         return;
     };
     let fnn = &ff.fnn()[j];
-    let on = app.lab().scenario().fnn.enabled;
+    let on = app.lab().scenario().ctl.fnn.enabled;
     let input = if i == 0 { "em" } else { "ėm" };
     let range = if app.fnn_full_range { "all" } else { "visited" };
     let mut head = format!(

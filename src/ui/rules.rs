@@ -33,7 +33,7 @@ pub struct Snapshot {
 pub fn snapshot(view: &View) -> Option<Snapshot> {
     let app = view.app;
     let (kind, [em, dem, tau_f]) = view.fuzzy_source()?;
-    let system = app.lab().scenario().fuzzy.rule_base()?;
+    let system = app.lab().scenario().ctl.fuzzy.rule_base()?;
     let j = app.joint;
     let rec = view.now(kind)?;
     let input = [rec.signals[em][j], rec.signals[dem][j]];

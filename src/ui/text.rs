@@ -68,7 +68,7 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
             ));
         }
     }
-    if lab.has(ControllerKind::FuzzyFnn) && !lab.scenario().fnn.enabled {
+    if lab.has(ControllerKind::FuzzyFnn) && !lab.scenario().ctl.fnn.enabled {
         tail.push(sep());
         tail.push(Span::styled("FNN off", t.alarm()));
     }

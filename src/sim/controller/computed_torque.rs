@@ -6,69 +6,14 @@
 //!
 //! M̂, Ĉ, ĝ come from the controller's *nominal* model, kept apart from the true plant.
 
+use std::any::Any;
+
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use std::any::Any;
-
-use super::{Controller, Sample};
+use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, Style};
+use crate::sim::model::ModelParams;
 use crate::sim::plant::PlantParams;
-use crate::sim::scenario::Scenario;
-
-/// What the controller believes of the arm. Masses are required; the rest default to the plant's.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModelParams {
-    /// Believed m1 (kg).
-    pub m1: f64,
-    /// Believed m2 (kg).
-    pub m2: f64,
-    /// Believed r1 (m); the plant's when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub r1: Option<f64>,
-    /// Believed r2 (m); the plant's when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub r2: Option<f64>,
-    /// Believed J1 (kg·m²); the plant's when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub j1: Option<f64>,
-    /// Believed J2 (kg·m²); the plant's when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub j2: Option<f64>,
-    /// Believed g0 (m/s²); the plant's when absent.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub g: Option<f64>,
-}
-
-impl ModelParams {
-    /// The same model with every absent field filled in from `plant`.
-    pub fn filled(&self, plant: &PlantParams) -> ModelParams {
-        let r = self.resolve(plant);
-        ModelParams {
-            m1: r.m1,
-            m2: r.m2,
-            r1: Some(r.r1),
-            r2: Some(r.r2),
-            j1: Some(r.j1),
-            j2: Some(r.j2),
-            g: Some(r.g),
-        }
-    }
-
-    /// The nominal model as plant parameters, filling what is absent from `plant`.
-    pub fn resolve(&self, plant: &PlantParams) -> PlantParams {
-        PlantParams {
-            m1: self.m1,
-            m2: self.m2,
-            r1: self.r1.unwrap_or(plant.r1),
-            r2: self.r2.unwrap_or(plant.r2),
-            j1: self.j1.unwrap_or(plant.j1),
-            j2: self.j2.unwrap_or(plant.j2),
-            g: self.g.unwrap_or(plant.g),
-            tau_max: plant.tau_max,
-        }
-    }
-}
 
 /// Gains and nominal model of the computed-torque controller.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -98,11 +43,6 @@ impl ComputedTorque {
             kv: Vector2::from(params.kv),
             model: params.model.resolve(plant),
         }
-    }
-
-    /// The controller of `scn`.
-    pub fn from_scenario(scn: &Scenario) -> Self {
-        Self::new(&scn.computed_torque, &scn.plant)
     }
 
     /// Position gains per joint (1/s²).
@@ -136,11 +76,40 @@ impl Controller for ComputedTorque {
 
     fn reset(&mut self) {}
 
-    fn retune(&mut self, scn: &Scenario) {
-        *self = Self::from_scenario(scn);
-    }
-
     fn as_any(&self) -> &dyn Any {
         self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Kind for ComputedTorque {
+    const INFO: Info = Info {
+        key: "computed_torque",
+        label: "computed torque",
+        short: "CT",
+        style: Style {
+            rgb: [240, 120, 220],
+            ansi: Ansi::Magenta,
+            figure: [0xd5, 0x5e, 0x00],
+            dash: &[12, 6],
+            marker: Shape::Square,
+        },
+    };
+
+    type Params = ComputedTorqueParams;
+
+    fn resolve(params: &mut ComputedTorqueParams, plant: &PlantParams) {
+        params.model = params.model.filled(plant);
+    }
+
+    fn build(params: &ComputedTorqueParams, ctx: &Context<'_>) -> Self {
+        Self::new(params, ctx.plant)
+    }
+
+    fn retune(&mut self, params: &ComputedTorqueParams, ctx: &Context<'_>) {
+        *self = Self::new(params, ctx.plant);
     }
 }

@@ -7,9 +7,8 @@ use std::any::Any;
 
 use nalgebra::Vector2;
 
-use super::{Controller, Sample, SignalDef, Signals};
+use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
-use crate::sim::scenario::Scenario;
 
 /// The signals the fuzzy controller exposes: its inputs and output.
 pub const SIGNALS: &[SignalDef] = &[
@@ -43,11 +42,11 @@ pub struct FuzzyOnly {
 }
 
 impl FuzzyOnly {
-    /// The controller of `scn`.
-    pub fn from_scenario(scn: &Scenario) -> Self {
+    /// The controller of the fuzzy table `fuzzy`, at t = 0.
+    pub fn new(fuzzy: &FuzzyParams) -> Self {
         FuzzyOnly {
-            fuzzy: scn.fuzzy.clone(),
-            law: scn.fuzzy.law(),
+            fuzzy: fuzzy.clone(),
+            law: fuzzy.law(),
             last: [[0.0; 2]; 3],
         }
     }
@@ -94,13 +93,6 @@ impl Controller for FuzzyOnly {
         self.law.undefined(em, dem, tau_f).then_some((em, dem))
     }
 
-    fn retune(&mut self, scn: &Scenario) {
-        if scn.fuzzy != self.fuzzy {
-            self.fuzzy = scn.fuzzy.clone();
-            self.law = self.fuzzy.law();
-        }
-    }
-
     fn signals(&self) -> &'static [SignalDef] {
         SIGNALS
     }
@@ -111,5 +103,37 @@ impl Controller for FuzzyOnly {
 
     fn as_any(&self) -> &dyn Any {
         self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Kind for FuzzyOnly {
+    const INFO: Info = Info {
+        key: "fuzzy",
+        label: "fuzzy",
+        short: "FZ",
+        style: Style {
+            rgb: [100, 160, 255],
+            ansi: Ansi::LightBlue,
+            figure: [0x00, 0x9e, 0x73],
+            dash: &[3, 5],
+            marker: Shape::Triangle,
+        },
+    };
+
+    type Params = FuzzyParams;
+
+    fn build(params: &FuzzyParams, _ctx: &Context<'_>) -> Self {
+        FuzzyOnly::new(params)
+    }
+
+    fn retune(&mut self, params: &FuzzyParams, _ctx: &Context<'_>) {
+        if *params != self.fuzzy {
+            self.fuzzy = params.clone();
+            self.law = self.fuzzy.law();
+        }
     }
 }

@@ -12,10 +12,9 @@ use std::any::Any;
 
 use nalgebra::Vector2;
 
-use super::{Controller, Sample, SignalDef, Signals};
+use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
 use crate::sim::fnn::{Fnn, FnnParams, Teach};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
-use crate::sim::scenario::Scenario;
 
 /// Per-joint signals of the last sample, for display.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -104,11 +103,6 @@ impl FuzzyFnn {
         }
     }
 
-    /// The controller of `scn`.
-    pub fn from_scenario(scn: &Scenario) -> Self {
-        Self::new(&scn.fuzzy, &scn.fnn, scn.sim.dt_s)
-    }
-
     /// The last sample's signals.
     pub fn outputs(&self) -> &FuzzyFnnSignals {
         &self.signals
@@ -194,14 +188,6 @@ impl Controller for FuzzyFnn {
         *self = FuzzyFnn::with_law(&self.fuzzy, &self.fnn_params, self.dt, law);
     }
 
-    fn retune(&mut self, scn: &Scenario) {
-        if scn.fuzzy != self.fuzzy {
-            self.fuzzy = scn.fuzzy.clone();
-            self.law = self.fuzzy.law();
-        }
-        self.fnn_params = scn.fnn;
-    }
-
     fn signals(&self) -> &'static [SignalDef] {
         SIGNALS
     }
@@ -223,6 +209,39 @@ impl Controller for FuzzyFnn {
     fn as_any(&self) -> &dyn Any {
         self
     }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Kind for FuzzyFnn {
+    const INFO: Info = Info {
+        key: "fuzzy_fnn",
+        label: "fuzzy + FNN",
+        short: "FF",
+        style: Style {
+            rgb: [80, 220, 100],
+            ansi: Ansi::Green,
+            figure: [0x00, 0x72, 0xb2],
+            dash: &[],
+            marker: Shape::Circle,
+        },
+    };
+
+    type Params = FnnParams;
+
+    fn build(params: &FnnParams, ctx: &Context<'_>) -> Self {
+        FuzzyFnn::new(ctx.fuzzy, params, ctx.dt_s)
+    }
+
+    fn retune(&mut self, params: &FnnParams, ctx: &Context<'_>) {
+        if *ctx.fuzzy != self.fuzzy {
+            self.fuzzy = ctx.fuzzy.clone();
+            self.law = self.fuzzy.law();
+        }
+        self.fnn_params = *params;
+    }
 }
 
 #[cfg(test)]
@@ -234,7 +253,7 @@ mod tests {
         let mut s = crate::preset::parse(crate::preset::builtin("case1-m2-3").unwrap()).unwrap();
         s.sim.duration_s = 2.0;
         s.lab.controllers = vec![ControllerKind::FuzzyFnn, ControllerKind::Fuzzy];
-        s.fnn.enabled = enabled;
+        s.ctl.fnn.enabled = enabled;
         Lab::new(s)
     }
 
@@ -249,7 +268,7 @@ mod tests {
             assert_eq!(a.map(|r| r.tau), b.map(|r| r.tau), "t = {}", s.t_s);
         });
         let ff = l.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn).unwrap();
-        let fresh = Fnn::new(&l.scenario().fnn);
+        let fresh = Fnn::new(&l.scenario().ctl.fnn);
         assert_eq!(ff.fnn()[0].w, fresh.w, "nothing learned while off");
     }
 
@@ -260,7 +279,7 @@ mod tests {
             l.step();
         }
         let mut s = l.scenario().clone();
-        s.fnn.enabled = true;
+        s.ctl.fnn.enabled = true;
         l.retune(&s);
         for _ in 0..500 {
             l.step();

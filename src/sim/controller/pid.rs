@@ -13,10 +13,9 @@ use std::any::Any;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::computed_torque::ModelParams;
-use super::{Controller, Sample, SignalDef, Signals};
+use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
+use crate::sim::model::ModelParams;
 use crate::sim::plant::PlantParams;
-use crate::sim::scenario::Scenario;
 
 /// Gains of the PID, per joint, and the nominal model of its gravity compensation.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,16 +65,16 @@ pub struct Pid {
 }
 
 impl Pid {
-    /// The controller of `scn`.
-    pub fn from_scenario(scn: &Scenario) -> Self {
-        let p = &scn.pid;
-        let model = p.model.unwrap_or(scn.computed_torque.model);
+    /// A PID at t = 0 with gains `p`; its gravity compensation is `p.model`, or the nominal
+    /// model of `ctx` when it has none.
+    pub fn new(p: &PidParams, ctx: &Context<'_>) -> Self {
+        let model = p.model.unwrap_or(*ctx.nominal);
         Pid {
             kp: Vector2::from(p.kp),
             ki: Vector2::from(p.ki),
             kd: Vector2::from(p.kd),
-            model: model.resolve(&scn.plant),
-            dt: scn.sim.dt_s,
+            model: model.resolve(ctx.plant),
+            dt: ctx.dt_s,
             integral: [0.0; 2],
             e_last: [0.0; 2],
         }
@@ -114,13 +113,6 @@ impl Controller for Pid {
         self.e_last = [0.0; 2];
     }
 
-    fn retune(&mut self, scn: &Scenario) {
-        let (integral, e_last) = (self.integral, self.e_last);
-        *self = Pid::from_scenario(scn);
-        self.integral = integral;
-        self.e_last = e_last;
-    }
-
     fn signals(&self) -> &'static [SignalDef] {
         SIGNALS
     }
@@ -135,5 +127,47 @@ impl Controller for Pid {
 
     fn as_any(&self) -> &dyn Any {
         self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Kind for Pid {
+    const INFO: Info = Info {
+        key: "pid",
+        label: "PID",
+        short: "PID",
+        style: Style {
+            rgb: [255, 150, 50],
+            ansi: Ansi::Yellow,
+            figure: [0xe6, 0x9f, 0x00],
+            dash: &[12, 5, 3, 5],
+            marker: Shape::Diamond,
+        },
+    };
+
+    type Params = PidParams;
+
+    fn default_params() -> Option<PidParams> {
+        Some(PidParams::default())
+    }
+
+    fn resolve(params: &mut PidParams, plant: &PlantParams) {
+        if let Some(m) = &mut params.model {
+            *m = m.filled(plant);
+        }
+    }
+
+    fn build(params: &PidParams, ctx: &Context<'_>) -> Self {
+        Pid::new(params, ctx)
+    }
+
+    fn retune(&mut self, params: &PidParams, ctx: &Context<'_>) {
+        let (integral, e_last) = (self.integral, self.e_last);
+        *self = Pid::new(params, ctx);
+        self.integral = integral;
+        self.e_last = e_last;
     }
 }
