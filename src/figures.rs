@@ -29,6 +29,7 @@
 //! generic family `sans-serif`.
 
 mod adapter;
+mod chart;
 mod draw;
 mod plots;
 mod sweep;

@@ -8,11 +8,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::chart::{Lin, Ticks, build, lin_axis, log_axis, max_labels, mesh, note, two_rows};
 use super::draw::{
     DashPath, DrawResult, Entry, Layout, OrMsg, Swatch, controller_style, fmt_short, font, header,
     rgb, text_on,
 };
-use super::plots::{Lin, Ticks, build, lin_axis, log_axis, max_labels, mesh, note, two_rows};
 use super::{MapCell, RATIO_CLAIM, SweepAxis, SweepData, SweepDistribution, SweepMap, SweepShape};
 
 /// Which sweep figure.
