@@ -339,6 +339,29 @@ pub(super) fn header<DB: DrawingBackend>(
     Ok(below)
 }
 
+/// The spacing of legend entries (px).
+#[derive(Clone, Copy, Debug)]
+struct LegendSpacing {
+    /// The swatch's width.
+    swatch: i32,
+    /// Between the swatch and its label.
+    gap: i32,
+    /// Between entries, and at each end of a row.
+    pad: i32,
+}
+
+impl LegendSpacing {
+    /// The spacing at the layout's scale.
+    fn new(l: &Layout) -> Self {
+        LegendSpacing {
+            swatch: l.px(40.0) as i32,
+            gap: l.px(8.0) as i32,
+            pad: l.px(26.0) as i32,
+        }
+    }
+}
+
+/// Draws the legend's entries centred in rows from `top` down (one row if they fit).
 fn draw_legend<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     l: &Layout,
@@ -349,85 +372,111 @@ fn draw_legend<DB: DrawingBackend>(
         return Ok(());
     }
     let (w, _) = root.dim_in_pixel();
-    let sw = l.px(40.0) as i32;
-    let gap = l.px(8.0) as i32;
-    let pad = l.px(26.0) as i32;
-    let measure = |size: f64| -> Vec<i32> {
-        let f = font(size);
-        entries
-            .iter()
-            .map(|e| {
-                let (tw, _) = root.estimate_text_size(&e.label, &f).unwrap_or((0, 0));
-                sw + gap + tw as i32
-            })
-            .collect()
-    };
-    // One row if it fits, at a font down to 75 % of the normal size; else wrap.
-    let mut size = l.legend_font();
-    let mut widths = measure(size);
-    let total = |ws: &[i32]| ws.iter().sum::<i32>() + pad * (ws.len() as i32 - 1);
-    let room = w as i32 - 2 * pad;
-    if total(&widths) > room {
-        let shrunk = (size * room as f64 / total(&widths) as f64).max(0.75 * size);
-        size = shrunk;
-        widths = measure(size);
-    }
+    let sp = LegendSpacing::new(l);
+    let (size, widths) = legend_font(root, l, entries, sp, w);
     let lf = font(size).pos(Pos::new(HPos::Left, VPos::Center));
-    // Greedy rows that fit the width.
-    let mut rows: Vec<Vec<usize>> = vec![vec![]];
-    let mut used = 0;
-    for (k, &ew) in widths.iter().enumerate() {
-        let extra = if rows.last().is_some_and(|r| r.is_empty()) {
-            ew
-        } else {
-            ew + pad
-        };
-        if used + extra > w as i32 - 2 * pad && !rows.last().is_some_and(|r| r.is_empty()) {
-            rows.push(vec![k]);
-            used = ew;
-        } else {
-            if let Some(r) = rows.last_mut() {
-                r.push(k);
-            }
-            used += extra;
-        }
-    }
+    let rows = legend_rows(&widths, sp.pad, w as i32 - 2 * sp.pad);
     let row_h = if rows.len() > 1 {
         l.legend_h() as i32 / rows.len() as i32
     } else {
         l.legend_h() as i32
     };
     for (r, row) in rows.iter().enumerate() {
-        let total: i32 = row.iter().map(|&k| widths[k]).sum::<i32>() + pad * (row.len() as i32 - 1);
+        let total: i32 =
+            row.iter().map(|&k| widths[k]).sum::<i32>() + sp.pad * (row.len() as i32 - 1);
         let mut x = (w as i32 - total) / 2;
         let y = top as i32 + r as i32 * row_h + row_h / 2;
         for &k in row {
             let e = &entries[k];
-            match e.swatch {
-                Swatch::Line(st, width) | Swatch::LineMarker(st, width, _) => {
-                    let d = DashPath::new(vec![], st, width, l);
-                    let path = vec![(x, y), (x + sw, y)];
-                    draw_dashed_pixels(root, &path, &d)?;
-                    if let Swatch::LineMarker(_, _, shape) = e.swatch {
-                        let r = l.px(5.0) as i32;
-                        let pts: Vec<(i32, i32)> = marker_points(shape, r)
-                            .into_iter()
-                            .map(|(dx, dy)| (x + sw / 2 + dx, y + dy))
-                            .collect();
-                        root.draw(&Polygon::new(pts, rgb(st.rgb).filled())).msg()?;
-                    }
-                }
-                Swatch::Box(c) => {
-                    let hh = (row_h / 3).max(3);
-                    root.draw(&Rectangle::new(
-                        [(x + sw / 4, y - hh), (x + sw * 3 / 4, y + hh)],
-                        rgb(c).filled(),
-                    ))
-                    .msg()?;
-                }
+            draw_swatch(root, l, e.swatch, (x, y), sp.swatch, row_h)?;
+            root.draw_text(&e.label, &lf, (x + sp.swatch + sp.gap, y))
+                .msg()?;
+            x += widths[k] + sp.pad;
+        }
+    }
+    Ok(())
+}
+
+/// The legend's font size and each entry's width (px, swatch and label): the normal size, or
+/// smaller (down to 75 % of it) so that the entries fit one row of the width `w`.
+fn legend_font<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    entries: &[Entry],
+    sp: LegendSpacing,
+    w: u32,
+) -> (f64, Vec<i32>) {
+    let measure = |size: f64| -> Vec<i32> {
+        let f = font(size);
+        entries
+            .iter()
+            .map(|e| {
+                let (tw, _) = root.estimate_text_size(&e.label, &f).unwrap_or((0, 0));
+                sp.swatch + sp.gap + tw as i32
+            })
+            .collect()
+    };
+    let size = l.legend_font();
+    let widths = measure(size);
+    let total = widths.iter().sum::<i32>() + sp.pad * (widths.len() as i32 - 1);
+    let room = w as i32 - 2 * sp.pad;
+    if total <= room {
+        return (size, widths);
+    }
+    let shrunk = (size * room as f64 / total as f64).max(0.75 * size);
+    (shrunk, measure(shrunk))
+}
+
+/// The entries (by index) in greedy rows of at most `room` px, `pad` px apart; each row holds
+/// at least one.
+fn legend_rows(widths: &[i32], pad: i32, room: i32) -> Vec<Vec<usize>> {
+    let mut rows: Vec<Vec<usize>> = vec![];
+    let mut used = 0;
+    for (k, &ew) in widths.iter().enumerate() {
+        match rows.last_mut() {
+            Some(row) if used + ew + pad <= room => {
+                row.push(k);
+                used += ew + pad;
             }
-            root.draw_text(&e.label, &lf, (x + sw + gap, y)).msg()?;
-            x += widths[k] + pad;
+            _ => {
+                rows.push(vec![k]);
+                used = ew;
+            }
+        }
+    }
+    rows
+}
+
+/// An entry's swatch, `sw` px wide from `x`, on the centre line `y` of a legend row `row_h` px
+/// high.
+fn draw_swatch<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    swatch: Swatch,
+    (x, y): (i32, i32),
+    sw: i32,
+    row_h: i32,
+) -> DrawResult {
+    match swatch {
+        Swatch::Line(st, width) | Swatch::LineMarker(st, width, _) => {
+            let d = DashPath::new(vec![], st, width, l);
+            draw_dashed_pixels(root, &[(x, y), (x + sw, y)], &d)?;
+            if let Swatch::LineMarker(_, _, shape) = swatch {
+                let r = l.px(5.0) as i32;
+                let pts: Vec<(i32, i32)> = marker_points(shape, r)
+                    .into_iter()
+                    .map(|(dx, dy)| (x + sw / 2 + dx, y + dy))
+                    .collect();
+                root.draw(&Polygon::new(pts, rgb(st.rgb).filled())).msg()?;
+            }
+        }
+        Swatch::Box(c) => {
+            let hh = (row_h / 3).max(3);
+            root.draw(&Rectangle::new(
+                [(x + sw / 4, y - hh), (x + sw * 3 / 4, y + hh)],
+                rgb(c).filled(),
+            ))
+            .msg()?;
         }
     }
     Ok(())
@@ -795,6 +844,17 @@ mod tests {
         assert_eq!(fmt_decade(1e-4), "10⁻⁴");
         assert_eq!(fmt_decade(3e-4), "");
         assert_eq!(superscript(12), "¹²");
+    }
+
+    #[test]
+    fn legend_rows_fill_greedily() {
+        assert_eq!(legend_rows(&[50, 50, 50], 10, 200), vec![vec![0, 1, 2]]);
+        assert_eq!(
+            legend_rows(&[50, 50, 50], 10, 169),
+            vec![vec![0, 1], vec![2]]
+        );
+        // An entry wider than the room still gets a row of its own.
+        assert_eq!(legend_rows(&[300, 20], 10, 100), vec![vec![0], vec![1]]);
     }
 
     #[test]
