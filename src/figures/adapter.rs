@@ -4,7 +4,8 @@
 
 use super::{ControllerData, FigureData, FnnData, OpPoint, POINTS_PER_SERIES, PaperCase, Trace};
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
-use crate::sim::lab::StepRecord;
+use crate::sim::fnn::Fnn;
+use crate::sim::lab::{LabStep, StepRecord};
 use crate::sim::trajectory::Trajectory;
 use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
 
@@ -220,7 +221,7 @@ impl PeriodRms {
 }
 
 /// Per-controller reducers.
-struct Collect {
+struct ControllerCollect {
     q: [MinMaxDecimator; 2],
     e: [MinMaxDecimator; 2],
     tau: [MinMaxDecimator; 2],
@@ -228,10 +229,10 @@ struct Collect {
     rms: [PeriodRms; 2],
 }
 
-impl Collect {
+impl ControllerCollect {
     fn new(n: u64, period: f64, dt: f64) -> Self {
-        let d = || MinMaxDecimator::new(n, POINTS_PER_SERIES);
-        Collect {
+        let d = || series_decimator(n);
+        ControllerCollect {
             q: [d(), d()],
             e: [d(), d()],
             tau: [d(), d()],
@@ -309,69 +310,73 @@ fn fnn_signal_slots(lab: &Lab) -> Option<[usize; 3]> {
     Some([slot("em")?, slot("dem")?, slot("tau_fn")?])
 }
 
-impl FigureData {
-    /// Runs `scn` to the end in a [`Lab`] (every controller of its set, 1 to
-    /// [`super::MAX_CONTROLLERS`]) and collects what the figures need, decimated to about
-    /// [`POINTS_PER_SERIES`] points per series on the fly. The fuzzy + FNN internals
-    /// ([`FigureData::fnn`]) are there when fuzzy + FNN is in the set. `stem` names the files.
-    /// All Lab access of the figures is here.
-    pub fn from_lab_run(scn: &Scenario, stem: &str) -> FigureData {
-        let mut lab = Lab::new(scn.clone());
-        let n = lab.total_steps();
-        let dt = scn.sim.dt_s;
-        let traj = scn.trajectory;
-        let omega = traj.omega_rad_s[0].min(traj.omega_rad_s[1]);
-        let omega = if omega.is_finite() && omega > 0.0 {
-            omega
-        } else {
-            1.0
-        };
-        let period = std::f64::consts::TAU / omega;
-        let kinds: Vec<ControllerKind> = lab.kinds().collect();
-        let mut collect: Vec<Collect> = kinds.iter().map(|_| Collect::new(n, period, dt)).collect();
-        let d = || MinMaxDecimator::new(n, POINTS_PER_SERIES);
-        let mut q_ref = [d(), d()];
-        let mut tau_fn = [d(), d()];
+/// A decimator for one series of a run of `total_steps` samples.
+fn series_decimator(total_steps: u64) -> MinMaxDecimator {
+    MinMaxDecimator::new(total_steps, POINTS_PER_SERIES)
+}
+
+/// The trajectory's angular frequency the figures use (rad/s): the slower joint's, or 1 rad/s
+/// when that is not positive and finite.
+fn figure_omega(traj: &Trajectory) -> f64 {
+    let omega = traj.omega_rad_s[0].min(traj.omega_rad_s[1]);
+    if omega.is_finite() && omega > 0.0 {
+        omega
+    } else {
+        1.0
+    }
+}
+
+/// The reducers of what fuzzy + FNN adds: τfn and the operating path (em, ėm) per joint, where
+/// its signals sit, and the two networks at t = 0. Without fuzzy + FNN in the Lab they stay empty.
+struct FnnCollect {
+    /// Where em, ėm and τfn sit in fuzzy + FNN's signals.
+    slots: Option<[usize; 3]>,
+    /// The networks at t = 0, joint 1 and 2.
+    initial: Option<[Fnn; 2]>,
+    /// τfn per joint.
+    tau_fn: [MinMaxDecimator; 2],
+    /// The operating path per joint.
+    op: [PathDecimator; 2],
+}
+
+impl FnnCollect {
+    /// The reducers for `lab`, about to run `total_steps` samples of `scn`.
+    fn new(lab: &Lab, scn: &Scenario, total_steps: u64) -> Self {
         let universe = (scn.fuzzy.ge, scn.fuzzy.gde);
-        let mut op = [
-            PathDecimator::new(universe, 2 * POINTS_PER_SERIES),
-            PathDecimator::new(universe, 2 * POINTS_PER_SERIES),
-        ];
-        let slots = fnn_signal_slots(&lab);
-        let initial = lab
-            .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
-            .map(|c| c.fnn().clone());
-        while let Some(step) = lab.step() {
-            let t = step.t_s;
-            for i in 0..2 {
-                q_ref[i].push(t, step.q_ref[i]);
-            }
-            for (c, &kind) in collect.iter_mut().zip(&kinds) {
-                if let Some(r) = step.get(kind) {
-                    c.push(t, r);
-                }
-            }
-            if let (Some([em, dem, tfn]), Some(r)) = (slots, step.get(ControllerKind::FuzzyFnn)) {
-                for i in 0..2 {
-                    tau_fn[i].push(t, r.signals[tfn][i]);
-                    op[i].push(OpPoint {
-                        t_s: t,
-                        em: r.signals[em][i],
-                        dem: r.signals[dem][i],
-                    });
-                }
-            }
+        let path = || PathDecimator::new(universe, 2 * POINTS_PER_SERIES);
+        FnnCollect {
+            slots: fnn_signal_slots(lab),
+            initial: lab
+                .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
+                .map(|c| c.fnn().clone()),
+            tau_fn: [series_decimator(total_steps), series_decimator(total_steps)],
+            op: [path(), path()],
         }
-        let controllers = collect
-            .into_iter()
-            .zip(&kinds)
-            .map(|(c, &kind)| c.finish(kind, lab.status(kind)))
-            .collect();
-        let [q0, q1] = q_ref;
-        let [f0, f1] = tau_fn;
-        let [o0, o1] = op;
-        let fnn = match (
-            initial,
+    }
+
+    /// Adds fuzzy + FNN's signals of one sample, if it has a record there.
+    fn push(&mut self, step: &LabStep) {
+        let (Some([em, dem, tfn]), Some(r)) = (self.slots, step.get(ControllerKind::FuzzyFnn))
+        else {
+            return;
+        };
+        for i in 0..2 {
+            self.tau_fn[i].push(step.t_s, r.signals[tfn][i]);
+            self.op[i].push(OpPoint {
+                t_s: step.t_s,
+                em: r.signals[em][i],
+                dem: r.signals[dem][i],
+            });
+        }
+    }
+
+    /// The fuzzy + FNN data, with the fuzzy controller and the networks at the end of `lab`'s
+    /// run; none without fuzzy + FNN.
+    fn finish(self, lab: &Lab) -> Option<FnnData> {
+        let [f0, f1] = self.tau_fn;
+        let [o0, o1] = self.op;
+        match (
+            self.initial,
             lab.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn),
         ) {
             (Some(initial), Some(ff)) => Some(FnnData {
@@ -382,7 +387,46 @@ impl FigureData {
                 last: ff.fnn().clone(),
             }),
             _ => None,
-        };
+        }
+    }
+}
+
+impl FigureData {
+    /// Runs `scn` to the end in a [`Lab`] (every controller of its set, 1 to
+    /// [`super::MAX_CONTROLLERS`]) and collects what the figures need, decimated to about
+    /// [`POINTS_PER_SERIES`] points per series on the fly. The fuzzy + FNN internals
+    /// ([`FigureData::fnn`]) are there when fuzzy + FNN is in the set. `stem` names the files.
+    /// All Lab access of the figures is here.
+    pub fn from_lab_run(scn: &Scenario, stem: &str) -> FigureData {
+        let mut lab = Lab::new(scn.clone());
+        let n = lab.total_steps();
+        let dt = scn.sim.dt_s;
+        let omega = figure_omega(&scn.trajectory);
+        let period = std::f64::consts::TAU / omega;
+        let kinds: Vec<ControllerKind> = lab.kinds().collect();
+        let mut collect: Vec<ControllerCollect> = kinds
+            .iter()
+            .map(|_| ControllerCollect::new(n, period, dt))
+            .collect();
+        let mut q_ref = [series_decimator(n), series_decimator(n)];
+        let mut fnn = FnnCollect::new(&lab, scn, n);
+        while let Some(step) = lab.step() {
+            for i in 0..2 {
+                q_ref[i].push(step.t_s, step.q_ref[i]);
+            }
+            for (c, &kind) in collect.iter_mut().zip(&kinds) {
+                if let Some(r) = step.get(kind) {
+                    c.push(step.t_s, r);
+                }
+            }
+            fnn.push(step);
+        }
+        let controllers = collect
+            .into_iter()
+            .zip(&kinds)
+            .map(|(c, &kind)| c.finish(kind, lab.status(kind)))
+            .collect();
+        let [q0, q1] = q_ref;
         FigureData {
             preset_name: scn.name.clone(),
             stem: stem.to_string(),
@@ -394,7 +438,7 @@ impl FigureData {
             omega_rad_s: omega,
             q_ref: [q0.finish(), q1.finish()],
             controllers,
-            fnn,
+            fnn: fnn.finish(&lab),
         }
     }
 }
