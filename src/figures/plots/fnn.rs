@@ -234,7 +234,9 @@ fn membership_curve(net: &Fnn, i: usize, k: usize, x: (f64, f64), scale: f64) ->
 
 /// The colour scale of the weights: ±`lim` in units of `scale`.
 struct WeightScale {
+    /// The unit the weights are shown in (rad, or 10^k rad).
     scale: Scale,
+    /// The half-range of the colours, in that unit.
     lim: f64,
 }
 

@@ -64,8 +64,11 @@ struct BarRects {
 
 /// What a panel draws, cut to its time range.
 struct PanelContent {
+    /// The series, each visible run a line of its own.
     lines: Vec<Line>,
+    /// Horizontal lines: y and style.
     hlines: Vec<(f64, SeriesStyle)>,
+    /// The clamp bars, lane by lane.
     bars: Vec<BarRects>,
     /// The time range (s).
     x: (f64, f64),
@@ -73,9 +76,13 @@ struct PanelContent {
 
 /// The texts and the time axis of a panel, whichever its y axis.
 struct PanelFrame<'a> {
+    /// Above the panel.
     caption: &'a str,
+    /// The quantity on the y axis.
     y_name: &'a str,
+    /// Its unit (before any scaling).
     unit: &'a str,
+    /// The time axis and its tick labels.
     x_axis: (Lin, Fmt),
 }
 

@@ -28,7 +28,9 @@ const BANDS: usize = 64;
 /// The axes of a grid: the first `--vary` key across, the second (if any) up.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct GridAxes<'a> {
+    /// Across.
     pub x: &'a SweepAxis,
+    /// Up; without it the map is one row.
     pub y: Option<&'a SweepAxis>,
 }
 
