@@ -1,19 +1,18 @@
 //! The texts of the run figures: titles, subtitles, the paper's figures that correspond, and
 //! the controllers' legend entries.
 
-use super::super::ControllerData;
-use super::super::FigureData;
-use super::super::draw::{Entry, Layout, Swatch, controller_style, fmt_short};
+use crate::figures::draw::{Entry, Layout, Swatch, controller_style, fmt_short};
+use crate::figures::{ControllerData, FigureData};
 
 /// The subscripts of joint 1 and joint 2 (`q₁`).
 pub(super) const JOINT_SUB: [&str; 2] = ["₁", "₂"];
 
-/// "<what> — <preset name>".
+/// `"{what} — {preset name}"`.
 pub(super) fn title(what: &str, d: &FigureData) -> String {
     format!("{what} — {}", d.preset_name)
 }
 
-/// "preset case1-m2-3 · paper Table 2 · <note>".
+/// `"preset case1-m2-3 · paper Table 2 · {note}"`.
 pub(super) fn subtitle(d: &FigureData, note: Option<String>) -> String {
     let mut s = format!("preset {}", d.stem);
     if let Some(t) = d.paper_table {
