@@ -141,7 +141,7 @@ fn benches(c: &mut Criterion) {
 
 /// Gives `scn` an imported copy of its own fuzzy controller, its rules reversed if asked.
 fn import(scn: &mut armlab::sim::Scenario, reversed: bool) {
-    let own = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
+    let own = scn.ctl.fuzzy.system().unwrap();
     let mut rules = own.rules().to_vec();
     if reversed {
         rules.reverse();

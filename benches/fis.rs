@@ -6,7 +6,6 @@
 
 use std::hint::black_box;
 
-use armlab::fis::SugenoSystem;
 use armlab::preset;
 use armlab::sim::fnn::{Fnn, Gradients};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -33,7 +32,7 @@ fn sweep(em_max: f64, dem_max: f64) -> Vec<(f64, f64)> {
 fn benches(c: &mut Criterion) {
     let scn = scenario("case1-m2-3");
     let fz = scn.ctl.fuzzy;
-    let sys = SugenoSystem::from_fuzzy(&fz).unwrap();
+    let sys = fz.system().unwrap();
     c.bench_function("fuzzy_params_eval", |b| {
         b.iter(|| fz.eval(black_box(0.013), black_box(-0.21)))
     });
@@ -64,7 +63,7 @@ fn benches(c: &mut Criterion) {
     g.finish();
 
     let fnn = Fnn::new(&scn.ctl.fnn);
-    let fsys = SugenoSystem::from_fnn(&fnn).unwrap();
+    let fsys = fnn.system().unwrap();
     let mut grad = Gradients::default();
     c.bench_function("fnn_forward_p3", |b| {
         b.iter(|| fnn.forward(black_box(1e-3), black_box(-0.02), &mut grad))

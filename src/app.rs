@@ -489,7 +489,7 @@ impl App {
         };
         let lab = Lab::new(scenario.clone());
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
-        let periods = PeriodRms::new(period_of(&scenario), 64, kinds.iter().copied());
+        let periods = PeriodRms::new(scenario.trajectory.period_s(), 64, kinds.iter().copied());
         let signals = lab.runs().map(|_, r| r.controller().signals());
         App {
             log: StepLog::new(dt, MAX_RECORDS, signals),
@@ -654,7 +654,7 @@ impl App {
         let mut keys: Vec<Key> = Key::tunables()
             .into_iter()
             .filter(|k| {
-                let of = k.param.controllers;
+                let of = &k.param.controllers;
                 of.is_empty() || of.iter().any(|c| self.lab.has(*c))
             })
             .collect();
@@ -1297,21 +1297,6 @@ fn differs(a: &Scenario, b: &Scenario) -> bool {
         .iter()
         .filter(|p| p.live)
         .any(|p| p.get(a) != p.get(b))
-}
-
-/// The trajectory's period: 2π/ω of joint 1 (of joint 2 when joint 1 is still), else 2π s.
-pub fn period_of(s: &Scenario) -> f64 {
-    let w = s.trajectory.omega_rad_s;
-    let w = if w[0].abs() > 0.0 {
-        w[0].abs()
-    } else {
-        w[1].abs()
-    };
-    if w > 0.0 && (std::f64::consts::TAU / w).is_finite() {
-        std::f64::consts::TAU / w
-    } else {
-        std::f64::consts::TAU
-    }
 }
 
 /// One lockstep step into the export log, the period RMS and the plot history.

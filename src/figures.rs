@@ -42,7 +42,7 @@ use plotters::style::FontStyle;
 use crate::sim::fnn::Fnn;
 use crate::sim::fuzzy::FuzzyParams;
 
-pub use adapter::{MinMaxDecimator, PeriodRms};
+pub use adapter::{MinMaxDecimator, RmsCurve};
 
 /// The font every figure is drawn with (DejaVu Sans 2.37, subset; see `assets/README.md`).
 pub const FONT_TTF: &[u8] = include_bytes!("../assets/DejaVuSans-subset.ttf");
@@ -65,7 +65,7 @@ pub const HEIGHT_RANGE: std::ops::RangeInclusive<u32> = 360..=4000;
 pub const POINTS_PER_SERIES: usize = 2000;
 
 /// The most controllers one set of figures compares.
-pub const MAX_CONTROLLERS: usize = 4;
+pub const MAX_CONTROLLERS: usize = crate::sim::ControllerKind::ALL.len();
 
 /// A decimated time series: (t in s, value) in time order.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -176,8 +176,8 @@ pub struct FigureData {
     pub duration_s: f64,
     /// Torque limit per joint (N·m).
     pub tau_max: f64,
-    /// Trajectory angular frequency (rad/s); one period is 2π/ω.
-    pub omega_rad_s: f64,
+    /// The trajectory's period ([`Trajectory::period_s`](crate::sim::trajectory::Trajectory::period_s), s).
+    pub period_s: f64,
     /// The desired positions qd per joint (rad), shared by every controller.
     pub q_ref: [Trace; 2],
     /// The controllers compared, 1 to [`MAX_CONTROLLERS`], in legend order.
@@ -187,9 +187,9 @@ pub struct FigureData {
 }
 
 impl FigureData {
-    /// The trajectory period 2π/ω (s).
+    /// The trajectory's period (s).
     pub fn period_s(&self) -> f64 {
-        std::f64::consts::TAU / self.omega_rad_s
+        self.period_s
     }
 }
 
@@ -296,7 +296,7 @@ fn check_size((w, h): (u32, u32)) -> Result<(), String> {
 /// sRGB. These four (from the Okabe–Ito palette) differ in hue and in grey level, and each also
 /// has its own line dash, so the figures read in greyscale too.
 pub fn controller_colour(key: &str) -> Option<[u8; 3]> {
-    draw::known_style(key).map(|s| s.rgb)
+    crate::sim::ControllerKind::from_key(key).map(|k| k.style().figure)
 }
 
 /// The colour of the desired trajectory qd and of labels (black).
@@ -559,10 +559,10 @@ fn validate(data: &FigureData) -> Result<(), FigureError> {
         return Err(FigureError::Data("the preset stem is empty".into()));
     }
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !positive(data.duration_s) || !positive(data.dt_s) || !positive(data.omega_rad_s) {
+    if !positive(data.duration_s) || !positive(data.dt_s) || !positive(data.period_s) {
         return Err(FigureError::Data(format!(
-            "duration {} s, dt {} s and omega {} rad/s must be positive",
-            data.duration_s, data.dt_s, data.omega_rad_s
+            "duration {} s, dt {} s and period {} s must be positive",
+            data.duration_s, data.dt_s, data.period_s
         )));
     }
     if !positive(data.tau_max) {

@@ -10,6 +10,7 @@ pub mod kind;
 pub mod lab;
 pub mod metrics;
 pub mod model;
+pub mod param;
 pub mod plant;
 pub mod scenario;
 pub mod sugeno;

@@ -168,7 +168,7 @@ pub fn settling(app: &App, kind: ControllerKind, j: usize) -> bool {
     if n < w {
         return true;
     }
-    let p = ((crate::app::period_of(scn) / dt).round() as u64).min(w / 2);
+    let p = ((scn.trajectory.period_s() / dt).round() as u64).min(w / 2);
     let acc = run.accumulator(j);
     let k0 = n - w;
     match (acc.suffix_max(k0), acc.suffix_max(k0 + p)) {

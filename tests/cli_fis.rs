@@ -9,7 +9,7 @@ mod fuzzylite;
 
 use std::path::{Path, PathBuf};
 
-use armlab::fis::{SugenoSystem, parse_fis, parse_fll};
+use armlab::fis::{parse_fis, parse_fll};
 use armlab::preset;
 use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
 use armlab::sim::fnn::{Fnn, Gradients};
@@ -124,7 +124,7 @@ fn fis_writes_three_systems_per_format_named_by_the_stem() {
     }
     // What they hold: the built-in controller in real units, the untrained networks.
     let scn = scenario("case1-m2-3");
-    let fuzzy = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
+    let fuzzy = scn.ctl.fuzzy.system().unwrap();
     let fresh = Fnn::new(&scn.ctl.fnn);
     for (name, parse) in [
         ("case1-m2-3-fuzzy.fll", parse_fll as fn(&str) -> _),
@@ -144,7 +144,8 @@ fn fis_writes_three_systems_per_format_named_by_the_stem() {
         }
     }
     for j in 0..2 {
-        let want = SugenoSystem::from_fnn(&fresh)
+        let want = fresh
+            .system()
             .unwrap()
             .with_name(format!("armlab_fnn{}", j + 1))
             .unwrap();
@@ -187,8 +188,8 @@ fn fnns_at_the_end_are_the_trained_ones_and_differ_from_t0() {
         );
         assert_ne!(sa, sc, "{name}: learning changed nothing");
         assert_ne!(sb, sc, "{name}");
-        assert!(sc.same_function(&SugenoSystem::from_fnn(&trained[j]).unwrap()));
-        assert!(sb.same_function(&SugenoSystem::from_fnn(&halfway[j]).unwrap()));
+        assert!(sc.same_function(&trained[j].system().unwrap()));
+        assert!(sb.same_function(&halfway[j].system().unwrap()));
         assert!(c.contains("T = 30 s (the end of the run)"), "{c}");
         assert!(b.contains("T = 12.5 s"), "{b}");
     }

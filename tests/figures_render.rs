@@ -455,7 +455,7 @@ fn bad_input_is_refused_with_a_clear_error() {
     let err = figures::render(&none, &Options::default()).unwrap_err();
     assert!(err.to_string().contains("0 controllers"), "{err}");
     let mut many = d.clone();
-    while many.controllers.len() < 5 {
+    while many.controllers.len() <= figures::MAX_CONTROLLERS {
         many.controllers.push(many.controllers[0].clone());
     }
     assert!(matches!(
@@ -570,7 +570,7 @@ fn a_full_30_s_run_renders_and_its_data_add_up() {
             let mut counts = [0usize; 5];
             for i in 0..n {
                 let t = i as f64 * d.dt_s;
-                counts[((t + 0.5 * d.dt_s) / period).floor() as usize] += 1;
+                counts[(t / period).floor() as usize] += 1;
             }
             let total: f64 = rms
                 .iter()

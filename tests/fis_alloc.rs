@@ -85,8 +85,8 @@ fn wide() -> SugenoSystem {
 fn eval_allocates_nothing() {
     let scn = preset::parse(preset::builtin("case1-m2-3").unwrap()).unwrap();
     let systems = [
-        SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap(),
-        SugenoSystem::from_fnn(&Fnn::new(&scn.ctl.fnn)).unwrap(),
+        scn.ctl.fuzzy.system().unwrap(),
+        Fnn::new(&scn.ctl.fnn).system().unwrap(),
         wide(),
     ];
     for sys in &systems {

@@ -41,7 +41,7 @@
 #[path = "support/fuzzylite.rs"]
 mod fuzzylite;
 
-use armlab::fis::{Conjunction, FisError, Membership, SugenoSystem, parse_fis, parse_fll};
+use armlab::fis::{Conjunction, FisError, Membership, parse_fis, parse_fll};
 use armlab::preset;
 use armlab::sim::Lab;
 use armlab::sim::fnn::{Fnn, Gradients};
@@ -77,7 +77,7 @@ fn fuzzy_controllers_of_the_presets_match_fuzzylite() {
             continue;
         }
         seen.push(p.clone());
-        let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+        let sys = p.system().unwrap();
         let own = move |em: f64, dem: f64| p.eval(em, dem);
         let rep = check(&format!("fuzzy {stem}"), &sys, Some(&own));
         // The grid and the outside points are clean by construction (41 points put no input
@@ -88,7 +88,7 @@ fn fuzzy_controllers_of_the_presets_match_fuzzylite() {
     // Other label counts.
     for labels in [3, 5, 9] {
         let p = FuzzyParams::table(12.0, 0.8, 50.0, labels);
-        let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+        let sys = p.system().unwrap();
         let own = move |em: f64, dem: f64| p.eval(em, dem);
         check(&format!("fuzzy labels={labels}"), &sys, Some(&own));
     }
@@ -112,7 +112,7 @@ fn fnns_fresh_and_trained_match_fuzzylite() {
     let [j1, _] = trained_fnns("case2-b100");
     nets.push(("fnn trained case2-b100 j1".into(), j1));
     for (what, f) in nets {
-        let sys = SugenoSystem::from_fnn(&f).unwrap();
+        let sys = f.system().unwrap();
         let net = f.clone();
         let own = move |em: f64, dem: f64| net.forward(em, dem, &mut Gradients::default());
         let rep = check(&what, &sys, Some(&own));
@@ -122,7 +122,7 @@ fn fnns_fresh_and_trained_match_fuzzylite() {
         );
         // A trained network has moved: its file is not the fresh one.
         if what.contains("trained") {
-            let fresh = SugenoSystem::from_fnn(&Fnn::new(&scn.ctl.fnn)).unwrap();
+            let fresh = Fnn::new(&scn.ctl.fnn).system().unwrap();
             assert_ne!(sys, fresh);
             assert!(f.w[..f.p * f.p].iter().any(|w| *w != 0.0));
         }
@@ -186,7 +186,7 @@ fn files_that_fuzzylite_reads_differently_are_refused() {
     if !fuzzylite_present() {
         return;
     }
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
+    let sys = scenario("case1-m2-3").ctl.fuzzy.system().unwrap();
     let fll = sys.to_fll(&[]);
     let broken = fll.replacen("then tau_f is NB", "then tau_f is XX", 1);
     let e: FisError = parse_fll(&broken).unwrap_err();
@@ -209,7 +209,7 @@ fn numbers_fuzzylite_refuses_are_refused() {
     if !fuzzylite_present() {
         return;
     }
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
+    let sys = scenario("case1-m2-3").ctl.fuzzy.system().unwrap();
     let (fll, fis) = (sys.to_fll(&[]), sys.to_fis(&[]));
     let evaluates = |text: &str, format: &str| {
         let dir = tempfile::tempdir().unwrap();

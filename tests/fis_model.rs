@@ -74,7 +74,7 @@ fn fuzzy_points(p: &FuzzyParams) -> Vec<(f64, f64)> {
         }
     }
     let h = (p.labels.max(3) - 1) / 2;
-    let sys = SugenoSystem::from_fuzzy(p).unwrap();
+    let sys = p.system().unwrap();
     let vertices = |k: usize| -> Vec<f64> {
         sys.inputs()[k]
             .terms
@@ -109,7 +109,7 @@ fn from_fuzzy_equals_fuzzy_params_eval() {
     let mut worst_rel = 0.0f64;
     let mut worst_abs_over_gu = 0.0f64;
     for p in fuzzy_params() {
-        let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+        let sys = p.system().unwrap();
         for (em, dem) in fuzzy_points(&p) {
             let want = p.eval(em, dem);
             let got = sys.eval(em, dem);
@@ -138,7 +138,7 @@ fn from_fuzzy_is_the_pd_law_near_the_centre_and_saturates_beyond_the_range() {
     // SPEC §4: τf = k1 em + k2 ėm wherever the active labels satisfy |i + j| ≤ h, and beyond the
     // range the shoulders hold the outer label at 1 (the output is that of the edge).
     let p = scenario("case1-m2-3").ctl.fuzzy;
-    let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+    let sys = p.system().unwrap();
     let (re, rd) = (1.0 / p.ge, 1.0 / p.gde);
     for &(u, w) in &[
         (0.1, 0.2),
@@ -221,7 +221,7 @@ fn from_fnn_equals_the_forward_pass() {
     let mut worst = 0.0f64;
     let mut g = Gradients::default();
     for (what, f) in fnns() {
-        let sys = SugenoSystem::from_fnn(&f).unwrap();
+        let sys = f.system().unwrap();
         let scale: f64 = f.w[..f.p * f.p].iter().map(|w| w.abs()).sum();
         for (em, dem) in fnn_points(&sys) {
             let want = f.forward(em, dem, &mut g);
@@ -242,7 +242,7 @@ fn from_fnn_equals_the_forward_pass() {
 fn from_fnn_folds_the_scaling_into_centres_and_widths() {
     // armlab μ = exp(−(s·em − m)²/σ²) must be the file's gaussmf at em, term by term.
     let [f, _] = trained_fnns("case2-b100");
-    let sys = SugenoSystem::from_fnn(&f).unwrap();
+    let sys = f.system().unwrap();
     for i in 0..2 {
         for j in 0..f.p {
             let t = &sys.inputs()[i].terms[j];
@@ -411,15 +411,8 @@ fn wide() -> SugenoSystem {
 }
 
 fn all_systems() -> Vec<SugenoSystem> {
-    let mut v: Vec<SugenoSystem> = fuzzy_params()
-        .iter()
-        .map(|p| SugenoSystem::from_fuzzy(p).unwrap())
-        .collect();
-    v.extend(
-        fnns()
-            .iter()
-            .map(|(_, f)| SugenoSystem::from_fnn(f).unwrap()),
-    );
+    let mut v: Vec<SugenoSystem> = fuzzy_params().iter().map(|p| p.system().unwrap()).collect();
+    v.extend(fnns().iter().map(|(_, f)| f.system().unwrap()));
     v.extend(handmade());
     v.push(wide());
     v
@@ -471,7 +464,7 @@ fn fll_and_fis_round_trip_byte_for_byte() {
 
 #[test]
 fn comments_are_in_the_files_and_ignored_by_the_parsers() {
-    let sys = SugenoSystem::from_fuzzy(&scenario("case1-m2-3").ctl.fuzzy).unwrap();
+    let sys = scenario("case1-m2-3").ctl.fuzzy.system().unwrap();
     let c = comments();
     let fll = sys.to_fll(&c);
     assert!(fll.starts_with("# preset: case1-m2-3 (Case 1, m2 = 3 kg)\n# armlab "));
@@ -486,7 +479,7 @@ fn comments_are_in_the_files_and_ignored_by_the_parsers() {
 #[test]
 fn numbers_are_written_in_shortest_round_trip_form() {
     let p = FuzzyParams::table(3.0, 7.0, 0.1, 7);
-    let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+    let sys = p.system().unwrap();
     let fll = sys.to_fll(&[]);
     // 1/3/3 = 0.1111…: 17 significant digits at most, never a fixed count of decimals.
     let v = sys.inputs()[0].terms[2].membership;
@@ -510,12 +503,12 @@ fn numbers_are_written_in_shortest_round_trip_form() {
 /// The FLL of a small system, to mutate: returns the text and the line of `needle`.
 fn fll_text() -> String {
     let p = FuzzyParams::table(10.0, 1.0, 100.0, 3);
-    SugenoSystem::from_fuzzy(&p).unwrap().to_fll(&[])
+    p.system().unwrap().to_fll(&[])
 }
 
 fn fnn_fll_text() -> String {
     let f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
-    SugenoSystem::from_fnn(&f).unwrap().to_fll(&[])
+    f.system().unwrap().to_fll(&[])
 }
 
 fn line_of(text: &str, needle: &str) -> usize {
@@ -794,7 +787,7 @@ fn parse_fll_refuses_what_it_cannot_represent() {
 
 fn fis_text() -> String {
     let p = FuzzyParams::table(10.0, 1.0, 100.0, 3);
-    SugenoSystem::from_fuzzy(&p).unwrap().to_fis(&[])
+    p.system().unwrap().to_fis(&[])
 }
 
 #[test]
@@ -923,7 +916,7 @@ fn parsers_accept_what_other_tools_write() {
     // fuzzylite's FisExporter starts with a '#' line and writes AggMethod='max' for engines
     // without aggregation; MATLAB may omit NumRules and Version; both may write 1.0-style
     // indices, unquoted strings are what fuzzylite reads too.
-    let sys = SugenoSystem::from_fuzzy(&FuzzyParams::table(10.0, 1.0, 100.0, 3)).unwrap();
+    let sys = (FuzzyParams::table(10.0, 1.0, 100.0, 3)).system().unwrap();
     let t = sys.to_fis(&[]);
     let other = format!("#Code automatically generated with fuzzylite 6.0.\n\n{t}")
         .replace("AggMethod='sum'", "AggMethod='max'")
@@ -978,15 +971,15 @@ fn new_refuses_invalid_systems_and_builders_refuse_bad_parameters() {
     assert_eq!(sys.clone().with_name("joint 1").unwrap().name(), "joint 1");
     let mut p = scenario("case1-m2-3").ctl.fuzzy;
     p.ge = 0.0;
-    assert!(SugenoSystem::from_fuzzy(&p).is_err());
+    assert!(p.system().is_err());
     p.ge = f64::NAN;
-    assert!(SugenoSystem::from_fuzzy(&p).is_err());
+    assert!(p.system().is_err());
     let mut f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
     f.sigma[0][1] = 0.0;
-    assert!(SugenoSystem::from_fnn(&f).is_err());
+    assert!(f.system().is_err());
     let mut f = Fnn::new(&scenario("case1-m2-3").ctl.fnn);
     f.w[2] = f64::INFINITY;
-    assert!(SugenoSystem::from_fnn(&f).is_err());
+    assert!(f.system().is_err());
 }
 
 #[test]

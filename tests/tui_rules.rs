@@ -3,7 +3,6 @@
 //! contributions it lists against the surface function; the rule usage `run --json` reports.
 
 use armlab::app::{Action, App, Config, Panel};
-use armlab::fis::SugenoSystem;
 use armlab::sim::ControllerKind;
 use armlab::ui::theme::{ColorMode, Theme};
 use armlab::ui::{self, Cache};
@@ -164,7 +163,7 @@ fn sum_line(frame: &str) -> (f64, f64) {
 fn the_listed_contributions_sum_to_the_surface() {
     let scn = armlab::preset::parse(CASE).unwrap();
     let p = scn.ctl.fuzzy;
-    let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+    let sys = p.system().unwrap();
     // Across the universe and past its edges (the shoulders saturate).
     let (em_max, dem_max) = (1.0 / p.ge, 1.0 / p.gde);
     for i in -12..=12 {
@@ -228,7 +227,7 @@ fn at_steady_state_only_the_centre_of_the_table_is_used() {
     // ZO·ZO; the trail says how many, and the panel's count is the recount's.
     let a = app_at(20.0);
     let p = armlab::preset::parse(CASE).unwrap().ctl.fuzzy;
-    let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+    let sys = p.system().unwrap();
     let (em, dem, _) = inputs(&a, 0);
     let now: Vec<String> = sys
         .firing(em, dem)
@@ -289,7 +288,7 @@ fn run_json_reports_rule_usage_per_fuzzy_controller_and_joint() {
         ControllerKind::ComputedTorque,
         ControllerKind::Fuzzy,
     ];
-    let sys = SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).unwrap();
+    let sys = scn.ctl.fuzzy.system().unwrap();
     let mut lab = armlab::sim::Lab::new(scn);
     let kinds = [ControllerKind::FuzzyFnn, ControllerKind::Fuzzy];
     let mut counts = vec![[vec![0u64; 49], vec![0u64; 49]]; 2];

@@ -324,8 +324,9 @@ fn help_overlay_80x24_shows_every_key() {
 }
 
 fn four_controllers() -> App {
+    use armlab::sim::ControllerKind::{ComputedTorque, Fuzzy, FuzzyFnn, Pid};
     let mut scn = armlab::preset::parse(CASE).expect("fixture parses");
-    scn.lab.controllers = armlab::sim::ControllerKind::ALL.to_vec();
+    scn.lab.controllers = vec![FuzzyFnn, ComputedTorque, Fuzzy, Pid];
     let config = Config {
         export_dir: std::env::temp_dir().join("armlab-tui-snapshots-unused"),
         preset_dir: None,
@@ -356,7 +357,7 @@ fn four_controllers_in_no_colour_and_16_colours() {
     // The measures table has a row pair per controller (named short when narrow).
     a.focus = armlab::app::Panel::Metrics;
     let f = frame(&a, &ansi, 80, 24);
-    for k in armlab::sim::ControllerKind::ALL {
+    for k in a.lab().kinds() {
         let row = |name: &str| {
             f.lines()
                 .any(|l| l.trim_start_matches(['"', '│']).starts_with(name))

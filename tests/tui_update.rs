@@ -687,19 +687,19 @@ fn panels_and_tunables_follow_the_controllers_that_run() {
 
 #[test]
 fn the_controllers_overlay_shows_and_hides_but_never_the_last() {
-    use armlab::sim::ControllerKind::{Fuzzy, Pid};
+    use armlab::sim::ControllerKind::{Fuzzy, Pid, Smc};
     let mut a = app_with(armlab::sim::ControllerKind::ALL);
-    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
+    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid, Smc]);
     update(&mut a, Action::OpenControllers);
     assert_eq!(a.overlay, Overlay::Controllers { cursor: 0 });
     update(&mut a, Action::Down);
     update(&mut a, Action::Confirm);
-    assert_eq!(a.shown(), [FF, Fuzzy, Pid]);
+    assert_eq!(a.shown(), [FF, Fuzzy, Pid, Smc]);
     // Space toggles too while the overlay is open (it does not pause the run).
     update(&mut a, Action::TogglePause);
-    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
+    assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid, Smc]);
     assert!(!a.paused);
-    for _ in 0..4 {
+    for _ in 0..5 {
         update(&mut a, Action::Confirm);
         update(&mut a, Action::Down);
     }

@@ -270,6 +270,24 @@ fn the_period_comes_from_the_trajectory() {
     assert!((a.periods().period_s() - std::f64::consts::PI).abs() < 1e-12);
 }
 
+/// One period for every part: at ω = [2, 1] the reference repeats after 2π s (joint 1 twice),
+/// and the workbench's RMS per period, the figures' learning curve and the trajectory agree.
+#[test]
+fn the_workbench_the_figures_and_the_trajectory_share_one_period() {
+    let mut scn = armlab::preset::parse(CASE).unwrap();
+    scn.trajectory.omega_rad_s = [2.0, 1.0];
+    scn.sim.duration_s = 14.0;
+    let period = scn.trajectory.period_s();
+    assert!((period - std::f64::consts::TAU).abs() < 1e-12, "{period}");
+    let a = App::new(scn.clone(), "x", "x", config());
+    assert_eq!(a.periods().period_s(), period);
+    let fig = armlab::figures::FigureData::from_lab_run(&scn, "x");
+    assert_eq!(fig.period_s(), period);
+    let curve = &fig.controllers[0].rms_per_period[0];
+    assert!((curve[0].0 - period).abs() < 1e-9, "{curve:?}");
+    assert!((curve[1].0 - 2.0 * period).abs() < 1e-9, "{curve:?}");
+}
+
 #[test]
 fn the_compensator_switches_off_and_on_mid_run() {
     let mut a = app();

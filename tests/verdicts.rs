@@ -202,7 +202,7 @@ fn the_table_shows_a_verdict_row_and_the_reasons() {
     );
     assert!(text.contains("mse j1 ×0.30: opening transient"), "{text}");
     assert_eq!(text.matches(": opening torque:").count(), 2, "{text}");
-    assert_eq!(text.matches("(not in the paper)").count(), 2, "{text}");
+    assert_eq!(text.matches("(not in the paper)").count(), 3, "{text}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! resolution when full, so a run of any length fits), and the RMS error per trajectory period.
 
 use crate::sim::controller::Signals;
-use crate::sim::{ByController, LabStep};
+use crate::sim::{ByController, LabStep, metrics};
 
 /// One plotted sample of one controller. `NaN` marks a value that was not finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -214,13 +214,12 @@ impl<T: Clone> Ring<T> {
 }
 
 /// Root-mean-square tracking error per trajectory period, per controller and joint: the
-/// learning signal over a run (the FNN's should fall period by period).
+/// learning signal over a run (the FNN's should fall period by period), one
+/// [`metrics::PeriodRms`] per controller and joint.
 #[derive(Clone, Debug)]
 pub struct PeriodRms {
     period_s: f64,
-    sum: ByController<[f64; 2]>,
-    n: u64,
-    start_s: f64,
+    acc: ByController<[metrics::PeriodRms; 2]>,
     /// Finished periods, oldest first: by controller, RMS e per joint (rad); NaN for a
     /// controller that diverged during the period.
     pub done: Ring<ByController<[f64; 2]>>,
@@ -237,11 +236,10 @@ impl PeriodRms {
         cap: usize,
         kinds: impl IntoIterator<Item = crate::sim::ControllerKind>,
     ) -> Self {
+        let acc = metrics::PeriodRms::new(period_s);
         PeriodRms {
             period_s,
-            sum: ByController::from_kinds(kinds, |_| [0.0; 2]),
-            n: 0,
-            start_s: 0.0,
+            acc: ByController::from_kinds(kinds, |_| [acc; 2]),
             done: Ring::new(cap),
             first: None,
             count: 0,
@@ -250,27 +248,27 @@ impl PeriodRms {
 
     /// Adds one sample at time `t_s`.
     pub fn push(&mut self, s: &Sample) {
-        if s.t_s >= self.start_s + self.period_s && self.n > 0 {
-            let n = self.n as f64;
-            let rms = self.sum.map(|_, v| v.map(|x| (x / n).sqrt()));
+        let mut closed: Option<ByController<[f64; 2]>> = None;
+        for (k, acc) in self.acc.iter_mut() {
+            for j in 0..2 {
+                if let Some((_, rms)) = acc[j].push(s.t_s, s.e(k, j)) {
+                    let kinds = closed.get_or_insert_with(ByController::new);
+                    if !kinds.contains(k) {
+                        kinds.insert(k, [f64::NAN; 2]);
+                    }
+                    if let Some(v) = kinds.get_mut(k) {
+                        v[j] = rms;
+                    }
+                }
+            }
+        }
+        if let Some(rms) = closed {
             if self.first.is_none() {
                 self.first = Some(rms.clone());
             }
             self.done.push(rms);
             self.count += 1;
-            for (_, v) in self.sum.iter_mut() {
-                *v = [0.0; 2];
-            }
-            self.n = 0;
-            self.start_s += self.period_s;
         }
-        for (k, v) in self.sum.iter_mut() {
-            for j in 0..2 {
-                let e = s.e(k, j);
-                v[j] += e * e;
-            }
-        }
-        self.n += 1;
     }
 
     /// The period length (s).
@@ -280,11 +278,11 @@ impl PeriodRms {
 
     /// Forgets everything.
     pub fn clear(&mut self) {
-        for (_, v) in self.sum.iter_mut() {
-            *v = [0.0; 2];
+        for (_, acc) in self.acc.iter_mut() {
+            for a in acc.iter_mut() {
+                a.clear();
+            }
         }
-        self.n = 0;
-        self.start_s = 0.0;
         self.done.clear();
         self.first = None;
         self.count = 0;

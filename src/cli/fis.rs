@@ -132,7 +132,7 @@ pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)
     let bad = |m: String| (super::EXIT_BAD_INPUT, m);
     let fuzzy = match scn.ctl.fuzzy.import() {
         Ok(Some(sys)) => SugenoSystem::clone(sys),
-        Ok(None) => SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).map_err(|e| {
+        Ok(None) => scn.ctl.fuzzy.system().map_err(|e| {
             bad(format!(
                 "the fuzzy controller (fuzzy.ge, fuzzy.gde, fuzzy.gu, fuzzy.labels): {e}"
             ))
@@ -159,7 +159,8 @@ pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)
         .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
         .expect("fuzzy + FNN runs");
     let net = |j: usize| {
-        SugenoSystem::from_fnn(&ff.fnn()[j])
+        ff.fnn()[j]
+            .system()
             .and_then(|s| s.with_name(format!("armlab_fnn{}", j + 1)))
             .map_err(|e| bad(format!("joint {}'s FNN: {e}", j + 1)))
     };

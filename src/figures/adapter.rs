@@ -6,6 +6,7 @@ use super::{ControllerData, FigureData, FnnData, OpPoint, POINTS_PER_SERIES, Pap
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fnn::Fnn;
 use crate::sim::lab::{LabStep, StepRecord};
+use crate::sim::metrics::PeriodRms;
 use crate::sim::trajectory::Trajectory;
 use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
 
@@ -158,28 +159,23 @@ impl PathDecimator {
     }
 }
 
-/// RMS of a signal over consecutive periods of a fixed length, at the full sample rate. A
-/// trailing partial period counts when it holds at least half a period of samples.
+/// The learning curve of one signal: its RMS over each trajectory period
+/// ([`crate::sim::metrics::PeriodRms`]) as (t at the period's end, RMS) points. A trailing
+/// partial period counts when it holds at least half a period of samples.
 #[derive(Clone, Debug)]
-pub struct PeriodRms {
-    period_s: f64,
+pub struct RmsCurve {
+    acc: PeriodRms,
     dt_s: f64,
-    index: i64,
-    sum: f64,
-    n: u64,
     last_t: f64,
     out: Vec<(f64, f64)>,
 }
 
-impl PeriodRms {
-    /// An accumulator for periods of `period_s`, samples `dt_s` apart.
+impl RmsCurve {
+    /// A curve over periods of `period_s`, samples `dt_s` apart.
     pub fn new(period_s: f64, dt_s: f64) -> Self {
-        PeriodRms {
-            period_s,
+        RmsCurve {
+            acc: PeriodRms::new(period_s),
             dt_s,
-            index: 0,
-            sum: 0.0,
-            n: 0,
             last_t: 0.0,
             out: Vec::new(),
         }
@@ -188,33 +184,20 @@ impl PeriodRms {
     /// Adds the sample e at time t (s).
     #[inline]
     pub fn push(&mut self, t: f64, e: f64) {
-        // The small shift keeps a sample that lands on a boundary in the period it starts.
-        let index = ((t + 0.5 * self.dt_s) / self.period_s).floor() as i64;
-        if index != self.index {
-            self.close();
-            self.index = index;
+        if let Some((index, rms)) = self.acc.push(t, e) {
+            self.out
+                .push(((index + 1) as f64 * self.acc.period_s(), rms));
         }
-        self.sum += e * e;
-        self.n += 1;
         self.last_t = t;
-    }
-
-    fn close(&mut self) {
-        if self.n > 0 {
-            let t_end = (self.index + 1) as f64 * self.period_s;
-            self.out.push((t_end, (self.sum / self.n as f64).sqrt()));
-        }
-        self.sum = 0.0;
-        self.n = 0;
     }
 
     /// (t at the period's end in s, RMS), one per period.
     pub fn finish(mut self) -> Vec<(f64, f64)> {
-        let full = self.period_s / self.dt_s;
-        if self.n as f64 >= 0.5 * full {
-            let t_end = self.last_t + self.dt_s;
-            self.out
-                .push((t_end, (self.sum / self.n.max(1) as f64).sqrt()));
+        let full = self.acc.period_s() / self.dt_s;
+        if let Some(rms) = self.acc.open()
+            && self.acc.open_samples() as f64 >= 0.5 * full
+        {
+            self.out.push((self.last_t + self.dt_s, rms));
         }
         self.out
     }
@@ -226,7 +209,7 @@ struct ControllerCollect {
     e: [MinMaxDecimator; 2],
     tau: [MinMaxDecimator; 2],
     clamped: [Vec<f64>; 2],
-    rms: [PeriodRms; 2],
+    rms: [RmsCurve; 2],
 }
 
 impl ControllerCollect {
@@ -237,7 +220,7 @@ impl ControllerCollect {
             e: [d(), d()],
             tau: [d(), d()],
             clamped: [Vec::new(), Vec::new()],
-            rms: [PeriodRms::new(period, dt), PeriodRms::new(period, dt)],
+            rms: [RmsCurve::new(period, dt), RmsCurve::new(period, dt)],
         }
     }
 
@@ -315,17 +298,6 @@ fn series_decimator(total_steps: u64) -> MinMaxDecimator {
     MinMaxDecimator::new(total_steps, POINTS_PER_SERIES)
 }
 
-/// The trajectory's angular frequency the figures use (rad/s): the slower joint's, or 1 rad/s
-/// when that is not positive and finite.
-fn figure_omega(traj: &Trajectory) -> f64 {
-    let omega = traj.omega_rad_s[0].min(traj.omega_rad_s[1]);
-    if omega.is_finite() && omega > 0.0 {
-        omega
-    } else {
-        1.0
-    }
-}
-
 /// The reducers of what fuzzy + FNN adds: τfn and the operating path (em, ėm) per joint, where
 /// its signals sit, and the two networks at t = 0. Without fuzzy + FNN in the Lab they stay empty.
 struct FnnCollect {
@@ -401,8 +373,7 @@ impl FigureData {
         let mut lab = Lab::new(scn.clone());
         let n = lab.total_steps();
         let dt = scn.sim.dt_s;
-        let omega = figure_omega(&scn.trajectory);
-        let period = std::f64::consts::TAU / omega;
+        let period = scn.trajectory.period_s();
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let mut collect: Vec<ControllerCollect> = kinds
             .iter()
@@ -435,7 +406,7 @@ impl FigureData {
             dt_s: dt,
             duration_s: n as f64 * dt,
             tau_max: scn.plant.tau_max,
-            omega_rad_s: omega,
+            period_s: period,
             q_ref: [q0.finish(), q1.finish()],
             controllers,
             fnn: fnn.finish(&lab),
@@ -506,7 +477,7 @@ mod tests {
     fn rms_per_period_of_a_sine_is_amplitude_over_root_two() {
         let dt = 1e-3;
         let period = std::f64::consts::TAU;
-        let mut r = PeriodRms::new(period, dt);
+        let mut r = RmsCurve::new(period, dt);
         let n = (20.0 / dt) as u64; // 3.18 periods: the 0.18 tail is dropped
         for k in 0..n {
             let t = k as f64 * dt;
@@ -519,7 +490,7 @@ mod tests {
             assert!((v - 2.0 / 2f64.sqrt()).abs() < 1e-3, "{v}");
         }
         // A tail of 0.87 periods counts (30 s runs).
-        let mut r = PeriodRms::new(period, dt);
+        let mut r = RmsCurve::new(period, dt);
         for k in 0..30_000 {
             r.push(k as f64 * dt, 1.0);
         }

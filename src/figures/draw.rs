@@ -9,6 +9,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
+use crate::sim::ControllerKind;
+use crate::sim::controller::Shape;
+
 /// Every drawing call returns this; the message is plotters' own.
 pub(super) type DrawResult<T = ()> = Result<T, String>;
 
@@ -97,47 +100,29 @@ pub(super) struct SeriesStyle {
 
 pub(super) const SOLID: &[u32] = &[];
 pub(super) const DASHED: &[u32] = &[12, 6];
-pub(super) const DOTTED: &[u32] = &[3, 5];
 pub(super) const DASH_DOT: &[u32] = &[12, 5, 3, 5];
 pub(super) const SHORT_DASH: &[u32] = &[6, 5];
 
-/// The four known controller keys: Okabe–Ito blue, vermillion, bluish green and orange (grey
-/// levels about 87, 119, 106, 162 of 255), each with its own dash.
-pub(super) fn known_style(key: &str) -> Option<SeriesStyle> {
-    let (rgb, dash) = match key {
-        "fuzzy_fnn" => ([0x00, 0x72, 0xb2], SOLID),
-        "computed_torque" => ([0xd5, 0x5e, 0x00], DASHED),
-        "fuzzy" => ([0x00, 0x9e, 0x73], DOTTED),
-        "pid" => ([0xe6, 0x9f, 0x00], DASH_DOT),
-        _ => return None,
-    };
-    Some(SeriesStyle { rgb, dash })
+/// The style of the controller with machine key `key`: the registry's figure colour and dash
+/// ([`ControllerKind::style`]: Okabe–Ito colours that differ in hue and in grey level, each
+/// with a dash of its own); dark grey and dash-dot for a key the registry does not know.
+pub(super) fn controller_style(key: &str) -> SeriesStyle {
+    match ControllerKind::from_key(key) {
+        Some(k) => SeriesStyle {
+            rgb: k.style().figure,
+            dash: k.style().dash,
+        },
+        None => SeriesStyle {
+            rgb: [0x44, 0x44, 0x44],
+            dash: DASH_DOT,
+        },
+    }
 }
 
-/// The style of the controller at `index` with `key`: its own for a known key, else one of the
-/// spare styles (purple, sky blue, yellow, dark grey).
-pub(super) fn controller_style(key: &str, index: usize) -> SeriesStyle {
-    known_style(key).unwrap_or_else(|| {
-        const SPARE: [SeriesStyle; 4] = [
-            SeriesStyle {
-                rgb: [0xcc, 0x79, 0xa7],
-                dash: SHORT_DASH,
-            },
-            SeriesStyle {
-                rgb: [0x56, 0xb4, 0xe9],
-                dash: DASHED,
-            },
-            SeriesStyle {
-                rgb: [0xb8, 0xa2, 0x00],
-                dash: DOTTED,
-            },
-            SeriesStyle {
-                rgb: [0x44, 0x44, 0x44],
-                dash: DASH_DOT,
-            },
-        ];
-        SPARE[index % SPARE.len()]
-    })
+/// The marker shape of the controller with machine key `key` (the registry's; a circle for a
+/// key it does not know).
+pub(super) fn marker_shape(key: &str) -> Shape {
+    ControllerKind::from_key(key).map_or(Shape::Circle, |k| k.style().marker)
 }
 
 /// A polyline in data coordinates drawn with any dash pattern (plotters' own dashed series has
@@ -298,8 +283,8 @@ pub(super) enum Swatch {
     Line(SeriesStyle, u32),
     /// A filled box.
     Box([u8; 3]),
-    /// A line sample with a marker in its middle (shape index, see `marker_points`).
-    LineMarker(SeriesStyle, u32, usize),
+    /// A line sample with a marker in its middle.
+    LineMarker(SeriesStyle, u32, Shape),
 }
 
 /// One legend entry.
@@ -482,11 +467,10 @@ fn draw_swatch<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The outline of marker `shape` (0 circle, 1 square, 2 triangle, 3 diamond) of radius `r`,
-/// relative to its centre (px).
-pub(super) fn marker_points(shape: usize, r: i32) -> Vec<(i32, i32)> {
-    match shape % 4 {
-        0 => (0..16)
+/// The outline of marker `shape` of radius `r`, relative to its centre (px).
+pub(super) fn marker_points(shape: Shape, r: i32) -> Vec<(i32, i32)> {
+    match shape {
+        Shape::Circle => (0..16)
             .map(|k| {
                 let a = k as f64 * std::f64::consts::TAU / 16.0;
                 (
@@ -495,20 +479,10 @@ pub(super) fn marker_points(shape: usize, r: i32) -> Vec<(i32, i32)> {
                 )
             })
             .collect(),
-        1 => vec![(-r, -r), (r, -r), (r, r), (-r, r)],
-        2 => vec![(0, -r - 1), (r + 1, r), (-r - 1, r)],
-        _ => vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
-    }
-}
-
-/// The marker shape of a controller: fixed for the known keys, by position otherwise.
-pub(super) fn marker_shape(key: &str, index: usize) -> usize {
-    match key {
-        "fuzzy_fnn" => 0,
-        "computed_torque" => 1,
-        "fuzzy" => 2,
-        "pid" => 3,
-        _ => index % 4,
+        Shape::Square => vec![(-r, -r), (r, -r), (r, r), (-r, r)],
+        Shape::Triangle => vec![(0, -r - 1), (r + 1, r), (-r - 1, r)],
+        Shape::Diamond => vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
+        Shape::TriangleDown => vec![(0, r + 1), (r + 1, -r), (-r - 1, -r)],
     }
 }
 

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use toml::de::{DeTable, DeValue};
 
-use crate::schema::{self, KeyDefault, Param, Shape};
+use crate::schema::{self, Absent, Param, Shape};
 use crate::sim::Scenario;
 
 pub use crate::sim::scenario::MAX_STEPS;
@@ -276,7 +276,7 @@ fn schema(
         e
     };
     for p in schema::all().iter().filter(|p| p.table() == prefix) {
-        if p.default == KeyDefault::Required && t.get(p.leaf()).is_none() {
+        if p.absent == Absent::Required && t.get(p.leaf()).is_none() {
             return Err(missing(p.leaf()));
         }
     }

@@ -172,7 +172,7 @@ mod tests {
                 labels,
                 ..base.clone()
             };
-            let sys = SugenoSystem::from_fuzzy(&p).unwrap();
+            let sys = p.system().unwrap();
             let fz = p.fuzzifier();
             assert_eq!(sys.rules().len(), fz.side() * fz.side(), "labels {labels}");
             let (mut fast, mut full) = (vec![0; sys.rules().len()], vec![0; sys.rules().len()]);
@@ -203,7 +203,7 @@ mod tests {
             assert_eq!(fast, full, "labels {labels}");
             assert!(fast.iter().sum::<u64>() >= looked, "labels {labels}");
         }
-        let sys = SugenoSystem::from_fuzzy(&base).unwrap();
+        let sys = base.system().unwrap();
         assert_eq!(sys.rule_name(base.fuzzifier().rule(3, 3)), "ZO·ZO → ZO");
     }
 }

@@ -9,6 +9,7 @@ pub mod computed_torque;
 pub mod fuzzy;
 pub mod fuzzy_fnn;
 pub mod pid;
+pub mod smc;
 
 use std::any::Any;
 use std::fmt;
@@ -20,6 +21,7 @@ use serde::de::DeserializeOwned;
 use super::fuzzy::FuzzyParams;
 use super::integrator::ArmState;
 use super::model::ModelParams;
+use super::param::Rows;
 use super::plant::{PlantParams, Trig};
 use super::trajectory::Reference;
 
@@ -122,10 +124,21 @@ pub trait Kind: Controller + Sized {
     /// Its own parameter table (`[<table>]` in a preset; the registry line names the table).
     type Params: Clone + fmt::Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync;
 
+    /// The keys of its table, in schema order.
+    fn rows() -> Rows;
+
+    /// The tables it reads besides its own (`fuzzy` for fuzzy + FNN), whose keys therefore
+    /// concern it too (the tuning panel offers them when it runs).
+    const READS: &'static [&'static str] = &[];
+
     /// The table's value when a preset leaves it out; `None` when the table is required.
     fn default_params() -> Option<Self::Params> {
         None
     }
+
+    /// Carries into a table rebuilt from its serialised form (`new`) what serialisation leaves
+    /// out of `old` (a fuzzy controller read from a file).
+    fn carry(_new: &mut Self::Params, _old: &Self::Params) {}
 
     /// Fills in what the table leaves to the plant (a nominal model's lengths and inertias), so
     /// that the resolved preset says it explicitly.
@@ -181,8 +194,6 @@ pub enum Ansi {
     Yellow,
     /// Light cyan.
     LightCyan,
-    /// Light red.
-    LightRed,
 }
 
 /// A figure marker's outline.

@@ -8,6 +8,8 @@ use super::fastmath::sin_cos;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+use super::param::{Range, Row};
+
 /// Disturbance parameters; `b = 0` (the default) means none.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -64,5 +66,21 @@ impl StepLoad {
         }
         let (s, c) = self.sin_cos[stage];
         Vector2::new(self.b * q[0] * dq[0] * s, self.b * q[1] * dq[1] * c)
+    }
+}
+
+impl Disturbance {
+    /// The `[disturbance]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::number(
+                "b",
+                "N·m·s/rad²",
+                Range::Any,
+                "gain of D = [b q1 q̇1 sin t ; b q2 q̇2 cos t] (paper eq. 15); 0 is none",
+            )
+            .or_default()
+            .live(),
+        ]
     }
 }

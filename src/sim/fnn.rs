@@ -19,6 +19,11 @@
 //! `μ = η / k1²`, so one η serves any fuzzy gain.
 
 use super::fastmath::{exp, exp_lanes};
+use super::param::{Range, Row, Shape};
+use super::sugeno::{
+    Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
+    Rule, SugenoSystem, Term,
+};
 use serde::{Deserialize, Serialize};
 
 /// The largest number of memberships per input.
@@ -393,6 +398,159 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
     }
     f.finite = nonfinite == 0.0;
     out
+}
+
+impl FnnParams {
+    /// The `[fnn]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        let rate = |key, doc| Row::number(key, "", Range::NonNegative, doc).live();
+        vec![
+            Row::new(
+                "p",
+                Shape::Count,
+                "Gaussian memberships per FNN input (p² rules)",
+            )
+            .range(Range::Whole(2, MAX_P)),
+            Row::pair(
+                "input_scale",
+                "",
+                Range::Positive,
+                "FNN inputs x1 = s1·em, x2 = s2·ėm",
+            ),
+            Row::pair(
+                "centre_span",
+                "",
+                Range::NonNegative,
+                "initial centres evenly on ±centre_span (scaled units)",
+            ),
+            Row::pair(
+                "width",
+                "",
+                Range::Positive,
+                "initial widths σ (scaled units)",
+            ),
+            Row::number("weight0", "rad", Range::Any, "initial rule weight").or_default(),
+            rate(
+                "eta_w",
+                "normalised learning rate of the weights, μw = eta_w / k1²",
+            ),
+            rate("eta_m", "normalised learning rate of the centres"),
+            rate("eta_sigma", "normalised learning rate of the widths"),
+            Row::number(
+                "sigma_min",
+                "",
+                Range::Positive,
+                "floor of the widths (scaled units)",
+            )
+            .live(),
+            Row::new(
+                "enabled",
+                Shape::Bool,
+                "the compensator on; off, τfn = 0 and nothing learns (the workbench's f key)",
+            )
+            .or_default()
+            .live(),
+        ]
+    }
+}
+
+impl Fnn {
+    /// This network as a Sugeno system (SPEC §4, §10) with its input scaling folded in: inputs
+    /// `em` (rad) and `dem` (rad/s) with p Gaussian terms each (`E1..Ep`, `D1..Dp`), centre
+    /// m/s and gaussmf sd = σ/(|s|·√2) (armlab's μ = exp(−(s·x − m)²/σ²)); output `tau_fn`
+    /// (rad) with the p² constants w_k (`w0..`, k = a·p + b, a the term of `em`); p² product
+    /// rules; weighted sum. Ranges: each input's [min(centre − 3 sd), max(centre + 3 sd)]; the
+    /// output's ±Σ|w| (±1 while every weight is 0). Refused: non-finite parameters, zero
+    /// scaling or width.
+    pub fn system(&self) -> Result<SugenoSystem, FisError> {
+        let p = self.p;
+        if p == 0 || p > MAX_P {
+            return Err(FisError::new(0, format!("fnn.p = {p}: 1..={MAX_P}")));
+        }
+        let inputs = [
+            self.gaussian_input(0, "em", "E")?,
+            self.gaussian_input(1, "dem", "D")?,
+        ];
+        let w = &self.w[..p * p];
+        if let Some(k) = w.iter().position(|v| !v.is_finite()) {
+            return Err(FisError::new(
+                0,
+                format!("fnn w[{k}] = {} is not finite", w[k]),
+            ));
+        }
+        let half: f64 = w.iter().map(|v| v.abs()).sum();
+        let half = if half > 0.0 && half.is_finite() {
+            half
+        } else {
+            1.0
+        };
+        let output = OutputVariable {
+            name: "tau_fn".into(),
+            range: [-half, half],
+            terms: w
+                .iter()
+                .enumerate()
+                .map(|(k, &value)| OutputTerm {
+                    name: format!("w{k}"),
+                    value,
+                })
+                .collect(),
+        };
+        let rules = (0..p * p)
+            .map(|k| Rule {
+                inputs: [k / p, k % p],
+                output: k,
+            })
+            .collect();
+        SugenoSystem::new(
+            "armlab_fnn",
+            inputs,
+            output,
+            rules,
+            Conjunction::Product,
+            Defuzzifier::WeightedSum,
+        )
+    }
+
+    /// Input `i` (named `name`, terms `prefix`1..p) in real units: the scaling folded into the
+    /// Gaussians' centres and widths, the range ±3 sd around them.
+    fn gaussian_input(
+        &self,
+        i: usize,
+        name: &str,
+        prefix: &str,
+    ) -> Result<InputVariable, FisError> {
+        let err = |m: String| FisError::new(0, m);
+        let s = self.input_scale[i];
+        if !(s.is_finite() && s != 0.0) {
+            return Err(err(format!(
+                "fnn input_scale[{i}] = {s}: must be finite and non-zero"
+            )));
+        }
+        let mut terms = Vec::with_capacity(self.p);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for j in 0..self.p {
+            let (m, sigma) = (self.m[i][j], self.sigma[i][j]);
+            let mean = m / s;
+            let sd = sigma / (s.abs() * std::f64::consts::SQRT_2);
+            if !(mean.is_finite() && sd.is_finite() && sd > 0.0) {
+                return Err(err(format!(
+                    "fnn m[{i}][{j}] = {m}, sigma[{i}][{j}] = {sigma}: not a valid Gaussian"
+                )));
+            }
+            lo = lo.min(mean - 3.0 * sd);
+            hi = hi.max(mean + 3.0 * sd);
+            terms.push(Term {
+                name: format!("{prefix}{}", j + 1),
+                membership: Membership::Gaussian { mean, sd },
+            });
+        }
+        Ok(InputVariable {
+            name: name.into(),
+            range: [lo, hi],
+            terms,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -21,7 +21,11 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::sugeno::{Defuzzifier, SugenoSystem};
+use super::param::{Absent, Range, Row, Shape};
+use super::sugeno::{
+    Conjunction, Defuzzifier, FisError, InputVariable, MAX_INPUT_TERMS, Membership, OutputTerm,
+    OutputVariable, Rule, SugenoSystem, Term,
+};
 
 /// Gains and label count of the fuzzy controller, and the system a preset imports instead of the
 /// built-in table, if any.
@@ -108,7 +112,7 @@ impl FuzzyParams {
                     ..self.clone()
                 };
                 let builtin = (n % 2 == 1 && n >= 3)
-                    .then(|| SugenoSystem::from_fuzzy(&table).ok())
+                    .then(|| table.system().ok())
                     .flatten();
                 if builtin.is_some_and(|b| b.same_function(sys)) {
                     FuzzyLaw::Table(table)
@@ -126,7 +130,7 @@ impl FuzzyParams {
     pub fn rule_base(&self) -> Option<SugenoSystem> {
         match self.import() {
             Ok(Some(sys)) => Some(SugenoSystem::clone(sys)),
-            Ok(None) => SugenoSystem::from_fuzzy(self).ok(),
+            Ok(None) => self.system().ok(),
             Err(Unread) => None,
         }
     }
@@ -400,6 +404,181 @@ impl FuzzyParams {
             h: self.half_labels() as i64,
         }
     }
+}
+
+impl FuzzyParams {
+    /// The `[fuzzy]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::number(
+                "ge",
+                "1/rad",
+                Range::Positive,
+                "input scaling of em: em = ±1/Ge is the edge of the universe",
+            )
+            .live(),
+            Row::number("gde", "s/rad", Range::Positive, "input scaling of ėm").live(),
+            Row::number(
+                "gu",
+                "N·m",
+                Range::Positive,
+                "output scaling: the largest fuzzy torque",
+            )
+            .live(),
+            Row::new(
+                "labels",
+                Shape::Count,
+                "labels per input (NB NM NS ZO PS PM PB for 7); not used with fuzzy.file",
+            )
+            .range(Range::Odd(3, 99))
+            .or_default(),
+            Row::new(
+                "file",
+                Shape::Text,
+                "a Sugeno fuzzy controller file (.fll fuzzylite, .fis MATLAB) used instead of \
+                 the built-in table, relative to the preset's folder (with --set: to the current \
+                 folder); ge, gde, gu then only give k1, k2 of the FNN learning law",
+            )
+            .absent(Absent::Empty),
+            Row::new(
+                "file_digest",
+                Shape::Text,
+                "fnv1a64: and 16 hex digits, the digest of fuzzy.file's bytes, filled in when \
+                 armlab reads it; given (exports, journals and saved presets give it), a file \
+                 whose bytes differ is refused",
+            )
+            .absent(Absent::Empty),
+        ]
+    }
+}
+
+impl FuzzyParams {
+    /// This PD-like fuzzy controller (SPEC §4) as a Sugeno system in real units: inputs `em`
+    /// (rad) on [−1/Ge, 1/Ge] and `dem` (rad/s) on [−1/Gde, 1/Gde], each with n = `labels`
+    /// evenly spaced triangles (NB NM NS ZO PS PM PB for 7; N3..N1 ZO P1..P3 style names
+    /// otherwise) whose outer two are shoulders (trapezoids with infinite outer vertices), so
+    /// inputs beyond the range saturate like armlab's clamp; output `tau_f` (N·m) with n
+    /// constants Gu·k/h, k = −h..h, h = (n − 1)/2; n² rules of the diagonal table, output index
+    /// clamp(i + j, −h, h); product AND; weighted average. `labels` is read as
+    /// [`FuzzyParams::eval`] reads it (at least 3, an even count acts as the odd count below
+    /// it). Refused: non-finite or zero gains, over 255 labels.
+    pub fn system(&self) -> Result<SugenoSystem, FisError> {
+        let err = |m: String| FisError::new(0, m);
+        for (k, v) in [("ge", self.ge), ("gde", self.gde), ("gu", self.gu)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(format!("fuzzy.{k} = {v}: must be finite and > 0")));
+            }
+        }
+        let h = self.half_labels();
+        if 2 * h + 1 > MAX_INPUT_TERMS {
+            return Err(err(format!(
+                "fuzzy.labels = {}: at most {MAX_INPUT_TERMS}",
+                self.labels
+            )));
+        }
+        let names = label_names(h);
+        SugenoSystem::new(
+            "armlab_fuzzy",
+            [
+                shouldered_input("em", self.ge, &names),
+                shouldered_input("dem", self.gde, &names),
+            ],
+            singleton_output(self.gu, &names),
+            diagonal_rules(h),
+            Conjunction::Product,
+            Defuzzifier::WeightedAverage,
+        )
+    }
+}
+
+/// An input of evenly spaced triangles over [−1/g, 1/g], one per label of `names`, the outer two
+/// shoulders that hold their degree beyond the range.
+fn shouldered_input(name: &str, g: f64, names: &[String]) -> InputVariable {
+    let n = names.len();
+    let h = (n - 1) / 2;
+    let vertex = |k: isize| k as f64 / h as f64 / g;
+    let terms = names
+        .iter()
+        .enumerate()
+        .map(|(i, label)| {
+            let k = i as isize - h as isize;
+            let membership = if i == 0 {
+                Membership::Trapezoid(
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                    vertex(k),
+                    vertex(k + 1),
+                )
+            } else if i == n - 1 {
+                Membership::Trapezoid(vertex(k - 1), vertex(k), f64::INFINITY, f64::INFINITY)
+            } else {
+                Membership::Triangle(vertex(k - 1), vertex(k), vertex(k + 1))
+            };
+            Term {
+                name: label.clone(),
+                membership,
+            }
+        })
+        .collect();
+    InputVariable {
+        name: name.to_string(),
+        range: [-1.0 / g, 1.0 / g],
+        terms,
+    }
+}
+
+/// The output `tau_f`: one constant Gu·k/h per label, k = −h..h.
+fn singleton_output(gu: f64, names: &[String]) -> OutputVariable {
+    let h = (names.len() - 1) / 2;
+    OutputVariable {
+        name: "tau_f".into(),
+        range: [-gu, gu],
+        terms: names
+            .iter()
+            .enumerate()
+            .map(|(i, label)| OutputTerm {
+                name: label.clone(),
+                value: gu * (i as isize - h as isize) as f64 / h as f64,
+            })
+            .collect(),
+    }
+}
+
+/// The paper's diagonal rule table (its Table 1) for 2h + 1 labels: rule (i, j) fires output
+/// label clamp(i + j, −h, h), in row-major order.
+fn diagonal_rules(h: usize) -> Vec<Rule> {
+    let (n, hi) = (2 * h + 1, h as isize);
+    let mut rules = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let k = (i as isize - hi + j as isize - hi).clamp(-hi, hi);
+            rules.push(Rule {
+                inputs: [i, j],
+                output: (k + hi) as usize,
+            });
+        }
+    }
+    rules
+}
+
+/// Label names for 2h + 1 labels: the paper's NB NM NS ZO PS PM PB for h = 3, NB NS ZO PS PB
+/// for h = 2, N ZO P for h = 1, otherwise N{h}..N1 ZO P1..P{h}.
+fn label_names(h: usize) -> Vec<String> {
+    let fixed: &[&str] = match h {
+        1 => &["N", "ZO", "P"],
+        2 => &["NB", "NS", "ZO", "PS", "PB"],
+        3 => &["NB", "NM", "NS", "ZO", "PS", "PM", "PB"],
+        _ => &[],
+    };
+    if !fixed.is_empty() {
+        return fixed.iter().map(|s| s.to_string()).collect();
+    }
+    (1..=h)
+        .rev()
+        .map(|k| format!("N{k}"))
+        .chain(std::iter::once("ZO".to_string()))
+        .chain((1..=h).map(|k| format!("P{k}")))
+        .collect()
 }
 
 #[cfg(test)]

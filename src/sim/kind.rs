@@ -16,7 +16,8 @@ use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::controller::{Context, Controller, Info, Kind, Style};
-use super::controller::{computed_torque, fuzzy, fuzzy_fnn, pid};
+use super::controller::{computed_torque, fuzzy, fuzzy_fnn, pid, smc};
+use super::param::Rows;
 use super::plant::PlantParams;
 
 /// The order in which the first release wrote the controller tables into presets, sidecars and
@@ -50,6 +51,27 @@ macro_rules! registry {
             pub fn table(self) -> &'static str {
                 match self {
                     $(ControllerKind::$variant => stringify!($table),)+
+                }
+            }
+
+            /// The keys of its table.
+            pub fn rows(self) -> Rows {
+                match self {
+                    $(ControllerKind::$variant => <$module::$ty as Kind>::rows(),)+
+                }
+            }
+
+            /// The tables it reads besides its own.
+            pub fn reads(self) -> &'static [&'static str] {
+                match self {
+                    $(ControllerKind::$variant => <$module::$ty as Kind>::READS,)+
+                }
+            }
+
+            /// True when a preset may leave its table out (it then takes its defaults).
+            pub fn table_optional(self) -> bool {
+                match self {
+                    $(ControllerKind::$variant => <$module::$ty as Kind>::default_params().is_some(),)+
                 }
             }
 
@@ -87,6 +109,29 @@ macro_rules! registry {
             /// Fills in what each table leaves to the plant.
             pub fn resolve(&mut self, plant: &PlantParams) {
                 $(<$module::$ty as Kind>::resolve(&mut self.$table, plant);)+
+            }
+
+            /// Table `name` as a TOML value (`None` for a name that is no table).
+            pub fn value(&self, name: &str) -> Option<Result<toml::Value, toml::ser::Error>> {
+                match name {
+                    $(stringify!($table) => Some(toml::Value::try_from(&self.$table)),)+
+                    _ => None,
+                }
+            }
+
+            /// Replaces table `name` by `value` read as its type, keeping what serialisation
+            /// leaves out (a fuzzy controller read from a file). The error is serde's.
+            pub fn set_value(&mut self, name: &str, value: toml::Value) -> Result<(), String> {
+                match name {
+                    $(stringify!($table) => {
+                        let mut new: <$module::$ty as Kind>::Params =
+                            value.try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+                        <$module::$ty as Kind>::carry(&mut new, &self.$table);
+                        self.$table = new;
+                        Ok(())
+                    })+
+                    _ => Err(format!("no table [{name}]")),
+                }
             }
 
             /// Writes table `name` into `map`, unless it is a table added after the first
@@ -151,6 +196,7 @@ registry! {
     ComputedTorque: computed_torque::ComputedTorque, table computed_torque;
     Fuzzy: fuzzy::FuzzyOnly, table fuzzy;
     Pid: pid::Pid, table pid;
+    Smc: smc::Smc, table smc;
 }
 
 impl ControllerKind {
@@ -176,6 +222,11 @@ impl ControllerKind {
     /// How its series are drawn.
     pub fn style(self) -> &'static Style {
         &self.info().style
+    }
+
+    /// The kind whose table is `table`.
+    pub fn of_table(table: &str) -> Option<ControllerKind> {
+        Self::ALL.iter().copied().find(|k| k.table() == table)
     }
 
     /// The kind with machine name `key`.
@@ -401,6 +452,33 @@ impl<T: Serialize> Serialize for ByController<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_kind_is_drawn_unlike_every_other() {
+        let all = ControllerKind::ALL;
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[i + 1..] {
+                let (x, y) = (a.style(), b.style());
+                assert_ne!(x.rgb, y.rgb, "{a} {b}: workbench colour");
+                assert_ne!(x.ansi, y.ansi, "{a} {b}: 16-colour");
+                assert_ne!(x.figure, y.figure, "{a} {b}: figure colour");
+                assert_ne!(x.dash, y.dash, "{a} {b}: dash");
+                assert_ne!(x.marker, y.marker, "{a} {b}: marker");
+                assert_ne!(a.short(), b.short(), "{a} {b}: short name");
+                assert_ne!(a.table(), b.table(), "{a} {b}: table");
+            }
+        }
+    }
+
+    #[test]
+    fn tables_are_written_in_the_first_release_order_then_the_rest() {
+        let names: Vec<&str> = ControllerTables::names().collect();
+        assert_eq!(&names[..4], ["computed_torque", "pid", "fuzzy", "fnn"]);
+        assert_eq!(names.len(), ControllerKind::ALL.len());
+        for k in ControllerKind::ALL {
+            assert!(names.contains(&k.table()), "{k}");
+        }
+    }
 
     #[test]
     fn keys_round_trip_and_are_unique() {

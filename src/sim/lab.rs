@@ -336,8 +336,12 @@ struct StepContext<'a> {
     reference: &'a super::trajectory::Reference,
 }
 
-/// The most controllers a Lab runs.
+/// The most controllers a Lab runs: one of each kind.
 const KINDS: usize = ControllerKind::ALL.len();
+const _: () = assert!(
+    KINDS <= 8,
+    "Lab::step integrates at most 8 plants side by side: add arms to its integrate! list"
+);
 
 fn initial_state(scn: &Scenario) -> ArmState {
     ArmState {
@@ -518,9 +522,11 @@ impl Lab {
             }
         }
         let plant = &self.scenario.plant;
+        // One arm per plant count, so each count is integrated by its own unrolled code.
         macro_rules! integrate {
             ($($n:literal)+) => {
                 match n {
+                    0 => {}
                     $($n => {
                         let starts: &[StepStart; $n] =
                             self.starts.first_chunk().expect("n <= KINDS");
@@ -531,11 +537,11 @@ impl Lab {
                             }
                         }
                     })+
-                    _ => {}
+                    _ => unreachable!("a lab runs at most {KINDS} controllers"),
                 }
             };
         }
-        integrate!(1 2 3 4);
+        integrate!(1 2 3 4 5 6 7 8);
         self.k += 1;
         Some(&self.last)
     }
@@ -590,6 +596,55 @@ impl Lab {
         for (kind, run) in self.runs.iter_mut() {
             run.reset(&self.scenario);
             self.last.records.insert(kind, EMPTY_RECORD);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lab of every kind on the paper's case 1, m2 = 3 kg, `seconds` long.
+    fn every_kind(seconds: f64) -> Lab {
+        let mut s = crate::preset::parse(crate::preset::builtin("case1-m2-3").expect("built in"))
+            .expect("parses");
+        s.sim.duration_s = seconds;
+        s.lab.controllers = ControllerKind::ALL.to_vec();
+        Lab::new(s)
+    }
+
+    #[test]
+    fn every_kind_runs_and_every_plant_advances() {
+        let mut lab = every_kind(0.5);
+        lab.run_to_end(|_| {});
+        for kind in ControllerKind::ALL {
+            let run = lab.run(*kind).expect("every kind runs");
+            assert_eq!(run.samples(), lab.total_steps(), "{kind}");
+            assert!(!run.diverged(), "{kind}: {:?}", run.status());
+            // The plant moved from q(0).
+            assert_ne!(
+                run.state().q,
+                Vector2::from(lab.scenario().initial.q_rad),
+                "{kind}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_controller_steps_the_same_alone_as_among_all_kinds() {
+        let mut all = every_kind(0.3);
+        let mut records: Vec<ByController<StepRecord>> = Vec::new();
+        all.run_to_end(|s| records.push(s.records.clone()));
+        for &kind in ControllerKind::ALL {
+            let mut s = all.scenario().clone();
+            s.lab.controllers = vec![kind];
+            let mut alone = Lab::new(s);
+            let mut k = 0;
+            alone.run_to_end(|s| {
+                assert_eq!(s.get(kind), records[k].get(kind), "{kind} at step {k}");
+                k += 1;
+            });
+            assert_eq!(k, records.len());
         }
     }
 }

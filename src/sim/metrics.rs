@@ -15,6 +15,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::param::{Range, Row};
+
 /// How the measures are taken (the paper leaves these open; SPEC §6 fixes them).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -164,6 +166,97 @@ impl JointAccumulator {
             msat: finite(Some(self.sum_tau2 * self.dt / elapsed)),
             ts: finite(ts),
         }
+    }
+}
+
+impl MeasureParams {
+    /// The `[measures]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::number(
+                "steady_window_s",
+                "s",
+                Range::Positive,
+                "msse is the largest |e| over the last steady_window_s of the run",
+            )
+            .or_default(),
+            Row::number(
+                "band_rel",
+                "",
+                Range::NonNegative,
+                "settling band relative to |e(0)|",
+            )
+            .or_default(),
+            Row::number(
+                "band_msse",
+                "",
+                Range::NonNegative,
+                "settling band relative to msse: band = max(band_rel·|e(0)|, band_msse·msse)",
+            )
+            .or_default(),
+        ]
+    }
+}
+
+/// The root-mean-square of one signal over each period of the reference: the learning signal
+/// of a run (the FNN's should fall period by period), the one accumulator the workbench and the
+/// figures both use. The sample at t_k belongs to period ⌊t_k / period⌋.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeriodRms {
+    period_s: f64,
+    index: i64,
+    sum: f64,
+    n: u64,
+}
+
+impl PeriodRms {
+    /// An accumulator for periods of `period_s`.
+    pub fn new(period_s: f64) -> Self {
+        PeriodRms {
+            period_s,
+            index: 0,
+            sum: 0.0,
+            n: 0,
+        }
+    }
+
+    /// The period length (s).
+    pub fn period_s(&self) -> f64 {
+        self.period_s
+    }
+
+    /// Adds the sample `e` at time `t` (s). When it is the first of a new period, the period
+    /// before it is closed and returned: its index and RMS.
+    #[inline]
+    pub fn push(&mut self, t: f64, e: f64) -> Option<(i64, f64)> {
+        let index = (t / self.period_s).floor() as i64;
+        let closed = if index != self.index {
+            let done = self.open().map(|rms| (self.index, rms));
+            self.index = index;
+            self.sum = 0.0;
+            self.n = 0;
+            done
+        } else {
+            None
+        };
+        self.sum += e * e;
+        self.n += 1;
+        closed
+    }
+
+    /// The RMS of the period under way so far; `None` before its first sample.
+    pub fn open(&self) -> Option<f64> {
+        (self.n > 0).then(|| (self.sum / self.n as f64).sqrt())
+    }
+
+    /// Samples in the period under way.
+    pub fn open_samples(&self) -> u64 {
+        self.n
+    }
+
+    /// Forgets every sample.
+    pub fn clear(&mut self) {
+        *self = PeriodRms::new(self.period_s);
     }
 }
 

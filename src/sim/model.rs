@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::param::{Absent, Range, Row};
 use super::plant::PlantParams;
 
 /// What the controller believes of the arm. Masses are required; the rest default to the plant's.
@@ -32,6 +33,19 @@ pub struct ModelParams {
 }
 
 impl ModelParams {
+    /// A model that believes exactly `plant`.
+    pub fn of(plant: &PlantParams) -> ModelParams {
+        ModelParams {
+            m1: plant.m1,
+            m2: plant.m2,
+            r1: Some(plant.r1),
+            r2: Some(plant.r2),
+            j1: Some(plant.j1),
+            j2: Some(plant.j2),
+            g: Some(plant.g),
+        }
+    }
+
     /// The same model with every absent field filled in from `plant`.
     pub fn filled(&self, plant: &PlantParams) -> ModelParams {
         let r = self.resolve(plant);
@@ -58,5 +72,48 @@ impl ModelParams {
             g: self.g.unwrap_or(plant.g),
             tau_max: plant.tau_max,
         }
+    }
+}
+
+/// How a table uses a nominal model, for its rows' docs and live flags.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelUse {
+    /// The model table every model-based controller shares (`[computed_torque.model]`): its
+    /// masses are tunable live.
+    Shared,
+    /// A controller's own model, optional (`[pid.model]`): the shared one when absent.
+    Own,
+}
+
+impl ModelParams {
+    /// The keys of a model table, nested under `table`.
+    pub fn rows(table: &str, usage: ModelUse) -> Vec<Row> {
+        let fields: [(&str, &str, Range, &'static str); 7] = [
+            ("m1", "kg", Range::Positive, "believed m1"),
+            ("m2", "kg", Range::Positive, "believed m2"),
+            ("r1", "m", Range::Positive, "believed r1"),
+            ("r2", "m", Range::Positive, "believed r2"),
+            ("j1", "kg·m²", Range::NonNegative, "believed J1"),
+            ("j2", "kg·m²", Range::NonNegative, "believed J2"),
+            ("g", "m/s²", Range::NonNegative, "believed g0"),
+        ];
+        fields
+            .into_iter()
+            .map(|(key, unit, range, doc)| {
+                let mass = matches!(key, "m1" | "m2");
+                let doc = match (usage, key) {
+                    (ModelUse::Own, "m1") => {
+                        "believed m1 (the table is optional: computed_torque.model when absent)"
+                    }
+                    _ => doc,
+                };
+                let row = Row::number(key, unit, range, doc).nested(table);
+                match (mass, usage) {
+                    (true, ModelUse::Shared) => row.live(),
+                    (true, ModelUse::Own) => row,
+                    (false, _) => row.absent(Absent::FromPlant),
+                }
+            })
+            .collect()
     }
 }

@@ -17,6 +17,8 @@ use super::fastmath::{sin_cos, sin_cos_kept};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
+use super::param::{Range, Row};
+
 /// Physical parameters of the arm. Units: kg, m, kg·m², m/s², N·m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -249,6 +251,50 @@ pub fn clamp_torque(tau: &Vector2<f64>, tau_max: f64) -> (Vector2<f64>, [bool; 2
         }
     }
     (out, clamped)
+}
+
+impl PlantParams {
+    /// The `[plant]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        let n = |key, unit, range, doc| Row::number(key, unit, range, doc).live();
+        vec![
+            n("m1", "kg", Range::Positive, "mass at the end of link 1"),
+            n(
+                "m2",
+                "kg",
+                Range::Positive,
+                "mass at the end of link 2, payload included",
+            ),
+            n("r1", "m", Range::Positive, "length of link 1"),
+            n("r2", "m", Range::Positive, "length of link 2"),
+            n(
+                "j1",
+                "kg·m²",
+                Range::NonNegative,
+                "joint-side inertia of joint 1",
+            ),
+            n(
+                "j2",
+                "kg·m²",
+                Range::NonNegative,
+                "joint-side inertia of joint 2",
+            ),
+            n(
+                "g",
+                "m/s²",
+                Range::NonNegative,
+                "gravitational acceleration g0",
+            )
+            .or_default(),
+            n(
+                "tau_max",
+                "N·m",
+                Range::Positive,
+                "torque limit of each joint: applied torques are clamped to ±tau_max",
+            )
+            .or_default(),
+        ]
+    }
 }
 
 #[cfg(test)]

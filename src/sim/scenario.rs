@@ -10,6 +10,7 @@ use super::controller::Context;
 use super::disturbance::Disturbance;
 use super::kind::{ByController, ControllerKind, ControllerTables};
 use super::metrics::MeasureParams;
+use super::param::{Absent, Range, Row, Shape};
 use super::plant::PlantParams;
 use super::trajectory::Trajectory;
 
@@ -218,5 +219,119 @@ impl Scenario {
     /// inertias and g0), so that the resolved scenario says it explicitly.
     pub fn resolve(&mut self) {
         self.ctl.resolve(&self.plant);
+    }
+}
+
+impl Scenario {
+    /// The top-level keys (the tables have rows of their own).
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::new("name", Shape::Text, "short human name"),
+            Row::new(
+                "description",
+                Shape::Text,
+                "what the case is and how its parameters were chosen",
+            )
+            .or_default(),
+        ]
+    }
+}
+
+impl SimParams {
+    /// The `[sim]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::number(
+                "dt_s",
+                "s",
+                Range::UpTo(0.01),
+                "sample time of controllers and integrator",
+            ),
+            Row::number("duration_s", "s", Range::UpTo(3600.0), "length of the run"),
+        ]
+    }
+}
+
+impl LabParams {
+    /// The `[lab]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::new(
+                "controllers",
+                Shape::Controllers,
+                "the controllers run in lockstep on identical plants (a set)",
+            )
+            .or_default(),
+        ]
+    }
+}
+
+impl InitialState {
+    /// The `[initial]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::pair("q_rad", "rad", Range::Any, "q(0)"),
+            Row::pair("dq_rad_s", "rad/s", Range::Any, "q̇(0)").or_default(),
+        ]
+    }
+}
+
+impl DivergenceLimits {
+    /// The `[limits]` table's keys.
+    pub fn rows() -> Vec<Row> {
+        vec![
+            Row::number(
+                "max_dq_rad_s",
+                "rad/s",
+                Range::Positive,
+                "a run whose |q̇| passes this has diverged",
+            )
+            .or_default(),
+            Row::number(
+                "max_q_rad",
+                "rad",
+                Range::Positive,
+                "a run whose |q| passes this has diverged",
+            )
+            .or_default(),
+        ]
+    }
+}
+
+impl PaperRef {
+    /// The `[paper]` table's keys: its source and table number, and a row of the paper's
+    /// measures per controller (`[paper.fuzzy_fnn]`, …).
+    pub fn rows() -> Vec<Row> {
+        let mut rows = vec![
+            Row::new(
+                "source",
+                Shape::Text,
+                "bibliographic source of the paper's numbers",
+            ),
+            Row::new(
+                "table",
+                Shape::Count,
+                "the paper's table number, when the case is tabled",
+            )
+            .range(Range::Whole(1, 99))
+            .absent(Absent::Empty),
+        ];
+        for &kind in ControllerKind::ALL {
+            let r =
+                |key, unit, doc| Row::pair(key, unit, Range::NonNegative, doc).nested(kind.key());
+            rows.extend([
+                r("msse", "rad", "the paper's msse per joint"),
+                r("mse", "rad²", "the paper's mse per joint"),
+                r("msat", "N²·m²", "the paper's msat per joint"),
+                Row::number(
+                    "ts",
+                    "s",
+                    Range::NonNegative,
+                    "the paper's settling time (one figure)",
+                )
+                .nested(kind.key()),
+            ]);
+        }
+        rows
     }
 }

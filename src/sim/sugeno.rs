@@ -23,11 +23,7 @@
 //! NaN as 0. Input ranges are never used to clamp (fuzzylite `lock-range: false`): inputs outside
 //! them evaluate through the shapes, and the builders' shoulders stay at 1 out there.
 
-use std::f64::consts::SQRT_2;
 use std::fmt;
-
-use super::fnn::Fnn;
-use super::fuzzy::FuzzyParams;
 
 /// The most terms one input may have (term indices are stored in 16 bits; the fuzzy controller
 /// allows 99 labels, the FNN 15 memberships).
@@ -368,86 +364,12 @@ impl SugenoSystem {
     ) -> Result<Self, FisError> {
         let name = name.into();
         let err = |m: String| FisError::new(0, m);
-        if !is_valid_system_name(&name) {
-            return Err(err(format!(
-                "system name {name:?}: use 1 to 200 of A-Z a-z 0-9 space _ . , : ; ( ) + -"
-            )));
-        }
-        let var_names = [&inputs[0].name, &inputs[1].name, &output.name];
-        for (i, n) in var_names.iter().enumerate() {
-            if !is_valid_identifier(n) {
-                return Err(err(format!("variable name {n:?} is not an identifier")));
-            }
-            if var_names[..i].contains(n) {
-                return Err(err(format!("variable name {n:?} is used twice")));
-            }
-        }
+        check_names(&name, &inputs, &output).map_err(err)?;
         for v in &inputs {
-            check_range(&v.name, v.range).map_err(err)?;
-            if v.terms.is_empty() || v.terms.len() > MAX_INPUT_TERMS {
-                return Err(err(format!(
-                    "input {}: {} terms (1..={MAX_INPUT_TERMS} allowed)",
-                    v.name,
-                    v.terms.len()
-                )));
-            }
-            for (i, t) in v.terms.iter().enumerate() {
-                check_term_name(&v.name, &t.name, v.terms[..i].iter().map(|t| &t.name))
-                    .map_err(err)?;
-                t.membership
-                    .check()
-                    .map_err(|m| err(format!("term {}.{}: {m}", v.name, t.name)))?;
-            }
+            check_input(v).map_err(err)?;
         }
-        check_range(&output.name, output.range).map_err(err)?;
-        if output.terms.is_empty() || output.terms.len() > MAX_OUTPUT_TERMS {
-            return Err(err(format!(
-                "output {}: {} terms (1..={MAX_OUTPUT_TERMS} allowed)",
-                output.name,
-                output.terms.len()
-            )));
-        }
-        for (i, t) in output.terms.iter().enumerate() {
-            check_term_name(
-                &output.name,
-                &t.name,
-                output.terms[..i].iter().map(|t| &t.name),
-            )
-            .map_err(err)?;
-            if !t.value.is_finite() {
-                return Err(err(format!(
-                    "term {}.{}: constant {} is not finite",
-                    output.name, t.name, t.value
-                )));
-            }
-        }
-        if rules.len() > MAX_RULES {
-            return Err(err(format!("{} rules (at most {MAX_RULES})", rules.len())));
-        }
-        if rules.is_empty() {
-            // Its output would be undefined everywhere (fuzzylite's default, nan).
-            return Err(err("no rules: a controller needs at least one".into()));
-        }
-        for (k, r) in rules.iter().enumerate() {
-            for i in 0..2 {
-                if r.inputs[i] >= inputs[i].terms.len() {
-                    return Err(err(format!(
-                        "rule {}: input {} has no term {}",
-                        k + 1,
-                        inputs[i].name,
-                        r.inputs[i]
-                    )));
-                }
-            }
-            if r.output >= output.terms.len() {
-                return Err(err(format!(
-                    "rule {}: output {} has no term {}",
-                    k + 1,
-                    output.name,
-                    r.output
-                )));
-            }
-        }
+        check_output(&output).map_err(err)?;
+        check_rules(&rules, &inputs, &output).map_err(err)?;
         let plan = Plan::new(&inputs, &output, &rules);
         Ok(SugenoSystem {
             name,
@@ -665,179 +587,6 @@ impl SugenoSystem {
             self.output.terms[r.output].name
         )
     }
-
-    /// armlab's PD-like fuzzy controller (SPEC §4) in real units: inputs `em` (rad) on
-    /// [−1/Ge, 1/Ge] and `dem` (rad/s) on [−1/Gde, 1/Gde], each with n = `labels` evenly spaced
-    /// triangles (NB NM NS ZO PS PM PB for 7; N3..N1 ZO P1..P3 style names otherwise) whose outer
-    /// two are shoulders (trapezoids with infinite outer vertices), so inputs beyond the range
-    /// saturate like armlab's clamp; output `tau_f` (N·m) with n constants Gu·k/h, k = −h..h,
-    /// h = (n − 1)/2; n² rules of the diagonal table, output index clamp(i + j, −h, h); product
-    /// AND; weighted average. `labels` is read as `FuzzyParams::eval` reads it (at least 3, an even
-    /// count acts as the odd count below it). Refused: non-finite or zero gains, over 255 labels.
-    pub fn from_fuzzy(p: &FuzzyParams) -> Result<Self, FisError> {
-        let err = |m: String| FisError::new(0, m);
-        for (k, v) in [("ge", p.ge), ("gde", p.gde), ("gu", p.gu)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(err(format!("fuzzy.{k} = {v}: must be finite and > 0")));
-            }
-        }
-        let h = p.half_labels();
-        let n = 2 * h + 1;
-        if n > MAX_INPUT_TERMS {
-            return Err(err(format!(
-                "fuzzy.labels = {}: at most {MAX_INPUT_TERMS}",
-                p.labels
-            )));
-        }
-        let names = label_names(h);
-        let hf = h as f64;
-        let input = |name: &str, g: f64| {
-            let vertex = |k: isize| k as f64 / hf / g;
-            let terms = (0..n)
-                .map(|i| {
-                    let k = i as isize - h as isize;
-                    let membership = if i == 0 {
-                        Membership::Trapezoid(
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            vertex(k),
-                            vertex(k + 1),
-                        )
-                    } else if i == n - 1 {
-                        Membership::Trapezoid(
-                            vertex(k - 1),
-                            vertex(k),
-                            f64::INFINITY,
-                            f64::INFINITY,
-                        )
-                    } else {
-                        Membership::Triangle(vertex(k - 1), vertex(k), vertex(k + 1))
-                    };
-                    Term {
-                        name: names[i].clone(),
-                        membership,
-                    }
-                })
-                .collect();
-            InputVariable {
-                name: name.to_string(),
-                range: [-1.0 / g, 1.0 / g],
-                terms,
-            }
-        };
-        let output = OutputVariable {
-            name: "tau_f".into(),
-            range: [-p.gu, p.gu],
-            terms: (0..n)
-                .map(|i| OutputTerm {
-                    name: names[i].clone(),
-                    value: p.gu * (i as isize - h as isize) as f64 / hf,
-                })
-                .collect(),
-        };
-        let hi = h as isize;
-        let mut rules = Vec::with_capacity(n * n);
-        for i in 0..n {
-            for j in 0..n {
-                let k = (i as isize - hi + j as isize - hi).clamp(-hi, hi);
-                rules.push(Rule {
-                    inputs: [i, j],
-                    output: (k + hi) as usize,
-                });
-            }
-        }
-        SugenoSystem::new(
-            "armlab_fuzzy",
-            [input("em", p.ge), input("dem", p.gde)],
-            output,
-            rules,
-            Conjunction::Product,
-            Defuzzifier::WeightedAverage,
-        )
-    }
-
-    /// One joint's FNN compensator (SPEC §4, §10) with its input scaling folded in: inputs `em`
-    /// (rad) and `dem` (rad/s) with p Gaussian terms each (`E1..Ep`, `D1..Dp`), centre m/s and
-    /// gaussmf sd = σ/(|s|·√2) (armlab's μ = exp(−(s·x − m)²/σ²)); output `tau_fn` (rad) with the
-    /// p² constants w_k (`w0..`, k = a·p + b, a the term of `em`); p² product rules; weighted
-    /// sum. Ranges: each input's [min(centre − 3 sd), max(centre + 3 sd)]; the output's ±Σ|w|
-    /// (±1 while every weight is 0). Refused: non-finite parameters, zero scaling or width.
-    pub fn from_fnn(f: &Fnn) -> Result<Self, FisError> {
-        let err = |m: String| FisError::new(0, m);
-        let p = f.p;
-        if p == 0 || p > crate::sim::fnn::MAX_P {
-            return Err(err(format!("fnn.p = {p}: 1..={}", crate::sim::fnn::MAX_P)));
-        }
-        let mut inputs = Vec::with_capacity(2);
-        for (i, (name, prefix)) in [("em", "E"), ("dem", "D")].into_iter().enumerate() {
-            let s = f.input_scale[i];
-            if !(s.is_finite() && s != 0.0) {
-                return Err(err(format!(
-                    "fnn input_scale[{i}] = {s}: must be finite and non-zero"
-                )));
-            }
-            let mut terms = Vec::with_capacity(p);
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for j in 0..p {
-                let (m, sigma) = (f.m[i][j], f.sigma[i][j]);
-                let mean = m / s;
-                let sd = sigma / (s.abs() * SQRT_2);
-                if !(mean.is_finite() && sd.is_finite() && sd > 0.0) {
-                    return Err(err(format!(
-                        "fnn m[{i}][{j}] = {m}, sigma[{i}][{j}] = {sigma}: not a valid Gaussian"
-                    )));
-                }
-                lo = lo.min(mean - 3.0 * sd);
-                hi = hi.max(mean + 3.0 * sd);
-                terms.push(Term {
-                    name: format!("{prefix}{}", j + 1),
-                    membership: Membership::Gaussian { mean, sd },
-                });
-            }
-            inputs.push(InputVariable {
-                name: name.into(),
-                range: [lo, hi],
-                terms,
-            });
-        }
-        let w = &f.w[..p * p];
-        if let Some(k) = w.iter().position(|v| !v.is_finite()) {
-            return Err(err(format!("fnn w[{k}] = {} is not finite", w[k])));
-        }
-        let half: f64 = w.iter().map(|v| v.abs()).sum();
-        let half = if half > 0.0 && half.is_finite() {
-            half
-        } else {
-            1.0
-        };
-        let output = OutputVariable {
-            name: "tau_fn".into(),
-            range: [-half, half],
-            terms: w
-                .iter()
-                .enumerate()
-                .map(|(k, &value)| OutputTerm {
-                    name: format!("w{k}"),
-                    value,
-                })
-                .collect(),
-        };
-        let rules = (0..p * p)
-            .map(|k| Rule {
-                inputs: [k / p, k % p],
-                output: k,
-            })
-            .collect();
-        let [a, b]: [InputVariable; 2] = inputs.try_into().expect("two inputs");
-        SugenoSystem::new(
-            "armlab_fnn",
-            [a, b],
-            output,
-            rules,
-            Conjunction::Product,
-            Defuzzifier::WeightedSum,
-        )
-    }
 }
 
 /// Sums of one evaluation.
@@ -846,6 +595,110 @@ struct Acc {
     sum: f64,
     weights: f64,
     fired: bool,
+}
+
+/// The system's name and its three variables' names: valid, and no variable name twice.
+fn check_names(
+    name: &str,
+    inputs: &[InputVariable; 2],
+    output: &OutputVariable,
+) -> Result<(), String> {
+    if !is_valid_system_name(name) {
+        return Err(format!(
+            "system name {name:?}: use 1 to 200 of A-Z a-z 0-9 space _ . , : ; ( ) + -"
+        ));
+    }
+    let var_names = [&inputs[0].name, &inputs[1].name, &output.name];
+    for (i, n) in var_names.iter().enumerate() {
+        if !is_valid_identifier(n) {
+            return Err(format!("variable name {n:?} is not an identifier"));
+        }
+        if var_names[..i].contains(n) {
+            return Err(format!("variable name {n:?} is used twice"));
+        }
+    }
+    Ok(())
+}
+
+/// One input: its range, its term count, its terms' names and shapes.
+fn check_input(v: &InputVariable) -> Result<(), String> {
+    check_range(&v.name, v.range)?;
+    if v.terms.is_empty() || v.terms.len() > MAX_INPUT_TERMS {
+        return Err(format!(
+            "input {}: {} terms (1..={MAX_INPUT_TERMS} allowed)",
+            v.name,
+            v.terms.len()
+        ));
+    }
+    for (i, t) in v.terms.iter().enumerate() {
+        check_term_name(&v.name, &t.name, v.terms[..i].iter().map(|t| &t.name))?;
+        t.membership
+            .check()
+            .map_err(|m| format!("term {}.{}: {m}", v.name, t.name))?;
+    }
+    Ok(())
+}
+
+/// The output: its range, its term count, its terms' names and finite constants.
+fn check_output(output: &OutputVariable) -> Result<(), String> {
+    check_range(&output.name, output.range)?;
+    if output.terms.is_empty() || output.terms.len() > MAX_OUTPUT_TERMS {
+        return Err(format!(
+            "output {}: {} terms (1..={MAX_OUTPUT_TERMS} allowed)",
+            output.name,
+            output.terms.len()
+        ));
+    }
+    for (i, t) in output.terms.iter().enumerate() {
+        check_term_name(
+            &output.name,
+            &t.name,
+            output.terms[..i].iter().map(|t| &t.name),
+        )?;
+        if !t.value.is_finite() {
+            return Err(format!(
+                "term {}.{}: constant {} is not finite",
+                output.name, t.name, t.value
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The rules: at least one, not too many, each naming existing terms.
+fn check_rules(
+    rules: &[Rule],
+    inputs: &[InputVariable; 2],
+    output: &OutputVariable,
+) -> Result<(), String> {
+    if rules.len() > MAX_RULES {
+        return Err(format!("{} rules (at most {MAX_RULES})", rules.len()));
+    }
+    if rules.is_empty() {
+        // Its output would be undefined everywhere (fuzzylite's default, nan).
+        return Err("no rules: a controller needs at least one".into());
+    }
+    for (k, r) in rules.iter().enumerate() {
+        for i in 0..2 {
+            if r.inputs[i] >= inputs[i].terms.len() {
+                return Err(format!(
+                    "rule {}: input {} has no term {}",
+                    k + 1,
+                    inputs[i].name,
+                    r.inputs[i]
+                ));
+            }
+        }
+        if r.output >= output.terms.len() {
+            return Err(format!(
+                "rule {}: output {} has no term {}",
+                k + 1,
+                output.name,
+                r.output
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_range(name: &str, r: [f64; 2]) -> Result<(), String> {
@@ -873,26 +726,6 @@ fn check_term_name<'a>(
         return Err(format!("variable {var}: term name {name:?} is used twice"));
     }
     Ok(())
-}
-
-/// Label names for 2h + 1 labels: the paper's NB NM NS ZO PS PM PB for h = 3, NB NS ZO PS PB
-/// for h = 2, N ZO P for h = 1, otherwise N{h}..N1 ZO P1..P{h}.
-fn label_names(h: usize) -> Vec<String> {
-    let fixed: &[&str] = match h {
-        1 => &["N", "ZO", "P"],
-        2 => &["NB", "NS", "ZO", "PS", "PB"],
-        3 => &["NB", "NM", "NS", "ZO", "PS", "PM", "PB"],
-        _ => &[],
-    };
-    if !fixed.is_empty() {
-        return fixed.iter().map(|s| s.to_string()).collect();
-    }
-    (1..=h)
-        .rev()
-        .map(|k| format!("N{k}"))
-        .chain(std::iter::once("ZO".to_string()))
-        .chain((1..=h).map(|k| format!("P{k}")))
-        .collect()
 }
 
 /// The derived lookup behind [`SugenoSystem::eval`].

@@ -54,6 +54,7 @@ pub fn marker_glyph(m: Marker) -> &'static str {
         Marker::Block => "█",
         Marker::Bar => "▄",
         Marker::HalfBlock => "▀",
+        Marker::Quadrant => "▚",
         _ => "▪",
     }
 }

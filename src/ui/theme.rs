@@ -6,6 +6,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 
 use crate::sim::ControllerKind;
+use crate::sim::controller::Ansi;
 
 /// What the terminal can show.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,6 +43,20 @@ impl ColorMode {
     }
 }
 
+/// The plot markers that tell series apart without a full palette, in the order controllers get
+/// them after the chosen `--marker`.
+const SERIES_SHAPES: [Marker; 5] = [
+    Marker::Braille,
+    Marker::Bar,
+    Marker::Dot,
+    Marker::HalfBlock,
+    Marker::Quadrant,
+];
+const _: () = assert!(
+    SERIES_SHAPES.len() >= ControllerKind::ALL.len(),
+    "every controller kind needs a marker shape of its own"
+);
+
 /// The glyph ramp of the heatmap, lowest value first.
 pub const RAMP: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
 
@@ -69,14 +84,18 @@ impl Theme {
         }
     }
 
-    /// The series style of one controller: a colour of its own in every colour mode but none.
+    /// The series style of one controller: a colour of its own in every colour mode but none
+    /// (the registry's, [`ControllerKind::style`]).
     pub fn series(&self, kind: ControllerKind) -> Style {
-        match kind {
-            ControllerKind::FuzzyFnn => self.color((80, 220, 100), Color::Green),
-            ControllerKind::ComputedTorque => self.color((240, 120, 220), Color::Magenta),
-            ControllerKind::Fuzzy => self.color((100, 160, 255), Color::LightBlue),
-            ControllerKind::Pid => self.color((255, 150, 50), Color::Yellow),
-        }
+        let s = kind.style();
+        let ansi = match s.ansi {
+            Ansi::Green => Color::Green,
+            Ansi::Magenta => Color::Magenta,
+            Ansi::LightBlue => Color::LightBlue,
+            Ansi::Yellow => Color::Yellow,
+            Ansi::LightCyan => Color::LightCyan,
+        };
+        self.color((s.rgb[0], s.rgb[1], s.rgb[2]), ansi)
     }
 
     /// Fuzzy + FNN's series style.
@@ -90,15 +109,15 @@ impl Theme {
         if self.mode.smooth() {
             return self.marker;
         }
-        const SHAPES: [Marker; 4] = [Marker::Braille, Marker::Bar, Marker::Dot, Marker::HalfBlock];
         let i = ControllerKind::ALL
             .iter()
             .position(|&k| k == kind)
             .unwrap_or(0);
-        // The chosen marker first, then the other shapes in order.
+        // The chosen marker first, then the other shapes in order: one of its own for every
+        // kind (SERIES_SHAPES has one more than the kinds, so the chosen one can be left out).
         let mut order = vec![self.marker];
-        order.extend(SHAPES.iter().copied().filter(|m| *m != self.marker));
-        order[i.min(order.len() - 1)]
+        order.extend(SERIES_SHAPES.iter().copied().filter(|m| *m != self.marker));
+        order[i]
     }
 
     /// Secondary text, axes, the initial memberships.

@@ -36,7 +36,7 @@ const WEIGHT_LEVELS: usize = 41;
 
 /// The final memberships take fuzzy + FNN's style.
 fn final_style() -> SeriesStyle {
-    controller_style("fuzzy_fnn", 0)
+    controller_style("fuzzy_fnn")
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -68,9 +68,8 @@ pub(super) fn controller_label(c: &ControllerData) -> String {
 pub(super) fn controller_entries(d: &FigureData, l: &Layout) -> Vec<Entry> {
     d.controllers
         .iter()
-        .enumerate()
-        .map(|(k, c)| Entry {
-            swatch: Swatch::Line(controller_style(&c.key, k), l.line_w()),
+        .map(|c| Entry {
+            swatch: Swatch::Line(controller_style(&c.key), l.line_w()),
             label: controller_label(c),
         })
         .collect()

@@ -56,11 +56,10 @@ fn lines_of(
 ) -> Vec<Line> {
     d.controllers
         .iter()
-        .enumerate()
         .rev()
-        .map(|(k, c)| Line {
+        .map(|c| Line {
             points: pick(c).to_vec(),
-            style: controller_style(&c.key, k),
+            style: controller_style(&c.key),
             width: l.line_w(),
         })
         .collect()
@@ -289,7 +288,7 @@ impl TorqueAxis {
                 let y0 = y1 - 0.8 * lane;
                 Bars {
                     times: c.clamped_s[j].clone(),
-                    colour: controller_style(&c.key, k).rgb,
+                    colour: controller_style(&c.key).rgb,
                     lane: (y0, y1),
                 }
             })
@@ -424,13 +423,8 @@ pub(super) fn learning<DB: DrawingBackend>(
 fn learning_legend(d: &FigureData, l: &Layout) -> Vec<Entry> {
     d.controllers
         .iter()
-        .enumerate()
-        .map(|(k, c)| Entry {
-            swatch: Swatch::LineMarker(
-                controller_style(&c.key, k),
-                l.line_w(),
-                marker_shape(&c.key, k),
-            ),
+        .map(|c| Entry {
+            swatch: Swatch::LineMarker(controller_style(&c.key), l.line_w(), marker_shape(&c.key)),
             label: controller_label(c),
         })
         .collect()
@@ -470,12 +464,12 @@ fn learning_panel<DB: DrawingBackend>(
         );
     }
     let range = (10f64.powi(lo), 10f64.powi(hi));
-    for (k, ctl) in d.controllers.iter().enumerate().rev() {
+    for ctl in d.controllers.iter().rev() {
         let pts: Vec<(f64, f64)> = ctl.rms_per_period[j]
             .iter()
             .map(|&(t, v)| (t, onto_log_axis(v, range)))
             .collect();
-        draw_marked_curve(&mut c, l, ctl, k, pts)?;
+        draw_marked_curve(&mut c, l, ctl, pts)?;
     }
     Ok(())
 }
@@ -500,15 +494,14 @@ fn rms_decades(values: &[f64]) -> (i32, i32) {
     (lo.min(hi - 1), hi)
 }
 
-/// The controller's (at index `k`) curve through `pts` with its marker at each point.
+/// The controller's curve through `pts` with its marker at each point.
 fn draw_marked_curve<DB: DrawingBackend>(
     c: &mut ChartContext<'_, DB, Cartesian2d<Lin, Log>>,
     l: &Layout,
     ctl: &ControllerData,
-    k: usize,
     pts: Vec<(f64, f64)>,
 ) -> DrawResult {
-    let st = controller_style(&ctl.key, k);
+    let st = controller_style(&ctl.key);
     if pts.len() > 1 {
         c.draw_series(std::iter::once(DashPath::new(
             pts.clone(),
@@ -520,7 +513,7 @@ fn draw_marked_curve<DB: DrawingBackend>(
     }
     let r = l.px(5.0) as i32;
     let colour = rgb(st.rgb);
-    let shape = marker_points(marker_shape(&ctl.key, k), r);
+    let shape = marker_points(marker_shape(&ctl.key), r);
     for p in pts {
         let m = Polygon::new(shape.clone(), colour.filled());
         c.draw_series(std::iter::once(EmptyElement::at(p) + m))
@@ -539,7 +532,7 @@ pub(super) fn fnn_output<DB: DrawingBackend>(
     f: &FnnData,
     l: &Layout,
 ) -> DrawResult {
-    let st = controller_style("fuzzy_fnn", 0);
+    let st = controller_style("fuzzy_fnn");
     let legend = vec![Entry {
         swatch: Swatch::Line(st, l.line_w()),
         label: "τfn, fuzzy + FNN".into(),

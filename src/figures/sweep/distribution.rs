@@ -41,9 +41,8 @@ pub(super) fn distribution<DB: DrawingBackend>(
 /// A line per controller, with the runs it diverged in.
 fn distribution_legend(ctls: &[SweepDistribution], l: &Layout) -> Vec<Entry> {
     ctls.iter()
-        .enumerate()
-        .map(|(k, c)| Entry {
-            swatch: Swatch::Line(controller_style(&c.key, k), l.line_w()),
+        .map(|c| Entry {
+            swatch: Swatch::Line(controller_style(&c.key), l.line_w()),
             label: if c.diverged > 0 {
                 format!("{} ({} diverged)", c.label, c.diverged)
             } else {
@@ -81,14 +80,14 @@ fn distribution_panel<DB: DrawingBackend>(
     }
     let runs = d.runs.max(1) as f64;
     let shown = (10f64.powi(lo), 10f64.powi(hi));
-    for (k, ctl) in ctls.iter().enumerate().rev() {
+    for ctl in ctls.iter().rev() {
         let v = &ctl.values[j];
         if v.is_empty() {
             continue;
         }
         c.draw_series(std::iter::once(DashPath::new(
             share_curve(v, runs, shown),
-            controller_style(&ctl.key, k),
+            controller_style(&ctl.key),
             l.line_w(),
             l,
         )))

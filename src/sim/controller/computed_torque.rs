@@ -12,7 +12,8 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, Style};
-use crate::sim::model::ModelParams;
+use crate::sim::model::{ModelParams, ModelUse};
+use crate::sim::param::{Range, Row, Rows};
 use crate::sim::plant::PlantParams;
 
 /// Gains and nominal model of the computed-torque controller.
@@ -101,6 +102,10 @@ impl Kind for ComputedTorque {
 
     type Params = ComputedTorqueParams;
 
+    fn rows() -> Rows {
+        ComputedTorqueParams::rows()
+    }
+
     fn resolve(params: &mut ComputedTorqueParams, plant: &PlantParams) {
         params.model = params.model.filled(plant);
     }
@@ -111,5 +116,30 @@ impl Kind for ComputedTorque {
 
     fn retune(&mut self, params: &ComputedTorqueParams, ctx: &Context<'_>) {
         *self = Self::new(params, ctx.plant);
+    }
+}
+
+impl ComputedTorqueParams {
+    /// The `[computed_torque]` table's keys, its `model` the nominal model every model-based
+    /// controller shares.
+    pub fn rows() -> Rows {
+        let mut rows = vec![
+            Row::pair(
+                "kp",
+                "1/s²",
+                Range::NonNegative,
+                "computed-torque position gain per joint",
+            )
+            .live(),
+            Row::pair(
+                "kv",
+                "1/s",
+                Range::NonNegative,
+                "computed-torque velocity gain per joint",
+            )
+            .live(),
+        ];
+        rows.extend(ModelParams::rows("model", ModelUse::Shared));
+        rows.into()
     }
 }

@@ -9,6 +9,7 @@ use nalgebra::Vector2;
 
 use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
+use crate::sim::param::Rows;
 
 /// The signals the fuzzy controller exposes: its inputs and output.
 pub const SIGNALS: &[SignalDef] = &[
@@ -125,6 +126,16 @@ impl Kind for FuzzyOnly {
     };
 
     type Params = FuzzyParams;
+
+    fn rows() -> Rows {
+        FuzzyParams::rows().into()
+    }
+
+    fn carry(new: &mut FuzzyParams, old: &FuzzyParams) {
+        if new.file == old.file {
+            new.imported.clone_from(&old.imported);
+        }
+    }
 
     fn build(params: &FuzzyParams, _ctx: &Context<'_>) -> Self {
         FuzzyOnly::new(params)

@@ -15,6 +15,7 @@ use nalgebra::Vector2;
 use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
 use crate::sim::fnn::{Fnn, FnnParams, Teach};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
+use crate::sim::param::Rows;
 
 /// Per-joint signals of the last sample, for display.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -230,6 +231,12 @@ impl Kind for FuzzyFnn {
     };
 
     type Params = FnnParams;
+
+    const READS: &'static [&'static str] = &["fuzzy"];
+
+    fn rows() -> Rows {
+        FnnParams::rows().into()
+    }
 
     fn build(params: &FnnParams, ctx: &Context<'_>) -> Self {
         FuzzyFnn::new(ctx.fuzzy, params, ctx.dt_s)

@@ -14,7 +14,8 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
-use crate::sim::model::ModelParams;
+use crate::sim::model::{ModelParams, ModelUse};
+use crate::sim::param::{Range, Row, Rows};
 use crate::sim::plant::PlantParams;
 
 /// Gains of the PID, per joint, and the nominal model of its gravity compensation.
@@ -150,6 +151,12 @@ impl Kind for Pid {
 
     type Params = PidParams;
 
+    const READS: &'static [&'static str] = &["computed_torque.model"];
+
+    fn rows() -> Rows {
+        PidParams::rows()
+    }
+
     fn default_params() -> Option<PidParams> {
         Some(PidParams::default())
     }
@@ -169,5 +176,30 @@ impl Kind for Pid {
         *self = Pid::new(params, ctx);
         self.integral = integral;
         self.e_last = e_last;
+    }
+}
+
+impl PidParams {
+    /// The `[pid]` table's keys; its `model` may be left out whole.
+    pub fn rows() -> Rows {
+        let gain = |key, unit, doc| {
+            Row::pair(key, unit, Range::NonNegative, doc)
+                .or_default()
+                .live()
+        };
+        let mut rows = vec![
+            gain("kp", "N·m/rad", "PID proportional gain per joint"),
+            gain(
+                "ki",
+                "N·m/(rad·s)",
+                "PID integral gain per joint (no integration while the joint is clamped)",
+            ),
+            gain("kd", "N·m·s/rad", "PID derivative gain per joint"),
+        ];
+        rows.extend(ModelParams::rows("model", ModelUse::Own));
+        Rows {
+            rows,
+            optional: vec!["model"],
+        }
     }
 }

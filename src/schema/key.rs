@@ -1,0 +1,243 @@
+//! Naming a key on the command line and in the workbench: `plant.m2`, `computed_torque.kp[2]`
+//! ([`Key`]), and `--set KEY=VALUE` overrides ([`Override`]), parsed into the key's shape.
+
+use super::registry::{Param, all, find};
+use super::value::Value;
+use crate::sim::param::Shape;
+use crate::sim::{ControllerKind, Scenario};
+
+/// A key with an optional element index: `plant.m2`, `computed_torque.kp[1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Key {
+    /// The key.
+    pub param: &'static Param,
+    /// For a pair, the element (0 or 1); `None` for the whole value.
+    pub elem: Option<usize>,
+}
+
+impl Key {
+    /// Parses `plant.m2` or `computed_torque.kp[2]`. The error says why, with the nearest key.
+    pub fn parse(text: &str) -> Result<Key, String> {
+        let (path, elem) = match text.strip_suffix(']').and_then(|t| t.rsplit_once('[')) {
+            Some((p, i)) => {
+                let n: usize = i
+                    .parse()
+                    .map_err(|_| format!("{text}: element index must be 1 or 2"))?;
+                if !(1..=2).contains(&n) {
+                    return Err(format!("{text}: element index must be 1 or 2"));
+                }
+                (p, Some(n - 1))
+            }
+            None => (text, None),
+        };
+        let Some(param) = find(path) else {
+            let mut m = format!("unknown key {path}");
+            if let Some(s) = suggest(path, all().iter().map(|p| p.path.as_str())) {
+                m.push_str(&format!("; did you mean {s}?"));
+            }
+            return Err(m);
+        };
+        if elem.is_some() && param.shape != Shape::Pair {
+            return Err(format!("{path} is not a [joint 1, joint 2] pair"));
+        }
+        Ok(Key { param, elem })
+    }
+
+    /// Every live-tunable number: scalars, and each element of pairs.
+    pub fn tunables() -> Vec<Key> {
+        let mut out = Vec::new();
+        for p in all()
+            .iter()
+            .filter(|p| p.live && matches!(p.shape, Shape::Number | Shape::Pair))
+        {
+            match p.shape {
+                Shape::Pair => {
+                    for i in 0..2 {
+                        out.push(Key {
+                            param: p,
+                            elem: Some(i),
+                        })
+                    }
+                }
+                _ => out.push(Key {
+                    param: p,
+                    elem: None,
+                }),
+            }
+        }
+        out
+    }
+
+    /// The path with its element: `computed_torque.kp[1]`.
+    pub fn path(&self) -> String {
+        match self.elem {
+            Some(i) => format!("{}[{}]", self.param.path, i + 1),
+            None => self.param.path.clone(),
+        }
+    }
+
+    /// Its number in `s` (`None` for text, lists and absent keys).
+    pub fn number(&self, s: &Scenario) -> Option<f64> {
+        match (self.param.get(s), self.elem) {
+            (Value::Number(v), None) => Some(v),
+            (Value::Count(n), None) => Some(n as f64),
+            (Value::Pair(p), Some(i)) => Some(p[i]),
+            _ => None,
+        }
+    }
+
+    /// Sets its number in `s` (an element of a pair leaves the other one).
+    pub fn set_number(&self, s: &mut Scenario, v: f64) -> Result<(), String> {
+        match (self.param.shape, self.elem) {
+            (Shape::Pair, Some(i)) => {
+                let Value::Pair(mut p) = self.param.get(s) else {
+                    return Err("absent".into());
+                };
+                p[i] = v;
+                self.param.set(s, Value::Pair(p))
+            }
+            (Shape::Count, None) => self.param.set(s, Value::Number(v)),
+            _ => self.param.set(s, Value::Number(v)),
+        }
+    }
+}
+
+/// The nearest of `candidates` to `got`, when near enough to suggest.
+pub fn suggest<'a>(got: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .map(|c| (strsim::levenshtein(got, c), c))
+        .filter(|&(d, c)| d <= (c.len().max(got.len()) / 2).clamp(1, 3))
+        .min()
+        .map(|(_, c)| c)
+}
+
+/// One `--set KEY=VALUE` override, parsed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// The key.
+    pub key: Key,
+    /// The value, shaped for the key.
+    pub value: Value,
+    /// The argument as given.
+    pub text: String,
+}
+
+impl Override {
+    /// Parses `KEY=VALUE`: a number, `[a, b]` for a pair (or one element as `key[1]=a`), a
+    /// whole number, text, or controller names (`[fuzzy, pid]` or `fuzzy,pid`). The error is
+    /// the message after `--set KEY=VALUE: `.
+    pub fn parse(arg: &str) -> Result<Override, String> {
+        let Some((k, v)) = arg.split_once('=') else {
+            return Err("expected KEY=VALUE".into());
+        };
+        let (k, v) = (k.trim(), v.trim());
+        let key = Key::parse(k)?;
+        let value = parse_value(key, v)?;
+        Ok(Override {
+            key,
+            value,
+            text: arg.to_string(),
+        })
+    }
+
+    /// Applies it to `s` (not validated: run [`crate::preset::validate`] after every override).
+    pub fn apply(&self, s: &mut Scenario) -> Result<(), String> {
+        match (&self.value, self.key.elem) {
+            (Value::Number(x), Some(_)) => self.key.set_number(s, *x),
+            (v, _) => self.key.param.set(s, v.clone()),
+        }
+    }
+}
+
+fn parse_value(key: Key, v: &str) -> Result<Value, String> {
+    let shape = if key.elem.is_some() {
+        Shape::Number
+    } else {
+        key.param.shape
+    };
+    let toml_value = || -> Option<toml::Value> {
+        toml::from_str::<toml::Table>(&format!("v = {v}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+    };
+    let number = |x: &toml::Value| match x {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    // What the value is, when it is TOML at all: a date-time is "a date-time", not a map.
+    let found = toml_value().map(|x| match x {
+        toml::Value::Datetime(_) => "a date-time",
+        toml::Value::String(_) => "a string",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+        toml::Value::Integer(_) | toml::Value::Float(_) => "a number",
+    });
+    let expected = || match found {
+        Some(w) if w != "a number" => format!("expected {}, found {w}", shape.expected()),
+        _ => format!("expected {}", shape.expected()),
+    };
+    match shape {
+        Shape::Number => {
+            // Rust's own float syntax too (`1e3`, `inf`, `nan` are refused later by range).
+            let x = toml_value()
+                .as_ref()
+                .and_then(number)
+                .or_else(|| v.parse::<f64>().ok())
+                .ok_or_else(expected)?;
+            Ok(Value::Number(x))
+        }
+        Shape::Pair => match toml_value() {
+            Some(toml::Value::Array(a)) if a.len() == 2 => {
+                let (Some(x), Some(y)) = (number(&a[0]), number(&a[1])) else {
+                    return Err(expected());
+                };
+                Ok(Value::Pair([x, y]))
+            }
+            Some(toml::Value::Array(a)) => {
+                Err(format!("{} (got {} elements)", expected(), a.len()))
+            }
+            _ => Err(expected()),
+        },
+        Shape::Count => match toml_value() {
+            Some(toml::Value::Integer(i)) if i >= 0 => Ok(Value::Count(i as usize)),
+            _ => Err(expected()),
+        },
+        Shape::Text => match toml_value() {
+            Some(toml::Value::String(s)) => Ok(Value::Text(s)),
+            _ => Ok(Value::Text(v.to_string())),
+        },
+        Shape::Bool => match v {
+            "true" | "on" | "1" => Ok(Value::Bool(true)),
+            "false" | "off" | "0" => Ok(Value::Bool(false)),
+            _ => Err(expected()),
+        },
+        Shape::Controllers => {
+            let names: Vec<String> = match toml_value() {
+                Some(toml::Value::Array(a)) => a
+                    .iter()
+                    .map(|x| x.as_str().map(str::to_string).ok_or_else(expected))
+                    .collect::<Result<_, _>>()?,
+                _ => v
+                    .trim_matches(|c| c == '[' || c == ']')
+                    .split(',')
+                    .map(|s| s.trim().trim_matches('"').to_string())
+                    .filter(|s| !s.is_empty())
+                    .collect(),
+            };
+            let kinds = names
+                .iter()
+                .map(|n| {
+                    ControllerKind::from_key(n).ok_or_else(|| {
+                        format!(
+                            "unknown controller `{n}` (known: {})",
+                            ControllerKind::keys()
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(Value::Controllers(kinds))
+        }
+    }
+}
