@@ -195,6 +195,13 @@ impl FuzzyParams {
     }
 }
 
+/// An imported system's output, kept out of line: inlined into [`FuzzyLaw::eval`], its
+/// register pressure would cost the built-in table's path a prologue on every call.
+#[inline(never)]
+fn eval_system(s: &SugenoSystem, em: f64, emd: f64) -> f64 {
+    s.eval(em, emd)
+}
+
 /// The active lower label (index in −h..h−1) and the fraction towards the next one.
 #[inline]
 fn fuzzify(x: f64, h: i64) -> (i64, f64) {
@@ -254,7 +261,7 @@ impl FuzzyLaw {
     pub fn eval(&self, em: f64, emd: f64) -> f64 {
         match self {
             FuzzyLaw::Table(p) => p.eval(em, emd),
-            FuzzyLaw::System(s) => s.eval(em, emd),
+            FuzzyLaw::System(s) => eval_system(s, em, emd),
             FuzzyLaw::Unread => f64::NAN,
         }
     }

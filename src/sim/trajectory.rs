@@ -43,7 +43,7 @@ impl Trajectory {
     };
 
     /// The reference at time `t` (s).
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, t: f64) -> Reference {
         let mut r = Reference {
             q: Vector2::zeros(),
