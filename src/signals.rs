@@ -1,18 +1,33 @@
-//! Signals that end the process, for every command: SIGINT, SIGTERM, SIGHUP and SIGQUIT are
-//! caught on a thread of their own, which removes this process's temporary export files
-//! ([`crate::files::export::abandon`]) and exits with 128 + the signal's number, as a shell reports
-//! a process killed by it (130 for Ctrl-C, 143 for SIGTERM). The workbench adds its terminal
-//! to this (`crate::tui::term`). A signal that was ignored when armlab started (`nohup`, a shell's
-//! background job) stays ignored. SIGKILL cannot be caught: what a `kill -9` leaves, the next
-//! export into the same folder removes ([`crate::files::export::remove_stale_parts`]).
+//! The signals of every command, and what each command does with them. A signal that was
+//! ignored when armlab started (`nohup`, `trap '' INT`, a non-interactive shell's background
+//! job) stays ignored ([`catchable`]), except for `sweep`'s, which are caught regardless:
+//!
+//! - `run`, `replay`, `figures`, `fis` ([`exit_cleanly_on_signals`]): SIGINT, SIGTERM, SIGHUP
+//!   and SIGQUIT are caught on a thread of their own, which removes this process's temporary
+//!   export files ([`crate::files::export::abandon`]) and exits with 128 + the signal's number,
+//!   as a shell reports a process killed by it (130 for Ctrl-C, 143 for SIGTERM).
+//! - `sweep`, `sweep merge` ([`stop_flag`]): while the runs (or the rows) go, SIGINT and
+//!   SIGTERM ([`STOPPING`]) set a flag the work stops at, between two rows, and the command
+//!   ends with 130; a second one exits at once, with 130.
+//! - the workbench (`crate::tui::term`): the terminating signals restore the terminal and exit
+//!   128 + n; SIGTSTP and SIGCONT leave and enter it again.
+//! - `paper`, `frame`: nothing is caught; they write no file.
+//!
+//! SIGKILL cannot be caught: what a `kill -9` leaves, the next export into the same folder
+//! removes ([`crate::files::export::remove_stale_parts`]).
 
 use std::io;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 pub use signal_hook::consts::signal::{SIGCONT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
 use signal_hook::iterator::Signals;
 
 /// The signals that end armlab, cleanly.
 pub const TERMINATING: [i32; 4] = [SIGINT, SIGTERM, SIGHUP, SIGQUIT];
+
+/// The signals that stop a sweep or a merge between two rows (Ctrl-C and SIGTERM).
+pub const STOPPING: [i32; 2] = [SIGINT, SIGTERM];
 
 /// The exit status for signal `sig`: 128 + its number.
 pub fn exit_status(sig: i32) -> i32 {
@@ -61,6 +76,37 @@ pub fn exit_cleanly_on_signals() -> io::Result<()> {
             }
         })?;
     Ok(())
+}
+
+/// Stop-flag handlers, registered by [`stop_flag`]; dropping this unregisters them. (The
+/// handler itself stays installed, without actions: a signal that comes afterwards is neither
+/// acted on nor fatal.)
+#[must_use = "the handlers are unregistered when this is dropped"]
+pub struct StopFlag(Vec<signal_hook::SigId>);
+
+impl Drop for StopFlag {
+    fn drop(&mut self) {
+        for id in self.0.drain(..) {
+            signal_hook::low_level::unregister(id);
+        }
+    }
+}
+
+/// While the returned [`StopFlag`] lives, each signal of `sigs` sets `flag` instead of ending the process; one that comes with `flag` already set exits at once
+/// with status `second`. A signal whose handler cannot be registered is left as it is.
+pub fn stop_flag(sigs: &[i32], flag: &Arc<AtomicBool>, second: i32) -> StopFlag {
+    use signal_hook::flag;
+    let mut ids = Vec::new();
+    for &sig in sigs {
+        // The shutdown first: it acts only once the flag is already set.
+        if let Ok(id) = flag::register_conditional_shutdown(sig, second, Arc::clone(flag)) {
+            ids.push(id);
+        }
+        if let Ok(id) = flag::register(sig, Arc::clone(flag)) {
+            ids.push(id);
+        }
+    }
+    StopFlag(ids)
 }
 
 #[cfg(test)]

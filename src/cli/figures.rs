@@ -5,11 +5,11 @@
 //! renamed into place, all or nothing, never replacing a file without `--force`.
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
-use clap::ValueEnum;
-
-use super::{EXIT_DIVERGED, emit, fail, load, paper_reports};
+use super::args::FiguresArgs;
+use super::load::load;
+use super::out::{Exit, Failed, emit, wrote};
+use super::paper::paper_reports;
 use crate::app::map::{self, MapState, Measure, Shown};
 use crate::figures::{
     self, FigureData, Format, MapCell, Options, SweepAxis, SweepData, SweepDistribution, SweepMap,
@@ -22,27 +22,6 @@ use crate::sweep::table::SweepTable;
 
 /// The name of the verdict tables `--paper` writes beside the figures.
 pub const TABLES_FILE: &str = "tables.md";
-
-/// File formats offered on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    /// SVG only.
-    Svg,
-    /// PNG only.
-    Png,
-    /// SVG and PNG.
-    Both,
-}
-
-impl From<FormatArg> for Format {
-    fn from(f: FormatArg) -> Format {
-        match f {
-            FormatArg::Svg => Format::Svg,
-            FormatArg::Png => Format::Png,
-            FormatArg::Both => Format::Both,
-        }
-    }
-}
 
 /// What to draw: one preset, or the paper's three tabled cases.
 #[derive(Debug, Clone)]
@@ -60,6 +39,21 @@ pub enum Source<'a> {
     Sweep(&'a Path),
 }
 
+impl<'a> Source<'a> {
+    /// What the arguments of `armlab figures` ask to draw: `--sweep`, else a preset, else
+    /// `--paper` (clap lets only one through).
+    pub fn of(a: &'a FiguresArgs) -> Source<'a> {
+        match (&a.preset, a.paper, &a.sweep) {
+            (_, _, Some(csv)) => Source::Sweep(csv),
+            (Some(p), false, None) => Source::Preset {
+                preset: p,
+                set: &a.set,
+            },
+            _ => Source::Paper,
+        }
+    }
+}
+
 /// One figure set to make: its stem and the scenario to run.
 struct Job {
     stem: String,
@@ -74,19 +68,15 @@ impl Job {
 }
 
 /// `armlab figures`.
-pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force: bool) -> ExitCode {
-    let size = match figures::parse_size(size) {
-        Ok(s) => s,
-        Err(e) => return fail(&format!("--size: {e}")),
-    };
+pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
+    let source = Source::of(a);
+    let (out, force) = (a.out.as_path(), a.force);
+    let size = figures::parse_size(&a.size).map_err(|e| format!("--size: {e}"))?;
     if let Source::Sweep(csv) = source {
-        return sweep(csv, out, Format::from(format), size, force);
+        return sweep(csv, out, Format::from(a.format), size, force);
     }
-    let jobs = match jobs(&source) {
-        Ok(j) => j,
-        Err(m) => return fail(&m),
-    };
-    let format = Format::from(format);
+    let jobs = jobs(&source)?;
+    let format = Format::from(a.format);
     // Refuse a bad target before running anything.
     let mut names: Vec<String> = jobs
         .iter()
@@ -96,9 +86,7 @@ pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force:
         names.push(TABLES_FILE.to_string());
     }
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
-    if let Err(e) = check_targets(out, &paths, force) {
-        return fail(&e.to_string());
-    }
+    check_targets(out, &paths, force)?;
     let opts = Options { format, size };
     let mut files = Vec::with_capacity(names.len());
     let mut diverged = Vec::new();
@@ -112,63 +100,49 @@ pub fn run(source: Source<'_>, out: &Path, format: FormatArg, size: &str, force:
                 ));
             }
         }
-        match figures::render(&data, &opts) {
-            Ok(f) => files.extend(f),
-            Err(e) => return fail(&format!("{}: {e}", job.stem)),
-        }
+        let rendered = figures::render(&data, &opts).map_err(|e| format!("{}: {e}", job.stem))?;
+        files.extend(rendered);
     }
     if matches!(source, Source::Paper) {
         let md = crate::report::table::markdown(&paper_reports());
         files.push((TABLES_FILE.to_string(), md.into_bytes()));
     }
-    let written = match write_files(out, &files, force) {
-        Ok(p) => p,
-        Err(e) => return fail(&e.to_string()),
-    };
-    let mut text = String::new();
-    for p in &written {
-        text.push_str(&format!("wrote {}\n", p.display()));
-    }
+    let written = write_files(out, &files, force)?;
+    let text = wrote(&written);
     let status = if diverged.is_empty() {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
         for d in &diverged {
             eprintln!("error: {d} (drawn up to there)");
         }
-        ExitCode::from(EXIT_DIVERGED)
+        Exit::Diverged
     };
-    emit(&text, status)
+    Ok(emit(&text, status))
 }
 
 /// `armlab figures --sweep FILE.csv`.
-fn sweep(csv: &Path, out: &Path, format: Format, size: (u32, u32), force: bool) -> ExitCode {
-    let table = match SweepTable::load(csv) {
-        Ok(t) => t,
-        Err(m) => return fail(&m),
-    };
+fn sweep(
+    csv: &Path,
+    out: &Path,
+    format: Format,
+    size: (u32, u32),
+    force: bool,
+) -> Result<Exit, Failed> {
+    let table = SweepTable::load(csv)?;
     if table.rows.is_empty() {
-        return fail(&format!("{}: the sweep has no rows yet", csv.display()));
+        return Err(Failed::Input(format!(
+            "{}: the sweep has no rows yet",
+            csv.display()
+        )));
     }
     let data = sweep_data(&table, csv);
     let names = figures::sweep_file_names(&data, format);
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
-    if let Err(e) = check_targets(out, &paths, force) {
-        return fail(&e.to_string());
-    }
-    let files = match figures::render_sweep(&data, &Options { format, size }) {
-        Ok(f) => f,
-        Err(e) => return fail(&format!("{}: {e}", csv.display())),
-    };
-    match write_files(out, &files, force) {
-        Ok(written) => {
-            let text: String = written
-                .iter()
-                .map(|p| format!("wrote {}\n", p.display()))
-                .collect();
-            emit(&text, ExitCode::SUCCESS)
-        }
-        Err(e) => fail(&e.to_string()),
-    }
+    check_targets(out, &paths, force)?;
+    let files = figures::render_sweep(&data, &Options { format, size })
+        .map_err(|e| format!("{}: {e}", csv.display()))?;
+    let written = write_files(out, &files, force)?;
+    Ok(emit(&wrote(&written), Exit::Success))
 }
 
 /// The measure the sweep figures draw: msse, the paper's robustness measure.
@@ -180,113 +154,14 @@ const SWEEP_MEASURE: Measure = Measure::Msse;
 /// controller. `csv` names the output files (its stem).
 pub fn sweep_data(table: &SweepTable, csv: &Path) -> SweepData {
     let spec = &table.meta.spec;
-    let mut how: Vec<String> = spec
-        .vary
-        .iter()
-        .map(|v| format!("--vary {}", v.arg))
-        .collect();
-    if let Some(n) = spec.samples {
-        how.push(format!("--samples {n} --seed {}", spec.seed));
-    }
-    // The laws themselves when they are few, else how many.
-    match spec.dist.len() {
-        0 => {}
-        1..=3 => how.extend(spec.dist.iter().map(|d| format!("--dist {}", d.arg))),
-        n => how.push(format!("{n} --dist laws")),
-    }
-    let kinds = &table.columns.kinds;
+    let how = how(&table.meta.spec);
     let mut state = MapState::new(table);
     state.measure = SWEEP_MEASURE;
     state.log = true;
     let shape = if table.is_grid() {
-        let (xa, ya) = table.axes();
-        let axis = |v: &crate::sweep::spec::Vary| SweepAxis {
-            name: axis_name(&v.key),
-            values: v.values.clone(),
-        };
-        let mut shown: Vec<Shown> = kinds.iter().map(|&k| Shown::Controller(k)).collect();
-        if kinds.contains(&ControllerKind::FuzzyFnn)
-            && kinds.contains(&ControllerKind::ComputedTorque)
-        {
-            shown.push(Shown::Ratio);
-        }
-        let maps = shown
-            .into_iter()
-            .map(|s| {
-                state.shown = s;
-                let cells = [0, 1].map(|j| {
-                    state.joint = j;
-                    state
-                        .cells(table)
-                        .into_iter()
-                        .map(|col| col.into_iter().map(|(c, _)| map_cell(c)).collect())
-                        .collect()
-                });
-                let (key, what, unit, ratio) = match s {
-                    Shown::Controller(k) => (
-                        k.key().to_string(),
-                        format!("{} {}", k.label(), SWEEP_MEASURE.name()),
-                        SWEEP_MEASURE.unit().to_string(),
-                        false,
-                    ),
-                    Shown::Ratio => (
-                        "ratio".to_string(),
-                        format!(
-                            "computed torque's {m} over fuzzy + FNN's",
-                            m = SWEEP_MEASURE.name()
-                        ),
-                        "×".to_string(),
-                        true,
-                    ),
-                };
-                SweepMap {
-                    key,
-                    what,
-                    unit,
-                    ratio,
-                    cells,
-                }
-            })
-            .collect();
-        SweepShape::Grid {
-            x: xa.map(axis).unwrap_or(SweepAxis {
-                name: String::new(),
-                values: vec![],
-            }),
-            y: ya.map(axis),
-            runs_per_cell: table.runs_per_cell(),
-            maps,
-        }
+        grid(table, &mut state)
     } else {
-        let controllers = kinds
-            .iter()
-            .map(|&k| {
-                state.shown = Shown::Controller(k);
-                let mut diverged = 0;
-                let values = [0, 1].map(|j| {
-                    state.joint = j;
-                    let sorted = state.sorted(table);
-                    diverged = sorted
-                        .iter()
-                        .filter(|(c, _)| matches!(c, map::Cell::Diverged))
-                        .count();
-                    sorted
-                        .into_iter()
-                        .filter_map(|(c, _)| match c {
-                            map::Cell::Value(v) if v.is_finite() => Some(v),
-                            _ => None,
-                        })
-                        .collect()
-                });
-                SweepDistribution {
-                    key: k.key().to_string(),
-                    label: k.label().to_string(),
-                    values,
-                    diverged,
-                }
-            })
-            .collect();
-        SweepShape::Distribution { controllers }
+        distribution(table, &mut state)
     };
     SweepData {
         name: table.name.clone(),
@@ -305,6 +180,129 @@ pub fn sweep_data(table: &SweepTable, csv: &Path) -> SweepData {
         },
         shape,
     }
+}
+
+/// How the sweep was made, as its flags: `--vary …`, `--samples N --seed S`, the `--dist`
+/// laws themselves when they are few, else how many.
+fn how(spec: &crate::sweep::spec::Spec) -> Vec<String> {
+    let mut how: Vec<String> = spec
+        .vary
+        .iter()
+        .map(|v| format!("--vary {}", v.arg))
+        .collect();
+    if let Some(n) = spec.samples {
+        how.push(format!("--samples {n} --seed {}", spec.seed));
+    }
+    match spec.dist.len() {
+        0 => {}
+        1..=3 => how.extend(spec.dist.iter().map(|d| format!("--dist {}", d.arg))),
+        n => how.push(format!("{n} --dist laws")),
+    }
+    how
+}
+
+/// A grid's maps: msse per controller and joint over the first two `--vary` keys, and the
+/// ratio of computed torque's over fuzzy + FNN's when both ran.
+fn grid(table: &SweepTable, state: &mut MapState) -> SweepShape {
+    let kinds = &table.columns.kinds;
+    let (xa, ya) = table.axes();
+    let axis = |v: &crate::sweep::spec::Vary| SweepAxis {
+        name: axis_name(&v.key),
+        values: v.values.clone(),
+    };
+    let mut shown: Vec<Shown> = kinds.iter().map(|&k| Shown::Controller(k)).collect();
+    if kinds.contains(&ControllerKind::FuzzyFnn) && kinds.contains(&ControllerKind::ComputedTorque)
+    {
+        shown.push(Shown::Ratio);
+    }
+    let maps = shown
+        .into_iter()
+        .map(|s| {
+            state.shown = s;
+            let cells = [0, 1].map(|j| {
+                state.joint = j;
+                state
+                    .cells(table)
+                    .into_iter()
+                    .map(|col| col.into_iter().map(|(c, _)| map_cell(c)).collect())
+                    .collect()
+            });
+            sweep_map(s, cells)
+        })
+        .collect();
+    SweepShape::Grid {
+        x: xa.map(axis).unwrap_or(SweepAxis {
+            name: String::new(),
+            values: vec![],
+        }),
+        y: ya.map(axis),
+        runs_per_cell: table.runs_per_cell(),
+        maps,
+    }
+}
+
+/// One map of a grid: what `shown` is, named and with its unit, over `cells` per joint.
+fn sweep_map(shown: Shown, cells: [Vec<Vec<MapCell>>; 2]) -> SweepMap {
+    let (key, what, unit, ratio) = match shown {
+        Shown::Controller(k) => (
+            k.key().to_string(),
+            format!("{} {}", k.label(), SWEEP_MEASURE.name()),
+            SWEEP_MEASURE.unit().to_string(),
+            false,
+        ),
+        Shown::Ratio => (
+            "ratio".to_string(),
+            format!(
+                "computed torque's {m} over fuzzy + FNN's",
+                m = SWEEP_MEASURE.name()
+            ),
+            "×".to_string(),
+            true,
+        ),
+    };
+    SweepMap {
+        key,
+        what,
+        unit,
+        ratio,
+        cells,
+    }
+}
+
+/// A Monte Carlo sweep without `--vary`: each controller's sorted msse per joint (the finite
+/// values) and how many of its runs diverged.
+fn distribution(table: &SweepTable, state: &mut MapState) -> SweepShape {
+    let controllers = table
+        .columns
+        .kinds
+        .iter()
+        .map(|&k| {
+            state.shown = Shown::Controller(k);
+            let mut diverged = 0;
+            let values = [0, 1].map(|j| {
+                state.joint = j;
+                let sorted = state.sorted(table);
+                diverged = sorted
+                    .iter()
+                    .filter(|(c, _)| matches!(c, map::Cell::Diverged))
+                    .count();
+                sorted
+                    .into_iter()
+                    .filter_map(|(c, _)| match c {
+                        map::Cell::Value(v) if v.is_finite() => Some(v),
+                        _ => None,
+                    })
+                    .collect()
+            });
+            SweepDistribution {
+                key: k.key().to_string(),
+                label: k.label().to_string(),
+                values,
+                diverged,
+            }
+        })
+        .collect();
+    SweepShape::Distribution { controllers }
 }
 
 fn map_cell(c: map::Cell) -> MapCell {

@@ -10,56 +10,16 @@
 //! evaluate: the built-in table with the preset's gains folded in, or the system the preset
 //! imports (`[fuzzy] file`), so exporting an imported copy gives the same file again.
 
-use std::path::{Path, PathBuf};
-use std::process::ExitCode;
+use std::path::PathBuf;
 
-use clap::ValueEnum;
-
-use super::{EXIT_DIVERGED, emit, fail, load};
+use super::args::{FisArgs, FisFormat};
+use super::load::load;
+use super::out::{Exit, Failed, emit, warn, wrote};
 use crate::files::export::{check_targets, write_files};
 use crate::fis::SugenoSystem;
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fuzzy::FuzzyLaw;
 use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
-
-/// File formats offered on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    /// The fuzzylite language (fuzzylite 6, pyfuzzylite, QtFuzzyLite).
-    Fll,
-    /// MATLAB's Fuzzy Logic Toolbox text format (readfis; Octave's fuzzy-logic-toolkit).
-    Fis,
-    /// Both.
-    Both,
-}
-
-impl FormatArg {
-    /// The file extensions it writes, in order.
-    pub fn extensions(self) -> &'static [&'static str] {
-        match self {
-            FormatArg::Fll => &["fll"],
-            FormatArg::Fis => &["fis"],
-            FormatArg::Both => &["fll", "fis"],
-        }
-    }
-}
-
-/// `armlab fis`'s arguments.
-#[derive(Debug, Clone)]
-pub struct Args<'a> {
-    /// A preset file or built-in stem.
-    pub preset: &'a str,
-    /// `--set KEY=VALUE` arguments.
-    pub set: &'a [String],
-    /// `--at`: seconds, or `end`.
-    pub at: &'a str,
-    /// The formats.
-    pub format: FormatArg,
-    /// The folder to write into (it must exist).
-    pub out: &'a Path,
-    /// Replace existing files.
-    pub force: bool,
-}
 
 /// The systems' names in the files, without extension, for a preset of stem `stem`: the fuzzy
 /// controller, then joint 1's and joint 2's FNN.
@@ -72,7 +32,7 @@ pub fn file_stems(stem: &str) -> [String; 3] {
 }
 
 /// The file names `armlab fis` writes for `stem` in `format`: per system, `.fll` before `.fis`.
-pub fn file_names(stem: &str, format: FormatArg) -> Vec<String> {
+pub fn file_names(stem: &str, format: FisFormat) -> Vec<String> {
     file_stems(stem)
         .iter()
         .flat_map(|s| format.extensions().iter().map(move |e| format!("{s}.{e}")))
@@ -126,18 +86,15 @@ impl At {
 }
 
 /// The three systems of a loaded scenario: the fuzzy controller the controllers evaluate, and
-/// the two FNNs after `at`. `Err((status, message))`: 2 for input that cannot be exported, 3 when
-/// fuzzy + FNN diverged before `at`.
-pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)> {
-    let bad = |m: String| (super::EXIT_BAD_INPUT, m);
+/// the two FNNs after `at`. [`Failed::Input`] for input that cannot be exported,
+/// [`Failed::Diverged`] when fuzzy + FNN diverged before `at`.
+pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], Failed> {
     let fuzzy = match scn.ctl.fuzzy.import() {
         Ok(Some(sys)) => SugenoSystem::clone(sys),
         Ok(None) => SugenoSystem::from_fuzzy(&scn.ctl.fuzzy).map_err(|e| {
-            bad(format!(
-                "the fuzzy controller (fuzzy.ge, fuzzy.gde, fuzzy.gu, fuzzy.labels): {e}"
-            ))
+            format!("the fuzzy controller (fuzzy.ge, fuzzy.gde, fuzzy.gu, fuzzy.labels): {e}")
         })?,
-        Err(_) => return Err(bad("fuzzy.file: not read".into())),
+        Err(_) => return Err(Failed::Input("fuzzy.file: not read".into())),
     };
     // Fuzzy + FNN alone: each controller drives its own plant, so the others change nothing.
     let mut s = scn.clone();
@@ -147,13 +104,10 @@ pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)
     while lab.steps_taken() < n && lab.step().is_some() {}
     let run = lab.run(ControllerKind::FuzzyFnn).expect("fuzzy + FNN runs");
     if let RunStatus::Diverged { t_s, cause } = run.status() {
-        return Err((
-            EXIT_DIVERGED,
-            format!(
-                "fuzzy + FNN diverged at t = {t_s:.3} s ({cause}), before {}: no file written",
-                at.words(scn)
-            ),
-        ));
+        return Err(Failed::Diverged(format!(
+            "fuzzy + FNN diverged at t = {t_s:.3} s ({cause}), before {}: no file written",
+            at.words(scn)
+        )));
     }
     let ff = lab
         .controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
@@ -161,7 +115,7 @@ pub fn systems(scn: &Scenario, at: At) -> Result<[SugenoSystem; 3], (u8, String)
     let net = |j: usize| {
         SugenoSystem::from_fnn(&ff.fnn()[j])
             .and_then(|s| s.with_name(format!("armlab_fnn{}", j + 1)))
-            .map_err(|e| bad(format!("joint {}'s FNN: {e}", j + 1)))
+            .map_err(|e| Failed::Input(format!("joint {}'s FNN: {e}", j + 1)))
     };
     Ok([fuzzy, net(0)?, net(1)?])
 }
@@ -209,33 +163,19 @@ pub fn comments(stem: &str, scn: &Scenario, at: At) -> [Vec<String>; 3] {
 }
 
 /// `armlab fis`.
-pub fn run(args: &Args<'_>) -> ExitCode {
-    let loaded = match load(args.preset, args.set) {
-        Ok(l) => l,
-        Err(m) => return fail(&m),
-    };
+pub fn run(a: &FisArgs) -> Result<Exit, Failed> {
+    let loaded = load(&a.preset, &a.set)?;
     let scn = &loaded.scenario;
-    let at = match At::parse(args.at, scn.sim.duration_s) {
-        Ok(a) => a,
-        Err(m) => return fail(&m),
-    };
+    let at = At::parse(&a.at, scn.sim.duration_s)?;
     // Refuse a bad target before running anything.
-    let names = file_names(&loaded.stem, args.format);
-    let paths: Vec<PathBuf> = names.iter().map(|n| args.out.join(n)).collect();
-    if let Err(e) = check_targets(args.out, &paths, args.force) {
-        return fail(&e.to_string());
-    }
-    let systems = match systems(scn, at) {
-        Ok(s) => s,
-        Err((status, m)) => {
-            super::diag(&m);
-            return ExitCode::from(status);
-        }
-    };
+    let names = file_names(&loaded.stem, a.format);
+    let paths: Vec<PathBuf> = names.iter().map(|n| a.out.join(n)).collect();
+    check_targets(&a.out, &paths, a.force)?;
+    let systems = systems(scn, at)?;
     let notes = comments(&loaded.stem, scn, at);
     let mut files = Vec::with_capacity(names.len());
     for ((sys, note), stem) in systems.iter().zip(&notes).zip(file_stems(&loaded.stem)) {
-        for ext in args.format.extensions() {
+        for ext in a.format.extensions() {
             let text = match *ext {
                 "fll" => sys.to_fll(note),
                 _ => sys.to_fis(note),
@@ -243,23 +183,18 @@ pub fn run(args: &Args<'_>) -> ExitCode {
             files.push((format!("{stem}.{ext}"), text.into_bytes()));
         }
     }
-    match write_files(args.out, &files, args.force) {
-        Ok(written) => {
-            let text: String = written
-                .iter()
-                .map(|p| format!("wrote {}\n", p.display()))
-                .collect();
-            let status = emit(&crate::fmt::printable_lines(&text), ExitCode::SUCCESS);
-            // After the results, as every diagnostic.
-            for sys in &systems {
-                for w in tolerance_warnings(sys) {
-                    super::warn(&w);
-                }
-            }
-            status
+    let written = write_files(&a.out, &files, a.force)?;
+    let status = emit(
+        &crate::fmt::printable_lines(&wrote(&written)),
+        Exit::Success,
+    );
+    // After the results, as every diagnostic.
+    for sys in &systems {
+        for w in tolerance_warnings(sys) {
+            warn(&w);
         }
-        Err(e) => fail(&e.to_string()),
     }
+    Ok(status)
 }
 
 /// fuzzylite's comparison tolerance (`fuzzylite::macheps`): it takes an input within this of a

@@ -8,142 +8,33 @@
 use std::fs::File;
 use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use clap::Subcommand;
-
+use super::args::{MergeArgs, SweepArgs, SweepCommand};
+use super::out::{Exit, Failed, emit};
+use super::run::default_jobs;
 use crate::files::export;
+use crate::signals::{self, STOPPING};
 use crate::sweep::engine::{Done, execute};
 use crate::sweep::rows::{Columns, csv_reader, csv_writer, for_each_row, scan_for_resume};
 use crate::sweep::shard::Todo;
 use crate::sweep::summary::{Builder, Summary};
 use crate::sweep::{Meta, Plan, Shard, SpecArgs, dir_of, meta_path, now_utc};
 
-/// Exit status when Ctrl-C or SIGTERM stopped a sweep.
-pub const EXIT_INTERRUPTED: u8 = 130;
-
-/// `armlab sweep PRESET …`: run a preset over a grid of values and/or Monte Carlo draws.
-#[derive(Debug, clap::Args)]
-#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
-pub struct SweepArgs {
-    /// `merge`: join shards into one CSV.
-    #[command(subcommand)]
-    pub command: Option<SweepCommand>,
-    /// A preset file, or the stem of a built-in preset (e.g. case1-m2-3).
-    #[arg(required = true)]
-    pub preset: Option<String>,
-    /// Vary a key over START:STOP:N (N values, both ends included) or a list v1,v2,…
-    /// (repeatable: the grid is the product, the last flag changing fastest).
-    #[arg(long = "vary", value_name = "KEY=START:STOP:N|KEY=v1,v2,…")]
-    pub vary: Vec<String>,
-    /// Monte Carlo: this many draws per grid point (needs --dist).
-    #[arg(long, value_name = "N", requires = "dist")]
-    pub samples: Option<u64>,
-    /// The Monte Carlo seed (default 0); run i's seed is derived from (S, i).
-    #[arg(long, value_name = "S", requires = "samples")]
-    pub seed: Option<u64>,
-    /// Draw a key from uniform(a,b), normal(mu,sd) or pct(±P) of the base value (repeatable).
-    #[arg(long = "dist", value_name = "KEY=LAW", requires = "samples")]
-    pub dist: Vec<String>,
-    /// Override a preset key for every run (repeatable): `--set sim.duration_s=10`.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// The controllers to run (sets lab.controllers): `--controllers fuzzy_fnn,computed_torque`.
-    #[arg(long, value_name = "A,B,…")]
-    pub controllers: Option<String>,
-    /// Runs at once (default: the number of cores).
-    #[arg(long, value_name = "J", value_parser = clap::value_parser!(u16).range(1..=1024))]
-    pub jobs: Option<u16>,
-    /// The CSV to write (its sidecar is FILE.meta.json beside it).
-    #[arg(long, value_name = "FILE.csv", required = true)]
-    pub out: Option<PathBuf>,
-    /// Continue an interrupted sweep: check the sidecar's spec, run only the missing runs.
-    #[arg(long, conflicts_with = "force")]
-    pub resume: bool,
-    /// Replace an existing --out.
-    #[arg(long)]
-    pub force: bool,
-    /// Print the summary as JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress on standard error.
-    #[arg(long)]
-    pub quiet: bool,
-    /// Run only the runs whose index is ≡ I (mod N), for job arrays; join with `sweep merge`.
-    #[arg(long, value_name = "I/N")]
-    pub shard: Option<String>,
-}
-
-/// Subcommands of `armlab sweep`.
-#[derive(Debug, Subcommand)]
-pub enum SweepCommand {
-    /// Join the shards of one sweep (`--shard I/N` outputs) into one CSV in run order.
-    Merge {
-        /// The shard CSVs (each with its FILE.meta.json).
-        #[arg(required = true, value_name = "CSV")]
-        inputs: Vec<PathBuf>,
-        /// The joined CSV.
-        #[arg(long, value_name = "FILE.csv")]
-        out: PathBuf,
-        /// Replace an existing --out.
-        #[arg(long)]
-        force: bool,
-        /// Print the summary as JSON.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
-/// `armlab sweep`.
-pub fn main(args: SweepArgs) -> ExitCode {
-    match args.command {
-        Some(SweepCommand::Merge {
-            inputs,
-            out,
-            force,
-            json,
-        }) => merge(&inputs, &out, force, json),
-        None => match sweep(&args) {
-            Ok(code) => code,
-            Err(m) => super::fail(&m),
-        },
+/// `armlab sweep` and `armlab sweep merge`.
+pub fn run(args: &SweepArgs) -> Result<Exit, Failed> {
+    match &args.command {
+        Some(SweepCommand::Merge(m)) => Ok(merge(m)?),
+        None => Ok(sweep(args)?),
     }
 }
 
-/// Ctrl-C and SIGTERM set a flag while registered; a second one exits at once (status 130).
-struct Signals(Vec<signal_hook::SigId>);
-
-impl Signals {
-    fn register(flag: &Arc<AtomicBool>) -> Signals {
-        use signal_hook::consts::{SIGINT, SIGTERM};
-        use signal_hook::flag;
-        let mut ids = Vec::new();
-        for sig in [SIGINT, SIGTERM] {
-            // The shutdown first: it acts only once the flag is already set.
-            if let Ok(id) = flag::register_conditional_shutdown(
-                sig,
-                i32::from(EXIT_INTERRUPTED),
-                Arc::clone(flag),
-            ) {
-                ids.push(id);
-            }
-            if let Ok(id) = flag::register(sig, Arc::clone(flag)) {
-                ids.push(id);
-            }
-        }
-        Signals(ids)
-    }
-}
-
-impl Drop for Signals {
-    fn drop(&mut self) {
-        for id in self.0.drain(..) {
-            signal_hook::low_level::unregister(id);
-        }
-    }
+/// Ctrl-C and SIGTERM stop the runs (or the merge) while the returned guard lives; a second
+/// one exits at once, with the interrupted status.
+fn stop_on_signals(stop: &Arc<AtomicBool>) -> signals::StopFlag {
+    signals::stop_flag(&STOPPING, stop, i32::from(Exit::Interrupted.code()))
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
@@ -205,7 +96,7 @@ fn summarise(out: &Path, meta: &Meta, runs: u64) -> Result<Summary, String> {
     Ok(b.finish(&out.display().to_string(), runs))
 }
 
-fn print_summary(s: &Summary, preset: &str, json: bool, status: ExitCode) -> ExitCode {
+fn print_summary(s: &Summary, preset: &str, json: bool, status: Exit) -> Exit {
     let text = if json {
         let mut t = serde_json::to_string_pretty(s).unwrap_or_default();
         t.push('\n');
@@ -213,7 +104,7 @@ fn print_summary(s: &Summary, preset: &str, json: bool, status: ExitCode) -> Exi
     } else {
         s.text(preset)
     };
-    super::emit(&text, status)
+    emit(&text, status)
 }
 
 fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
@@ -238,11 +129,89 @@ fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
     pb
 }
 
-fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
+/// `armlab sweep PRESET … --out FILE.csv`.
+fn sweep(a: &SweepArgs) -> Result<Exit, String> {
     let (Some(preset), Some(out)) = (a.preset.as_deref(), a.out.as_deref()) else {
         return Err("armlab sweep needs PRESET and --out FILE.csv".into());
     };
-    // Everything checked before anything is written.
+    let Ready {
+        plan,
+        all,
+        columns,
+        mut meta,
+        file,
+        done,
+    } = ready(a, preset, out)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let signals = stop_on_signals(&stop);
+    let todo = all.skip(done);
+    let jobs = a.jobs.map_or_else(default_jobs, usize::from);
+    let progress = std::io::stderr().is_terminal() && !a.quiet;
+    let t0 = Instant::now();
+    let rows = Rows {
+        out,
+        file,
+        columns: &columns,
+        progress,
+    };
+    let ran = write_rows(&plan, &todo, jobs, &stop, rows);
+    meta.rows = done + ran.rows;
+    meta.complete = meta.rows == all.len();
+    meta.finished = Some(now_utc());
+    let meta_written = write_meta(out, &meta);
+    drop(signals);
+    if let Some(e) = ran.error {
+        return Err(e);
+    }
+    meta_written?;
+    if !a.quiet {
+        let secs = t0.elapsed().as_secs_f64();
+        let line = if ran.interrupted {
+            format!(
+                "armlab sweep: interrupted after {} of {} runs; {} holds {} complete rows of {} \
+                 (--resume to finish)",
+                ran.rows,
+                todo.len(),
+                out.display(),
+                meta.rows,
+                all.len()
+            )
+        } else {
+            format!(
+                "armlab sweep: {} runs in {secs:.1} s ({:.1} runs/s, {jobs} jobs), {} \
+                 with a divergence; {} holds {} rows",
+                ran.rows,
+                ran.rows as f64 / secs.max(1e-9),
+                ran.diverged,
+                out.display(),
+                meta.rows
+            )
+        };
+        eprintln!("{line}");
+    }
+    let summary = summarise(out, &meta, all.len())?;
+    let status = if ran.interrupted {
+        Exit::Interrupted
+    } else {
+        Exit::Success
+    };
+    Ok(print_summary(&summary, preset, a.json, status))
+}
+
+/// A sweep ready to run: its plan, the runs it has (of its shard), their columns, its sidecar
+/// as written, and the CSV, open for appending, with the `done` runs it already holds.
+struct Ready {
+    plan: Plan,
+    all: Todo,
+    columns: Columns,
+    meta: Meta,
+    file: File,
+    done: u64,
+}
+
+/// Everything checked before anything is written (the spec, each run's parameters, the
+/// targets), then the CSV created or, with `--resume`, opened, and the sidecar written.
+fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
     let shard = match &a.shard {
         Some(s) => Some(Shard::parse(s).map_err(|e| format!("--shard {s}: {e}"))?),
         None => None,
@@ -260,10 +229,9 @@ fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
     for i in all.indices() {
         plan.check(i)?;
     }
-    let meta_file = meta_path(out);
     check_out(
         out,
-        &meta_file,
+        &meta_path(out),
         a.resume || a.force,
         "use --resume to continue it, --force to replace it",
     )?;
@@ -271,38 +239,10 @@ fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
     let columns: Columns = plan.columns();
     let mut meta = Meta::new(&plan, shard, now_utc());
     let resuming = a.resume && out.exists();
-    let mut done = 0;
-    let file = if resuming {
-        let old = Meta::read(&meta_file).map_err(|e| {
-            format!("--resume: {e} (the sidecar is needed to resume; --force starts again)")
-        })?;
-        if let Some(d) = old.differs(&meta, false) {
-            return Err(format!(
-                "--resume: {} holds another sweep: {d}",
-                out.display()
-            ));
-        }
-        done = scan_for_resume(out, &columns, &all)?;
-        meta.started = old.started;
-        std::fs::OpenOptions::new()
-            .append(true)
-            .open(out)
-            .map_err(io_err(out))?
+    let (file, done) = if resuming {
+        resume(out, &columns, &all, &mut meta)?
     } else {
-        let mut o = std::fs::OpenOptions::new();
-        o.write(true);
-        if a.force || a.resume {
-            o.create(true).truncate(true);
-        } else {
-            o.create_new(true);
-        }
-        let f = o.open(out).map_err(io_err(out))?;
-        let mut w = csv_writer(&f);
-        w.write_record(columns.header())
-            .and_then(|()| w.flush().map_err(csv::Error::from))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
-        drop(w);
-        f
+        (create(out, a.force || a.resume, &columns)?, 0)
     };
     meta.rows = done;
     meta.complete = done == all.len();
@@ -312,17 +252,91 @@ fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
         }
         return Err(e);
     }
+    Ok(Ready {
+        plan,
+        all,
+        columns,
+        meta,
+        file,
+        done,
+    })
+}
 
-    let stop = Arc::new(AtomicBool::new(false));
-    let signals = Signals::register(&stop);
-    let todo = all.skip(done);
-    let jobs = a.jobs.map_or_else(super::default_jobs, usize::from);
-    let tty = std::io::stderr().is_terminal();
-    let pb = progress_bar(todo.len(), tty && !a.quiet);
-    let t0 = Instant::now();
+/// `--resume` of `out`: its sidecar checked against `meta` (which takes the first start), its
+/// complete rows counted; the file opened for appending, and how many runs of `all` it holds.
+fn resume(
+    out: &Path,
+    columns: &Columns,
+    all: &Todo,
+    meta: &mut Meta,
+) -> Result<(File, u64), String> {
+    let old = Meta::read(&meta_path(out)).map_err(|e| {
+        format!("--resume: {e} (the sidecar is needed to resume; --force starts again)")
+    })?;
+    if let Some(d) = old.differs(meta, false) {
+        return Err(format!(
+            "--resume: {} holds another sweep: {d}",
+            out.display()
+        ));
+    }
+    let done = scan_for_resume(out, columns, all)?;
+    meta.started = old.started;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(out)
+        .map_err(io_err(out))?;
+    Ok((file, done))
+}
+
+/// A new `out` (replacing one only when `replace`), its header written.
+fn create(out: &Path, replace: bool, columns: &Columns) -> Result<File, String> {
+    let mut o = std::fs::OpenOptions::new();
+    o.write(true);
+    if replace {
+        o.create(true).truncate(true);
+    } else {
+        o.create_new(true);
+    }
+    let f = o.open(out).map_err(io_err(out))?;
+    let mut w = csv_writer(&f);
+    w.write_record(columns.header())
+        .and_then(|()| w.flush().map_err(csv::Error::from))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    drop(w);
+    Ok(f)
+}
+
+/// What the runs of a sweep left: the rows written, whether a signal stopped them, how many
+/// had a divergence, and the error that stopped them, if one did.
+struct Ran {
+    rows: u64,
+    interrupted: bool,
+    diverged: u64,
+    error: Option<String>,
+}
+
+/// Where the rows of a sweep go: the CSV `out`, open as `file`, in `columns`; with a progress
+/// bar on standard error when `progress`.
+struct Rows<'a> {
+    out: &'a Path,
+    file: File,
+    columns: &'a Columns,
+    progress: bool,
+}
+
+/// Runs `todo` on `jobs` threads, each row appended to the CSV and flushed as it comes, in
+/// order, until done or `stop`; the file synced at the end.
+fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: Rows<'_>) -> Ran {
+    let Rows {
+        out,
+        file,
+        columns,
+        progress,
+    } = to;
+    let pb = progress_bar(todo.len(), progress);
     let mut diverged = 0u64;
     let mut writer = csv_writer(file);
-    let result = execute(&plan, &todo, jobs, &stop, |row| {
+    let result = execute(plan, todo, jobs, stop, |row| {
         writer
             .write_record(columns.fields(&row))
             .and_then(|()| writer.flush().map_err(csv::Error::from))
@@ -340,49 +354,17 @@ fn sweep(a: &SweepArgs) -> Result<ExitCode, String> {
         .map_err(|e| e.to_string())
         .and_then(|f| f.sync_all().map_err(|e| e.to_string()))
         .map_err(|e| format!("{}: cannot write: {e}", out.display()));
-    let (ran, interrupted, error) = match (&result, synced) {
-        (Ok(Done { rows, interrupted }), Ok(())) => (*rows, *interrupted, None),
-        (Ok(Done { rows, .. }), Err(e)) => (*rows, false, Some(e)),
-        (Err(e), _) => (0, false, Some(e.clone())),
+    let (rows, interrupted, error) = match (result, synced) {
+        (Ok(Done { rows, interrupted }), Ok(())) => (rows, interrupted, None),
+        (Ok(Done { rows, .. }), Err(e)) => (rows, false, Some(e)),
+        (Err(e), _) => (0, false, Some(e)),
     };
-    meta.rows = done + ran;
-    meta.complete = meta.rows == all.len();
-    meta.finished = Some(now_utc());
-    let meta_written = write_meta(out, &meta);
-    drop(signals);
-    if let Some(e) = error {
-        return Err(e);
+    Ran {
+        rows,
+        interrupted,
+        diverged,
+        error,
     }
-    meta_written?;
-    if !a.quiet {
-        let secs = t0.elapsed().as_secs_f64();
-        let line = if interrupted {
-            format!(
-                "armlab sweep: interrupted after {ran} of {} runs; {} holds {} complete rows of {} \
-                 (--resume to finish)",
-                todo.len(),
-                out.display(),
-                meta.rows,
-                all.len()
-            )
-        } else {
-            format!(
-                "armlab sweep: {ran} runs in {secs:.1} s ({:.1} runs/s, {jobs} jobs), {diverged} \
-                 with a divergence; {} holds {} rows",
-                ran as f64 / secs.max(1e-9),
-                out.display(),
-                meta.rows
-            )
-        };
-        eprintln!("{line}");
-    }
-    let summary = summarise(out, &meta, all.len())?;
-    let status = if interrupted {
-        ExitCode::from(EXIT_INTERRUPTED)
-    } else {
-        ExitCode::SUCCESS
-    };
-    Ok(print_summary(&summary, preset, a.json, status))
 }
 
 /// One input of a merge: its reader and its next record.
@@ -393,6 +375,29 @@ struct Input {
 }
 
 impl Input {
+    /// Opens `path`, checks its header is `header`, and reads its first row.
+    fn open(path: &Path, header: &[String]) -> Result<Input, String> {
+        let f = File::open(path).map_err(io_err(path))?;
+        let mut input = Input {
+            path: path.to_path_buf(),
+            reader: csv_reader(std::io::BufReader::new(f)),
+            next: None,
+        };
+        let mut h = csv::StringRecord::new();
+        let ok = input
+            .reader
+            .read_record(&mut h)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        if !ok || h.iter().ne(header.iter().map(String::as_str)) {
+            return Err(format!(
+                "{}: line 1: the header is not its sidecar's",
+                path.display()
+            ));
+        }
+        input.advance()?;
+        Ok(input)
+    }
+
     fn advance(&mut self) -> Result<(), String> {
         let mut rec = csv::StringRecord::new();
         self.next = if self
@@ -415,21 +420,18 @@ impl Input {
     }
 }
 
-fn merge(inputs: &[PathBuf], out: &Path, force: bool, json: bool) -> ExitCode {
-    match merge_files(inputs, out, force) {
-        Ok((summary, preset, interrupted)) => {
-            let status = if interrupted {
-                ExitCode::from(EXIT_INTERRUPTED)
-            } else {
-                ExitCode::SUCCESS
-            };
-            match summary {
-                Some(s) => print_summary(&s, &preset, json, status),
-                None => status,
-            }
-        }
-        Err(m) => super::fail(&m),
-    }
+/// `armlab sweep merge`.
+fn merge(m: &MergeArgs) -> Result<Exit, String> {
+    let (summary, preset, interrupted) = merge_files(&m.inputs, &m.out, m.force)?;
+    let status = if interrupted {
+        Exit::Interrupted
+    } else {
+        Exit::Success
+    };
+    Ok(match summary {
+        Some(s) => print_summary(&s, &preset, m.json, status),
+        None => status,
+    })
 }
 
 /// Joins `inputs` into `out`; returns the summary (none when interrupted), the preset, and
@@ -462,91 +464,105 @@ fn merge_files(
     check_out(out, &out_meta, force, "use --force to replace it")?;
     let dir = dir_of(out);
     export::remove_stale_parts(&dir);
-    let columns = first.layout()?;
-    let header = columns.header();
-    let mut ins = Vec::new();
-    for p in inputs {
-        let f = File::open(p).map_err(io_err(p))?;
-        let mut input = Input {
-            path: p.clone(),
-            reader: csv_reader(std::io::BufReader::new(f)),
-            next: None,
-        };
-        let mut h = csv::StringRecord::new();
-        let ok = input
-            .reader
-            .read_record(&mut h)
-            .map_err(|e| format!("{}: {e}", p.display()))?;
-        if !ok || h.iter().ne(header.iter().map(String::as_str)) {
-            return Err(format!(
-                "{}: line 1: the header is not its sidecar's",
-                p.display()
-            ));
-        }
-        input.advance()?;
-        ins.push(input);
-    }
+    let header = first.layout()?.header();
+    let mut ins = inputs
+        .iter()
+        .map(|p| Input::open(p, &header))
+        .collect::<Result<Vec<_>, _>>()?;
     let stop = Arc::new(AtomicBool::new(false));
-    let _signals = Signals::register(&stop);
+    let _signals = stop_on_signals(&stop);
     let mut tmp = tempfile::Builder::new()
         .prefix(&format!(".armlab-{}-", std::process::id()))
         .suffix(".part")
         .tempfile_in(&dir)
         .map_err(|e| format!("--out {}: cannot create a file there: {e}", out.display()))?;
+    let werr = |e: std::io::Error| format!("{}: cannot write: {e}", out.display());
     {
         let mut w = csv_writer(std::io::BufWriter::new(tmp.as_file_mut()));
-        let werr = |e: csv::Error| format!("{}: cannot write: {e}", out.display());
-        w.write_record(&header).map_err(werr)?;
-        for want in 0..first.runs {
-            if stop.load(Ordering::Relaxed) {
-                return Ok((None, first.spec.preset.clone(), true));
+        w.write_record(&header)
+            .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+        if !interleave(&mut ins, first.runs, &mut w, out, &stop)? {
+            return Ok((None, first.spec.preset.clone(), true));
+        }
+        w.flush().map_err(werr)?;
+    }
+    tmp.as_file().sync_all().map_err(werr)?;
+    let meta = merged_meta(&metas);
+    let placed = if force {
+        tmp.persist(out).map(|_| ()).map_err(|e| e.error)
+    } else {
+        tmp.persist_noclobber(out).map(|_| ()).map_err(|e| e.error)
+    };
+    placed.map_err(werr)?;
+    if let Err(e) = write_meta(out, &meta) {
+        let _ = std::fs::remove_file(out);
+        return Err(e);
+    }
+    let summary = summarise(out, &meta, meta.runs)?;
+    let _ = std::io::stderr().flush();
+    Ok((Some(summary), meta.spec.preset.clone(), false))
+}
+
+/// Writes runs 0 … `runs` − 1 into `w` in order, each from the one input that holds it; false
+/// when `stop` was set first. Errors name a run listed twice, out of order, in two inputs, in
+/// none, or beyond the sweep.
+fn interleave<W: std::io::Write>(
+    ins: &mut [Input],
+    runs: u64,
+    w: &mut csv::Writer<W>,
+    out: &Path,
+    stop: &AtomicBool,
+) -> Result<bool, String> {
+    for want in 0..runs {
+        if stop.load(Ordering::Relaxed) {
+            return Ok(false);
+        }
+        let mut holder: Option<usize> = None;
+        for (n, input) in ins.iter().enumerate() {
+            let Some((i, _)) = &input.next else { continue };
+            if *i < want {
+                return Err(format!(
+                    "{}: run {i} is out of order or listed twice",
+                    input.path.display()
+                ));
             }
-            let mut holder: Option<usize> = None;
-            for (n, input) in ins.iter().enumerate() {
-                let Some((i, _)) = &input.next else { continue };
-                if *i < want {
+            if *i == want {
+                if let Some(h) = holder {
                     return Err(format!(
-                        "{}: run {i} is out of order or listed twice",
+                        "merge: run {want} is in both {} and {}",
+                        ins[h].path.display(),
                         input.path.display()
                     ));
                 }
-                if *i == want {
-                    if let Some(h) = holder {
-                        return Err(format!(
-                            "merge: run {want} is in both {} and {}",
-                            ins[h].path.display(),
-                            input.path.display()
-                        ));
-                    }
-                    holder = Some(n);
-                }
+                holder = Some(n);
             }
-            let Some(h) = holder else {
-                return Err(format!(
-                    "merge: run {want} of {} is in none of the inputs (a missing or \
-                     unfinished shard?)",
-                    first.runs
-                ));
-            };
-            if let Some((_, rec)) = &ins[h].next {
-                w.write_record(rec).map_err(werr)?;
-            }
-            ins[h].advance()?;
         }
-        if let Some(input) = ins.iter().find(|i| i.next.is_some()) {
-            let i = input.next.as_ref().map_or(0, |n| n.0);
+        let Some(h) = holder else {
             return Err(format!(
-                "{}: run {i} is beyond the sweep's {} runs",
-                input.path.display(),
-                first.runs
+                "merge: run {want} of {runs} is in none of the inputs (a missing or \
+                 unfinished shard?)"
             ));
+        };
+        if let Some((_, rec)) = &ins[h].next {
+            w.write_record(rec)
+                .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
         }
-        w.flush()
-            .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+        ins[h].advance()?;
     }
-    tmp.as_file()
-        .sync_all()
-        .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+    if let Some(input) = ins.iter().find(|i| i.next.is_some()) {
+        let i = input.next.as_ref().map_or(0, |n| n.0);
+        return Err(format!(
+            "{}: run {i} is beyond the sweep's {runs} runs",
+            input.path.display()
+        ));
+    }
+    Ok(true)
+}
+
+/// The sidecar of the merged CSV: the shards' spec, no shard, every row, complete, from the
+/// first start to the last finish.
+fn merged_meta(metas: &[Meta]) -> Meta {
+    let first = &metas[0];
     let mut meta = first.clone();
     meta.shard = None;
     meta.rows = first.runs;
@@ -557,17 +573,5 @@ fn merge_files(
         .min()
         .unwrap_or_default();
     meta.finished = metas.iter().filter_map(|m| m.finished.clone()).max();
-    let placed = if force {
-        tmp.persist(out).map(|_| ()).map_err(|e| e.error)
-    } else {
-        tmp.persist_noclobber(out).map(|_| ()).map_err(|e| e.error)
-    };
-    placed.map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
-    if let Err(e) = write_meta(out, &meta) {
-        let _ = std::fs::remove_file(out);
-        return Err(e);
-    }
-    let summary = summarise(out, &meta, meta.runs)?;
-    let _ = std::io::stderr().flush();
-    Ok((Some(summary), meta.spec.preset.clone(), false))
+    meta
 }

@@ -6,7 +6,7 @@
 //! redraw after SIGCONT): no busy loop.
 
 use std::io;
-use std::process::ExitCode;
+use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -18,38 +18,50 @@ use ratatui::{DefaultTerminal, Terminal};
 
 use crate::app::keymap::action_for;
 use crate::app::{Action, App, Config, Effect, update};
-use crate::cli::{self, MarkerArg, TuiArgs};
 use crate::preset::{self, Loaded};
+use crate::schema::Override;
 use crate::tui::term;
 use crate::ui::{self, Cache, ColorMode, Theme};
 
-/// The marker of a `--marker` choice.
-pub fn marker(m: MarkerArg) -> Marker {
-    match m {
-        MarkerArg::Braille => Marker::Braille,
-        MarkerArg::Dot => Marker::Dot,
-        MarkerArg::Block => Marker::HalfBlock,
-    }
+/// What the workbench opens with (`armlab tui`'s options, which the command line fills in).
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Frames drawn per second at most (at least 1).
+    pub fps: u32,
+    /// The plot marker.
+    pub marker: Marker,
+    /// Overrides of preset keys, `KEY=VALUE` (`--set`).
+    pub set: Vec<String>,
+    /// Journal the session into this file, which must not exist (`--record`).
+    pub record: Option<PathBuf>,
+    /// Play this recorded session back live (`--replay`).
+    pub replay: Option<PathBuf>,
+    /// Open the robustness map of this sweep CSV (`--sweep`).
+    pub sweep: Option<PathBuf>,
 }
 
 /// The theme for this environment (NO_COLOR, COLORTERM, TERM) and marker.
-pub fn theme_from_env(m: MarkerArg) -> Theme {
+pub fn theme_from_env(m: Marker) -> Theme {
     let var = |k: &str| std::env::var(k).ok();
     let mode = ColorMode::detect(
         var("NO_COLOR").as_deref(),
         var("COLORTERM").as_deref(),
         var("TERM").as_deref(),
     );
-    Theme::new(mode, marker(m))
+    Theme::new(mode, m)
 }
 
-/// The preset to open: the named one, or the built-in default, with `--set` overrides.
+/// The preset to open: the named one, or the built-in default, with `--set` overrides (an
+/// error names the flag: `--set plant.m2=abc: expected a number`).
 pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
+    let overrides = set
+        .iter()
+        .map(|a| Override::parse(a).map_err(|e| format!("--set {a}: {e}")))
+        .collect::<Result<Vec<_>, _>>()?;
     match preset {
-        Some(p) => cli::load(p, set),
+        Some(p) => preset::load_with(p, &overrides),
         None => {
             let mut l = preset::default_preset();
-            let overrides = cli::parse_overrides(set)?;
             preset::apply_overrides(&mut l.scenario, &overrides)?;
             Ok(l)
         }
@@ -71,7 +83,7 @@ pub fn perform(effect: Effect) -> Option<Action> {
             Action::PresetSaved(save_preset(&dir, &stem, &text))
         }
         Effect::LoadPoint { preset, set } => {
-            Action::PresetLoaded(Box::new(cli::load(&preset, &set)))
+            Action::PresetLoaded(Box::new(load(Some(&preset), &set)))
         }
         Effect::Record(_) => return None,
     })
@@ -114,12 +126,11 @@ pub fn update_and_perform(app: &mut App, action: Action) {
     }
 }
 
-/// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits.
-pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
-    let fail = |m: &str| {
-        cli::diag(m);
-        ExitCode::from(cli::EXIT_BAD_INPUT)
-    };
+/// `armlab` / `armlab tui [PRESET]`: runs the workbench until the user quits. Why it cannot
+/// start (a preset, a file, no terminal) comes back as the error, before the terminal is
+/// touched; once started, it ends here or exits the process itself ([`term::shutdown`]).
+pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
+    let fail = |m: &str| Err(m.to_string());
     let config = Config {
         recording: args.record.is_some(),
         ..Config::default()
@@ -178,14 +189,10 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
     }
     // The preset, the journal and the overrides first: a bad one is reported the same with or
     // without a terminal.
-    if let Err(m) = term::check() {
-        cli::diag(&m);
-        return ExitCode::from(cli::EXIT_BAD_INPUT);
-    }
+    term::check()?;
     let theme = theme_from_env(args.marker);
     if let Err(e) = term::supervise() {
-        cli::diag(&format!("cannot watch signals and the terminal: {e}"));
-        return ExitCode::from(cli::EXIT_BAD_INPUT);
+        return Err(format!("cannot watch signals and the terminal: {e}"));
     }
     // A panic leaves the terminal first, then reports.
     let previous = std::panic::take_hook();
@@ -206,7 +213,7 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             crate::files::export::abandon();
             let _screen = term::screen();
             term::leave();
-            ExitCode::SUCCESS
+            Ok(())
         }
         // A terminal that fails to take a frame or give an event is, in practice, gone.
         Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),

@@ -1,0 +1,124 @@
+//! `armlab frame PRESET`: the workbench as it looks, paused, at simulated time T, printed as
+//! plain text or with ANSI colours, drawn by the same `ui` the workbench draws with.
+
+use clap::ValueEnum as _;
+
+use super::args::{ColorArg, FrameArgs, FrameView, PanelArg};
+use super::load::load;
+use super::out::{Exit, Failed, emit};
+use crate::preset;
+
+/// Parses `WxH` within 60x20 … 400x200.
+pub fn parse_size(s: &str) -> Result<(u16, u16), String> {
+    let bad = || format!("--size {s}: expected WxH, e.g. 120x40 (60x20 … 400x200)");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u16, u16) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !(60..=400).contains(&w) || !(20..=200).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// `armlab frame`.
+pub fn frame(a: &FrameArgs) -> Result<Exit, Failed> {
+    let (w, h) = parse_size(&a.size)?;
+    let loaded = load(&a.preset, &a.set)?;
+    let duration = loaded.scenario.sim.duration_s;
+    let at = a.at;
+    if !at.is_finite() || at < 0.0 || at > duration {
+        return Err(Failed::Input(format!(
+            "--at {at}: outside the run (0 … {duration} s)"
+        )));
+    }
+    check_focus(&loaded, a.focus)?;
+    let view = FrameView {
+        w,
+        h,
+        color: a.color,
+        focus: a.focus,
+        joint: usize::from(a.joint.clamp(1, 2)) - 1,
+    };
+    let text = render_frame(&loaded, at, view);
+    Ok(emit(&text, Exit::Success))
+}
+
+/// The name `--focus` gives a panel choice.
+fn focus_name(p: PanelArg) -> String {
+    p.to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string())
+}
+
+/// Refuses a panel this controller set does not have (no rule surface without a fuzzy
+/// controller, no FNN panel without fuzzy + FNN), as the workbench's Tab offers them.
+fn check_focus(loaded: &preset::Loaded, focus: PanelArg) -> Result<(), Failed> {
+    let panels = crate::app::panels_of(&loaded.scenario.lab.controllers);
+    if panels.contains(&focus.panel()) {
+        return Ok(());
+    }
+    let have: Vec<String> = panels
+        .iter()
+        .filter_map(|p| {
+            PanelArg::value_variants()
+                .iter()
+                .find(|a| a.panel() == *p)
+                .and_then(|a| a.to_possible_value())
+                .map(|v| v.get_name().to_string())
+        })
+        .collect();
+    let controllers: Vec<&str> = loaded
+        .scenario
+        .lab
+        .controllers
+        .iter()
+        .map(|k| k.key())
+        .collect();
+    Err(Failed::Input(format!(
+        "--focus {}: this run has no such panel (its controllers: {}; panels: {})",
+        focus_name(focus),
+        controllers.join(", "),
+        have.join(", ")
+    )))
+}
+
+/// The workbench on `loaded`, paused at simulated time `at`, drawn as `view` says: plain lines
+/// for [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
+pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String {
+    let FrameView {
+        w,
+        h,
+        color,
+        focus,
+        joint,
+    } = view;
+    use crate::app::{App, Config};
+    use crate::ui::{self, Cache, ColorMode, Theme};
+    let mut app = App::new(
+        loaded.scenario.clone(),
+        &loaded.stem,
+        &loaded.source,
+        Config::default(),
+    );
+    let n = (at / loaded.scenario.sim.dt_s).round() as u64;
+    app.paused = true;
+    app.focus = focus.panel();
+    app.joint = joint;
+    app.advance(n);
+    let mode = match color {
+        ColorArg::None => ColorMode::Mono,
+        ColorArg::Ansi16 => ColorMode::Ansi16,
+        ColorArg::Indexed256 => ColorMode::Indexed256,
+        ColorArg::Truecolor => ColorMode::TrueColor,
+    };
+    let theme = Theme::new(mode, ratatui::symbols::Marker::Braille);
+    let area = ratatui::layout::Rect::new(0, 0, w, h);
+    let mut buf = ratatui::buffer::Buffer::empty(area);
+    ui::render(&app, &theme, &mut Cache::default(), area, &mut buf);
+    if color == ColorArg::None {
+        crate::ui::ansi::plain(&buf)
+    } else {
+        crate::ui::ansi::sgr(&buf)
+    }
+}
