@@ -1,6 +1,7 @@
-//! The signals of every command, and what each command does with them. A signal that was
-//! ignored when armlab started (`nohup`, `trap '' INT`, a non-interactive shell's background
-//! job) stays ignored ([`catchable`]), except for `sweep`'s, which are caught regardless:
+//! The one signal policy of every command. A signal that was ignored when armlab started
+//! (`nohup`, `trap '' INT`, a non-interactive shell's background job) stays ignored, whatever
+//! the command: each catches only the [`catchable`] ones of the signals it handles (SIGCONT
+//! aside, which continues a stopped process whatever its disposition). Command by command:
 //!
 //! - `run`, `replay`, `figures`, `fis` ([`exit_cleanly_on_signals`]): SIGINT, SIGTERM, SIGHUP
 //!   and SIGQUIT are caught on a thread of their own, which removes this process's temporary
@@ -92,12 +93,13 @@ impl Drop for StopFlag {
     }
 }
 
-/// While the returned [`StopFlag`] lives, each signal of `sigs` sets `flag` instead of ending the process; one that comes with `flag` already set exits at once
+/// While the returned [`StopFlag`] lives, each signal of `sigs` not ignored on entry sets
+/// `flag` instead of ending the process; one that comes with `flag` already set exits at once
 /// with status `second`. A signal whose handler cannot be registered is left as it is.
 pub fn stop_flag(sigs: &[i32], flag: &Arc<AtomicBool>, second: i32) -> StopFlag {
     use signal_hook::flag;
     let mut ids = Vec::new();
-    for &sig in sigs {
+    for sig in catchable(sigs) {
         // The shutdown first: it acts only once the flag is already set.
         if let Ok(id) = flag::register_conditional_shutdown(sig, second, Arc::clone(flag)) {
             ids.push(id);

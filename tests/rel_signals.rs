@@ -304,3 +304,128 @@ fn fis_figures_and_replay_catch_each_signal_and_leave_nothing() {
         }
     }
 }
+
+/// The runs of the sweep the next test interrupts: 1 s each, one at a time, so that it is
+/// still running when the signal comes (seconds in a debug build).
+const SWEEP_RUNS: usize = 400;
+
+/// `armlab sweep` of [`SWEEP_RUNS`] runs into `out`, started with default signal dispositions,
+/// or with SIGINT ignored (as a non-interactive shell starts a background job) when
+/// `ignore_sigint`.
+#[allow(unsafe_code)]
+fn sweeping(out: &Path, ignore_sigint: bool) -> Child {
+    use std::os::unix::process::CommandExt as _;
+    let mut cmd = command();
+    cmd.args(["sweep", "case1-m2-3", "--set", "sim.duration_s=1", "--vary"])
+        .arg(format!("plant.m2=1:9:{SWEEP_RUNS}"))
+        .args(["--jobs", "1", "--out"])
+        .arg(out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped());
+    if ignore_sigint {
+        // SAFETY: only signal(2) between fork and exec (after `command`'s defaults).
+        unsafe {
+            cmd.pre_exec(|| {
+                libc::signal(libc::SIGINT, libc::SIG_IGN);
+                Ok(())
+            });
+        }
+    }
+    cmd.spawn().unwrap()
+}
+
+/// The complete rows of a sweep CSV (lines after the header that end in a newline).
+fn complete_rows(csv: &Path) -> usize {
+    std::fs::read(csv).map_or(0, |b| {
+        b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1)
+    })
+}
+
+/// Waits until `csv` holds `n` complete rows (the stop-flag handlers are in place by then).
+fn wait_rows(child: &mut Child, csv: &Path, n: usize) {
+    let until = Instant::now() + PATIENCE;
+    while complete_rows(csv) < n {
+        if Instant::now() >= until || child.try_wait().unwrap().is_some() {
+            let _ = child.kill();
+            panic!("the sweep wrote no rows");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Rows 0 … n − 1, in order, each whole; the sidecar's count and completeness agree.
+fn assert_in_order(csv: &Path, complete: bool) -> usize {
+    let text = std::fs::read_to_string(csv).unwrap();
+    assert!(text.ends_with('\n'), "complete rows only");
+    let n = text.lines().count() - 1;
+    for (i, line) in text.lines().skip(1).enumerate() {
+        assert!(
+            line.starts_with(&format!("{i},")),
+            "row {i} in order: {line}"
+        );
+    }
+    let meta_file = csv.with_extension("meta.json");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(meta_file).unwrap()).unwrap();
+    assert_eq!(
+        (meta["rows"].as_u64(), meta["complete"].as_bool()),
+        (Some(n as u64), Some(complete))
+    );
+    n
+}
+
+/// The stderr of a child that has ended.
+fn stderr_of(child: &mut Child) -> String {
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    err
+}
+
+/// `sweep` follows the signal policy of every command: a SIGINT that was ignored when it
+/// started stays ignored, and the sweep runs to its end (status 0, every row); without the
+/// inherited ignore, SIGINT stops it between two rows as documented (status 130, the complete
+/// rows in order, the sidecar saying it is not complete).
+#[test]
+fn a_sweep_started_with_sigint_ignored_runs_through_it_and_stops_at_it_otherwise() {
+    let dir = tempfile::tempdir().unwrap();
+    let mask = |sig: i32| 1u64 << (sig - 1);
+
+    let csv = dir.path().join("ignored.csv");
+    let mut child = sweeping(&csv, true);
+    wait_rows(&mut child, &csv, 3);
+    let cgt = caught(child.id());
+    assert_ne!(cgt & mask(SIGTERM), 0, "SIGTERM stops the sweep: caught");
+    assert_eq!(
+        cgt & mask(SIGINT),
+        0,
+        "SIGINT was ignored at start: not caught"
+    );
+    signal(&child, SIGINT);
+    let at_signal = complete_rows(&csv);
+    assert!(
+        at_signal < SWEEP_RUNS,
+        "the sweep ended before the signal came: not a test of it"
+    );
+    let st = wait(&mut child);
+    let err = stderr_of(&mut child);
+    assert_eq!(st.code(), Some(0), "{err}");
+    assert!(!err.contains("interrupted"), "{err}");
+    assert_eq!(assert_in_order(&csv, true), SWEEP_RUNS);
+
+    let csv = dir.path().join("default.csv");
+    let mut child = sweeping(&csv, false);
+    wait_rows(&mut child, &csv, 3);
+    assert_ne!(caught(child.id()) & mask(SIGINT), 0, "SIGINT caught");
+    signal(&child, SIGINT);
+    let st = wait(&mut child);
+    let err = stderr_of(&mut child);
+    assert_eq!(st.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted after"), "{err}");
+    let n = assert_in_order(&csv, false);
+    assert!((3..SWEEP_RUNS).contains(&n), "{n} rows");
+    assert!(
+        names(dir.path()).iter().all(|f| !f.ends_with(".part")),
+        "{:?}",
+        names(dir.path())
+    );
+}

@@ -3,6 +3,8 @@
 
 #[path = "support/files.rs"]
 mod files;
+#[path = "support/pty.rs"]
+mod pty;
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -40,9 +42,11 @@ fn rows(text: &str) -> usize {
 }
 
 /// Starts the sweep, sends `signal` once it has written a few rows, and checks what it leaves:
-/// status 130, a CSV of complete rows in order, the sidecar saying so, no temporary file.
+/// status 130, a CSV of complete rows in order, the sidecar saying so, no temporary file. The
+/// sweep starts with default signal dispositions: one it inherited as ignored (a background
+/// job's SIGINT) would stay ignored.
 fn interrupt(dir: &Path, out: &str, signal: &str) -> usize {
-    let mut child = Command::new(bin())
+    let mut child = pty::default_signals_in(Command::new(bin()))
         .current_dir(dir)
         .arg("sweep")
         .args(&SWEEP[..5]) // not --quiet: the interruption is reported

@@ -3,7 +3,9 @@
 //!
 //! Exit status: 0 when every run ran (diverged runs included), 2 for a bad spec or a file that
 //! cannot be read or written (nothing is written for a bad spec), 130 when Ctrl-C or SIGTERM
-//! stopped it (the CSV then holds the complete rows, in order, and `--resume` finishes it).
+//! stopped it (the CSV then holds the complete rows, in order, and `--resume` finishes it). A
+//! signal that was ignored when the sweep started (a shell's background job, `nohup`) stays
+//! ignored: the sweep runs through it ([`crate::signals`]).
 
 use std::fs::File;
 use std::io::{IsTerminal as _, Write as _};
