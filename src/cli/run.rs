@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::args::RunArgs;
 use super::export::csv_sink;
 use super::load::load;
-use super::out::{Exit, Failed, diag, emit};
+use super::out::{Exit, Failed, diag, emit, wrote};
 use super::replay::replay;
 use crate::preset::Loaded;
 use crate::report::rules::RuleCounter;
@@ -36,7 +36,7 @@ pub fn run(a: &RunArgs) -> Result<Exit, Failed> {
     } else {
         out.push_str(&report::run_table(&rep));
         if let Some(paths) = &exported {
-            out.push_str(&super::out::wrote(paths));
+            out.push_str(&wrote(paths));
         }
         // Names from the preset and the command line, shown with control characters escaped.
         out = crate::fmt::printable_lines(&out).into_owned();
