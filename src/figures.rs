@@ -517,9 +517,9 @@ pub fn render_sweep(
     register_font()?;
     let names = sweep_file_names(data, opts.format);
     let mut out = Vec::with_capacity(names.len());
-    let figures: Vec<sweep::Figure> = match &data.shape {
-        SweepShape::Grid { maps, .. } => (0..maps.len()).map(sweep::Figure::Map).collect(),
-        SweepShape::Distribution { .. } => vec![sweep::Figure::Distribution],
+    let figures: Vec<sweep::SweepFigure> = match &data.shape {
+        SweepShape::Grid { maps, .. } => (0..maps.len()).map(sweep::SweepFigure::Map).collect(),
+        SweepShape::Distribution { .. } => vec![sweep::SweepFigure::Distribution],
     };
     let mut names = names.into_iter();
     for fig in figures {

@@ -14,7 +14,7 @@
 //! - [`summary`]: per controller and joint, min / median / p95 / max of msse and mse, the worst
 //!   point, and the share of runs where fuzzy + FNN beats computed torque by 10×.
 //!
-//! This module holds the sidecar ([`Meta`], `FILE.meta.json`) that ties a CSV to the sweep that
+//! This module holds the sidecar ([`SweepMeta`], `FILE.meta.json`) that ties a CSV to the sweep that
 //! wrote it. File writing is the caller's ([`crate::cli::sweep`]); nothing here prints.
 
 pub mod engine;
@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use engine::execute;
-pub use rows::{Columns, Outcome, Row, Status};
+pub use rows::{Columns, Row, RowOutcome, RowStatus};
 pub use shard::{Shard, Todo};
 pub use spec::{Plan, Spec, SpecArgs};
 pub use summary::Summary;
@@ -37,7 +37,7 @@ pub use summary::Summary;
 /// The sidecar of a sweep CSV: what made it, and how far it got.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Meta {
+pub struct SweepMeta {
     /// armlab's version.
     pub armlab_version: String,
     /// The sweep: preset, overrides, what varies and how.
@@ -60,10 +60,10 @@ pub struct Meta {
     pub complete: bool,
 }
 
-impl Meta {
+impl SweepMeta {
     /// A sidecar for `plan` (shard `shard`) started `started`, with no rows yet.
     pub fn new(plan: &Plan, shard: Option<Shard>, started: String) -> Self {
-        Meta {
+        SweepMeta {
             armlab_version: env!("CARGO_PKG_VERSION").to_string(),
             spec: plan.spec.clone(),
             shard,
@@ -80,7 +80,7 @@ impl Meta {
     /// The first way `other` (the command line, say) describes a different sweep than `self`
     /// (the sidecar), in words: the spec, the base preset, the shard, armlab's version.
     /// `None` when they describe the same runs. With `ignore_shard`, shards may differ (merge).
-    pub fn differs(&self, other: &Meta, ignore_shard: bool) -> Option<String> {
+    pub fn differs(&self, other: &SweepMeta, ignore_shard: bool) -> Option<String> {
         if let Some(d) = self.spec.differs(&other.spec) {
             return Some(d);
         }
@@ -114,7 +114,7 @@ impl Meta {
     }
 
     /// Reads the sidecar at `path`. The error names the file.
-    pub fn read(path: &Path) -> Result<Meta, String> {
+    pub fn read(path: &Path) -> Result<SweepMeta, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
         serde_json::from_str(&text)

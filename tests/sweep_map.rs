@@ -4,9 +4,9 @@
 
 use armlab::app::map::{Cell, MapState, Measure, OpenPoint, Shown};
 use armlab::sim::{ByController, ControllerKind};
-use armlab::sweep::rows::{Outcome, Row, Status, csv_writer};
+use armlab::sweep::rows::{Row, RowOutcome, RowStatus, csv_writer};
 use armlab::sweep::table::SweepTable;
-use armlab::sweep::{Meta, Plan, SpecArgs};
+use armlab::sweep::{Plan, SpecArgs, SweepMeta};
 use armlab::ui::map::render;
 use armlab::ui::theme::{ColorMode, Theme};
 use ratatui::Terminal;
@@ -14,27 +14,27 @@ use ratatui::backend::TestBackend;
 use ratatui::style::Color;
 use ratatui::symbols::Marker;
 
-fn outcome(msse: f64, diverged: bool) -> Outcome {
+fn outcome(msse: f64, diverged: bool) -> RowOutcome {
     if diverged {
-        return Outcome {
+        return RowOutcome {
             msse: [None; 2],
             mse: [None; 2],
             msat: [None; 2],
             ts: [None; 2],
             clamped: [7, 0],
-            status: Status::Diverged {
+            status: RowStatus::Diverged {
                 t_s: 2.5,
                 cause: "joint 1 speed 1.0e3 rad/s exceeds 1e3 rad/s".into(),
             },
         };
     }
-    Outcome {
+    RowOutcome {
         msse: [Some(msse), Some(msse / 2.0)],
         mse: [Some(msse * msse), Some(msse)],
         msat: [Some(2500.0 + msse * 1e4), Some(400.0)],
         ts: [Some(1.5), Some(0.5)],
         clamped: [0, 3],
-        status: Status::Ok,
+        status: RowStatus::Ok,
     }
 }
 
@@ -65,7 +65,7 @@ fn table(
         w.write_record(columns.fields(&row)).unwrap();
     }
     let csv = w.into_inner().unwrap();
-    let mut meta = Meta::new(&plan, None, "2026-01-01T00:00:00Z".into());
+    let mut meta = SweepMeta::new(&plan, None, "2026-01-01T00:00:00Z".into());
     meta.rows = plan.total() - skip.len() as u64;
     SweepTable::from_reader("m2-b.csv", meta, &csv[..]).expect("the table reads back")
 }

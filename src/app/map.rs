@@ -3,7 +3,7 @@
 //! action; [`crate::ui::map`] draws it.
 
 use crate::sim::ControllerKind;
-use crate::sweep::rows::{Outcome, Row};
+use crate::sweep::rows::{Row, RowOutcome};
 use crate::sweep::table::SweepTable;
 
 /// A measure a cell shows.
@@ -53,7 +53,7 @@ impl Measure {
         }
     }
 
-    fn of(self, o: &Outcome, j: usize) -> Option<f64> {
+    fn of(self, o: &RowOutcome, j: usize) -> Option<f64> {
         match self {
             Measure::Msse => o.msse[j],
             Measure::Mse => o.mse[j],

@@ -23,7 +23,7 @@ use crate::sweep::engine::{Done, execute};
 use crate::sweep::rows::{Columns, csv_reader, csv_writer, for_each_row, scan_for_resume};
 use crate::sweep::shard::Todo;
 use crate::sweep::summary::{Builder, Summary};
-use crate::sweep::{Meta, Plan, Shard, SpecArgs, dir_of, meta_path, now_utc};
+use crate::sweep::{Plan, Shard, SpecArgs, SweepMeta, dir_of, meta_path, now_utc};
 
 /// `armlab sweep` and `armlab sweep merge`.
 pub fn run(args: &SweepArgs) -> Result<Exit, Failed> {
@@ -76,7 +76,7 @@ fn check_out(out: &Path, meta: &Path, allow: bool, flags: &str) -> Result<(), St
 }
 
 /// Writes the sidecar `meta` beside `out`, atomically.
-fn write_meta(out: &Path, meta: &Meta) -> Result<(), String> {
+fn write_meta(out: &Path, meta: &SweepMeta) -> Result<(), String> {
     let path = meta_path(out);
     let name = path
         .file_name()
@@ -88,7 +88,7 @@ fn write_meta(out: &Path, meta: &Meta) -> Result<(), String> {
 }
 
 /// Reads a CSV back into its summary.
-fn summarise(out: &Path, meta: &Meta, runs: u64) -> Result<Summary, String> {
+fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String> {
     let columns = meta.layout()?;
     let mut b = Builder::new(&columns, &meta.spec);
     for_each_row(out, &columns, |row| {
@@ -206,7 +206,7 @@ struct Ready {
     plan: Plan,
     all: Todo,
     columns: Columns,
-    meta: Meta,
+    meta: SweepMeta,
     file: File,
     done: u64,
 }
@@ -239,7 +239,7 @@ fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
     )?;
     export::remove_stale_parts(&dir_of(out));
     let columns: Columns = plan.columns();
-    let mut meta = Meta::new(&plan, shard, now_utc());
+    let mut meta = SweepMeta::new(&plan, shard, now_utc());
     let resuming = a.resume && out.exists();
     let (file, done) = if resuming {
         resume(out, &columns, &all, &mut meta)?
@@ -270,9 +270,9 @@ fn resume(
     out: &Path,
     columns: &Columns,
     all: &Todo,
-    meta: &mut Meta,
+    meta: &mut SweepMeta,
 ) -> Result<(File, u64), String> {
-    let old = Meta::read(&meta_path(out)).map_err(|e| {
+    let old = SweepMeta::read(&meta_path(out)).map_err(|e| {
         format!("--resume: {e} (the sidecar is needed to resume; --force starts again)")
     })?;
     if let Some(d) = old.differs(meta, false) {
@@ -445,7 +445,7 @@ fn merge_files(
 ) -> Result<(Option<Summary>, String, bool), String> {
     let metas = inputs
         .iter()
-        .map(|p| Meta::read(&meta_path(p)))
+        .map(|p| SweepMeta::read(&meta_path(p)))
         .collect::<Result<Vec<_>, _>>()?;
     let first = &metas[0];
     for (p, m) in inputs.iter().zip(&metas).skip(1) {
@@ -563,7 +563,7 @@ fn interleave<W: std::io::Write>(
 
 /// The sidecar of the merged CSV: the shards' spec, no shard, every row, complete, from the
 /// first start to the last finish.
-fn merged_meta(metas: &[Meta]) -> Meta {
+fn merged_meta(metas: &[SweepMeta]) -> SweepMeta {
     let first = &metas[0];
     let mut meta = first.clone();
     meta.shard = None;

@@ -289,7 +289,7 @@ pub(super) enum Swatch {
 
 /// One legend entry.
 #[derive(Clone, Debug)]
-pub(super) struct Entry {
+pub(super) struct LegendEntry {
     pub swatch: Swatch,
     pub label: String,
 }
@@ -301,7 +301,7 @@ pub(super) fn header<DB: DrawingBackend>(
     l: &Layout,
     title: &str,
     subtitle: &str,
-    legend: &[Entry],
+    legend: &[LegendEntry],
 ) -> DrawResult<DrawingArea<DB, Shift>> {
     let (w, _) = root.dim_in_pixel();
     let cx = (w / 2) as i32;
@@ -350,7 +350,7 @@ impl LegendSpacing {
 fn draw_legend<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     l: &Layout,
-    entries: &[Entry],
+    entries: &[LegendEntry],
     top: u32,
 ) -> DrawResult {
     if entries.is_empty() {
@@ -387,7 +387,7 @@ fn draw_legend<DB: DrawingBackend>(
 fn legend_font<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     l: &Layout,
-    entries: &[Entry],
+    entries: &[LegendEntry],
     sp: LegendSpacing,
     w: u32,
 ) -> (f64, Vec<i32>) {
@@ -660,21 +660,21 @@ pub(super) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64,
 /// A data scaling for an axis so its labels stay short: values are multiplied by 10^k (k a
 /// multiple of 3, or any k for small values) and the unit says so, e.g. `10⁻³ rad`.
 #[derive(Clone, Debug)]
-pub(super) struct Scale {
+pub(super) struct PowerScale {
     pub factor: f64,
     pub unit: String,
 }
 
-impl Scale {
-    pub fn for_max(max_abs: f64, unit: &str) -> Scale {
+impl PowerScale {
+    pub fn for_max(max_abs: f64, unit: &str) -> PowerScale {
         if !positive(max_abs) || (0.01..1e4).contains(&max_abs) {
-            return Scale {
+            return PowerScale {
                 factor: 1.0,
                 unit: unit.to_string(),
             };
         }
         let k = max_abs.log10().floor() as i32;
-        Scale {
+        PowerScale {
             factor: 10f64.powi(-k),
             unit: if unit.is_empty() {
                 format!("×10{}", superscript(k))
@@ -833,10 +833,10 @@ mod tests {
 
     #[test]
     fn scales_name_the_power() {
-        let s = Scale::for_max(0.0042, "rad");
+        let s = PowerScale::for_max(0.0042, "rad");
         assert_eq!(s.unit, "10⁻³ rad");
         assert!((s.factor - 1e3).abs() < 1e-9);
-        assert_eq!(Scale::for_max(0.3, "rad").factor, 1.0);
+        assert_eq!(PowerScale::for_max(0.3, "rad").factor, 1.0);
     }
 
     #[test]

@@ -32,55 +32,55 @@ pub(super) enum Kind {
 
 /// One figure: its file-name part, whether it needs the FNN data, and what it draws.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Figure {
+pub(super) struct RunFigure {
     pub name: &'static str,
     pub needs_fnn: bool,
     pub kind: Kind,
 }
 
 /// Every figure, in output order.
-pub(super) const FIGURES: &[Figure] = &[
-    Figure {
+pub(super) const FIGURES: &[RunFigure] = &[
+    RunFigure {
         name: "positions",
         needs_fnn: false,
         kind: Kind::Positions,
     },
-    Figure {
+    RunFigure {
         name: "error",
         needs_fnn: false,
         kind: Kind::Error,
     },
-    Figure {
+    RunFigure {
         name: "error-log",
         needs_fnn: false,
         kind: Kind::ErrorLog,
     },
-    Figure {
+    RunFigure {
         name: "torque",
         needs_fnn: false,
         kind: Kind::Torque,
     },
-    Figure {
+    RunFigure {
         name: "learning",
         needs_fnn: false,
         kind: Kind::Learning,
     },
-    Figure {
+    RunFigure {
         name: "surface",
         needs_fnn: true,
         kind: Kind::Surface,
     },
-    Figure {
+    RunFigure {
         name: "fnn-memberships",
         needs_fnn: true,
         kind: Kind::Memberships,
     },
-    Figure {
+    RunFigure {
         name: "fnn-weights",
         needs_fnn: true,
         kind: Kind::Weights,
     },
-    Figure {
+    RunFigure {
         name: "fnn-output",
         needs_fnn: true,
         kind: Kind::FnnOutput,
@@ -88,7 +88,7 @@ pub(super) const FIGURES: &[Figure] = &[
 ];
 
 /// The figure as SVG text.
-pub(super) fn svg(fig: &Figure, data: &FigureData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
+pub(super) fn svg(fig: &RunFigure, data: &FigureData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
     let mut s = String::with_capacity(256 * 1024);
     {
         let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
@@ -100,7 +100,7 @@ pub(super) fn svg(fig: &Figure, data: &FigureData, size: (u32, u32)) -> DrawResu
 }
 
 /// The figure as RGB8 pixels, row by row.
-pub(super) fn bitmap(fig: &Figure, data: &FigureData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
+pub(super) fn bitmap(fig: &RunFigure, data: &FigureData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
     let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();

@@ -17,7 +17,7 @@ use map::GridAxes;
 
 /// Which sweep figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Figure {
+pub(super) enum SweepFigure {
     /// The map of `SweepShape::Grid::maps[i]`.
     Map(usize),
     /// The Monte Carlo distribution.
@@ -25,7 +25,7 @@ pub(super) enum Figure {
 }
 
 /// The figure as SVG text.
-pub(super) fn svg(fig: Figure, data: &SweepData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
+pub(super) fn svg(fig: SweepFigure, data: &SweepData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
     let mut s = String::with_capacity(128 * 1024);
     {
         let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
@@ -37,7 +37,7 @@ pub(super) fn svg(fig: Figure, data: &SweepData, size: (u32, u32)) -> DrawResult
 }
 
 /// The figure as RGB8 pixels.
-pub(super) fn bitmap(fig: Figure, data: &SweepData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
+pub(super) fn bitmap(fig: SweepFigure, data: &SweepData, size: (u32, u32)) -> DrawResult<Vec<u8>> {
     let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
@@ -49,7 +49,7 @@ pub(super) fn bitmap(fig: Figure, data: &SweepData, size: (u32, u32)) -> DrawRes
 
 /// Draws figure `fig` of `d` onto `root`.
 fn draw<DB: DrawingBackend>(
-    fig: Figure,
+    fig: SweepFigure,
     root: &DrawingArea<DB, Shift>,
     d: &SweepData,
     l: &Layout,
@@ -62,13 +62,13 @@ fn draw<DB: DrawingBackend>(
                 runs_per_cell,
                 maps,
             },
-            Figure::Map(i),
+            SweepFigure::Map(i),
         ) => {
             let m = maps.get(i).ok_or("no such map")?;
             let grid = GridAxes { x, y: y.as_ref() };
             map::map(root, d, m, grid, *runs_per_cell, l)
         }
-        (SweepShape::Distribution { controllers }, Figure::Distribution) => {
+        (SweepShape::Distribution { controllers }, SweepFigure::Distribution) => {
             distribution::distribution(root, d, controllers, l)
         }
         _ => Err("this figure does not fit the sweep".into()),

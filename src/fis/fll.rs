@@ -145,7 +145,7 @@ enum Block {
 #[derive(Default)]
 struct Parser {
     engine: Option<String>,
-    inputs: Vec<VarDraft>,
+    inputs: Vec<FllVarDraft>,
     output: Option<OutDraft>,
     rules: Option<RulesDraft>,
     block: Block,
@@ -206,7 +206,7 @@ impl Parser {
             ));
         }
         self.check_var_name(name, ln)?;
-        self.inputs.push(VarDraft {
+        self.inputs.push(FllVarDraft {
             name: name.into(),
             line: ln,
             range: None,
@@ -332,7 +332,7 @@ impl Parser {
         let inputs: Vec<InputVariable> = self
             .inputs
             .into_iter()
-            .map(VarDraft::finish)
+            .map(FllVarDraft::finish)
             .collect::<Result<_, _>>()?;
         let inputs: [InputVariable; 2] = inputs.try_into().expect("two inputs");
         let (output, defuzzifier) = output.finish()?;
@@ -359,7 +359,7 @@ impl SeenKeys {
 }
 
 /// An `InputVariable:` block as read so far.
-struct VarDraft {
+struct FllVarDraft {
     name: String,
     /// The line of the block's header.
     line: usize,
@@ -367,7 +367,7 @@ struct VarDraft {
     terms: Vec<Term>,
 }
 
-impl VarDraft {
+impl FllVarDraft {
     /// Reads a `key: value` line of the block.
     fn read_key(
         &mut self,

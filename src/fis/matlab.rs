@@ -146,7 +146,7 @@ impl Section {
 struct Parser {
     system: Option<SystemDraft>,
     /// `[Input1]`, `[Input2]`, `[Output1]`.
-    vars: [Option<VarDraft>; 3],
+    vars: [Option<FisVarDraft>; 3],
     /// The line of the `[Rules]` header.
     rules_header: Option<usize>,
     /// Each rule with its line.
@@ -174,8 +174,8 @@ impl Parser {
         let section = Section::from_header(line, ln)?;
         let opened = match section {
             Section::System => fill_empty(&mut self.system, SystemDraft::new(ln)),
-            Section::Input(k) => fill_empty(&mut self.vars[k], VarDraft::new(ln)),
-            Section::Output => fill_empty(&mut self.vars[2], VarDraft::new(ln)),
+            Section::Input(k) => fill_empty(&mut self.vars[k], FisVarDraft::new(ln)),
+            Section::Output => fill_empty(&mut self.vars[2], FisVarDraft::new(ln)),
             Section::Rules => fill_empty(&mut self.rules_header, ln),
         };
         if !opened {
@@ -490,7 +490,7 @@ fn ignored_method(
 
 /// A variable's section (`[Input1]`, `[Input2]` or `[Output1]`) as read so far.
 #[derive(Default)]
-struct VarDraft {
+struct FisVarDraft {
     header: usize,
     name: Option<String>,
     range: Option<[f64; 2]>,
@@ -506,10 +506,10 @@ struct MfDraft {
     params: Vec<f64>,
 }
 
-impl VarDraft {
+impl FisVarDraft {
     /// An empty section, its header at line `header`.
-    fn new(header: usize) -> VarDraft {
-        VarDraft {
+    fn new(header: usize) -> FisVarDraft {
+        FisVarDraft {
             header,
             ..Default::default()
         }

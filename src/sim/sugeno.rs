@@ -303,7 +303,7 @@ pub struct SugenoSystem {
     pub(crate) rules: Vec<Rule>,
     pub(crate) conjunction: Conjunction,
     pub(crate) defuzzifier: Defuzzifier,
-    plan: Plan,
+    plan: EvalPlan,
 }
 
 impl PartialEq for SugenoSystem {
@@ -370,7 +370,7 @@ impl SugenoSystem {
         }
         check_output(&output).map_err(err)?;
         check_rules(&rules, &inputs, &output).map_err(err)?;
-        let plan = Plan::new(&inputs, &output, &rules);
+        let plan = EvalPlan::new(&inputs, &output, &rules);
         Ok(SugenoSystem {
             name,
             inputs,
@@ -465,7 +465,7 @@ impl SugenoSystem {
         let c0 = self.plan.inputs[0].at(x0);
         let c1 = self.plan.inputs[1].at(x1);
         let n1 = self.inputs[1].terms.len();
-        let mut acc = Acc::default();
+        let mut acc = EvalSums::default();
         if c1.len() <= ACTIVE_CAP {
             let mut mu1 = [0.0f64; ACTIVE_CAP];
             let mut id1 = [0usize; ACTIVE_CAP];
@@ -514,7 +514,7 @@ impl SugenoSystem {
 
     /// Adds the rules of term pair `pair` at antecedent degrees `mu_a`, `mu_b`.
     #[inline(always)]
-    fn fire(&self, acc: &mut Acc, pair: usize, mu_a: f64, mu_b: f64) {
+    fn fire(&self, acc: &mut EvalSums, pair: usize, mu_a: f64, mu_b: f64) {
         let p = &self.plan;
         let (lo, hi) = (p.pair_start[pair] as usize, p.pair_start[pair + 1] as usize);
         if lo == hi {
@@ -591,7 +591,7 @@ impl SugenoSystem {
 
 /// Sums of one evaluation.
 #[derive(Default)]
-struct Acc {
+struct EvalSums {
     sum: f64,
     weights: f64,
     fired: bool,
@@ -730,7 +730,7 @@ fn check_term_name<'a>(
 
 /// The derived lookup behind [`SugenoSystem::eval`].
 #[derive(Clone, Debug)]
-struct Plan {
+struct EvalPlan {
     inputs: [InputPlan; 2],
     /// Rules grouped by term pair (a·n1 + b): `pair_values[pair_start[p]..pair_start[p + 1]]`
     /// are the constants of pair p's rules, in rule order.
@@ -918,7 +918,7 @@ impl InputPlan {
     }
 }
 
-impl Plan {
+impl EvalPlan {
     fn new(inputs: &[InputVariable; 2], output: &OutputVariable, rules: &[Rule]) -> Self {
         let n1 = inputs[1].terms.len();
         let pairs = inputs[0].terms.len() * n1;
@@ -937,7 +937,7 @@ impl Plan {
             pair_values[fill[p] as usize] = output.terms[r.output].value;
             fill[p] += 1;
         }
-        Plan {
+        EvalPlan {
             inputs: [InputPlan::new(&inputs[0]), InputPlan::new(&inputs[1])],
             pair_start,
             pair_values,

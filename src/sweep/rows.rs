@@ -20,7 +20,7 @@ use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
 
 /// How one controller's run ended.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Status {
+pub enum RowStatus {
     /// Ran to the end.
     Ok,
     /// Stopped at `t_s` for `cause`.
@@ -34,7 +34,7 @@ pub enum Status {
 
 /// One controller's measures in one run; `None` is "n/a".
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub struct RowOutcome {
     /// msse per joint (rad).
     pub msse: [Option<f64>; 2],
     /// mse per joint (rad²).
@@ -46,13 +46,13 @@ pub struct Outcome {
     /// Clamped steps per joint.
     pub clamped: [u64; 2],
     /// Ok or diverged.
-    pub status: Status,
+    pub status: RowStatus,
 }
 
-impl Outcome {
+impl RowOutcome {
     /// True when the controller diverged.
     pub fn diverged(&self) -> bool {
-        matches!(self.status, Status::Diverged { .. })
+        matches!(self.status, RowStatus::Diverged { .. })
     }
 }
 
@@ -66,7 +66,7 @@ pub struct Row {
     /// The varied keys' values, in column order.
     pub values: Vec<f64>,
     /// Per controller.
-    pub results: ByController<Outcome>,
+    pub results: ByController<RowOutcome>,
 }
 
 impl Row {
@@ -74,15 +74,15 @@ impl Row {
     pub fn of_lab(index: u64, seed: u64, values: Vec<f64>, lab: &Lab) -> Row {
         let results = ByController::from_kinds(lab.kinds(), |k| {
             let m = lab.measures(k);
-            Outcome {
+            RowOutcome {
                 msse: [m[0].msse, m[1].msse],
                 mse: [m[0].mse, m[1].mse],
                 msat: [m[0].msat, m[1].msat],
                 ts: [m[0].ts, m[1].ts],
                 clamped: lab.clamped_steps(k),
                 status: match lab.status(k) {
-                    RunStatus::Ok => Status::Ok,
-                    RunStatus::Diverged { t_s, cause } => Status::Diverged {
+                    RunStatus::Ok => RowStatus::Ok,
+                    RunStatus::Diverged { t_s, cause } => RowStatus::Diverged {
                         t_s,
                         cause: cause.to_string(),
                     },
@@ -99,7 +99,7 @@ impl Row {
 
     /// True when any controller diverged.
     pub fn any_diverged(&self) -> bool {
-        self.results.values().any(Outcome::diverged)
+        self.results.values().any(RowOutcome::diverged)
     }
 }
 
@@ -213,8 +213,8 @@ impl Columns {
                 f.push(o.clamped[j].to_string());
             }
             match &o.status {
-                Status::Ok => f.extend(["ok".to_string(), String::new(), String::new()]),
-                Status::Diverged { t_s, cause } => {
+                RowStatus::Ok => f.extend(["ok".to_string(), String::new(), String::new()]),
+                RowStatus::Diverged { t_s, cause } => {
                     f.extend(["diverged".to_string(), num(*t_s), cause.clone()])
                 }
             }
@@ -254,13 +254,13 @@ impl Columns {
         let mut results = ByController::new();
         for (n, &k) in self.kinds.iter().enumerate() {
             let b = 2 + self.keys.len() + n * PER_CONTROLLER;
-            let mut o = Outcome {
+            let mut o = RowOutcome {
                 msse: [None; 2],
                 mse: [None; 2],
                 msat: [None; 2],
                 ts: [None; 2],
                 clamped: [0; 2],
-                status: Status::Ok,
+                status: RowStatus::Ok,
             };
             for j in 0..2 {
                 let c = b + 5 * j;
@@ -271,8 +271,8 @@ impl Columns {
                 o.clamped[j] = int(c + 4)?;
             }
             o.status = match field(b + 10) {
-                "ok" => Status::Ok,
-                "diverged" => Status::Diverged {
+                "ok" => RowStatus::Ok,
+                "diverged" => RowStatus::Diverged {
                     t_s: num(b + 11)?,
                     cause: field(b + 12).to_string(),
                 },
@@ -434,24 +434,24 @@ mod tests {
         let mut results = ByController::new();
         results.insert(
             ControllerKind::FuzzyFnn,
-            Outcome {
+            RowOutcome {
                 msse: [Some(1.25e-4), Some(0.1)],
                 mse: [Some(3.0), None],
                 msat: [Some(2800.5), Some(1.0 / 3.0)],
                 ts: [Some(1.5), Some(0.0)],
                 clamped: [3, 0],
-                status: Status::Ok,
+                status: RowStatus::Ok,
             },
         );
         results.insert(
             ControllerKind::ComputedTorque,
-            Outcome {
+            RowOutcome {
                 msse: [None; 2],
                 mse: [None; 2],
                 msat: [None; 2],
                 ts: [None; 2],
                 clamped: [1, 2],
-                status: Status::Diverged {
+                status: RowStatus::Diverged {
                     t_s: 0.001,
                     cause: "joint 1 speed 1.2e3 rad/s exceeds 1e3 rad/s, or \"so\"".into(),
                 },

@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
-use super::rows::{Columns, Row, Status};
+use super::rows::{Columns, Row, RowStatus};
 use super::spec::Spec;
 use crate::sim::{ByController, ControllerKind};
 
@@ -157,7 +157,7 @@ pub struct Summary {
 }
 
 #[derive(Default)]
-struct Acc {
+struct ControllerTally {
     msse: [Vec<f64>; 2],
     mse: [Vec<f64>; 2],
     ok: u64,
@@ -171,7 +171,7 @@ pub struct Builder {
     keys: Vec<String>,
     columns: Columns,
     set: Vec<String>,
-    acc: ByController<Acc>,
+    acc: ByController<ControllerTally>,
     rows: u64,
     claim: Option<(u64, u64)>,
 }
@@ -185,7 +185,9 @@ impl Builder {
             keys: columns.keys.clone(),
             columns: columns.clone(),
             set: spec.base_set(),
-            acc: ByController::from_kinds(columns.kinds.iter().copied(), |_| Acc::default()),
+            acc: ByController::from_kinds(columns.kinds.iter().copied(), |_| {
+                ControllerTally::default()
+            }),
             rows: 0,
             claim: both.then_some((0, 0)),
         }
@@ -204,7 +206,7 @@ impl Builder {
                 continue;
             };
             match &o.status {
-                Status::Diverged { t_s, cause } => {
+                RowStatus::Diverged { t_s, cause } => {
                     a.diverged += 1;
                     if a.first_diverged.is_none() {
                         a.first_diverged = Some(FirstDiverged {
@@ -215,7 +217,7 @@ impl Builder {
                         });
                     }
                 }
-                Status::Ok => {
+                RowStatus::Ok => {
                     a.ok += 1;
                     for j in 0..2 {
                         a.msse[j].extend(o.msse[j]);
@@ -417,7 +419,7 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::rows::Outcome;
+    use crate::sweep::rows::RowOutcome;
 
     #[test]
     fn quantiles_interpolate() {
@@ -430,8 +432,8 @@ mod tests {
         assert_eq!(Stats::of(&mut one).unwrap().p95, 7.0);
     }
 
-    fn outcome(msse: [f64; 2], diverged: bool) -> Outcome {
-        Outcome {
+    fn outcome(msse: [f64; 2], diverged: bool) -> RowOutcome {
+        RowOutcome {
             msse: if diverged {
                 [None; 2]
             } else {
@@ -442,12 +444,12 @@ mod tests {
             ts: [None; 2],
             clamped: [0; 2],
             status: if diverged {
-                Status::Diverged {
+                RowStatus::Diverged {
                     t_s: 1.0,
                     cause: "x".into(),
                 }
             } else {
-                Status::Ok
+                RowStatus::Ok
             },
         }
     }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::rows::{Columns, Row, for_each_record};
-use super::{Meta, meta_path};
+use super::{SweepMeta, meta_path};
 
 /// A sweep CSV and its sidecar, read whole.
 #[derive(Clone, Debug)]
@@ -12,7 +12,7 @@ pub struct SweepTable {
     /// The file's name, for the title.
     pub name: String,
     /// The sidecar.
-    pub meta: Meta,
+    pub meta: SweepMeta,
     /// The columns.
     pub columns: Columns,
     /// The rows, in file (run-index) order.
@@ -22,7 +22,7 @@ pub struct SweepTable {
 impl SweepTable {
     /// Reads `csv` and the sidecar beside it (`FILE.meta.json`). Errors name the file.
     pub fn load(csv: &Path) -> Result<SweepTable, String> {
-        let meta = Meta::read(&meta_path(csv))?;
+        let meta = SweepMeta::read(&meta_path(csv))?;
         let file =
             std::fs::File::open(csv).map_err(|e| format!("{}: cannot read: {e}", csv.display()))?;
         let name = csv
@@ -34,7 +34,7 @@ impl SweepTable {
     /// A table from a sidecar and the CSV's text (`name` names it in the title and errors).
     pub fn from_reader(
         name: &str,
-        meta: Meta,
+        meta: SweepMeta,
         csv: impl std::io::Read,
     ) -> Result<SweepTable, String> {
         let columns = meta.layout().map_err(|e| format!("{name}: {e}"))?;

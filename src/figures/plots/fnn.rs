@@ -10,7 +10,7 @@ use super::levels::{colour_bar, level_colour, level_of};
 use super::text::{subtitle, title};
 use crate::figures::chart::{Lin, Ticks, build, lin_axis, max_labels, mesh};
 use crate::figures::draw::{
-    DASHED, DashPath, DrawResult, Entry, Layout, OrMsg, Scale, SeriesStyle, Swatch,
+    DASHED, DashPath, DrawResult, Layout, LegendEntry, OrMsg, PowerScale, SeriesStyle, Swatch,
     controller_style, fmt_short, fmt_sig, font, header, rgb, text_on,
 };
 use crate::figures::{FigureData, FnnData, INITIAL_COLOUR, OpPoint};
@@ -95,17 +95,17 @@ pub(super) fn memberships<DB: DrawingBackend>(
 }
 
 /// Initial, final and the band of the inputs seen.
-fn membership_legend(d: &FigureData, l: &Layout) -> Vec<Entry> {
+fn membership_legend(d: &FigureData, l: &Layout) -> Vec<LegendEntry> {
     vec![
-        Entry {
+        LegendEntry {
             swatch: Swatch::Line(INITIAL_STYLE, l.line_w()),
             label: "initial (t = 0)".into(),
         },
-        Entry {
+        LegendEntry {
             swatch: Swatch::Line(final_style(), l.line_w()),
             label: format!("final (t = {} s)", fmt_short(d.duration_s, 3)),
         },
-        Entry {
+        LegendEntry {
             swatch: Swatch::Box(SEEN_BAND),
             label: "inputs seen in the last period".into(),
         },
@@ -235,7 +235,7 @@ fn membership_curve(net: &Fnn, i: usize, k: usize, x: (f64, f64), scale: f64) ->
 /// The colour scale of the weights: ±`lim` in units of `scale`.
 struct WeightScale {
     /// The unit the weights are shown in (rad, or 10^k rad).
-    scale: Scale,
+    scale: PowerScale,
     /// The half-range of the colours, in that unit.
     lim: f64,
 }
@@ -248,7 +248,7 @@ impl WeightScale {
             .flat_map(|n| n.w[..n.p * n.p].iter().map(|v| v.abs()))
             .filter(|v| v.is_finite())
             .fold(0.0, f64::max);
-        let scale = Scale::for_max(wmax, "rad");
+        let scale = PowerScale::for_max(wmax, "rad");
         let lim = if wmax > 0.0 { wmax * scale.factor } else { 1.0 };
         WeightScale { scale, lim }
     }

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::figures::chart::{colour_bar_chart, lin_axis, max_labels};
-use crate::figures::draw::{DrawResult, Layout, OrMsg, Scale, diverging, rgb};
+use crate::figures::draw::{DrawResult, Layout, OrMsg, PowerScale, diverging, rgb};
 
 /// The band (0 to n − 1) of `v` when [lo, hi] is cut into `n`; values outside go to the ends.
 pub(super) fn level_of(v: f64, lo: f64, hi: f64, n: usize) -> usize {
@@ -31,7 +31,7 @@ pub(super) fn colour_bar<DB: DrawingBackend>(
     top_px: u32,
 ) -> DrawResult {
     let (_, h) = area.dim_in_pixel();
-    let scale = Scale::for_max(lo.abs().max(hi.abs()), unit);
+    let scale = PowerScale::for_max(lo.abs().max(hi.abs()), unit);
     let desc = format!("{name} ({})", scale.unit);
     let (lo, hi) = (lo * scale.factor, hi * scale.factor);
     let y_axis = lin_axis(lo, hi, (lo, hi), max_labels(h, 45.0, l).min(9));

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use crate::figures::FigureData;
 use crate::figures::chart::{Fmt, Lin, build, lin_axis, log_axis, max_labels, mesh};
 use crate::figures::draw::{
-    DashPath, DrawResult, Layout, OrMsg, Scale, SeriesStyle, clip_polyline, rgb,
+    DashPath, DrawResult, Layout, OrMsg, PowerScale, SeriesStyle, clip_polyline, rgb,
 };
 
 /// The description of every panel's time axis.
@@ -23,7 +23,7 @@ pub(super) struct Line {
 }
 
 /// One time panel: lines, optional horizontal lines and clamp bars.
-pub(super) struct Panel {
+pub(super) struct TimePanel {
     pub caption: String,
     /// The quantity, e.g. `τ₁`; the axis reads `τ₁ (N·m)`, or `τ₁ (10⁹ N·m)` when scaled.
     pub y_name: String,
@@ -91,7 +91,7 @@ pub(super) fn time_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     d: &FigureData,
     l: &Layout,
-    p: Panel,
+    p: TimePanel,
 ) -> DrawResult {
     let (w, h) = area.dim_in_pixel();
     let (x0, x1) = p.x;
@@ -126,7 +126,7 @@ fn draw_lin_panel<DB: DrawingBackend>(
     y_labels: usize,
     content: PanelContent,
 ) -> DrawResult {
-    let scale = Scale::for_max(lo.abs().max(hi.abs()), frame.unit);
+    let scale = PowerScale::for_max(lo.abs().max(hi.abs()), frame.unit);
     let f = scale.factor;
     let y_desc = format!("{} ({})", frame.y_name, scale.unit);
     let (yc, yf) = lin_axis(lo * f, hi * f, (ticks.0 * f, ticks.1 * f), y_labels);

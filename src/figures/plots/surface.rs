@@ -10,8 +10,8 @@ use super::levels::{colour_bar, level_colour, level_of};
 use super::text::{subtitle, title};
 use crate::figures::chart::{Lin, build, lin_axis, max_labels, mesh};
 use crate::figures::draw::{
-    DASHED, DashPath, DrawResult, Entry, Layout, OrMsg, SHORT_DASH, SOLID, SeriesStyle, Swatch,
-    clip_polyline, fmt_short, header, rgb,
+    DASHED, DashPath, DrawResult, Layout, LegendEntry, OrMsg, SHORT_DASH, SOLID, SeriesStyle,
+    Swatch, clip_polyline, fmt_short, header, rgb,
 };
 use crate::figures::{FigureData, FnnData, JOINT_PATH_COLOURS};
 use crate::sim::fuzzy::{FuzzyParams, Surface};
@@ -96,17 +96,17 @@ pub(super) fn surface<DB: DrawingBackend>(
 }
 
 /// The joints' paths and the universe's edge.
-fn surface_legend(f: &FnnData, l: &Layout) -> Vec<Entry> {
+fn surface_legend(f: &FnnData, l: &Layout) -> Vec<LegendEntry> {
     vec![
-        Entry {
+        LegendEntry {
             swatch: Swatch::Line(PATH_STYLES[0], l.line_w()),
             label: "joint 1 (em, ėm)".into(),
         },
-        Entry {
+        LegendEntry {
             swatch: Swatch::Line(PATH_STYLES[1], l.line_w()),
             label: "joint 2 (em, ėm)".into(),
         },
-        Entry {
+        LegendEntry {
             swatch: Swatch::Line(UNIVERSE_STYLE, l.px(1.0)),
             label: if f.fuzzy.file.is_some() {
                 "the file's input ranges, about zero".into()

@@ -1,7 +1,7 @@
 //! The texts of the run figures: titles, subtitles, the paper's figures that correspond, and
 //! the controllers' legend entries.
 
-use crate::figures::draw::{Entry, Layout, Swatch, controller_style, fmt_short};
+use crate::figures::draw::{Layout, LegendEntry, Swatch, controller_style, fmt_short};
 use crate::figures::{ControllerData, FigureData};
 
 /// The subscripts of joint 1 and joint 2 (`q₁`).
@@ -65,10 +65,10 @@ pub(super) fn controller_label(c: &ControllerData) -> String {
 }
 
 /// A legend entry per controller: its line and label.
-pub(super) fn controller_entries(d: &FigureData, l: &Layout) -> Vec<Entry> {
+pub(super) fn controller_entries(d: &FigureData, l: &Layout) -> Vec<LegendEntry> {
     d.controllers
         .iter()
-        .map(|c| Entry {
+        .map(|c| LegendEntry {
             swatch: Swatch::Line(controller_style(&c.key), l.line_w()),
             label: controller_label(c),
         })

@@ -5,7 +5,7 @@ use plotters::backend::DrawingBackend;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::panel::{Bars, Line, Panel, YAxis, onto_log_axis, time_panel};
+use super::panel::{Bars, Line, TimePanel, YAxis, onto_log_axis, time_panel};
 use super::text::{
     JOINT_SUB, controller_entries, controller_label, paper_error_caption, paper_error_figs,
     subtitle, title,
@@ -14,7 +14,7 @@ use crate::figures::chart::{
     Lin, Log, build, lin_axis, log_axis, max_labels, mesh, note, two_rows,
 };
 use crate::figures::draw::{
-    DashPath, DrawResult, Entry, Layout, OrMsg, SHORT_DASH, SOLID, SeriesStyle, Swatch,
+    DashPath, DrawResult, Layout, LegendEntry, OrMsg, SHORT_DASH, SOLID, SeriesStyle, Swatch,
     controller_style, fmt_short, header, marker_points, marker_shape, padded_range, rgb,
 };
 use crate::figures::{ControllerData, FigureData, FnnData, REFERENCE_COLOUR};
@@ -109,7 +109,7 @@ pub(super) fn positions<DB: DrawingBackend>(
     d: &FigureData,
     l: &Layout,
 ) -> DrawResult {
-    let mut legend = vec![Entry {
+    let mut legend = vec![LegendEntry {
         swatch: Swatch::Line(REF_STYLE, l.px(1.0)),
         label: "desired qd".into(),
     }];
@@ -128,7 +128,7 @@ pub(super) fn positions<DB: DrawingBackend>(
 }
 
 /// Joint `j`'s positions, the desired one drawn last.
-fn position_panel(d: &FigureData, l: &Layout, j: usize) -> Panel {
+fn position_panel(d: &FigureData, l: &Layout, j: usize) -> TimePanel {
     let mut lines = lines_of(d, l, |c| &c.q[j].points);
     lines.push(Line {
         points: d.q_ref[j].points.clone(),
@@ -136,7 +136,7 @@ fn position_panel(d: &FigureData, l: &Layout, j: usize) -> Panel {
         width: l.px(1.0),
     });
     let range = padded_range(values_of(&lines), 0.06);
-    Panel {
+    TimePanel {
         caption: format!("joint {}", j + 1),
         y_name: format!("q{}", JOINT_SUB[j]),
         unit: "rad".into(),
@@ -187,10 +187,10 @@ pub(super) fn error<DB: DrawingBackend>(
 }
 
 /// Joint `j`'s error e over a range that includes zero, with the zero line.
-fn error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> Panel {
+fn error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> TimePanel {
     let lines = lines_of(d, l, |c| &c.e[j].points);
     let range = padded_range(values_of(&lines).chain([0.0]), 0.06);
-    Panel {
+    TimePanel {
         caption,
         y_name: format!("e{}", JOINT_SUB[j]),
         unit: "rad".into(),
@@ -203,7 +203,7 @@ fn error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> Panel {
 }
 
 /// Joint `j`'s |e| over the decades that hold it.
-fn abs_error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> Panel {
+fn abs_error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> TimePanel {
     let mut lines = lines_of(d, l, |c| &c.e[j].points);
     for ln in &mut lines {
         for p in &mut ln.points {
@@ -212,7 +212,7 @@ fn abs_error_panel(d: &FigureData, l: &Layout, j: usize, caption: String) -> Pan
     }
     let all: Vec<f64> = values_of(&lines).collect();
     let (lo, hi) = log_decades(&all, 8);
-    Panel {
+    TimePanel {
         caption,
         y_name: format!("|e{}|", JOINT_SUB[j]),
         unit: "rad".into(),
@@ -307,8 +307,15 @@ impl TorqueAxis {
     }
 
     /// Joint `j`'s torque panel over the time range `x`.
-    fn panel(&self, d: &FigureData, l: &Layout, j: usize, caption: String, x: (f64, f64)) -> Panel {
-        Panel {
+    fn panel(
+        &self,
+        d: &FigureData,
+        l: &Layout,
+        j: usize,
+        caption: String,
+        x: (f64, f64),
+    ) -> TimePanel {
+        TimePanel {
             caption,
             y_name: format!("τ{}", JOINT_SUB[j]),
             unit: "N·m".into(),
@@ -359,18 +366,18 @@ pub(super) fn torque<DB: DrawingBackend>(
 }
 
 /// The controllers, ±τmax (said to be off the scale when it is on both joints) and the bars.
-fn torque_legend(d: &FigureData, l: &Layout, scales: &[TorqueScale; 2]) -> Vec<Entry> {
+fn torque_legend(d: &FigureData, l: &Layout, scales: &[TorqueScale; 2]) -> Vec<LegendEntry> {
     let off_scale = if scales.iter().all(|s| s.limit_off_scale) {
         " (off the scale)"
     } else {
         ""
     };
     let mut legend = controller_entries(d, l);
-    legend.push(Entry {
+    legend.push(LegendEntry {
         swatch: Swatch::Line(LIMIT_STYLE, l.px(1.0)),
         label: format!("±τmax = ±{} N·m{off_scale}", fmt_short(d.tau_max, 3)),
     });
-    legend.push(Entry {
+    legend.push(LegendEntry {
         swatch: Swatch::Box(CLAMP_SWATCH),
         label: "clamped steps (bars, a lane each)".into(),
     });
@@ -420,10 +427,10 @@ pub(super) fn learning<DB: DrawingBackend>(
 }
 
 /// A line with the controller's marker per controller.
-fn learning_legend(d: &FigureData, l: &Layout) -> Vec<Entry> {
+fn learning_legend(d: &FigureData, l: &Layout) -> Vec<LegendEntry> {
     d.controllers
         .iter()
-        .map(|c| Entry {
+        .map(|c| LegendEntry {
             swatch: Swatch::LineMarker(controller_style(&c.key), l.line_w(), marker_shape(&c.key)),
             label: controller_label(c),
         })
@@ -533,7 +540,7 @@ pub(super) fn fnn_output<DB: DrawingBackend>(
     l: &Layout,
 ) -> DrawResult {
     let st = controller_style("fuzzy_fnn");
-    let legend = vec![Entry {
+    let legend = vec![LegendEntry {
         swatch: Swatch::Line(st, l.line_w()),
         label: "τfn, fuzzy + FNN".into(),
     }];
@@ -557,7 +564,7 @@ pub(super) fn fnn_output<DB: DrawingBackend>(
             width: l.line_w(),
         }];
         let range = padded_range(values_of(&lines).chain([0.0]), 0.06);
-        let panel = Panel {
+        let panel = TimePanel {
             caption: format!("joint {}", j + 1),
             y_name: format!("τfn{}", JOINT_SUB[j]),
             unit: "rad".into(),

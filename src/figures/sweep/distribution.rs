@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use super::decades;
 use crate::figures::chart::{build, lin_axis, log_axis, max_labels, mesh, note, two_rows};
 use crate::figures::draw::{
-    DashPath, DrawResult, Entry, Layout, OrMsg, Swatch, controller_style, header,
+    DashPath, DrawResult, Layout, LegendEntry, OrMsg, Swatch, controller_style, header,
 };
 use crate::figures::{SweepData, SweepDistribution};
 
@@ -39,9 +39,9 @@ pub(super) fn distribution<DB: DrawingBackend>(
 }
 
 /// A line per controller, with the runs it diverged in.
-fn distribution_legend(ctls: &[SweepDistribution], l: &Layout) -> Vec<Entry> {
+fn distribution_legend(ctls: &[SweepDistribution], l: &Layout) -> Vec<LegendEntry> {
     ctls.iter()
-        .map(|c| Entry {
+        .map(|c| LegendEntry {
             swatch: Swatch::Line(controller_style(&c.key), l.line_w()),
             label: if c.diverged > 0 {
                 format!("{} ({} diverged)", c.label, c.diverged)

@@ -12,7 +12,7 @@ use crate::figures::chart::{
     Lin, Ticks, build, colour_bar_chart, log_axis, max_labels, mesh, two_rows,
 };
 use crate::figures::draw::{
-    DrawResult, Entry, Layout, OrMsg, Swatch, fmt_short, font, header, rgb, text_on,
+    DrawResult, Layout, LegendEntry, OrMsg, Swatch, fmt_short, font, header, rgb, text_on,
 };
 use crate::figures::{MapCell, RATIO_CLAIM, SweepAxis, SweepData, SweepMap};
 
@@ -99,19 +99,19 @@ pub(super) fn map<DB: DrawingBackend>(
 }
 
 /// The diverged and missing cells, and the outline of the ratio map.
-fn map_legend(ratio: bool) -> Vec<Entry> {
+fn map_legend(ratio: bool) -> Vec<LegendEntry> {
     let mut legend = vec![
-        Entry {
+        LegendEntry {
             swatch: Swatch::Box(DIVERGED_COLOUR),
             label: "× diverged".into(),
         },
-        Entry {
+        LegendEntry {
             swatch: Swatch::Box(MISSING_COLOUR),
             label: "· no run".into(),
         },
     ];
     if ratio {
-        legend.push(Entry {
+        legend.push(LegendEntry {
             swatch: Swatch::Box([0, 0, 0]),
             label: format!("outlined: below {RATIO_CLAIM}×, the paper's claim fails"),
         });
