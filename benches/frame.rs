@@ -48,7 +48,7 @@ fn benches(c: &mut Criterion) {
     });
 
     // The rule panel in focus: its trail recounts the last period's firings every frame.
-    app.focus = armlab::app::Panel::Rules;
+    app.view.focus = armlab::app::Panel::Rules;
     c.bench_function("frame_render_120x40_rules_panel", |b| {
         b.iter(|| {
             term.draw(|f| {

@@ -804,9 +804,9 @@ pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String
         Config::default(),
     );
     let n = (at / loaded.scenario.sim.dt_s).round() as u64;
-    app.paused = true;
-    app.focus = focus.panel();
-    app.joint = joint;
+    app.set_paused(true);
+    app.view.focus = focus.panel();
+    app.view.joint = joint;
     app.advance(n);
     let mode = match color {
         ColorArg::None => ColorMode::Mono,

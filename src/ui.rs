@@ -206,9 +206,9 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     if banner > 0 {
         text::banner(&view, banner_area, buf);
     }
-    if app.zoomed {
+    if app.view.zoomed {
         // The focused panel alone, on the whole body.
-        panel(&view, app.focus, cache, body, buf);
+        panel(&view, app.view.focus, cache, body, buf);
     } else if area.width >= FULL_SIZE.0 && area.height >= FULL_SIZE.1 {
         full(&view, cache, body, buf);
     } else {
@@ -216,7 +216,7 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     }
     text::status(&view, status, buf);
     text::footer(&view, footer, buf);
-    match &app.overlay {
+    match &app.view.overlay {
         Overlay::None => {}
         Overlay::Help { scroll } => {
             // The status line and the footer stay visible under the help.
@@ -252,7 +252,7 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
     let panels = view.app.panels();
     // The rule surface and the rule base share a place: the rules while they have focus
     // (Tab moves on to the FNN, which brings the surface back).
-    let fuzzy = if view.app.focus == Panel::Rules {
+    let fuzzy = if view.app.view.focus == Panel::Rules {
         Panel::Rules
     } else {
         Panel::Surface
@@ -290,14 +290,14 @@ fn errors_column(view: &View, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
         Constraint::Ratio(2, 8),
     ])
     .areas(area);
-    let focused = view.app.focus == Panel::Errors;
+    let focused = view.app.view.focus == Panel::Errors;
     plots::error_chart(view, &mut cache.plots, 0, focused, j1, buf);
     plots::error_chart(view, &mut cache.plots, 1, focused, j2, buf);
     plots::torque_chart(view, &mut cache.plots, focused, tau, buf);
 }
 
 fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
-    let focused = view.app.focus == which;
+    let focused = view.app.view.focus == which;
     match which {
         Panel::Errors => errors_column(view, cache, area, buf),
         Panel::Surface => heatmap::surface_panel(view, &mut cache.surface, focused, area, buf),
@@ -320,7 +320,7 @@ fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
     let titles = panels.iter().map(|p| p.title());
     let sel = panels
         .iter()
-        .position(|&p| p == view.app.focus)
+        .position(|&p| p == view.app.view.focus)
         .unwrap_or(0);
     Tabs::new(titles)
         .select(sel)
@@ -328,7 +328,7 @@ fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         .divider("│")
         .render(tabs, buf);
     text::summary(view, summary, buf);
-    panel(view, view.app.focus, cache, rest, buf);
+    panel(view, view.app.view.focus, cache, rest, buf);
 }
 
 /// A bordered block; the focused one is marked by style and a `▶` before its title.

@@ -72,9 +72,9 @@ fn the_speed_reached_is_shown_when_the_step_budget_binds() {
     );
     assert!(a.lagging());
     assert!(
-        (a.achieved_speed - 0.1).abs() < 1e-9,
+        (a.achieved_speed() - 0.1).abs() < 1e-9,
         "{}",
-        a.achieved_speed
+        a.achieved_speed()
     );
     assert!(screen(&a).contains("1× (≈0.1×)"), "{}", screen(&a));
     // With the budget to spare, the setting alone.
@@ -95,8 +95,8 @@ fn names_and_messages_are_shown_escaped() {
     let scn = armlab::preset::parse(&text).unwrap();
     let a = App::new(scn, "s\u{7}", "src\u{1b}", Config::default());
     assert!(a.lab().scenario().name.starts_with("\\u{1b}[2J"));
-    assert_eq!(a.stem, "s\\u{7}");
-    assert_eq!(a.source, "src\\u{1b}");
+    assert_eq!(a.stem(), "s\\u{7}");
+    assert_eq!(a.source(), "src\\u{1b}");
     let shown = screen(&a);
     assert!(shown.contains("\\u{1b}[2J"), "{shown}");
     assert!(!shown.contains('\u{1b}'));
@@ -105,7 +105,7 @@ fn names_and_messages_are_shown_escaped() {
         &mut a,
         Action::PresetLoaded(Box::new(Err("bad\u{1b}]0;x\u{7} file".into()))),
     );
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert_eq!(st.text, "cannot open: bad\\u{1b}]0;x\\u{7} file");
 }
 
@@ -122,7 +122,7 @@ fn an_export_in_flight_stays_the_one_under_way_when_another_preset_opens() {
         path: None,
     };
     update(&mut a, Action::PresetLoaded(Box::new(Ok(l))));
-    assert_eq!(a.stem, "nominal");
+    assert_eq!(a.stem(), "nominal");
     assert!(a.exporting().is_some(), "the export is still being written");
     update(&mut a, Action::Step { ms: 20 });
     assert!(

@@ -53,8 +53,8 @@ fn a_recorded_session_replays_bit_for_bit() {
     let header = Header {
         armlab_journal: journal::VERSION,
         armlab_version: "test".into(),
-        source: app.source.clone(),
-        stem: app.stem.clone(),
+        source: app.source().to_string(),
+        stem: app.stem().to_string(),
         preset: app.lab().scenario().clone(),
     };
     let (mut lines, mut exported) = (vec![journal::header_line(&header)], Vec::new());
@@ -88,7 +88,7 @@ fn a_recorded_session_replays_bit_for_bit() {
     );
     assert!(lines.iter().any(|l| l.contains(r#""reset":true"#)));
     assert!(lines.last().unwrap().contains(r#""end":true"#));
-    let live = serde_json::to_value(Report::new(&app.source, app.lab())).unwrap();
+    let live = serde_json::to_value(Report::new(app.source(), app.lab())).unwrap();
     let file = dir.path().join("session.jsonl");
     std::fs::write(&file, lines.join("\n") + "\n").unwrap();
 

@@ -58,7 +58,7 @@ fn the_map_opens_a_point_in_the_workbench() {
     };
     let mut app = App::new(base, "case1-m2-3", "case1-m2-3", config);
     app.set_sweep(table);
-    assert_eq!(app.overlay, Overlay::Map);
+    assert_eq!(app.view.overlay, Overlay::Map);
     assert!(app.wants_text(), "letters go to the map");
     let t = text(&app, 120, 40);
     assert!(t.contains("Robustness map"), "{t}");
@@ -69,7 +69,7 @@ fn the_map_opens_a_point_in_the_workbench() {
     update(&mut app, Action::Right);
     update(&mut app, Action::Right);
     update(&mut app, Action::Up);
-    assert_eq!(app.overlay, Overlay::Map);
+    assert_eq!(app.view.overlay, Overlay::Map);
     let effects = update(&mut app, Action::Confirm);
     let [Effect::LoadPoint { preset, set }] = effects.as_slice() else {
         panic!("expected the point, got {effects:?}");
@@ -95,7 +95,7 @@ fn the_map_opens_a_point_in_the_workbench() {
     assert_eq!(app.lab().scenario().sim.duration_s, 2.0);
     // The map stays at hand.
     update(&mut app, Action::OpenMap);
-    assert_eq!(app.overlay, Overlay::Map);
+    assert_eq!(app.view.overlay, Overlay::Map);
     update(&mut app, Action::Back);
-    assert_eq!(app.overlay, Overlay::None);
+    assert_eq!(app.view.overlay, Overlay::None);
 }

@@ -33,7 +33,7 @@ fn app_at(t: f64) -> App {
     // Errors → Rule surface → Rules.
     armlab::tui::update_and_perform(&mut app, Action::FocusNext);
     armlab::tui::update_and_perform(&mut app, Action::FocusNext);
-    assert_eq!(app.focus, Panel::Rules);
+    assert_eq!(app.view.focus, Panel::Rules);
     app
 }
 
@@ -116,7 +116,7 @@ fn joint_two_at_steady_state_80x24_no_color() {
 fn fnn_rule_grid_steady_120x40_no_color() {
     let mut a = app_at(20.0);
     armlab::tui::update_and_perform(&mut a, Action::FocusNext);
-    assert_eq!(a.focus, Panel::Fnn);
+    assert_eq!(a.view.focus, Panel::Fnn);
     insta::assert_snapshot!(plain(&a, 120, 40));
 }
 

@@ -121,7 +121,7 @@ fn fnn_tab_80x24_after_eight_seconds() {
     for _ in 0..3 {
         update(&mut a, Action::FocusNext);
     }
-    assert_eq!(a.focus, armlab::app::Panel::Fnn);
+    assert_eq!(a.view.focus, armlab::app::Panel::Fnn);
     insta::assert_snapshot!(frame(&a, &colour(), 80, 24));
 }
 
@@ -319,7 +319,7 @@ fn help_overlay_80x24_shows_every_key() {
         let k = a.lab().steps_taken();
         update(&mut a, Action::Reset);
         assert_eq!(a.lab().steps_taken(), k);
-        assert!(matches!(a.overlay, armlab::app::Overlay::Help { .. }));
+        assert!(matches!(a.view.overlay, armlab::app::Overlay::Help { .. }));
     }
 }
 
@@ -354,7 +354,7 @@ fn four_controllers_in_no_colour_and_16_colours() {
         frame(&a, &ansi, 80, 24)
     );
     // The measures table has a row pair per controller (named short when narrow).
-    a.focus = armlab::app::Panel::Metrics;
+    a.view.focus = armlab::app::Panel::Metrics;
     let f = frame(&a, &ansi, 80, 24);
     for k in armlab::sim::ControllerKind::ALL {
         let row = |name: &str| {

@@ -46,12 +46,12 @@ fn tick(app: &mut App, dt: f64) {
 #[test]
 fn starts_running_at_one_times_real_time() {
     let a = app();
-    assert!(a.running() && !a.paused && !a.quit);
+    assert!(a.running() && !a.paused() && !a.quit);
     assert_eq!(a.speed(), Some(1.0));
-    assert_eq!(a.speed_idx, DEFAULT_SPEED);
+    assert_eq!(a.speed_idx(), DEFAULT_SPEED);
     assert_eq!(a.lab().steps_taken(), 0);
-    assert_eq!(a.focus, Panel::Errors);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.focus, Panel::Errors);
+    assert_eq!(a.view.overlay, Overlay::None);
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn max_speed_takes_the_whole_budget_each_tick() {
     for _ in 0..20 {
         update(&mut a, Action::Faster);
     }
-    assert_eq!(a.speed_idx, SPEEDS.len());
+    assert_eq!(a.speed_idx(), SPEEDS.len());
     assert_eq!(a.speed(), None);
     update(
         &mut a,
@@ -98,18 +98,18 @@ fn max_speed_takes_the_whole_budget_each_tick() {
         },
     );
     assert_eq!(a.lab().steps_taken(), 1234);
-    assert!(a.achieved_speed > 100.0);
+    assert!(a.achieved_speed() > 100.0);
     for _ in 0..20 {
         update(&mut a, Action::Slower);
     }
-    assert_eq!(a.speed_idx, 0);
+    assert_eq!(a.speed_idx(), 0);
 }
 
 #[test]
 fn pause_stops_the_clock_and_resumes() {
     let mut a = app();
     update(&mut a, Action::TogglePause);
-    assert!(a.paused && !a.running());
+    assert!(a.paused() && !a.running());
     tick(&mut a, 1.0);
     assert_eq!(a.lab().steps_taken(), 0);
     update(&mut a, Action::TogglePause);
@@ -121,7 +121,7 @@ fn pause_stops_the_clock_and_resumes() {
 fn single_steps_pause_and_step_exactly() {
     let mut a = app();
     update(&mut a, Action::Step { ms: 1 });
-    assert!(a.paused);
+    assert!(a.paused());
     assert_eq!(a.lab().steps_taken(), 1);
     update(&mut a, Action::Step { ms: 100 });
     assert_eq!(a.lab().steps_taken(), 101);
@@ -178,32 +178,32 @@ fn focus_cycles_through_every_panel() {
     let mut a = app();
     for p in Panel::ALL.iter().skip(1) {
         update(&mut a, Action::FocusNext);
-        assert_eq!(a.focus, *p);
+        assert_eq!(a.view.focus, *p);
     }
     update(&mut a, Action::FocusNext);
-    assert_eq!(a.focus, Panel::Errors);
+    assert_eq!(a.view.focus, Panel::Errors);
     update(&mut a, Action::FocusPrev);
-    assert_eq!(a.focus, Panel::Tuning);
+    assert_eq!(a.view.focus, Panel::Tuning);
     update(&mut a, Action::FocusNext);
     update(&mut a, Action::FocusTuning);
-    assert_eq!(a.focus, Panel::Tuning);
+    assert_eq!(a.view.focus, Panel::Tuning);
 }
 
 #[test]
 fn joints_by_number_and_by_up_down_outside_tuning() {
     let mut a = app();
     update(&mut a, Action::Joint(1));
-    assert_eq!(a.joint, 1);
+    assert_eq!(a.view.joint, 1);
     update(&mut a, Action::Up);
-    assert_eq!(a.joint, 0);
+    assert_eq!(a.view.joint, 0);
     update(&mut a, Action::Down);
-    assert_eq!(a.joint, 1);
+    assert_eq!(a.view.joint, 1);
     update(&mut a, Action::Joint(7));
-    assert_eq!(a.joint, 1);
+    assert_eq!(a.view.joint, 1);
     update(&mut a, Action::ToggleInput);
-    assert_eq!(a.fnn_input, 1);
+    assert_eq!(a.view.fnn_input, 1);
     update(&mut a, Action::ToggleInput);
-    assert_eq!(a.fnn_input, 0);
+    assert_eq!(a.view.fnn_input, 0);
 }
 
 #[test]
@@ -237,7 +237,7 @@ fn tuning_selects_nudges_and_restores() {
     // The controller sees it at once.
     assert!((a.lab().controller::<FuzzyFnn>(FF).unwrap().fuzzy().gu - gu * 1.1).abs() < 1e-9);
     assert!(a.tuned());
-    assert!(a.status.as_ref().unwrap().text.contains("fuzzy.gu"));
+    assert!(a.view.status.as_ref().unwrap().text.contains("fuzzy.gu"));
     update(
         &mut a,
         Action::Nudge {
@@ -277,13 +277,13 @@ fn tuning_selects_nudges_and_restores() {
 fn help_opens_and_esc_closes_it_before_quitting() {
     let mut a = app();
     update(&mut a, Action::ToggleHelp);
-    assert_eq!(a.overlay, Overlay::Help { scroll: 0 });
+    assert_eq!(a.view.overlay, Overlay::Help { scroll: 0 });
     update(&mut a, Action::Back);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.overlay, Overlay::None);
     assert!(!a.quit);
     update(&mut a, Action::ToggleHelp);
     update(&mut a, Action::ToggleHelp);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.overlay, Overlay::None);
     update(&mut a, Action::Back);
     assert!(a.quit);
     let mut b = app();
@@ -295,7 +295,7 @@ fn help_opens_and_esc_closes_it_before_quitting() {
 fn picker_lists_builtins_moves_and_opens() {
     let mut a = app();
     update(&mut a, Action::OpenPicker);
-    let Overlay::Picker { entries, cursor } = &a.overlay else {
+    let Overlay::Picker { entries, cursor } = &a.view.overlay else {
         panic!("picker not open");
     };
     assert_eq!(entries.len(), armlab::preset::BUILTIN.len());
@@ -306,23 +306,23 @@ fn picker_lists_builtins_moves_and_opens() {
     update(&mut a, Action::Down);
     update(&mut a, Action::Down);
     update(&mut a, Action::Down);
-    let Overlay::Picker { entries, cursor } = &a.overlay else {
+    let Overlay::Picker { entries, cursor } = &a.view.overlay else {
         panic!("picker closed");
     };
     assert_eq!(entries[*cursor].label, "case1-m2-7 (built-in)");
     // The clock runs on behind the picker; opening a preset starts it at t = 0.
     tick(&mut a, 0.1);
     update(&mut a, Action::Confirm);
-    assert_eq!(a.overlay, Overlay::None);
-    assert_eq!(a.stem, "case1-m2-7");
+    assert_eq!(a.view.overlay, Overlay::None);
+    assert_eq!(a.stem(), "case1-m2-7");
     assert_eq!(a.lab().steps_taken(), 0);
     assert_eq!(a.lab().scenario().plant.m2, 7.0);
     // Esc closes it without loading.
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Down);
     update(&mut a, Action::Back);
-    assert_eq!(a.overlay, Overlay::None);
-    assert_eq!(a.stem, "case1-m2-7");
+    assert_eq!(a.view.overlay, Overlay::None);
+    assert_eq!(a.stem(), "case1-m2-7");
     assert!(!a.quit);
 }
 
@@ -335,7 +335,7 @@ fn picker_lists_preset_files_of_the_folder() {
     let mut a = app();
     a.config.preset_dir = Some(dir.path().to_path_buf());
     update(&mut a, Action::OpenPicker);
-    let Overlay::Picker { entries, .. } = &a.overlay else {
+    let Overlay::Picker { entries, .. } = &a.view.overlay else {
         panic!("picker not open");
     };
     assert_eq!(entries.len(), armlab::preset::BUILTIN.len() + 2);
@@ -345,13 +345,13 @@ fn picker_lists_preset_files_of_the_folder() {
     update(&mut a, Action::Up);
     // Opening a broken file reports it and keeps the current run.
     update(&mut a, Action::Confirm);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(st.error && st.text.contains("broken.toml"), "{}", st.text);
-    assert_eq!(a.stem, "case1-m2-3");
+    assert_eq!(a.stem(), "case1-m2-3");
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Up);
     update(&mut a, Action::Confirm);
-    assert_eq!(a.stem, "mine");
+    assert_eq!(a.stem(), "mine");
 }
 
 #[test]
@@ -360,10 +360,13 @@ fn export_writes_the_run_so_far_and_never_overwrites() {
     let out = dir.path().join("exports");
     let mut a = app_in(&out);
     update(&mut a, Action::Export);
-    assert!(a.status.as_ref().unwrap().error, "nothing to export yet");
+    assert!(
+        a.view.status.as_ref().unwrap().error,
+        "nothing to export yet"
+    );
     update(&mut a, Action::Step { ms: 100 });
     update(&mut a, Action::Export);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(!st.error, "{}", st.text);
     let ff = out.join("case1-m2-3-fuzzy_fnn.csv");
     let text = std::fs::read_to_string(&ff).unwrap();
@@ -374,7 +377,7 @@ fn export_writes_the_run_so_far_and_never_overwrites() {
     // Again: a new name, the first files untouched.
     update(&mut a, Action::Step { ms: 1 });
     update(&mut a, Action::Export);
-    assert!(!a.status.as_ref().unwrap().error);
+    assert!(!a.view.status.as_ref().unwrap().error);
     assert_eq!(std::fs::read_to_string(&ff).unwrap(), text);
     let second = std::fs::read_to_string(out.join("case1-m2-3-2-fuzzy_fnn.csv")).unwrap();
     assert_eq!(second.lines().count(), 102);
@@ -399,7 +402,7 @@ fn export_failure_is_reported_not_fatal() {
     let mut a = app_in(&blocker.join("exports"));
     update(&mut a, Action::Step { ms: 10 });
     update(&mut a, Action::Export);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(
         st.error && st.text.starts_with("export failed"),
         "{}",
@@ -476,14 +479,14 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     }
     let floor = a.lab().scenario().ctl.computed_torque.kp[0];
     assert!((armlab::app::TUNE_FLOOR..2.0 * armlab::app::TUNE_FLOOR).contains(&floor));
-    a.status = None;
+    a.view.status = None;
     nudge(&mut a, false, true);
     assert_eq!(a.lab().scenario().ctl.computed_torque.kp[0], floor);
     assert_eq!(
         a.lab().controller::<ComputedTorque>(CT).unwrap().kp()[0],
         floor
     );
-    let st = a.status.clone().expect("a status");
+    let st = a.view.status.clone().expect("a status");
     assert!(st.error, "{}", st.text);
     assert!(
         st.text.starts_with("computed_torque.kp[1] refused") && st.text.contains("below"),
@@ -493,7 +496,7 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     // Upwards it still moves; at the ceiling it stops the same way.
     nudge(&mut a, true, true);
     assert_eq!(a.lab().scenario().ctl.computed_torque.kp[0], 2.0 * floor);
-    assert!(!a.status.as_ref().unwrap().error);
+    assert!(!a.view.status.as_ref().unwrap().error);
     select(&mut a, "plant.m2");
     for _ in 0..200 {
         nudge(&mut a, true, true);
@@ -501,7 +504,7 @@ fn a_refused_nudge_keeps_the_value_and_says_why() {
     let top = a.lab().scenario().plant.m2;
     nudge(&mut a, true, true);
     assert_eq!(a.lab().scenario().plant.m2, top);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(st.error && st.text.contains("above"), "{}", st.text);
     // u still restores the preset's value.
     update(&mut a, Action::RestoreParam);
@@ -539,7 +542,7 @@ fn the_tuned_mark_sticks_while_the_run_used_tuned_values() {
     // Opening a preset asks first (the tuning is not saved), then starts clean.
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Confirm);
-    assert!(matches!(a.overlay, Overlay::Leave { .. }));
+    assert!(matches!(a.view.overlay, Overlay::Leave { .. }));
     update(&mut a, Action::TextKey('d'));
     assert!(!a.tuned());
 }
@@ -550,7 +553,7 @@ fn pasted_text_is_ignored_not_run_as_keys() {
     update(&mut a, Action::Pasted { chars: 12 });
     assert!(!a.quit && a.running());
     assert_eq!(a.lab().steps_taken(), 0);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(st.text.starts_with("paste ignored"), "{}", st.text);
 }
 
@@ -571,7 +574,8 @@ fn export_is_an_effect_carried_out_by_the_edge() {
     assert_eq!(job.log.len(), 50, "the job holds a snapshot");
     assert!(pure(&mut a, Action::Export).is_empty());
     assert!(
-        a.status
+        a.view
+            .status
             .as_ref()
             .unwrap()
             .text
@@ -584,7 +588,7 @@ fn export_is_an_effect_carried_out_by_the_edge() {
         )])),
     );
     assert!(a.exporting().is_none());
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(
         !st.error && st.text.starts_with("exported 50 steps"),
         "{}",
@@ -592,7 +596,7 @@ fn export_is_an_effect_carried_out_by_the_edge() {
     );
     pure(&mut a, Action::Export);
     pure(&mut a, Action::ExportDone(Err("disk full".into())));
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(
         st.error && st.text == "export failed: disk full",
         "{}",
@@ -610,9 +614,9 @@ fn the_picker_and_preset_loading_are_effects() {
         effects.as_slice(),
         [Effect::ListPresets { dir: None }]
     ));
-    assert_eq!(a.overlay, Overlay::None, "open once the list arrives");
+    assert_eq!(a.view.overlay, Overlay::None, "open once the list arrives");
     pure(&mut a, Action::PresetsListed(armlab::preset::list(None)));
-    assert!(matches!(a.overlay, Overlay::Picker { .. }));
+    assert!(matches!(a.view.overlay, Overlay::Picker { .. }));
     pure(&mut a, Action::Down);
     let effects = pure(&mut a, Action::Confirm);
     let [Effect::LoadPreset(Source::Builtin(stem))] = effects.as_slice() else {
@@ -620,21 +624,22 @@ fn the_picker_and_preset_loading_are_effects() {
     };
     assert_eq!(*stem, "case1-m2-2");
     assert_eq!(
-        a.stem, "case1-m2-3",
+        a.stem(),
+        "case1-m2-3",
         "nothing changes until the preset arrives"
     );
     pure(
         &mut a,
         Action::PresetLoaded(Box::new(armlab::preset::load("case1-m2-2"))),
     );
-    assert_eq!(a.stem, "case1-m2-2");
+    assert_eq!(a.stem(), "case1-m2-2");
     pure(
         &mut a,
         Action::PresetLoaded(Box::new(Err("x.toml: line 3, column 1: bad\nmore".into()))),
     );
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(st.error && st.text == "cannot open: x.toml: line 3, column 1: bad");
-    assert_eq!(a.stem, "case1-m2-2");
+    assert_eq!(a.stem(), "case1-m2-2");
 }
 
 #[test]
@@ -679,7 +684,7 @@ fn panels_and_tunables_follow_the_controllers_that_run() {
     );
     for _ in 0..5 {
         update(&mut a, Action::FocusNext);
-        assert_ne!(a.focus, Panel::Fnn);
+        assert_ne!(a.view.focus, Panel::Fnn);
     }
     let a = app_with(armlab::sim::ControllerKind::ALL);
     assert_eq!(a.panels(), Panel::ALL);
@@ -691,20 +696,20 @@ fn the_controllers_overlay_shows_and_hides_but_never_the_last() {
     let mut a = app_with(armlab::sim::ControllerKind::ALL);
     assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
     update(&mut a, Action::OpenControllers);
-    assert_eq!(a.overlay, Overlay::Controllers { cursor: 0 });
+    assert_eq!(a.view.overlay, Overlay::Controllers { cursor: 0 });
     update(&mut a, Action::Down);
     update(&mut a, Action::Confirm);
     assert_eq!(a.shown(), [FF, Fuzzy, Pid]);
     // Space toggles too while the overlay is open (it does not pause the run).
     update(&mut a, Action::TogglePause);
     assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
-    assert!(!a.paused);
+    assert!(!a.paused());
     for _ in 0..4 {
         update(&mut a, Action::Confirm);
         update(&mut a, Action::Down);
     }
     assert_eq!(a.shown().len(), 1, "the last one stays: {:?}", a.shown());
     update(&mut a, Action::Back);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.overlay, Overlay::None);
     assert!(!a.quit);
 }

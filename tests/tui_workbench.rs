@@ -47,7 +47,7 @@ fn builtin(stem: &str, kinds: Option<&[ControllerKind]>) -> App {
 fn run_to(app: &mut App, t: f64) {
     let dt = app.lab().scenario().sim.dt_s;
     let n = (t / dt).round() as u64 - app.lab().steps_taken();
-    app.paused = true;
+    app.set_paused(true);
     app.advance(n);
 }
 
@@ -85,7 +85,7 @@ fn block_rows(buf: &Buffer, title: &str) -> std::ops::Range<u16> {
 fn fuzzy_fnn_error_spans_rows_of_its_own_at_120x40_after_20_s() {
     let mut a = app();
     run_to(&mut a, 20.0);
-    assert_eq!(a.error_view, ErrorView::Own);
+    assert_eq!(a.view.error_view, ErrorView::Own);
     let theme = colour();
     let buf = render(&a, &theme, 120, 40);
     let rows = block_rows(&buf, "Joint 1 ●");
@@ -119,9 +119,9 @@ fn three_views_and_fitted_ranges() {
     run_to(&mut a, 20.0);
     let mut seen = Vec::new();
     for _ in 0..3 {
-        seen.push(a.error_view);
+        seen.push(a.view.error_view);
         let t = text(&render(&a, &colour(), 120, 40));
-        let name = match a.error_view {
+        let name = match a.view.error_view {
             ErrorView::Own => "own scales",
             ErrorView::Shared => "one scale",
             ErrorView::Log => "log10 |e|",
@@ -130,7 +130,7 @@ fn three_views_and_fitted_ranges() {
         update(&mut a, Action::CycleErrorView);
     }
     assert_eq!(seen, [ErrorView::Own, ErrorView::Shared, ErrorView::Log]);
-    assert_eq!(a.error_view, ErrorView::Own);
+    assert_eq!(a.view.error_view, ErrorView::Own);
     // Computed torque's joint-1 error runs offset from zero (its model is wrong): its own
     // strip's labels are not ±the same value.
     let t = text(&render(&a, &colour(), 120, 40));
@@ -164,8 +164,8 @@ fn scroll_back_reaches_the_transient_after_the_run() {
     );
     // Running: ←/→ say how to scroll instead.
     update(&mut a, Action::Left);
-    assert!(a.pan_end_s.is_none());
-    assert!(a.status.as_ref().unwrap().text.contains("paused"));
+    assert!(a.view.pan_end_s.is_none());
+    assert!(a.view.status.as_ref().unwrap().text.contains("paused"));
     run_to(&mut a, 30.0);
     assert!(a.lab().finished());
     // The window ends at the last sample (t = 29.99 s: one every 10 ms).
@@ -187,27 +187,27 @@ fn scroll_back_reaches_the_transient_after_the_run() {
     for _ in 0..6 {
         update(&mut a, Action::ZoomIn);
     }
-    assert_eq!(a.window_s, 1.0);
+    assert_eq!(a.view.window_s, 1.0);
     let t = text(&render(&a, &colour(), 120, 40));
     assert!(t.contains("◀ back"), "{t}");
     // Zoom out to the whole run.
     for _ in 0..10 {
         update(&mut a, Action::ZoomOut);
     }
-    assert_eq!(a.window_s, 30.0);
+    assert_eq!(a.view.window_s, 30.0);
     assert_eq!(a.window(), (0.0, 30.0));
     // Forward again follows the run.
     for _ in 0..40 {
         update(&mut a, Action::Right);
     }
-    assert!(a.pan_end_s.is_none());
+    assert!(a.view.pan_end_s.is_none());
 }
 
 #[test]
 fn the_fnn_panel_shows_weights_signals_and_both_memberships_in_every_colour_mode() {
     let mut a = app();
     run_to(&mut a, 14.0);
-    a.focus = Panel::Fnn;
+    a.view.focus = Panel::Fnn;
     for mode in [
         ColorMode::Mono,
         ColorMode::Ansi16,
@@ -344,7 +344,7 @@ fn no_measure_is_ever_cut_at_any_size() {
         cases.push(("finished", end));
     }
     for (state, mut a) in cases {
-        a.focus = Panel::Metrics;
+        a.view.focus = Panel::Metrics;
         let want = measures_text(&a);
         assert!(want.len() >= 10);
         for w in [60u16, 80, 100, 120, 160, 200] {
@@ -378,7 +378,7 @@ fn live_msse_waits_for_a_steady_window_and_ends_equal_to_the_headless_run() {
     let theme = colour();
     let view = armlab::ui::View::new(&a, &theme);
     assert!(view.is_settling(FF, 0) && view.is_settling(CT, 0));
-    a.focus = Panel::Metrics;
+    a.view.focus = Panel::Metrics;
     let t = text(&render(&a, &colour(), 120, 40));
     assert!(t.contains("settling"), "{t}");
     run_to(&mut a, 30.0);
@@ -403,14 +403,14 @@ fn a_tuned_plant_hides_the_papers_case_and_says_so() {
         update(&mut a, Action::Down);
     }
     update(&mut a, Action::Confirm);
-    assert!(matches!(a.overlay, Overlay::Input { .. }));
+    assert!(matches!(a.view.overlay, Overlay::Input { .. }));
     for _ in 0..10 {
         update(&mut a, Action::TextBackspace);
     }
     update(&mut a, Action::TextKey('6'));
     update(&mut a, Action::Confirm);
     assert_eq!(a.lab().scenario().plant.m2, 6.0);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.overlay, Overlay::None);
     let t = text(&render(&a, &colour(), 120, 40));
     assert!(t.contains("✎ plant m2 = 6 kg"), "{t}");
     assert!(
@@ -428,7 +428,7 @@ fn typed_values_are_validated_and_located() {
     let mut a = app();
     update(&mut a, Action::FocusTuning);
     update(&mut a, Action::Confirm);
-    let Overlay::Input { key, .. } = &a.overlay else {
+    let Overlay::Input { key, .. } = &a.view.overlay else {
         panic!("no input line");
     };
     assert_eq!(key.path(), "fuzzy.ge");
@@ -439,14 +439,14 @@ fn typed_values_are_validated_and_located() {
         update(&mut a, Action::TextKey(c));
     }
     update(&mut a, Action::Confirm);
-    let st = a.status.clone().unwrap();
+    let st = a.view.status.clone().unwrap();
     assert!(
         st.error && st.text.starts_with("fuzzy.ge refused") && st.text.contains("allowed: > 0"),
         "{}",
         st.text
     );
     assert!(
-        matches!(a.overlay, Overlay::Input { .. }),
+        matches!(a.view.overlay, Overlay::Input { .. }),
         "stays open to fix"
     );
     for _ in 0..2 {
@@ -457,14 +457,15 @@ fn typed_values_are_validated_and_located() {
     }
     update(&mut a, Action::Confirm);
     assert!(
-        a.status
+        a.view
+            .status
             .as_ref()
             .unwrap()
             .text
             .contains("expected a number")
     );
     update(&mut a, Action::Back);
-    assert_eq!(a.overlay, Overlay::None);
+    assert_eq!(a.view.overlay, Overlay::None);
     assert_eq!(a.lab().scenario().ctl.fuzzy.ge, a.preset().ctl.fuzzy.ge);
     // An exact value goes in exactly.
     update(&mut a, Action::Confirm);
@@ -487,13 +488,13 @@ fn nothing_is_lost_by_accident() {
         assert!(a.unsaved());
         update(&mut a, leave.clone());
         assert!(!a.quit, "{leave:?} asks first");
-        assert!(matches!(a.overlay, Overlay::Leave { .. }));
+        assert!(matches!(a.view.overlay, Overlay::Leave { .. }));
         // Keys act on the dialog only.
         update(&mut a, Action::Reset);
         update(&mut a, Action::TogglePause);
-        assert!(!a.paused && matches!(a.overlay, Overlay::Leave { .. }));
+        assert!(!a.paused() && matches!(a.view.overlay, Overlay::Leave { .. }));
         update(&mut a, Action::TextKey('c'));
-        assert!(!a.quit && a.overlay == Overlay::None && a.unsaved());
+        assert!(!a.quit && a.view.overlay == Overlay::None && a.unsaved());
         update(&mut a, leave);
         update(&mut a, Action::TextKey('d'));
         assert!(a.quit);
@@ -537,7 +538,8 @@ fn saved_presets_never_clobber_and_run_from_t_0() {
     let second = presets.join("case1-m2-3-tuned-2.toml");
     assert!(first.is_file() && second.is_file());
     assert!(
-        a.status
+        a.view
+            .status
             .as_ref()
             .unwrap()
             .text
@@ -577,7 +579,7 @@ fn the_footer_shows_the_focused_panels_keys_and_z_zooms() {
         f.contains("Enter type") && f.contains("u preset value") && !f.contains("v view"),
         "{f}"
     );
-    a.focus = Panel::Fnn;
+    a.view.focus = Panel::Fnn;
     assert!(footer(&a).contains("i input"));
     // z: the focused panel alone.
     update(&mut a, Action::ZoomPanel);
@@ -604,7 +606,7 @@ fn finished_case1_m2_7_snapshots() {
         "finished_case1_m2_7_80x24",
         text(&render(&a, &mono, 80, 24))
     );
-    a.focus = Panel::Metrics;
+    a.view.focus = Panel::Metrics;
     insta::assert_snapshot!(
         "finished_case1_m2_7_80x24_metrics",
         text(&render(&a, &mono, 80, 24))

@@ -3,7 +3,8 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
-use super::{Action, Panel};
+use super::action::Action;
+use super::view::Panel;
 
 /// One key (with Ctrl when `ctrl`; Shift is implied by the character itself, e.g. `>`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

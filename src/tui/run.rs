@@ -144,7 +144,7 @@ pub fn main(preset: Option<&str>, args: &TuiArgs) -> ExitCode {
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
         let mut app = App::new(base, &stem, &name, config);
-        app.paused = true;
+        app.set_paused(true);
         app.set_sweep(table);
         app
     } else if let Some(file) = &args.replay {
@@ -228,8 +228,8 @@ fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::
     let header = crate::files::journal::Header {
         armlab_journal: crate::files::journal::VERSION,
         armlab_version: env!("CARGO_PKG_VERSION").to_string(),
-        source: app.source.clone(),
-        stem: app.stem.clone(),
+        source: app.source().to_string(),
+        stem: app.stem().to_string(),
         preset: app.lab().scenario().clone(),
     };
     writeln!(w, "{}", crate::files::journal::header_line(&header))

@@ -187,7 +187,7 @@ pub fn surface_panel(
         return;
     };
     let hist = app.history();
-    let order = if app.joint == 0 { [1, 0] } else { [0, 1] };
+    let order = if app.view.joint == 0 { [1, 0] } else { [0, 1] };
     for j in order {
         let skip = hist.len().saturating_sub(TRAIL_STRIDE * TRAIL_LEN);
         for smp in hist.iter().skip(skip).step_by(TRAIL_STRIDE) {
@@ -218,7 +218,7 @@ pub fn surface_panel(
         format!(
             "{}{} em {} ėm {} τf {}",
             j + 1,
-            if app.joint == j { "●" } else { " " },
+            if app.view.joint == j { "●" } else { " " },
             crate::fmt::sci_signed(sig(em_i, j)),
             crate::fmt::sci_signed(sig(dem_i, j)),
             compact(sig(tau_i, j))
@@ -229,7 +229,7 @@ pub fn surface_panel(
         buf.set_stringn(inner.x, py, point(0), w, Style::new());
         buf.set_stringn(inner.x, py + 1, point(1), w, Style::new());
     } else {
-        let j = app.joint;
+        let j = app.view.joint;
         buf.set_stringn(inner.x, py, point(j), w, Style::new());
     }
 }

@@ -254,8 +254,8 @@ pub fn picker(view: &View, entries: &[Entry], cursor: usize, area: Rect, buf: &m
         .enumerate()
     {
         let current = match &e.source {
-            Source::Builtin(s) => *s == view.app.stem,
-            Source::File(p) => p.display().to_string() == view.app.source,
+            Source::Builtin(s) => *s == view.app.stem(),
+            Source::File(p) => p.display().to_string() == view.app.source(),
         };
         let text = format!(
             "{} {}{}",
@@ -351,7 +351,7 @@ pub fn input(view: &View, key: &crate::schema::Key, text: &str, area: Rect, buf:
     );
     let preset = key
         .number(view.app.preset())
-        .map_or("n/a".into(), crate::app::fmt_value);
+        .map_or("n/a".into(), crate::fmt::sig4);
     buf.set_stringn(
         inner.x + 1,
         inner.y + 2,

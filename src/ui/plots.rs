@@ -156,12 +156,12 @@ pub fn error_chart(
     let t = view.theme;
     let app = view.app;
     let (x0, x1) = view.window;
-    let sel = if app.joint == j { " ●" } else { "" };
+    let sel = if app.view.joint == j { " ●" } else { "" };
     // Own scales need two rows a controller; short of them the strips share one scale, and the
     // title says so (and how to get them).
     let n_shown = view.shown.len().max(1);
     let own_fits = usize::from(area.height.saturating_sub(2)) >= 2 * n_shown;
-    let mode = match app.error_view {
+    let mode = match app.view.error_view {
         ErrorView::Own if own_fits => "own scales",
         ErrorView::Own => "one scale (z: own)",
         ErrorView::Shared => "one scale",
@@ -176,7 +176,7 @@ pub fn error_chart(
         }
         None => " ".into(),
     };
-    let follow = if app.pan_end_s.is_some() {
+    let follow = if app.view.pan_end_s.is_some() {
         " ◀ back"
     } else {
         ""
@@ -200,7 +200,7 @@ pub fn error_chart(
     let bufs = &mut cache.err[j];
     ensure(bufs);
     let pts = samples(view);
-    let log = app.error_view == ErrorView::Log;
+    let log = app.view.error_view == ErrorView::Log;
     let mut ranges = Vec::new();
     for &k in &view.shown {
         let r = fill(
@@ -213,7 +213,7 @@ pub fn error_chart(
         ranges.push((k, r));
     }
     let n = view.shown.len().max(1);
-    match app.error_view {
+    match app.view.error_view {
         ErrorView::Own if plot.height as usize >= 2 * n => {
             // One strip per controller, each on its own fitted scale.
             let strips = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(plot);
@@ -299,7 +299,7 @@ pub fn torque_chart(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let j = view.app.joint;
+    let j = view.app.view.joint;
     let tau_max = view.app.lab().scenario().plant.tau_max;
     let (x0, x1) = view.window;
     let title = Line::from(vec![
@@ -387,7 +387,7 @@ pub fn torque_chart(
 pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let (j, i) = (app.joint, app.fnn_input.min(1));
+    let (j, i) = (app.view.joint, app.view.fnn_input.min(1));
     let kind = ControllerKind::FuzzyFnn;
     let (Some(ff), Some(init)) = (app.lab().controller::<FuzzyFnn>(kind), app.fnn_initial()) else {
         return;
@@ -395,7 +395,11 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
     let fnn = &ff.fnn()[j];
     let on = app.lab().scenario().ctl.fnn.enabled;
     let input = if i == 0 { "em" } else { "ėm" };
-    let range = if app.fnn_full_range { "all" } else { "visited" };
+    let range = if app.view.fnn_full_range {
+        "all"
+    } else {
+        "visited"
+    };
     let mut head = format!(
         "FNN · joint {} · x{} = {}·{input} ({range})",
         j + 1,
@@ -533,7 +537,7 @@ fn memberships(
     let x_now = view
         .now(kind)
         .map_or(f64::NAN, |r| fnn.input_scale[i] * r.signals[slot_in][j]);
-    let (lo, hi) = if app.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
+    let (lo, hi) = if app.view.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for net in [fnn, init] {
             for k in 0..p {

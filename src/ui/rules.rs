@@ -34,7 +34,7 @@ pub fn snapshot(view: &View) -> Option<Snapshot> {
     let app = view.app;
     let (kind, [em, dem, tau_f]) = view.fuzzy_source()?;
     let system = app.lab().scenario().ctl.fuzzy.rule_base()?;
-    let j = app.joint;
+    let j = app.view.joint;
     let rec = view.now(kind)?;
     let input = [rec.signals[em][j], rec.signals[dem][j]];
     let firing = system.firing(input[0], input[1]);
@@ -65,7 +65,7 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
     let who = view.fuzzy_source().map_or("", |(k, _)| k.label());
-    let head = format!("Rules · joint {} · {who}", app.joint + 1);
+    let head = format!("Rules · joint {} · {who}", app.view.joint + 1);
     let tail = [
         " · now and over the last period ",
         " · now, last period ",

@@ -10,9 +10,10 @@ use ratatui::widgets::{Paragraph, Widget};
 
 use super::fit;
 use super::{View, block};
+use crate::app::SPEEDS;
 use crate::app::keymap::{KEYMAP, key_label};
-use crate::app::{SPEEDS, fmt_value};
 use crate::fmt;
+use crate::fmt::sig4;
 use crate::report::paper_row;
 use crate::schema::Key;
 use crate::sim::{ControllerKind, RunStatus};
@@ -24,11 +25,11 @@ pub fn speed_label(view: &View) -> String {
         Some(s) if view.app.lagging() => format!(
             "{}× (≈{}×)",
             fmt_speed(s),
-            fmt_speed(view.app.achieved_speed)
+            fmt_speed(view.app.achieved_speed())
         ),
         Some(s) => format!("{}×", fmt_speed(s)),
-        None if view.app.achieved_speed > 0.0 => {
-            format!("max (≈{}×)", fmt_speed(view.app.achieved_speed))
+        None if view.app.achieved_speed() > 0.0 => {
+            format!("max (≈{}×)", fmt_speed(view.app.achieved_speed()))
         }
         None => "max".into(),
     }
@@ -52,7 +53,7 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     let lab = app.lab();
     let state = if lab.finished() {
         "■ finished"
-    } else if app.paused {
+    } else if app.paused() {
         "‖ paused"
     } else {
         "▶ running"
@@ -93,7 +94,7 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     let steps_full = format!("step {}/{}", lab.steps_taken(), lab.total_steps());
     let steps_short = format!("k {}", lab.steps_taken());
     let name = crate::fmt::printable(&lab.scenario().name).into_owned();
-    let stem = crate::fmt::printable(&app.stem).into_owned();
+    let stem = crate::fmt::printable(app.stem()).into_owned();
     let mut layout = [true, true, true];
     let build = |l: [bool; 3]| {
         let mut spans = Vec::new();
@@ -224,7 +225,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
             Span::raw(format!(" {}/{} ", c[0], c[1])),
         ]);
     }
-    let j = app.joint;
+    let j = app.view.joint;
     if let Some((kind, [em, dem, _])) = view.fuzzy_source() {
         let now = view.now(kind);
         let sig = |slot: usize, jj: usize| now.map_or(f64::NAN, |r| r.signals[slot][jj]);
@@ -257,7 +258,7 @@ pub fn summary(view: &View, area: Rect, buf: &mut Buffer) {
         Span::raw(format!(
             "{} {}",
             short_key(&p),
-            fmt_value(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
+            sig4(p.number(app.lab().scenario()).unwrap_or(f64::NAN))
         )),
     ]);
     lines.push(fit::fit_groups(groups, width, t.faint()));
@@ -526,7 +527,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     }
     let keys = app.tunables();
     let n = keys.len();
-    let sel = app.tune_sel.min(n.saturating_sub(1));
+    let sel = app.view.tune_sel.min(n.saturating_sub(1));
     // More keys than rows: the last row says how many are out of sight, and where.
     let vis = if n > rows && rows >= 2 {
         rows - 1
@@ -555,7 +556,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         let changed = now != was;
         let mark = if changed { '✎' } else { ' ' };
         let arrow = if idx == sel { '▸' } else { ' ' };
-        let fmt = |v: Option<f64>| v.map_or("n/a".into(), fmt_value);
+        let fmt = |v: Option<f64>| v.map_or("n/a".into(), sig4);
         let mut text = format!(
             "{arrow}{mark}{:<14}{:>10} {}",
             short_key(&k),
@@ -586,7 +587,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
 pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let w = area.width as usize;
-    let line = match (view.app.exporting(), &view.app.status) {
+    let line = match (view.app.exporting(), &view.app.view.status) {
         (Some(x), status) => {
             let mut text = format!(
                 " exporting {} steps … {:.0} %",
@@ -611,7 +612,7 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
                     " speed {}× … {}× real time, then max · focus: {}",
                     SPEEDS[0],
                     SPEEDS[SPEEDS.len() - 1],
-                    view.app.focus.title()
+                    view.app.view.focus.title()
                 ),
                 t.faint(),
             )],
@@ -626,7 +627,7 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
 /// quit always.
 pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
-    if view.app.overlay == crate::app::Overlay::Map {
+    if view.app.view.overlay == crate::app::Overlay::Map {
         let keys = " ←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  Esc close";
         let line = fit::fit(
             vec![Span::styled(keys, t.faint())],
@@ -636,7 +637,7 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
         Paragraph::new(line).render(area, buf);
         return;
     }
-    let focus = view.app.focus;
+    let focus = view.app.view.focus;
     let always = |b: &crate::app::keymap::Binding| {
         matches!(
             b.action,

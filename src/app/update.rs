@@ -1,0 +1,306 @@
+//! [`update`]: the one function that changes the workbench. Results of effects and the clock
+//! arrive whatever is open; a key's action goes to the function of the mode it was pressed
+//! in: the workbench, or the overlay open over it (help, picker, controllers, input line,
+//! sweep map, leave dialog).
+
+use super::action::{Action, Effect};
+use super::keymap;
+use super::session::MAX_STEPS_PER_TICK;
+use super::view::{Leave, Mode, Overlay, Panel, wrap};
+use super::workbench::App;
+use crate::files::journal::Event;
+
+/// Applies one action and returns what the edge must do. The only place the workbench state
+/// changes; no I/O here.
+pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
+    // Results of effects first: they arrive whatever is open.
+    match action {
+        Action::ExportDone(r) => {
+            app.export_done(r);
+            Vec::new()
+        }
+        Action::PresetsListed(entries) => {
+            app.open_picker(entries);
+            Vec::new()
+        }
+        Action::PresetLoaded(r) => app.preset_loaded(*r),
+        Action::PresetSaved(r) => app.saved_as(r),
+        Action::Notice { text, error } => {
+            app.say(text, error);
+            Vec::new()
+        }
+        // The clock runs whatever is open.
+        Action::Tick {
+            dt_wall_s,
+            max_steps,
+        } => {
+            app.tick(dt_wall_s, max_steps);
+            Vec::new()
+        }
+        // While an overlay is open, keys act on the overlay only.
+        key => match app.mode() {
+            Mode::Main => workbench(app, key),
+            Mode::Help => help(app, key),
+            Mode::Picker => picker(app, key),
+            Mode::Controllers => controllers(app, key),
+            Mode::Input => input(app, key),
+            Mode::Map => map(app, key),
+            Mode::Leave => leave(app, key),
+        },
+    }
+}
+
+/// No overlay open: the panels, the clock, tuning, files.
+fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
+    let tuning = app.view.focus == Panel::Tuning;
+    match action {
+        Action::Quit | Action::Back | Action::Interrupt => app.leave_or_ask(Leave::Quit),
+        Action::TogglePause | Action::Step { .. } | Action::Faster | Action::Slower => {
+            clock(app, &action);
+            Vec::new()
+        }
+        Action::Reset => {
+            let out = app.record_effect(Event::Reset(true));
+            app.restart();
+            app.say("reset to t = 0", false);
+            out
+        }
+        Action::OpenPicker => vec![Effect::ListPresets {
+            dir: app.config.preset_dir.clone(),
+        }],
+        Action::ToggleCompensator => app.toggle_compensator(),
+        Action::Save => app.save(),
+        Action::Export => app.export(),
+        Action::Up
+        | Action::Down
+        | Action::Left
+        | Action::Right
+        | Action::Nudge { .. }
+        | Action::RestoreParam
+        | Action::Confirm
+            if tuning =>
+        {
+            tune(app, action)
+        }
+        Action::Nudge { .. } => {
+            app.say("tuning: press t (or Tab to the tuning panel) first", false);
+            Vec::new()
+        }
+        Action::Pasted { chars } => {
+            app.say(
+                format!("paste ignored ({chars} characters): the workbench takes keys only"),
+                false,
+            );
+            Vec::new()
+        }
+        other => {
+            look(app, &other);
+            Vec::new()
+        }
+    }
+}
+
+/// The workbench's clock keys: pause, step, speed.
+fn clock(app: &mut App, action: &Action) {
+    match *action {
+        Action::TogglePause => {
+            app.session_mut().clock_mut().toggle_pause();
+            if !app.paused() {
+                app.view.pan_end_s = None;
+            }
+        }
+        Action::Step { ms } => {
+            let dt = app.lab().scenario().sim.dt_s;
+            let n = ((f64::from(ms) * 1e-3 / dt).round() as u64).clamp(1, MAX_STEPS_PER_TICK);
+            app.session_mut().clock_mut().paused = true;
+            app.advance(n);
+        }
+        Action::Faster => app.session_mut().clock_mut().faster(),
+        Action::Slower => app.session_mut().clock_mut().slower(),
+        _ => {}
+    }
+}
+
+/// The workbench's keys while the tuning panel has focus.
+fn tune(app: &mut App, action: Action) -> Vec<Effect> {
+    match action {
+        Action::Up | Action::Down => {
+            let n = app.tunables().len();
+            app.view.tune_sel = wrap(app.view.tune_sel.min(n - 1), n, action == Action::Up);
+            Vec::new()
+        }
+        Action::Left | Action::Right => app.nudge(action == Action::Right, false),
+        Action::Nudge { up, big } => app.nudge(up, big),
+        Action::RestoreParam => app.restore_param(),
+        Action::Confirm => {
+            let key = app.tunable();
+            let now = key.number(app.lab().scenario()).unwrap_or(0.0);
+            app.view.overlay = Overlay::Input {
+                key,
+                text: format!("{now}"),
+            };
+            Vec::new()
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// The workbench's keys that change only what is shown.
+fn look(app: &mut App, action: &Action) {
+    let (running, now) = (app.running(), app.session().now_s());
+    let duration_s = app.lab().scenario().sim.duration_s;
+    let panels = app.panels();
+    let view = &mut app.view;
+    match *action {
+        Action::OpenControllers => view.overlay = Overlay::Controllers { cursor: 0 },
+        Action::ToggleHelp => view.overlay = Overlay::Help { scroll: 0 },
+        Action::FocusNext | Action::FocusPrev => {
+            view.cycle_focus(&panels, *action == Action::FocusNext);
+        }
+        Action::FocusTuning => view.focus = Panel::Tuning,
+        Action::Joint(j) => view.joint = j.min(1),
+        Action::Up | Action::Down => view.joint = usize::from(*action == Action::Down),
+        Action::Left | Action::Right if running => {
+            view.say("←/→ scroll back through the run when paused (Space)", false);
+        }
+        Action::Left | Action::Right => view.pan(*action == Action::Right, now),
+        Action::ZoomIn | Action::ZoomOut => view.zoom(*action == Action::ZoomIn, duration_s),
+        Action::CycleErrorView => view.error_view = view.error_view.next(),
+        Action::ToggleFnnRange => view.fnn_full_range = !view.fnn_full_range,
+        Action::ToggleInput => view.fnn_input = 1 - view.fnn_input.min(1),
+        Action::ZoomPanel => view.zoomed = !view.zoomed,
+        Action::OpenMap => {
+            if view.sweep.is_some() {
+                view.overlay = Overlay::Map;
+            } else {
+                view.say("no sweep to map: armlab tui --sweep FILE.csv", false);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The help overlay: scrolls, closes.
+fn help(app: &mut App, action: Action) -> Vec<Effect> {
+    let Overlay::Help { scroll } = &mut app.view.overlay else {
+        return Vec::new();
+    };
+    match action {
+        Action::ToggleHelp | Action::Back | Action::Quit => app.view.overlay = Overlay::None,
+        Action::Up => *scroll = scroll.saturating_sub(1),
+        Action::Down => *scroll = (*scroll + 1).min(keymap::KEYMAP.len() - 1),
+        Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+        _ => {}
+    }
+    Vec::new()
+}
+
+/// The preset picker: chooses, opens, closes.
+fn picker(app: &mut App, action: Action) -> Vec<Effect> {
+    let Overlay::Picker { entries, cursor } = &mut app.view.overlay else {
+        return Vec::new();
+    };
+    match action {
+        Action::Back | Action::OpenPicker | Action::Quit => app.view.overlay = Overlay::None,
+        Action::Up | Action::Down => *cursor = wrap(*cursor, entries.len(), action == Action::Up),
+        Action::Confirm => return app.confirm_picker(),
+        Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+        _ => {}
+    }
+    Vec::new()
+}
+
+/// The controllers overlay: chooses, shows or hides, closes.
+fn controllers(app: &mut App, action: Action) -> Vec<Effect> {
+    let n_kinds = app.lab().kinds().count();
+    let Overlay::Controllers { cursor } = &mut app.view.overlay else {
+        return Vec::new();
+    };
+    match action {
+        Action::Back | Action::OpenControllers | Action::Quit => app.view.overlay = Overlay::None,
+        Action::Up | Action::Down => *cursor = wrap(*cursor, n_kinds, action == Action::Up),
+        Action::Confirm | Action::ToggleShown | Action::TogglePause => {
+            let c = *cursor;
+            app.toggle_shown(c);
+        }
+        Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+        _ => {}
+    }
+    Vec::new()
+}
+
+/// The input line: typing, setting the value, cancelling.
+fn input(app: &mut App, action: Action) -> Vec<Effect> {
+    let Overlay::Input { text, .. } = &mut app.view.overlay else {
+        return Vec::new();
+    };
+    match action {
+        Action::TextKey(c) if text.chars().count() < 40 => text.push(c),
+        Action::TextBackspace => {
+            text.pop();
+        }
+        Action::Confirm => return app.confirm_input(),
+        Action::Back => {
+            app.view.overlay = Overlay::None;
+            app.say("input cancelled", false);
+        }
+        Action::Interrupt => {
+            app.view.overlay = Overlay::None;
+            return app.leave_or_ask(Leave::Quit);
+        }
+        _ => {}
+    }
+    Vec::new()
+}
+
+/// The sweep's robustness map: moves, chooses what the cells show, opens a point, closes.
+fn map(app: &mut App, action: Action) -> Vec<Effect> {
+    let Some(sw) = app.view.sweep.as_deref_mut() else {
+        app.view.overlay = Overlay::None;
+        return Vec::new();
+    };
+    let (table, state) = (&sw.0, &mut sw.1);
+    match action {
+        Action::Up => state.move_by(table, 0, 1),
+        Action::Down => state.move_by(table, 0, -1),
+        Action::Left => state.move_by(table, -1, 0),
+        Action::Right => state.move_by(table, 1, 0),
+        Action::TextKey('m') => state.next_measure(),
+        Action::TextKey('j') => state.toggle_joint(),
+        Action::TextKey('c') => state.next_shown(table),
+        Action::TextKey('l') => state.toggle_log(),
+        Action::Confirm => {
+            if let Some(p) = state.enter(table) {
+                app.view.overlay = Overlay::None;
+                return app.leave_or_ask(Leave::OpenPoint {
+                    preset: p.preset,
+                    set: p.set,
+                });
+            }
+        }
+        Action::Back | Action::TextKey('q') => app.view.overlay = Overlay::None,
+        Action::Interrupt => return app.leave_or_ask(Leave::Quit),
+        _ => {}
+    }
+    Vec::new()
+}
+
+/// The unsaved-tuning dialog: save, discard or cancel; a second Ctrl-C quits at once.
+fn leave(app: &mut App, action: Action) -> Vec<Effect> {
+    let Overlay::Leave { then } = &app.view.overlay else {
+        return Vec::new();
+    };
+    let then = then.clone();
+    match action {
+        Action::TextKey('s' | 'S') => app.save_and_leave(then),
+        Action::TextKey('d' | 'D') => app.leave(then),
+        // A second Ctrl-C quits at once.
+        Action::Interrupt => app.leave(Leave::Quit),
+        Action::TextKey('c' | 'C') | Action::Back => {
+            app.view.overlay = Overlay::None;
+            app.say("cancelled: still here, tuning kept", false);
+            Vec::new()
+        }
+        _ => Vec::new(),
+    }
+}
