@@ -3,10 +3,10 @@
 //!
 //! [`App`] holds the fixed [`Config`], the simulation [`Session`] (the lab, what it recorded,
 //! the tuning, a replay, an export, the [`Clock`]) and the [`View`] of it (focus, overlays,
-//! status line). Keys become [`Action`]s through the [`keymap`]; [`update`] hands an action to
-//! the function of the [`Mode`] it was pressed in (the workbench, or the overlay open). The
-//! wall clock enters as [`Action::Tick`] (so tests drive simulated time exactly); the UI only
-//! reads an `&App`. `update` does no I/O: what needs the
+//! status line). Keys become [`Action`]s through the [`keymap`], which gives every [`Mode`]
+//! (the workbench and each overlay) its rows; [`update`] hands an action to the function of
+//! the mode it was pressed in. The wall clock enters as [`Action::Tick`] (so tests drive
+//! simulated time exactly); the UI only reads an `&App`. `update` does no I/O: what needs the
 //! world (an export, the preset folder, a preset file) it returns as an [`Effect`], which the
 //! edge (`tui.rs`) carries out, feeding the result back in as an action
 //! ([`Action::ExportDone`], [`Action::PresetsListed`], [`Action::PresetLoaded`]).

@@ -79,7 +79,7 @@ fn a_recorded_session_replays_bit_for_bit() {
     go(&mut app, Action::Step { ms: 3333 });
     go(&mut app, Action::Export);
     go(&mut app, Action::Quit);
-    go(&mut app, Action::TextKey('d'));
+    go(&mut app, Action::DiscardAndLeave);
     assert!(app.quit);
     assert!(
         lines

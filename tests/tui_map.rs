@@ -59,13 +59,19 @@ fn the_map_opens_a_point_in_the_workbench() {
     let mut app = App::new(base, "case1-m2-3", "case1-m2-3", config);
     app.set_sweep(table);
     assert_eq!(app.view.overlay, Overlay::Map);
-    assert!(app.wants_text(), "letters go to the map");
+    let m =
+        ratatui::crossterm::event::KeyEvent::from(ratatui::crossterm::event::KeyCode::Char('m'));
+    assert_eq!(
+        armlab::app::keymap::action_for(app.mode(), &m),
+        Some(Action::MapMeasure),
+        "letters go to the map"
+    );
     let t = text(&app, 120, 40);
     assert!(t.contains("Robustness map"), "{t}");
     assert!(t.contains("plant.m2") && t.contains("disturbance.b"), "{t}");
     insta::assert_snapshot!("map_overlay_120x40", t);
     // Keys act on the map: the measure changes, the run behind does not reset.
-    update(&mut app, Action::TextKey('m'));
+    update(&mut app, Action::MapMeasure);
     update(&mut app, Action::Right);
     update(&mut app, Action::Right);
     update(&mut app, Action::Up);

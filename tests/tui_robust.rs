@@ -65,7 +65,7 @@ fn apply(app: &mut App, input: &Input) {
                 kind: KeyEventKind::Press,
                 state: ratatui::crossterm::event::KeyEventState::NONE,
             };
-            if let Some(a) = action_for(&ev) {
+            if let Some(a) = action_for(app.mode(), &ev) {
                 update(app, a);
             }
         }

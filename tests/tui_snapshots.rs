@@ -286,7 +286,7 @@ fn help_overlay_80x24_shows_every_key() {
         let mut a = app();
         update(&mut a, Action::ToggleHelp);
         let mut seen = String::new();
-        for _ in 0..armlab::app::keymap::KEYMAP.len() {
+        for _ in 0..armlab::app::keymap::help_rows().count() {
             let f = frame(&a, &colour(), w, h);
             assert!(f.contains(" Keys ") && f.contains(" of "), "{f}");
             for line in f.lines() {
@@ -301,7 +301,7 @@ fn help_overlay_80x24_shows_every_key() {
             seen.push_str(&f);
             update(&mut a, Action::Down);
         }
-        for b in armlab::app::keymap::KEYMAP {
+        for b in armlab::app::keymap::help_rows() {
             let keys = armlab::app::keymap::keys_label(b);
             assert!(
                 seen.contains(&format!(" {keys} ")),

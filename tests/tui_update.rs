@@ -1,10 +1,12 @@
 //! The workbench's one update function: each action's effect on the state.
 
+use armlab::app::keymap::action_for;
 use armlab::app::{Action, App, Config, DEFAULT_SPEED, Overlay, Panel, SPEEDS};
 use armlab::schema::Key;
 use armlab::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
 use armlab::sim::controller::computed_torque::ComputedTorque;
 use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
+use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
 /// Applies an action and carries out the effects it returns, as the workbench's loop does
 /// (blocking here: the loop runs exports on a worker thread).
@@ -543,7 +545,7 @@ fn the_tuned_mark_sticks_while_the_run_used_tuned_values() {
     update(&mut a, Action::OpenPicker);
     update(&mut a, Action::Confirm);
     assert!(matches!(a.view.overlay, Overlay::Leave { .. }));
-    update(&mut a, Action::TextKey('d'));
+    update(&mut a, Action::DiscardAndLeave);
     assert!(!a.tuned());
 }
 
@@ -701,7 +703,9 @@ fn the_controllers_overlay_shows_and_hides_but_never_the_last() {
     update(&mut a, Action::Confirm);
     assert_eq!(a.shown(), [FF, Fuzzy, Pid]);
     // Space toggles too while the overlay is open (it does not pause the run).
-    update(&mut a, Action::TogglePause);
+    let space = KeyEvent::from(KeyCode::Char(' '));
+    let toggle = action_for(a.mode(), &space).unwrap();
+    update(&mut a, toggle);
     assert_eq!(a.shown(), [FF, CT, Fuzzy, Pid]);
     assert!(!a.paused());
     for _ in 0..4 {

@@ -493,10 +493,10 @@ fn nothing_is_lost_by_accident() {
         update(&mut a, Action::Reset);
         update(&mut a, Action::TogglePause);
         assert!(!a.paused() && matches!(a.view.overlay, Overlay::Leave { .. }));
-        update(&mut a, Action::TextKey('c'));
+        update(&mut a, Action::Back);
         assert!(!a.quit && a.view.overlay == Overlay::None && a.unsaved());
         update(&mut a, leave);
-        update(&mut a, Action::TextKey('d'));
+        update(&mut a, Action::DiscardAndLeave);
         assert!(a.quit);
     }
     // A second Ctrl-C quits at once.
@@ -517,7 +517,7 @@ fn nothing_is_lost_by_accident() {
     update(&mut a, Action::FocusTuning);
     update(&mut a, Action::Right);
     update(&mut a, Action::Quit);
-    update(&mut a, Action::TextKey('s'));
+    update(&mut a, Action::SaveAndLeave);
     assert!(a.quit);
     assert!(dir.path().join("presets/case1-m2-3-tuned.toml").is_file());
 }

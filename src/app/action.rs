@@ -38,8 +38,6 @@ pub enum Action {
     OpenPicker,
     /// Open the overlay that chooses which controllers the plots show.
     OpenControllers,
-    /// Controllers overlay: show or hide the selected controller.
-    ToggleShown,
     /// Open or close the help overlay.
     ToggleHelp,
     /// Focus the next panel.
@@ -74,7 +72,7 @@ pub enum Action {
     ZoomPanel,
     /// Open the robustness map of the sweep given with `tui --sweep`.
     OpenMap,
-    /// A character typed into the open input line or dialog.
+    /// A character typed into the open input line.
     TextKey(char),
     /// Backspace in the open input line.
     TextBackspace,
@@ -91,8 +89,21 @@ pub enum Action {
     ToggleInput,
     /// Export the run so far.
     Export,
-    /// Overlay: open (picker) or toggle (controllers) the selected entry.
+    /// Overlay: open (picker, map) or toggle (controllers) the selected entry; the input line:
+    /// set the value typed.
     Confirm,
+    /// Map: the next measure (msse → mse → msat → ts → clamped steps → msse).
+    MapMeasure,
+    /// Map: joint 1 ↔ joint 2.
+    MapJoint,
+    /// Map: the next controller, then the CT / FF ratio (when both ran), then the first.
+    MapShown,
+    /// Map: log ↔ linear colour scale.
+    MapScale,
+    /// Unsaved-tuning dialog: save the parameters as a preset, then go on.
+    SaveAndLeave,
+    /// Unsaved-tuning dialog: go on without saving.
+    DiscardAndLeave,
     /// Text was pasted (bracketed paste): ignored, but said so, so that it does not run as keys.
     Pasted {
         /// Characters pasted.

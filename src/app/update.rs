@@ -1,7 +1,8 @@
 //! [`update`]: the one function that changes the workbench. Results of effects and the clock
 //! arrive whatever is open; a key's action goes to the function of the mode it was pressed
 //! in: the workbench, or the overlay open over it (help, picker, controllers, input line,
-//! sweep map, leave dialog).
+//! sweep map, leave dialog). Each acts only on the actions its [`keymap`](super::keymap) rows
+//! bind.
 
 use super::action::{Action, Effect};
 use super::keymap;
@@ -188,7 +189,7 @@ fn help(app: &mut App, action: Action) -> Vec<Effect> {
     match action {
         Action::ToggleHelp | Action::Back | Action::Quit => app.view.overlay = Overlay::None,
         Action::Up => *scroll = scroll.saturating_sub(1),
-        Action::Down => *scroll = (*scroll + 1).min(keymap::KEYMAP.len() - 1),
+        Action::Down => *scroll = (*scroll + 1).min(keymap::help_rows().count() - 1),
         Action::Interrupt => return app.leave_or_ask(Leave::Quit),
         _ => {}
     }
@@ -219,7 +220,7 @@ fn controllers(app: &mut App, action: Action) -> Vec<Effect> {
     match action {
         Action::Back | Action::OpenControllers | Action::Quit => app.view.overlay = Overlay::None,
         Action::Up | Action::Down => *cursor = wrap(*cursor, n_kinds, action == Action::Up),
-        Action::Confirm | Action::ToggleShown | Action::TogglePause => {
+        Action::Confirm => {
             let c = *cursor;
             app.toggle_shown(c);
         }
@@ -265,10 +266,10 @@ fn map(app: &mut App, action: Action) -> Vec<Effect> {
         Action::Down => state.move_by(table, 0, -1),
         Action::Left => state.move_by(table, -1, 0),
         Action::Right => state.move_by(table, 1, 0),
-        Action::TextKey('m') => state.next_measure(),
-        Action::TextKey('j') => state.toggle_joint(),
-        Action::TextKey('c') => state.next_shown(table),
-        Action::TextKey('l') => state.toggle_log(),
+        Action::MapMeasure => state.next_measure(),
+        Action::MapJoint => state.toggle_joint(),
+        Action::MapShown => state.next_shown(table),
+        Action::MapScale => state.toggle_log(),
         Action::Confirm => {
             if let Some(p) = state.enter(table) {
                 app.view.overlay = Overlay::None;
@@ -278,7 +279,7 @@ fn map(app: &mut App, action: Action) -> Vec<Effect> {
                 });
             }
         }
-        Action::Back | Action::TextKey('q') => app.view.overlay = Overlay::None,
+        Action::Back | Action::Quit => app.view.overlay = Overlay::None,
         Action::Interrupt => return app.leave_or_ask(Leave::Quit),
         _ => {}
     }
@@ -292,15 +293,251 @@ fn leave(app: &mut App, action: Action) -> Vec<Effect> {
     };
     let then = then.clone();
     match action {
-        Action::TextKey('s' | 'S') => app.save_and_leave(then),
-        Action::TextKey('d' | 'D') => app.leave(then),
+        Action::SaveAndLeave => app.save_and_leave(then),
+        Action::DiscardAndLeave => app.leave(then),
         // A second Ctrl-C quits at once.
         Action::Interrupt => app.leave(Leave::Quit),
-        Action::TextKey('c' | 'C') | Action::Back => {
+        Action::Back => {
             app.view.overlay = Overlay::None;
             app.say("cancelled: still here, tuning kept", false);
             Vec::new()
         }
         _ => Vec::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Help cannot drift: no mode reacts to an action its keymap rows do not bind.
+
+    use std::path::PathBuf;
+
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+    use super::*;
+    use crate::app::Config;
+    use crate::app::keymap::{KEYMAP, KeyChord, action_for, bindings};
+    use crate::sim::{ByController, ControllerKind};
+    use crate::sweep::rows::{Outcome, Row, Status, csv_writer};
+    use crate::sweep::table::SweepTable;
+    use crate::sweep::{Meta, Plan, SpecArgs};
+
+    const CASE: &str = include_str!("../../tests/tui_fixture/case1-m2-3.toml");
+
+    /// Every controller (so the controllers overlay can hide one), recording (so a journal line
+    /// shows a reaction too).
+    fn app() -> App {
+        let mut scn = crate::preset::parse(CASE).expect("the fixture parses");
+        scn.lab.controllers = ControllerKind::ALL.to_vec();
+        let config = Config {
+            export_dir: PathBuf::from("exports-never-written"),
+            preset_dir: Some(PathBuf::from("presets-never-read")),
+            version: "test",
+            recording: true,
+        };
+        App::new(scn, "case1-m2-3", "case1-m2-3", config)
+    }
+
+    /// A 3 × 2 grid sweep, its values made up.
+    fn sweep() -> SweepTable {
+        let vary = [
+            "plant.m2=2:4:3".to_string(),
+            "disturbance.b=0,100".to_string(),
+        ];
+        let plan = Plan::load(&SpecArgs {
+            preset: "case1-m2-3",
+            vary: &vary,
+            ..SpecArgs::default()
+        })
+        .expect("a valid sweep");
+        let columns = plan.columns();
+        let mut w = csv_writer(Vec::new());
+        w.write_record(columns.header()).unwrap();
+        for i in 0..plan.total() {
+            let p = plan.point(i);
+            let m = 1e-3 * (i + 1) as f64;
+            let outcome = Outcome {
+                msse: [Some(m), Some(m)],
+                mse: [Some(m * m), Some(m * m)],
+                msat: [Some(1.0), Some(1.0)],
+                ts: [Some(1.0), Some(1.0)],
+                clamped: [0, 0],
+                status: Status::Ok,
+            };
+            let mut results = ByController::new();
+            results.insert(ControllerKind::FuzzyFnn, outcome.clone());
+            results.insert(ControllerKind::ComputedTorque, outcome);
+            let row = Row {
+                index: i,
+                seed: p.seed,
+                values: p.values,
+                results,
+            };
+            w.write_record(columns.fields(&row)).unwrap();
+        }
+        let csv = w.into_inner().unwrap();
+        let mut meta = Meta::new(&plan, None, "2026-01-01T00:00:00Z".into());
+        meta.rows = plan.total();
+        SweepTable::from_reader("grid.csv", meta, &csv[..]).expect("the table reads back")
+    }
+
+    /// The workbench in each mode, in the states where most keys do something: running, and
+    /// paused a few steps in with each panel focused; each overlay open.
+    fn setups() -> Vec<(String, Box<dyn Fn() -> App>)> {
+        let mut out: Vec<(String, Box<dyn Fn() -> App>)> = vec![("running".into(), Box::new(app))];
+        for p in Panel::ALL {
+            out.push((
+                format!("paused on {p:?}"),
+                Box::new(move || {
+                    let mut a = app();
+                    update(&mut a, Action::Step { ms: 20 });
+                    a.view.focus = p;
+                    a
+                }),
+            ));
+        }
+        let open = |actions: Vec<Action>| {
+            move || {
+                let mut a = app();
+                update(&mut a, Action::Step { ms: 20 });
+                for x in &actions {
+                    update(&mut a, x.clone());
+                }
+                a
+            }
+        };
+        let entries = crate::preset::list(None);
+        let tuned = vec![Action::FocusTuning, Action::Right, Action::Quit];
+        out.push(("help".into(), Box::new(open(vec![Action::ToggleHelp]))));
+        out.push((
+            "picker".into(),
+            Box::new(open(vec![Action::PresetsListed(entries)])),
+        ));
+        out.push((
+            "controllers".into(),
+            Box::new(open(vec![Action::OpenControllers])),
+        ));
+        let input = vec![Action::FocusTuning, Action::Confirm];
+        out.push(("input".into(), Box::new(open(input))));
+        out.push(("leave".into(), Box::new(open(tuned))));
+        out.push((
+            "map".into(),
+            Box::new(move || {
+                let mut a = open(vec![])();
+                a.set_sweep(sweep());
+                a
+            }),
+        ));
+        out
+    }
+
+    /// Every action a key can produce in any mode, every character typed, and every action of
+    /// the table.
+    fn candidates() -> Vec<Action> {
+        let mut codes: Vec<KeyCode> = (' '..='~').chain(['é', 'ß']).map(KeyCode::Char).collect();
+        codes.extend([
+            KeyCode::Esc,
+            KeyCode::Tab,
+            KeyCode::BackTab,
+            KeyCode::Enter,
+            KeyCode::Backspace,
+            KeyCode::Up,
+            KeyCode::Down,
+            KeyCode::Left,
+            KeyCode::Right,
+            KeyCode::Home,
+            KeyCode::End,
+            KeyCode::PageUp,
+            KeyCode::PageDown,
+            KeyCode::Delete,
+            KeyCode::Insert,
+            KeyCode::F(1),
+        ]);
+        let mods = [
+            KeyModifiers::NONE,
+            KeyModifiers::SHIFT,
+            KeyModifiers::CONTROL,
+            KeyModifiers::ALT,
+            KeyModifiers::CONTROL | KeyModifiers::SHIFT,
+        ];
+        let mut out: Vec<Action> = KEYMAP.iter().map(|b| b.action.clone()).collect();
+        out.push(Action::TextBackspace);
+        for &c in &codes {
+            if let KeyCode::Char(ch) = c {
+                out.push(Action::TextKey(ch));
+            }
+            for m in mods {
+                let ev = KeyEvent::new(c, m);
+                out.extend(Mode::ALL.iter().filter_map(|&mode| action_for(mode, &ev)));
+            }
+        }
+        let mut unique: Vec<Action> = Vec::new();
+        for a in out {
+            if !unique.contains(&a) {
+                unique.push(a);
+            }
+        }
+        unique
+    }
+
+    /// True when a row of `mode` produces `action`.
+    fn bound(mode: Mode, action: &Action) -> bool {
+        bindings(mode).any(|b| {
+            b.action == *action
+                || matches!(action, Action::TextKey(_)) && b.keys.contains(&KeyChord::AnyChar)
+        })
+    }
+
+    #[test]
+    fn no_mode_reacts_to_a_key_its_keymap_rows_do_not_list() {
+        let candidates = candidates();
+        for (name, setup) in setups() {
+            let mode = setup().mode();
+            let mut reacted = 0;
+            for action in &candidates {
+                let mut a = setup();
+                let before = format!("{a:?}");
+                let effects = update(&mut a, action.clone());
+                if effects.is_empty() && format!("{a:?}") == before {
+                    continue;
+                }
+                reacted += 1;
+                assert!(
+                    bound(mode, action),
+                    "{name} ({mode:?}) reacts to {action:?}, which none of its keymap rows binds"
+                );
+            }
+            // The state is seen to change: every mode reacts to its own keys.
+            assert!(
+                reacted >= 3,
+                "{name} ({mode:?}) reacted to {reacted} actions only"
+            );
+        }
+    }
+
+    #[test]
+    fn every_key_of_a_mode_reaches_that_mode() {
+        // The edge's keys, through the keymap: a key the keymap gives `mode` comes back as an
+        // action `mode`'s rows bind (and nothing else acts there).
+        for (name, setup) in setups() {
+            let mode = setup().mode();
+            for b in bindings(mode) {
+                for k in b.keys {
+                    let KeyChord::Key { code, ctrl } = *k else {
+                        continue;
+                    };
+                    let mods = if ctrl {
+                        KeyModifiers::CONTROL
+                    } else {
+                        KeyModifiers::NONE
+                    };
+                    let got = action_for(mode, &KeyEvent::new(code, mods));
+                    assert!(
+                        got.as_ref().is_some_and(|a| bound(mode, a)),
+                        "{name}: {k:?} gives {got:?}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -122,7 +122,8 @@ impl Overlay {
     }
 }
 
-/// Where keys act: the workbench itself, or the overlay open over it;
+/// Where keys act: the workbench itself, or the overlay open over it. Each binding of the
+/// [`keymap`](crate::app::keymap) says which modes it applies to, and
 /// [`update`](crate::app::update()) has one function per mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {

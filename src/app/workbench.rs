@@ -100,15 +100,6 @@ impl App {
         self.view.mode()
     }
 
-    /// True when the open overlay takes typed characters (the input line, the leave dialog):
-    /// the edge then sends them as [`Action::TextKey`](crate::app::Action::TextKey).
-    pub fn wants_text(&self) -> bool {
-        matches!(
-            self.view.overlay,
-            Overlay::Input { .. } | Overlay::Leave { .. } | Overlay::Map
-        )
-    }
-
     /// The sweep and its map's state, when one was given.
     pub fn sweep(&self) -> Option<&(SweepTable, MapState)> {
         self.view.sweep.as_deref()

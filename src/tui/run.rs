@@ -278,12 +278,7 @@ fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
 fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
     match ev {
         Event::Key(k) => {
-            let a = if app.wants_text() {
-                text_action(k)
-            } else {
-                action_for(k)
-            };
-            if let Some(a) = a {
+            if let Some(a) = action_for(app.mode(), k) {
                 dispatch(app, a, edge);
             }
         }
@@ -297,28 +292,6 @@ fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
         // Resize (and anything else) only needs a redraw, which follows.
         _ => {}
     }
-}
-
-/// A key while an input line or dialog is open: characters are typed, not bound.
-pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
-    use ratatui::crossterm::event::{KeyCode, KeyEventKind, KeyModifiers};
-    if k.kind == KeyEventKind::Release {
-        return None;
-    }
-    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
-    Some(match k.code {
-        KeyCode::Char('c') if ctrl => Action::Interrupt,
-        KeyCode::Char(_) if ctrl => return None,
-        KeyCode::Char(c) => Action::TextKey(c),
-        KeyCode::Backspace => Action::TextBackspace,
-        KeyCode::Up => Action::Up,
-        KeyCode::Down => Action::Down,
-        KeyCode::Left => Action::Left,
-        KeyCode::Right => Action::Right,
-        KeyCode::Enter => Action::Confirm,
-        KeyCode::Esc => Action::Back,
-        _ => return None,
-    })
 }
 
 /// The longest wall-clock interval one tick accounts for: two frames, and at least half a

@@ -8,7 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 
 use super::{MIN_SIZE, View};
-use crate::app::keymap::{KEYMAP, keys_label};
+use crate::app::Mode;
+use crate::app::keymap::{self, keys_label};
 use crate::preset::{Entry, Source};
 
 /// A rectangle of at most `w × h` centred in `area`.
@@ -50,7 +51,13 @@ fn help_note(view: &View) -> String {
         .kinds()
         .map(|k| format!("{} = {}", k.short(), k.label()))
         .collect();
-    format!(" {}. Esc or ? closes this help.", names.join(", "))
+    let key = |a: &crate::app::Action| keymap::key_for(Mode::Help, a).unwrap_or_default();
+    format!(
+        " {}. {} or {} closes this help.",
+        names.join(", "),
+        key(&crate::app::Action::Back),
+        key(&crate::app::Action::ToggleHelp)
+    )
 }
 
 /// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
@@ -59,7 +66,9 @@ fn help_note(view: &View) -> String {
 pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let note_text = help_note(view);
-    let entries: Vec<(String, &str)> = KEYMAP.iter().map(|b| (keys_label(b), b.help)).collect();
+    let entries: Vec<(String, &str)> = keymap::help_rows()
+        .map(|b| (keys_label(b), b.help))
+        .collect();
     let key_w = entries
         .iter()
         .map(|(k, _)| k.chars().count())
@@ -134,10 +143,11 @@ pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
             }
         }
         let title = format!(
-            " Keys {}–{} of {} · ↑↓ scroll · Esc closes ",
+            " Keys {}–{} of {} · {} ",
             first + 1,
             i,
-            entries.len()
+            entries.len(),
+            keymap::hint(Mode::Help, " · ")
         );
         let block = Block::default()
             .borders(Borders::ALL)
@@ -236,7 +246,7 @@ pub fn picker(view: &View, entries: &[Entry], cursor: usize, area: Rect, buf: &m
         .border_style(t.focused())
         .title(Span::styled(" Open a preset ", t.strong()))
         .title_bottom(Span::styled(
-            " ↑↓ choose · Enter open · Esc close ",
+            format!(" {} ", keymap::hint(Mode::Picker, " · ")),
             t.faint(),
         ));
     let inner = b.inner(r);
@@ -290,7 +300,7 @@ pub fn controllers(view: &View, cursor: usize, area: Rect, buf: &mut Buffer) {
         .border_style(t.focused())
         .title(Span::styled(" Controllers shown ", t.strong()))
         .title_bottom(Span::styled(
-            " ↑↓ choose · Enter show/hide · Esc ",
+            format!(" {} ", keymap::hint(Mode::Controllers, " · ")),
             t.faint(),
         ));
     let inner = b.inner(r);
@@ -326,7 +336,10 @@ pub fn input(view: &View, key: &crate::schema::Key, text: &str, area: Rect, buf:
         .borders(Borders::ALL)
         .border_style(t.focused())
         .title(Span::styled(format!(" Set {} ", key.path()), t.strong()))
-        .title_bottom(Span::styled(" Enter set · Esc cancel ", t.faint()));
+        .title_bottom(Span::styled(
+            format!(" {} ", keymap::hint(Mode::Input, " · ")),
+            t.faint(),
+        ));
     let inner = b.inner(r);
     b.render(r, buf);
     let allowed = format!("allowed: {} {}", key.param.allowed(), key.param.unit);
@@ -398,7 +411,7 @@ pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer
             t.strong(),
         ))
         .title_bottom(Span::styled(
-            " s save as preset · d discard · c cancel (Esc) · Ctrl-C quit ",
+            format!(" {} ", keymap::hint(Mode::Leave, " · ")),
             t.faint(),
         ));
     let inner = b.inner(r);

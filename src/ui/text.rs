@@ -11,7 +11,7 @@ use ratatui::widgets::{Paragraph, Widget};
 use super::fit;
 use super::{View, block};
 use crate::app::SPEEDS;
-use crate::app::keymap::{KEYMAP, key_label};
+use crate::app::keymap::{self, KEYMAP, key_label};
 use crate::fmt;
 use crate::fmt::sig4;
 use crate::report::paper_row;
@@ -628,7 +628,7 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
 pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     if view.app.view.overlay == crate::app::Overlay::Map {
-        let keys = " ←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  Esc close";
+        let keys = format!(" {}", keymap::hint(crate::app::Mode::Map, "  "));
         let line = fit::fit(
             vec![Span::styled(keys, t.faint())],
             area.width as usize,
