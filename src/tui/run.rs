@@ -155,7 +155,7 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
         let mut app = App::new(base, &stem, &name, config);
-        app.paused = true;
+        app.set_paused(true);
         app.set_sweep(table);
         app
     } else if let Some(file) = &args.replay {
@@ -235,8 +235,8 @@ fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::
     let header = crate::files::journal::Header {
         armlab_journal: crate::files::journal::VERSION,
         armlab_version: env!("CARGO_PKG_VERSION").to_string(),
-        source: app.source.clone(),
-        stem: app.stem.clone(),
+        source: app.source().to_string(),
+        stem: app.stem().to_string(),
         preset: app.lab().scenario().clone(),
     };
     writeln!(w, "{}", crate::files::journal::header_line(&header))
@@ -285,12 +285,7 @@ fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
 fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
     match ev {
         Event::Key(k) => {
-            let a = if app.wants_text() {
-                text_action(k)
-            } else {
-                action_for(k)
-            };
-            if let Some(a) = a {
+            if let Some(a) = action_for(app.mode(), k) {
                 dispatch(app, a, edge);
             }
         }
@@ -304,28 +299,6 @@ fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
         // Resize (and anything else) only needs a redraw, which follows.
         _ => {}
     }
-}
-
-/// A key while an input line or dialog is open: characters are typed, not bound.
-pub fn text_action(k: &event::KeyEvent) -> Option<Action> {
-    use ratatui::crossterm::event::{KeyCode, KeyEventKind, KeyModifiers};
-    if k.kind == KeyEventKind::Release {
-        return None;
-    }
-    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
-    Some(match k.code {
-        KeyCode::Char('c') if ctrl => Action::Interrupt,
-        KeyCode::Char(_) if ctrl => return None,
-        KeyCode::Char(c) => Action::TextKey(c),
-        KeyCode::Backspace => Action::TextBackspace,
-        KeyCode::Up => Action::Up,
-        KeyCode::Down => Action::Down,
-        KeyCode::Left => Action::Left,
-        KeyCode::Right => Action::Right,
-        KeyCode::Enter => Action::Confirm,
-        KeyCode::Esc => Action::Back,
-        _ => return None,
-    })
 }
 
 /// The longest wall-clock interval one tick accounts for: two frames, and at least half a
