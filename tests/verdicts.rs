@@ -144,7 +144,7 @@ fn no_run_beats_the_torque_limit_bound() {
 /// reason is one the measure can have.
 #[test]
 fn every_departure_has_a_documented_reason() {
-    use armlab::report::verdict::Measure;
+    use armlab::sim::metrics::Measure;
     let mut departures = 0;
     for r in reports() {
         for kind in ControllerKind::PAPER {

@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 
 use super::run::{Outcome, Report};
-use super::verdict::{Cell, Measure, Reason, Verdict, Verdicts};
+use super::verdict::{Cell, Reason, Verdict, Verdicts};
 use crate::fmt;
+use crate::sim::metrics::Measure;
 use crate::sim::scenario::PaperRow;
 
 /// Formats an optional value with `f`, or "n/a".

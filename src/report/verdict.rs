@@ -22,6 +22,7 @@ use serde::Serialize;
 
 use crate::fmt;
 use crate::report::{ControllerReport, Report};
+use crate::sim::metrics::Measure;
 use crate::sim::plant::Trig;
 use crate::sim::scenario::PaperRow;
 use crate::sim::{ByController, ControllerKind, Lab, LabStep, Scenario};
@@ -36,49 +37,23 @@ pub const TRANSIENT_SHARE: f64 = 0.9;
 /// input range ±1/Ge) for the wind-up to be its cause.
 pub const WINDUP_GAP_S: f64 = 0.5;
 
-/// The measures of the paper's tables.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Measure {
-    /// Maximum |e| over the last 10 s (rad).
-    Msse,
-    /// Mean-square error (rad²).
-    Mse,
-    /// Mean-square applied torque (N²·m²).
-    Msat,
-    /// Settling time, the larger of the two joints' (s).
-    Ts,
+/// The tolerance within which armlab's value of `m` agrees with the paper's (docs/reproduction.md
+/// says why each).
+pub fn tolerance(m: Measure) -> Tolerance {
+    match m {
+        Measure::Msse | Measure::Mse => Tolerance::Ratio(1.5),
+        Measure::Msat => Tolerance::Ratio(1.1),
+        Measure::Ts => Tolerance::Within(0.5),
+    }
 }
 
-impl Measure {
-    /// The measure's name in tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Measure::Msse => "msse",
-            Measure::Mse => "mse",
-            Measure::Msat => "msat",
-            Measure::Ts => "ts",
-        }
-    }
-
-    /// The tolerance within which armlab's value agrees with the paper's (README, "Reproduced
-    /// tables", says why each).
-    pub fn tolerance(self) -> Tolerance {
-        match self {
-            Measure::Msse | Measure::Mse => Tolerance::Ratio(1.5),
-            Measure::Msat => Tolerance::Ratio(1.1),
-            Measure::Ts => Tolerance::Within(0.5),
-        }
-    }
-
-    /// The paper's table unit: (factor to it, its exponent suffix, the SI unit).
-    fn table_unit(self) -> (f64, &'static str, &'static str) {
-        match self {
-            Measure::Msse => (1e4, "e-4", "rad"),
-            Measure::Mse => (1e3, "e-3", "rad²"),
-            Measure::Msat => (1.0, "", "N²m²"),
-            Measure::Ts => (1.0, "", "s"),
-        }
+/// The paper's table unit of `m`: (factor to it, its exponent suffix, the SI unit).
+fn table_unit(m: Measure) -> (f64, &'static str, &'static str) {
+    match m {
+        Measure::Msse => (1e4, "e-4", "rad"),
+        Measure::Mse => (1e3, "e-3", "rad²"),
+        Measure::Msat => (1.0, "", "N²m²"),
+        Measure::Ts => (1.0, "", "s"),
     }
 }
 
@@ -456,7 +431,7 @@ pub fn judge(
             };
         };
         let ratio = (pv != 0.0).then(|| a / pv);
-        if m.tolerance().agrees(a, pv) {
+        if tolerance(m).agrees(a, pv) {
             return Cell {
                 armlab: Some(a),
                 paper: pv,
@@ -522,7 +497,7 @@ fn why(reason: Reason, detail: String) -> Why {
 /// `0.152e-3 rad²` in the table's unit of the measure, or `2.7e-6 rad²` for a value too small
 /// for it.
 fn in_unit(m: Measure, v: f64) -> String {
-    let (k, exp, unit) = m.table_unit();
+    let (k, exp, unit) = table_unit(m);
     if (v * k).abs() >= 0.01 || v == 0.0 {
         format!("{}{exp} {unit}", fmt::sig3(v * k))
     } else {
@@ -610,7 +585,7 @@ fn why_msat(scn: &Scenario, a: f64, p: f64, ev: &JointEvidence, e: &Evidence) ->
     if rest_steps > 0 {
         let steady = (ev.sum_tau2 - ev.sum_tau2_opening) / rest_steps as f64;
         let opening_part = ev.sum_tau2_opening * scn.sim.dt_s / (ev.n as f64 * scn.sim.dt_s);
-        if Measure::Msat.tolerance().agrees(steady, p) {
+        if tolerance(Measure::Msat).agrees(steady, p) {
             return why(
                 Reason::OpeningTorque,
                 format!(

@@ -260,6 +260,55 @@ impl PeriodRms {
     }
 }
 
+/// The paper's measures (§4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    /// Maximum |e| over the steady window (rad).
+    Msse,
+    /// Mean-square error (rad²).
+    Mse,
+    /// Mean-square applied torque (N²·m²).
+    Msat,
+    /// Settling time (s).
+    Ts,
+}
+
+impl Measure {
+    /// Every measure, in the paper's order.
+    pub const ALL: [Measure; 4] = [Measure::Msse, Measure::Mse, Measure::Msat, Measure::Ts];
+
+    /// Its name in tables (`msse`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Msse => "msse",
+            Measure::Mse => "mse",
+            Measure::Msat => "msat",
+            Measure::Ts => "ts",
+        }
+    }
+
+    /// Its SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Measure::Msse => "rad",
+            Measure::Mse => "rad²",
+            Measure::Msat => "N²·m²",
+            Measure::Ts => "s",
+        }
+    }
+
+    /// Its value in `m`.
+    pub fn of(self, m: &JointMeasures) -> Option<f64> {
+        match self {
+            Measure::Msse => m.msse,
+            Measure::Mse => m.mse,
+            Measure::Msat => m.msat,
+            Measure::Ts => m.ts,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
