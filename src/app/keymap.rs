@@ -3,7 +3,7 @@
 //! overlay's hint line is made of its rows' hints; the edge turns key events into actions with
 //! [`action_for`]. All three read this table, so none of them can drift from the others.
 
-use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::action::Action;
 use super::view::{Mode, Panel};

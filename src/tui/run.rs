@@ -340,7 +340,7 @@ pub fn run(
             if term::take_redraw() {
                 // A fresh terminal object draws the next frame whole. (Terminal::clear would
                 // ask the terminal for the cursor position, and wait for an answer.)
-                crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
+                ratatui::crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
                 *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
                 // Stopped for a while: the clock does not catch up on the stop.
                 last_tick = Instant::now();

@@ -18,9 +18,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use crossterm::cursor::{Hide, Show};
-use crossterm::event::{DisableBracketedPaste, EnableBracketedPaste};
-use crossterm::terminal::{
+use ratatui::crossterm::cursor::{Hide, Show};
+use ratatui::crossterm::event::{DisableBracketedPaste, EnableBracketedPaste};
+use ratatui::crossterm::terminal::{
     EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
 };
 use signal_hook::iterator::Signals;
@@ -106,7 +106,7 @@ pub fn enter() -> io::Result<()> {
     // Marked first: a signal from here on restores whatever part of this took effect.
     ENTERED.store(true, Ordering::SeqCst);
     enable_raw_mode()?;
-    crossterm::execute!(
+    ratatui::crossterm::execute!(
         io::stdout(),
         EnterAlternateScreen,
         EnableBracketedPaste,
@@ -122,7 +122,7 @@ pub fn leave() {
         return;
     }
     let mut out = io::stdout();
-    let _ = crossterm::execute!(out, DisableBracketedPaste, LeaveAlternateScreen, Show);
+    let _ = ratatui::crossterm::execute!(out, DisableBracketedPaste, LeaveAlternateScreen, Show);
     let _ = out.flush();
     let _ = disable_raw_mode();
 }
