@@ -221,32 +221,28 @@ pub fn verdict_row(v: &Verdicts) -> String {
 /// The width the departure lines of the text table are wrapped to.
 pub const TEXT_WIDTH: usize = 100;
 
-/// `text` wrapped at spaces to `width` characters, the first line after `first`, the others
+/// `text` wrapped at spaces to `width` columns, the first line after `first`, the others
 /// after `rest`; every line ends with a newline. A word longer than a line stands alone.
 fn wrap(text: &str, width: usize, first: &str, rest: &str) -> String {
-    let mut out = String::new();
-    let mut line = first.to_string();
-    let mut len = first.chars().count();
-    let mut empty = true;
-    for word in text.split(' ').filter(|w| !w.is_empty()) {
-        let w = word.chars().count();
-        if !empty && len + 1 + w > width {
-            out.push_str(&line);
-            out.push('\n');
-            line = rest.to_string();
-            len = rest.chars().count();
-            empty = true;
-        }
-        if !empty {
-            line.push(' ');
-            len += 1;
-        }
-        line.push_str(word);
-        len += w;
-        empty = false;
+    // One space between words, as the text is read word by word.
+    let words: Vec<&str> = text.split(' ').filter(|w| !w.is_empty()).collect();
+    if words.is_empty() {
+        // No words: the first line's indent alone (textwrap gives an empty line).
+        return format!("{first}\n");
     }
-    out.push_str(&line);
-    out.push('\n');
+    let text = words.join(" ");
+    let options = textwrap::Options::new(width)
+        .initial_indent(first)
+        .subsequent_indent(rest)
+        .word_separator(textwrap::WordSeparator::AsciiSpace)
+        .word_splitter(textwrap::WordSplitter::NoHyphenation)
+        .wrap_algorithm(textwrap::WrapAlgorithm::FirstFit)
+        .break_words(false);
+    let mut out = String::new();
+    for line in textwrap::wrap(&text, options) {
+        out.push_str(&line);
+        out.push('\n');
+    }
     out
 }
 
@@ -352,10 +348,19 @@ mod tests {
         let text = "mse j1 ×0.30: opening transient: 97.0 % of Σe² falls in the first 1 s, \
                     closing the error from q(0); the rest of the run adds 2.7e-6 rad² to the mse";
         let w = wrap(text, 40, "  ", "    ");
-        assert!(w.lines().all(|l| l.chars().count() <= 40), "{w}");
+        assert!(
+            w.lines()
+                .all(|l| unicode_width::UnicodeWidthStr::width(l) <= 40),
+            "{w}"
+        );
         assert!(w.lines().skip(1).all(|l| l.starts_with("    ")));
         let words: Vec<&str> = w.split_whitespace().collect();
         assert_eq!(words, text.split_whitespace().collect::<Vec<_>>());
         assert_eq!(wrap("x", 10, "", ""), "x\n");
+        // A word longer than a line stands alone, whole.
+        assert_eq!(
+            wrap("ab abcdefghij cd", 6, "", " "),
+            "ab\n abcdefghij\n cd\n"
+        );
     }
 }

@@ -3,6 +3,19 @@
 
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
+use unicode_width::UnicodeWidthChar;
+
+/// The longest start of `s` that takes at most `w` columns.
+pub fn prefix(s: &str, w: usize) -> &str {
+    let mut used = 0;
+    for (i, c) in s.char_indices() {
+        used += c.width().unwrap_or(0);
+        if used > w {
+            return &s[..i];
+        }
+    }
+    s
+}
 
 /// The parts that fit `width` whole, in order; when one does not, it and the rest are left
 /// out and a `…` (in `mark`) ends the line.
@@ -21,7 +34,7 @@ pub fn fit<'a>(parts: Vec<Span<'a>>, width: usize, mark: Style) -> Line<'a> {
         }
         if out.is_empty() {
             // Text only (a note, a message): cut it, visibly.
-            let keep: String = p.content.chars().take(width.saturating_sub(1)).collect();
+            let keep = prefix(&p.content, width.saturating_sub(1)).to_string();
             out.push(Span::styled(keep, p.style));
         }
         break;

@@ -9,6 +9,7 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
+use unicode_width::UnicodeWidthStr;
 
 use super::{View, block};
 use crate::sim::fuzzy::{FuzzyParams, Surface};
@@ -83,7 +84,7 @@ pub fn surface_panel(
                 "τf(em, ėm)",
             ]
             .into_iter()
-            .find(|h| h.chars().count() + name.chars().count() <= room)
+            .find(|h| h.width() + name.width() <= room)
             .unwrap_or("τf");
             title.push(Span::styled(head, t.strong()));
             title.push(Span::styled(name, t.faint()));
@@ -115,17 +116,13 @@ pub fn surface_panel(
     x += 6;
     let low = format!("{} ", compact(-s.gu));
     buf.set_string(x, y, &low, Style::new());
-    x += low.chars().count() as u16;
+    x += low.width() as u16;
     // Where no rule fires (an imported controller that leaves part of the window uncovered)
     // τf is undefined: drawn as NO_RULE, never as a colour of the scale, which would read 0.
     // The legend says so, the ramp shortened to make room.
     let uncovered = s.values.iter().any(|v| v.is_nan());
     let note = format!(" {NO_RULE} no rule");
-    let reserve = if uncovered {
-        note.chars().count() as u16
-    } else {
-        0
-    };
+    let reserve = if uncovered { note.width() as u16 } else { 0 };
     let steps = 16u16.min(inner.right().saturating_sub(x + 14 + reserve));
     for k in 0..steps {
         let v = -1.0 + 2.0 * (f64::from(k) + 0.5) / f64::from(steps);
@@ -135,8 +132,8 @@ pub fn surface_panel(
     x += steps;
     let scale = format!(" {} N·m", compact(s.gu));
     buf.set_string(x, y, &scale, Style::new());
-    x += scale.chars().count() as u16;
-    if uncovered && x + note.chars().count() as u16 <= inner.right() {
+    x += scale.width() as u16;
+    if uncovered && x + note.width() as u16 <= inner.right() {
         buf.set_string(x, y, &note, t.faint());
     }
 
@@ -172,10 +169,10 @@ pub fn surface_panel(
     let right = format!("{:+.3}", s.em_max);
     buf.set_string(plot.x, xl, &left, t.faint());
     let mid = "em (rad) →";
-    let mid_x = plot.x + (plot.width.saturating_sub(mid.chars().count() as u16)) / 2;
+    let mid_x = plot.x + (plot.width.saturating_sub(mid.width() as u16)) / 2;
     buf.set_string(mid_x, xl, mid, t.strong());
     buf.set_string(
-        plot.right().saturating_sub(right.len() as u16),
+        plot.right().saturating_sub(right.width() as u16),
         xl,
         &right,
         t.faint(),

@@ -31,6 +31,7 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Widget};
+use unicode_width::UnicodeWidthStr;
 
 use super::theme::{RAMP, Theme};
 use crate::app::map::{Cell, MapState, Shown};
@@ -144,7 +145,7 @@ fn legend(scale: Option<Scale>, unit: &str, t: &Theme, x0: u16, y: u16, w: u16, 
     };
     let low = format!("{} ", crate::fmt::short(s.lo));
     buf.set_stringn(x, y, &low, (end - x) as usize, Style::new());
-    x += low.chars().count() as u16;
+    x += low.width() as u16;
     let steps = 8u16.min(end.saturating_sub(x + 12));
     for k in 0..steps {
         let (ch, st) = heat(t, (f64::from(k) + 0.5) / f64::from(steps));
@@ -153,9 +154,9 @@ fn legend(scale: Option<Scale>, unit: &str, t: &Theme, x0: u16, y: u16, w: u16, 
     x += steps;
     let high = format!(" {} {unit}", crate::fmt::short(s.hi));
     buf.set_stringn(x, y, &high, end.saturating_sub(x) as usize, Style::new());
-    x += high.chars().count() as u16;
+    x += high.width() as u16;
     let marks = "   ✗ diverged  · no run";
-    if x + marks.chars().count() as u16 <= end {
+    if x + marks.width() as u16 <= end {
         buf.set_string(x, y, "   ", Style::new());
         buf.set_string(x + 3, y, "✗", t.alarm());
         buf.set_string(x + 4, y, " diverged  · no run", t.faint());
@@ -184,7 +185,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
         Some(v) => v.values.iter().map(|&x| crate::fmt::short(x)).collect(),
         None => vec![String::new()],
     };
-    let lw = ylabels.iter().map(|s| s.chars().count()).max().unwrap_or(0) as u16 + 1;
+    let lw = ylabels.iter().map(|s| s.width()).max().unwrap_or(0) as u16 + 1;
     let top = inner.y + 3;
     // Rows left: name of y (1), plot, x labels (1), x name (1), readout (1).
     let plot_h = inner.height.saturating_sub(3 + 3);
@@ -263,7 +264,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
     // x labels, as many as fit without overlapping.
     let xl = top + shown_y as u16 * ch;
     let xlabels: Vec<String> = xa.values.iter().map(|&v| crate::fmt::short(v)).collect();
-    let widest = xlabels.iter().map(|s| s.chars().count()).max().unwrap_or(1) as u16;
+    let widest = xlabels.iter().map(|s| s.width()).max().unwrap_or(1) as u16;
     let every = (widest + 1).div_ceil(cw).max(1) as usize;
     for cx in (0..shown_x).filter(|c| (ox + c) % every == 0) {
         let x0 = plot_x + cx as u16 * cw;

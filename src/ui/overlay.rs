@@ -6,6 +6,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
+use unicode_width::UnicodeWidthStr;
 
 use super::{MIN_SIZE, View};
 use crate::app::Mode;
@@ -30,11 +31,11 @@ pub fn too_small(area: Rect, buf: &mut Buffer) {
         "terminal too small (need {}×{}, have {}×{})",
         MIN_SIZE.0, MIN_SIZE.1, area.width, area.height
     );
-    let w = (msg.chars().count() as u16).min(area.width);
+    let w = (msg.width() as u16).min(area.width);
     let rows = if area.width == 0 {
         1
     } else {
-        (msg.chars().count() as u16).div_ceil(area.width.max(1))
+        (msg.width() as u16).div_ceil(area.width.max(1))
     };
     let r = centred(area, w, rows.max(1));
     Paragraph::new(msg)
@@ -69,11 +70,7 @@ pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
     let entries: Vec<(String, &str)> = keymap::help_rows()
         .map(|b| (keys_label(b), b.help))
         .collect();
-    let key_w = entries
-        .iter()
-        .map(|(k, _)| k.chars().count())
-        .max()
-        .unwrap_or(0);
+    let key_w = entries.iter().map(|(k, _)| k.width()).max().unwrap_or(0);
     let block = Block::default()
         .borders(Borders::ALL)
         .border_style(t.focused())
@@ -85,12 +82,8 @@ pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
         ])
     };
     // One column, as long as it fits.
-    let help_w = entries
-        .iter()
-        .map(|(_, h)| h.chars().count())
-        .max()
-        .unwrap_or(0);
-    let one_w = (key_w + 3 + help_w).max(note_text.chars().count()) + 3;
+    let help_w = entries.iter().map(|(_, h)| h.width()).max().unwrap_or(0);
+    let one_w = (key_w + 3 + help_w).max(note_text.width()) + 3;
     let one_h = entries.len() + 4;
     if one_w <= area.width as usize && one_h <= area.height as usize {
         let mut lines: Vec<Line> = entries
@@ -198,33 +191,19 @@ pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
     }
 }
 
-/// `text` word-wrapped to lines of at most `width` characters (longer words are split).
+/// `text` word-wrapped at spaces to lines of at most `width` columns (longer words are split).
 fn wrap(text: &str, width: usize) -> Vec<String> {
-    let width = width.max(1);
-    let mut lines = Vec::new();
-    let mut line = String::new();
-    for word in text.split_whitespace() {
-        let mut word: Vec<char> = word.chars().collect();
-        while word.len() > width {
-            if !line.is_empty() {
-                lines.push(std::mem::take(&mut line));
-            }
-            lines.push(word.drain(..width).collect());
-        }
-        let word: String = word.into_iter().collect();
-        let n = line.chars().count();
-        if n > 0 && n + 1 + word.chars().count() > width {
-            lines.push(std::mem::take(&mut line));
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(&word);
-    }
-    if !line.is_empty() || lines.is_empty() {
-        lines.push(line);
-    }
-    lines
+    // One space between words, as the text is read word by word.
+    let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let options = textwrap::Options::new(width.max(1))
+        .word_separator(textwrap::WordSeparator::AsciiSpace)
+        .word_splitter(textwrap::WordSplitter::NoHyphenation)
+        .wrap_algorithm(textwrap::WrapAlgorithm::FirstFit)
+        .break_words(true);
+    textwrap::wrap(&text, options)
+        .into_iter()
+        .map(std::borrow::Cow::into_owned)
+        .collect()
 }
 
 /// The preset picker.
@@ -232,7 +211,7 @@ pub fn picker(view: &View, entries: &[Entry], cursor: usize, area: Rect, buf: &m
     let t = view.theme;
     let w = entries
         .iter()
-        .map(|e| e.label.chars().count())
+        .map(|e| e.label.width())
         .max()
         .unwrap_or(20)
         .max(44) as u16

@@ -9,6 +9,7 @@ use ratatui::style::Style;
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
+use unicode_width::UnicodeWidthStr;
 
 use super::fit;
 use super::{View, block};
@@ -329,7 +330,7 @@ pub fn torque_chart(
     // Applied torques never pass the limit, so the limit is the top and bottom row: drawn first,
     // the samples that sit on it draw over it.
     let labels = vec![limit_label(-tau_max), limit_label(tau_max)];
-    let label_w = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u16 + 1;
+    let label_w = labels.iter().map(|l| l.width()).max().unwrap_or(0) as u16 + 1;
     if plot.width > label_w && plot.height >= 2 {
         for y in [plot.y, plot.bottom() - 1] {
             for x in plot.x + label_w..plot.right() {
@@ -371,7 +372,7 @@ pub fn torque_chart(
         let lim = lim.trim_start_matches('+');
         let long = format!("┄ ±{lim} N·m · ✂ clamped");
         let short = format!("┄ ±{lim} N·m ✂");
-        let s = if long.chars().count() <= side.width as usize {
+        let s = if long.width() <= side.width as usize {
             long
         } else {
             short
@@ -408,7 +409,7 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
         fnn.input_scale[i]
     );
     // "learning" or "OFF (f)" and the corners need 14 columns; the joint goes short first.
-    if head.chars().count() + 14 > area.width as usize {
+    if head.width() + 14 > area.width as usize {
         head = format!(
             "FNN j{} · x{} = {}·{input} ({range})",
             j + 1,
@@ -620,9 +621,9 @@ fn memberships(
         marker_glyph(t.marker),
         marker_glyph(init_marker)
     );
-    if area.width as usize > legend.chars().count() + 6 {
+    if area.width as usize > legend.width() + 6 {
         buf.set_stringn(
-            area.right() - legend.chars().count() as u16,
+            area.right() - legend.width() as u16,
             area.y,
             legend,
             area.width as usize,
@@ -836,10 +837,7 @@ fn period_lines(view: &View, j: usize, area: Rect, buf: &mut Buffer) {
                 format!("RMS e per {p:.2} s period: from period 2"),
                 format!("RMS/{p:.2}s: from period 2"),
             ];
-            let s = say
-                .iter()
-                .find(|s| s.chars().count() <= width)
-                .unwrap_or(&say[3]);
+            let s = say.iter().find(|s| s.width() <= width).unwrap_or(&say[3]);
             lines.push(super::fit::fit(
                 vec![Span::styled(s.clone(), t.faint())],
                 width,

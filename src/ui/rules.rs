@@ -10,6 +10,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
+use unicode_width::UnicodeWidthStr;
 
 use super::fit;
 use super::{View, block};
@@ -72,7 +73,7 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         " ",
     ]
     .into_iter()
-    .find(|s| head.chars().count() + s.chars().count() + 4 <= area.width as usize)
+    .find(|s| head.width() + s.width() + 4 <= area.width as usize)
     .unwrap_or("");
     let title = Line::from(vec![
         Span::styled(head, t.strong()),

@@ -7,6 +7,7 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
+use unicode_width::UnicodeWidthStr;
 
 use super::fit;
 use super::{View, block};
@@ -144,10 +145,10 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
 
 /// `s` whole if it fits in `w` columns, else cut at the last space that leaves room for `…`.
 fn cut_at_word(s: &str, w: usize) -> String {
-    if s.chars().count() <= w {
+    if s.width() <= w {
         return s.to_string();
     }
-    let head: String = s.chars().take(w.saturating_sub(1)).collect();
+    let head = fit::prefix(s, w.saturating_sub(1));
     let cut = head.trim_end().rfind(' ').map_or(head.len(), |i| i);
     format!("{}…", head[..cut].trim_end())
 }
@@ -170,11 +171,11 @@ pub fn banner(view: &View, area: Rect, buf: &mut Buffer) {
         }
     }
     let mut text = format!(" ⚠ {} ", long.join(" · "));
-    if text.chars().count() > w {
+    if text.width() > w {
         text = format!(" ⚠ {} ", short.join(" · "));
     }
     let more = "· its plots end at its last finite sample ";
-    if long.len() == 1 && text.chars().count() + more.chars().count() <= w {
+    if long.len() == 1 && text.width() + more.width() <= w {
         text.push_str(more);
     }
     buf.set_style(area, t.banner());
@@ -355,7 +356,7 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let name_w = |long: bool| {
         kinds
             .iter()
-            .map(|k| if long { k.label() } else { k.short() }.chars().count())
+            .map(|k| if long { k.label() } else { k.short() }.width())
             .max()
             .unwrap_or(2)
     };
@@ -366,18 +367,18 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
                 let cells = rows.iter().map(|r| {
                     let cell = &r.2[c];
                     match (&cell.paper, inline) {
-                        (Some(p), true) => cell.live.chars().count() + p.chars().count() + 3,
-                        (Some(p), false) => cell.live.chars().count().max(p.chars().count()),
-                        _ => cell.live.chars().count(),
+                        (Some(p), true) => cell.live.width() + p.width() + 3,
+                        (Some(p), false) => cell.live.width().max(p.width()),
+                        _ => cell.live.width(),
                     }
                 });
-                cells.max().unwrap_or(0).max(head.chars().count())
+                cells.max().unwrap_or(0).max(head.width())
             })
             .collect()
     };
     // A diverged controller's first row ends with a mark, which the width must hold too.
     let mark = if rows.iter().any(|r| r.3) {
-        DIVERGED_MARK.chars().count()
+        DIVERGED_MARK.width()
     } else {
         0
     };
@@ -433,16 +434,16 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
         } else {
             t.series(*kind)
         };
-        let room = w.saturating_sub(text.chars().count());
+        let room = w.saturating_sub(text.width());
         let mut spans = vec![Span::styled(text, style)];
         if *diverged && *j == 0 {
             // Whole, or the short mark where even the narrowest layout leaves no room.
-            let m = if room >= DIVERGED_MARK.chars().count() {
+            let m = if room >= DIVERGED_MARK.width() {
                 DIVERGED_MARK
             } else {
                 " ✗"
             };
-            if room >= m.chars().count() {
+            if room >= m.width() {
                 spans.push(Span::styled(m, t.alarm()));
             }
         }
@@ -563,7 +564,7 @@ pub fn tuning(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
             fmt(now),
             k.param.unit
         );
-        if changed && inner.width as usize > text.chars().count() + 12 {
+        if changed && inner.width as usize > text.width() + 12 {
             text.push_str(&format!(" ({})", fmt(was)));
         }
         let style = if idx == sel && focused {
@@ -654,7 +655,7 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
         let glue = if l.starts_with('/') { "" } else { " " };
         (format!("{}{glue}", key_label(&b.keys[0])), l)
     };
-    let width = |(k, l): &(String, &str)| k.chars().count() + l.chars().count() + 2;
+    let width = |(k, l): &(String, &str)| k.width() + l.width() + 2;
     let fixed: Vec<(String, &str)> = KEYMAP
         .iter()
         .filter(|b| b.footer.is_some() && always(b))
