@@ -22,6 +22,7 @@ pub mod ansi;
 pub mod fit;
 pub mod heatmap;
 pub mod map;
+pub mod measures;
 pub mod overlay;
 pub mod plots;
 pub mod rules;
@@ -303,7 +304,7 @@ fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buf
         Panel::Surface => heatmap::surface_panel(view, &mut cache.surface, focused, area, buf),
         Panel::Rules => rules::rules_panel(view, focused, area, buf),
         Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
-        Panel::Metrics => text::metrics(view, focused, area, buf),
+        Panel::Metrics => measures::metrics(view, focused, area, buf),
         Panel::Tuning => text::tuning(view, focused, area, buf),
     }
 }

@@ -1,17 +1,236 @@
-//! The reports as text: the table `armlab run` prints, the paper's tables with armlab's rows and
-//! verdicts beside (`armlab paper`), and the same as Markdown (`tables.md`).
+//! The measures table: one model ([`MeasureTable`]: per controller and joint, each measure's
+//! value, the paper's where the case has one, the verdicts where judged) built from a
+//! [`Report`] or from a live [`Lab`], and rendered four ways: the table `armlab run` prints
+//! ([`run_table`]), the paper's tables with armlab's rows and verdicts beside (`armlab paper`,
+//! [`paper_table`]), the same as Markdown (`tables.md`, [`markdown`]), and the workbench's
+//! measures panel, a ratatui `Table` ([`crate::ui::measures`]).
+//!
+//! The columns are the paper's measures ([`Measure`]), in SI units in the run table and in the
+//! paper's units ([`table_unit`]: msse 1e-4 rad, mse 1e-3 rad², msat N²m², ts s) elsewhere.
 
 use std::fmt::Write as _;
 
 use super::run::{Outcome, Report};
-use super::verdict::{Cell, Reason, Verdict, Verdicts};
+use super::verdict::{Cell, Reason, Verdict, Verdicts, table_unit};
 use crate::fmt;
-use crate::sim::metrics::Measure;
+use crate::sim::metrics::{JointMeasures, Measure};
 use crate::sim::scenario::PaperRow;
+use crate::sim::{ControllerKind, Lab, RunStatus};
 
 /// Formats an optional value with `f`, or "n/a".
 pub fn or_na(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map(f).unwrap_or_else(|| "n/a".to_string())
+}
+
+fn or_dash(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "-".to_string())
+}
+
+/// The columns of the paper's tables: each measure per joint, then ts once for both joints
+/// (the larger of the two: the paper gives one figure). The same order as
+/// [`Verdicts::cells`].
+pub const PAPER_COLUMNS: [(Measure, Option<usize>); 7] = [
+    (Measure::Msse, Some(0)),
+    (Measure::Msse, Some(1)),
+    (Measure::Mse, Some(0)),
+    (Measure::Mse, Some(1)),
+    (Measure::Msat, Some(0)),
+    (Measure::Msat, Some(1)),
+    (Measure::Ts, None),
+];
+
+/// `v` (SI units) in the paper's unit of `m`, to three significant figures: `0.836`, `2827`.
+pub fn in_paper_units(m: Measure, v: f64) -> String {
+    fmt::sig3(v * table_unit(m).0)
+}
+
+/// The paper's unit of `m` as a column says it: `1e-4 rad`, `N²m²`.
+pub fn paper_unit_label(m: Measure) -> String {
+    match table_unit(m) {
+        (_, "", unit) => unit.to_string(),
+        (_, exp, unit) => format!("1{exp} {unit}"),
+    }
+}
+
+/// One joint's row of the measures table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointRow {
+    /// armlab's value of each measure, in [`Measure::ALL`] order (SI units; `None` is n/a).
+    pub value: [Option<f64>; 4],
+    /// The paper's value of each measure, where the case has one (ts on joint 1 only: the paper
+    /// gives one figure for both joints).
+    pub paper: [Option<f64>; 4],
+    /// Steps in which this joint's torque was clamped.
+    pub clamped: u64,
+    /// True while msse and ts are still settling (a live table; never in a report).
+    pub settling: bool,
+}
+
+impl JointRow {
+    fn new(j: usize, m: &JointMeasures, clamped: u64, paper: Option<&PaperRow>) -> Self {
+        JointRow {
+            value: Measure::ALL.map(|x| x.of(m)),
+            paper: paper.map_or([None; 4], |p| {
+                [
+                    Some(p.msse[j]),
+                    Some(p.mse[j]),
+                    Some(p.msat[j]),
+                    (j == 0).then_some(p.ts),
+                ]
+            }),
+            clamped,
+            settling: false,
+        }
+    }
+
+    /// armlab's value of `m`.
+    pub fn value(&self, m: Measure) -> Option<f64> {
+        self.value[m as usize]
+    }
+
+    /// The paper's value of `m`.
+    pub fn paper(&self, m: Measure) -> Option<f64> {
+        self.paper[m as usize]
+    }
+}
+
+/// One controller's rows of the measures table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControllerRows {
+    /// The controller.
+    pub kind: ControllerKind,
+    /// Per joint.
+    pub joints: [JointRow; 2],
+    /// The larger of the joints' settling times (s): the figure the paper's ts compares with.
+    pub ts_max: Option<f64>,
+    /// True when the paper has this controller's row (its values are in the joints' rows).
+    pub in_paper: bool,
+    /// The verdicts against the paper's row, where judged (`armlab paper`).
+    pub verdicts: Option<Verdicts>,
+    /// How the run ended (live: ok or diverged).
+    pub outcome: Outcome,
+}
+
+impl ControllerRows {
+    /// armlab's value in a column of the paper's tables (`joint` `None`: the larger ts).
+    pub fn armlab(&self, m: Measure, joint: Option<usize>) -> Option<f64> {
+        match joint {
+            Some(j) => self.joints[j].value(m),
+            None => self.ts_max,
+        }
+    }
+
+    /// The paper's value in a column of its tables.
+    pub fn paper(&self, m: Measure, joint: Option<usize>) -> Option<f64> {
+        self.joints[joint.unwrap_or(0)].paper(m)
+    }
+
+    /// True when the run diverged.
+    pub fn diverged(&self) -> bool {
+        matches!(self.outcome, Outcome::Diverged { .. })
+    }
+}
+
+/// The measures table: per controller (in display order) and joint, each measure's value,
+/// the paper's where the case has one, and the verdicts where judged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasureTable {
+    /// The controllers' rows.
+    pub controllers: Vec<ControllerRows>,
+}
+
+impl MeasureTable {
+    /// The table of a report.
+    pub fn of_report(r: &Report) -> Self {
+        let controllers = r
+            .controllers
+            .iter()
+            .map(|(kind, c)| {
+                let m = |j: usize| JointMeasures {
+                    msse: c.msse[j],
+                    mse: c.mse[j],
+                    msat: c.msat[j],
+                    ts: c.ts[j],
+                };
+                let paper = c.paper.as_ref();
+                ControllerRows {
+                    kind,
+                    joints: [0, 1].map(|j| JointRow::new(j, &m(j), c.clamped_steps[j], paper)),
+                    ts_max: c.ts_max,
+                    in_paper: paper.is_some(),
+                    verdicts: c.verdicts.clone(),
+                    outcome: c.status.clone(),
+                }
+            })
+            .collect();
+        MeasureTable { controllers }
+    }
+
+    /// The measures of `lab` so far: with the paper's values when `paper` is set (the run is
+    /// the preset's case), and each joint settling as `settling` says.
+    pub fn live(lab: &Lab, paper: bool, settling: impl Fn(ControllerKind, usize) -> bool) -> Self {
+        let scn = lab.scenario();
+        let controllers = lab
+            .kinds()
+            .map(|kind| {
+                let m = lab.measures(kind);
+                let clamped = lab.clamped_steps(kind);
+                let row = paper.then(|| super::paper_row(scn, kind)).flatten();
+                let outcome = match lab.status(kind) {
+                    RunStatus::Diverged { t_s, cause } => Outcome::Diverged { t_s, cause },
+                    RunStatus::Ok => Outcome::Ok,
+                };
+                ControllerRows {
+                    kind,
+                    joints: [0, 1].map(|j| JointRow {
+                        settling: settling(kind, j),
+                        ..JointRow::new(j, &m[j], clamped[j], row.as_ref())
+                    }),
+                    ts_max: match [m[0].ts, m[1].ts] {
+                        [Some(a), Some(b)] => Some(a.max(b)),
+                        _ => None,
+                    },
+                    in_paper: row.is_some(),
+                    verdicts: None,
+                    outcome,
+                }
+            })
+            .collect();
+        MeasureTable { controllers }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// `armlab run`: SI units, per joint, the paper's values beside
+
+/// The run table's column widths: each measure's value and the paper's.
+const RUN_WIDTHS: [usize; 4] = [11, 11, 11, 7];
+
+/// One line of the run table.
+fn run_line(name: &str, joint: &str, cells: &[(String, String); 4], clamped: &str) -> String {
+    let mut l = format!("{name:<16} {joint:>5}");
+    for ((a, p), w) in cells.iter().zip(RUN_WIDTHS) {
+        let _ = write!(l, "  {a:>w$} {p:>w$}");
+    }
+    let _ = writeln!(l, "  {clamped:>8}");
+    l
+}
+
+/// armlab's value of `m` in the run table (`2.345e-5`, `2800.1`, `1.472`).
+fn run_value(m: Measure, v: f64) -> String {
+    match m {
+        Measure::Msse | Measure::Mse => format!("{v:.3e}"),
+        Measure::Msat => fmt::fixed(v, 1),
+        Measure::Ts => fmt::fixed(v, 3),
+    }
+}
+
+/// The paper's value of `m` in the run table (ts to the paper's two decimals).
+fn run_paper(m: Measure, v: f64) -> String {
+    match m {
+        Measure::Ts => fmt::fixed(v, 2),
+        m => run_value(m, v),
+    }
 }
 
 /// The table `armlab run` prints: per controller and joint, with the paper's values beside.
@@ -34,52 +253,33 @@ pub fn run_table(r: &Report) -> String {
             fmt::printable(file)
         );
     }
-    let _ = writeln!(
-        s,
-        "{:<16} {:>5}  {:>11} {:>11}  {:>11} {:>11}  {:>11} {:>11}  {:>7} {:>7}  {:>8}",
-        "controller",
-        "joint",
-        "msse rad",
-        "paper",
-        "mse rad²",
-        "paper",
-        "msat N²m²",
-        "paper",
-        "ts s",
-        "paper",
-        "clamped"
-    );
-    for (kind, c) in r.controllers.iter() {
-        for j in 0..2 {
-            let p = c.paper;
-            let e = |v: Option<f64>| or_na(v, |x| format!("{x:.3e}"));
-            let pe = |f: fn(&PaperRow) -> f64| p.as_ref().map(f);
-            let paper_ts = if j == 0 { pe(|p| p.ts) } else { None };
-            let _ = writeln!(
-                s,
-                "{:<16} {:>5}  {:>11} {:>11}  {:>11} {:>11}  {:>11} {:>11}  {:>7} {:>7}  {:>8}",
-                if j == 0 { kind.label() } else { "" },
-                j + 1,
-                e(c.msse[j]),
-                or_dash(p.map(|p| p.msse[j]), |x| format!("{x:.3e}")),
-                e(c.mse[j]),
-                or_dash(p.map(|p| p.mse[j]), |x| format!("{x:.3e}")),
-                or_na(c.msat[j], |x| fmt::fixed(x, 1)),
-                or_dash(p.map(|p| p.msat[j]), |x| fmt::fixed(x, 1)),
-                or_na(c.ts[j], |x| fmt::fixed(x, 3)),
-                or_dash(paper_ts, |x| fmt::fixed(x, 2)),
-                c.clamped_steps[j],
-            );
+    let heads = Measure::ALL.map(|m| (format!("{} {}", m.name(), table_unit(m).2), "paper".into()));
+    s.push_str(&run_line("controller", "joint", &heads, "clamped"));
+    for c in &MeasureTable::of_report(r).controllers {
+        for (j, row) in c.joints.iter().enumerate() {
+            let cells = Measure::ALL.map(|m| {
+                (
+                    or_na(row.value(m), |x| run_value(m, x)),
+                    or_dash(row.paper(m), |x| run_paper(m, x)),
+                )
+            });
+            let name = if j == 0 { c.kind.label() } else { "" };
+            s.push_str(&run_line(
+                name,
+                &(j + 1).to_string(),
+                &cells,
+                &row.clamped.to_string(),
+            ));
         }
-        match &c.status {
+        let label = c.kind.label();
+        match &c.outcome {
             Outcome::Diverged { t_s, cause } => {
-                let _ = writeln!(s, "  {} DIVERGED at t = {t_s:.3} s: {cause}", kind.label());
+                let _ = writeln!(s, "  {label} DIVERGED at t = {t_s:.3} s: {cause}");
             }
             Outcome::Overflow { measures } => {
                 let _ = writeln!(
                     s,
-                    "  {} OVERFLOW: {} not a finite number (the run did not diverge)",
-                    kind.label(),
+                    "  {label} OVERFLOW: {} not a finite number (the run did not diverge)",
                     measures.join(", ")
                 );
             }
@@ -92,8 +292,56 @@ pub fn run_table(r: &Report) -> String {
     s
 }
 
-fn or_dash(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
-    v.map(f).unwrap_or_else(|| "-".to_string())
+// ---------------------------------------------------------------------------------------------
+// `armlab paper`: the paper's units, its rows and armlab's, verdicts under them
+
+/// The paper table's column widths, in [`PAPER_COLUMNS`] order.
+const PAPER_WIDTHS: [usize; 7] = [8, 8, 7, 7, 9, 9, 5];
+
+/// One line of the paper table: a label, one cell per column (a space between the joints of a
+/// measure, two between measures), then `tail`.
+fn paper_line(label: &str, cells: &[String], tail: &str) -> String {
+    let mut l = format!("{label:<24}");
+    for (i, (c, w)) in cells.iter().zip(PAPER_WIDTHS).enumerate() {
+        let same = i > 0 && PAPER_COLUMNS[i - 1].0 == PAPER_COLUMNS[i].0;
+        let sep = if i == 0 || same { " " } else { "  " };
+        let _ = write!(l, "{sep}{c:>w$}");
+    }
+    let _ = writeln!(l, "{tail}");
+    l
+}
+
+/// The paper table's units line: each measure's unit over its columns.
+fn paper_units_line() -> String {
+    let mut l = format!("{:<24}", "");
+    for (i, m) in Measure::ALL.into_iter().enumerate() {
+        let cols = PAPER_COLUMNS
+            .iter()
+            .zip(PAPER_WIDTHS)
+            .filter(|((x, _), _)| *x == m);
+        let (n, w) = cols.fold((0, 0), |(n, w), (_, cw)| (n + 1, w + cw));
+        let w = w + n - 1;
+        let sep = if i == 0 { " " } else { "  " };
+        let _ = write!(l, "{sep}{:>w$}", format!("({})", paper_unit_label(m)));
+    }
+    l.push('\n');
+    l
+}
+
+/// The cells of a controller's paper row (sig3 in the paper's units).
+fn paper_cells(c: &ControllerRows) -> Vec<String> {
+    PAPER_COLUMNS
+        .iter()
+        .map(|&(m, j)| or_na(c.paper(m, j), |x| in_paper_units(m, x)))
+        .collect()
+}
+
+/// The cells of a controller's armlab row.
+fn armlab_cells(c: &ControllerRows) -> Vec<String> {
+    PAPER_COLUMNS
+        .iter()
+        .map(|&(m, j)| or_na(c.armlab(m, j), |x| in_paper_units(m, x)))
+        .collect()
 }
 
 /// One of the paper's tables with the paper's and armlab's rows side by side, in the paper's
@@ -107,49 +355,31 @@ pub fn paper_table(r: &Report) -> String {
         table.map(|t| t.to_string()).unwrap_or("-".into()),
         r.params.name
     );
-    let _ = writeln!(
-        s,
-        "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}",
-        "", "msse j1", "msse j2", "mse j1", "mse j2", "msat j1", "msat j2", "ts"
-    );
-    let _ = writeln!(
-        s,
-        "{:<24} {:>17}  {:>15}  {:>19}  {:>5}",
-        "", "(1e-4 rad)", "(1e-3 rad²)", "(N²m²)", "(s)"
-    );
-    for (kind, c) in r.controllers.iter() {
-        if let Some(p) = c.paper {
-            let _ = writeln!(
-                s,
-                "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}",
-                format!("paper   {}", kind.label()),
-                fmt::sig3(p.msse[0] * 1e4),
-                fmt::sig3(p.msse[1] * 1e4),
-                fmt::sig3(p.mse[0] * 1e3),
-                fmt::sig3(p.mse[1] * 1e3),
-                fmt::sig3(p.msat[0]),
-                fmt::sig3(p.msat[1]),
-                fmt::sig3(p.ts),
-            );
+    let names: Vec<String> = PAPER_COLUMNS
+        .iter()
+        .map(|&(m, j)| cell_name(m, j))
+        .collect();
+    s.push_str(&paper_line("", &names, ""));
+    s.push_str(&paper_units_line());
+    for c in &MeasureTable::of_report(r).controllers {
+        let label = c.kind.label();
+        if c.in_paper {
+            s.push_str(&paper_line(
+                &format!("paper   {label}"),
+                &paper_cells(c),
+                "",
+            ));
         }
-        let na = |v: Option<f64>, k: f64| or_na(v, |x| fmt::sig3(x * k));
-        let _ = writeln!(
-            s,
-            "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}{}",
-            format!("armlab  {}", kind.label()),
-            na(c.msse[0], 1e4),
-            na(c.msse[1], 1e4),
-            na(c.mse[0], 1e3),
-            na(c.mse[1], 1e3),
-            na(c.msat[0], 1.0),
-            na(c.msat[1], 1.0),
-            na(c.ts_max, 1.0),
-            if c.paper.is_none() {
-                "  (not in the paper)"
-            } else {
-                ""
-            },
-        );
+        let tail = if c.in_paper {
+            ""
+        } else {
+            "  (not in the paper)"
+        };
+        s.push_str(&paper_line(
+            &format!("armlab  {label}"),
+            &armlab_cells(c),
+            tail,
+        ));
         if let Some(v) = &c.verdicts {
             s.push_str(&verdict_row(v));
         }
@@ -208,10 +438,7 @@ pub fn departure_lines(v: &Verdicts, indent: &str) -> String {
 /// columns (`≈ r` with r = armlab / paper, or `departs`), then one line per departure.
 pub fn verdict_row(v: &Verdicts) -> String {
     let t: Vec<String> = v.cells().iter().map(|(_, _, c)| cell_text(c)).collect();
-    let mut s = format!(
-        "{:<24} {:>8} {:>8}  {:>7} {:>7}  {:>9} {:>9}  {:>5}\n",
-        "        verdict", t[0], t[1], t[2], t[3], t[4], t[5], t[6]
-    );
+    let mut s = paper_line("        verdict", &t, "");
     for line in departure_lines(v, "").lines() {
         s.push_str(&wrap(line, TEXT_WIDTH, "          ", "              "));
     }
@@ -246,6 +473,31 @@ fn wrap(text: &str, width: usize, first: &str, rest: &str) -> String {
     out
 }
 
+// ---------------------------------------------------------------------------------------------
+// `tables.md`: the paper tables as Markdown
+
+/// A Markdown table row: `| label | a | b |`.
+fn markdown_row(label: &str, cells: &[String]) -> String {
+    let mut l = format!("| {label} |");
+    for c in cells {
+        let _ = write!(l, " {c} |");
+    }
+    l.push('\n');
+    l
+}
+
+/// A verdict cell in Markdown: `≈ 0.84`, or `departs ×1.93: below the torque-limit bound`.
+fn markdown_verdict(c: &Cell) -> String {
+    match c.verdict {
+        Verdict::Agrees => cell_text(c),
+        Verdict::Departs => format!(
+            "departs ×{}: {}",
+            c.ratio.map_or("–".into(), fmt_ratio),
+            c.reason.map_or("", Reason::short)
+        ),
+    }
+}
+
 /// The verdict tables as Markdown (`tables.md` of `armlab figures --paper`): per table the
 /// paper's and armlab's rows with a verdict row each, then every departure with its reason.
 pub fn markdown(reports: &[Report]) -> String {
@@ -257,86 +509,72 @@ pub fn markdown(reports: &[Report]) -> String {
     if let Some(p) = reports.first().and_then(|r| r.params.paper.as_ref()) {
         let _ = writeln!(s, "Paper: {}\n", p.source);
     }
+    let units = Measure::ALL.map(|m| format!("{} {}", m.name(), paper_unit_label(m)));
     let _ = writeln!(
         s,
-        "armlab {}. Units as in the paper: msse 1e-4 rad, mse 1e-3 rad², msat N²m², ts s. `≈ r`: \
-         within the tolerance (msse, mse: ratio within 1/1.5–1.5; msat: 1/1.1–1.1; ts: ±0.5 s), \
-         r = armlab / paper. The reasons are explained in armlab's README, \"Reproduced tables\".\n",
-        env!("CARGO_PKG_VERSION")
+        "armlab {}. Units as in the paper: {}. `≈ r`: within the tolerance (msse, mse: ratio \
+         within 1/1.5–1.5; msat: 1/1.1–1.1; ts: ±0.5 s), r = armlab / paper. The reasons are \
+         explained in armlab's README, \"Reproduced tables\".\n",
+        env!("CARGO_PKG_VERSION"),
+        units.join(", ")
     );
     for r in reports {
-        let table = r.params.paper.as_ref().and_then(|p| p.table);
-        let _ = writeln!(
-            s,
-            "## Table {} — {} (`{}`)\n",
-            table.map_or("-".to_string(), |t| t.to_string()),
-            r.params.name,
-            r.preset
-        );
-        let _ = writeln!(
-            s,
-            "| | msse j1 | msse j2 | mse j1 | mse j2 | msat j1 | msat j2 | ts |\n|---|---|---|---|---|---|---|---|"
-        );
-        let mut notes = String::new();
-        for (kind, c) in r.controllers.iter() {
-            let na = |v: Option<f64>, k: f64| v.map_or("n/a".to_string(), |x| fmt::sig3(x * k));
-            if let Some(p) = c.paper {
-                let _ = writeln!(
-                    s,
-                    "| paper {} | {} | {} | {} | {} | {} | {} | {} |",
-                    kind.label(),
-                    fmt::sig3(p.msse[0] * 1e4),
-                    fmt::sig3(p.msse[1] * 1e4),
-                    fmt::sig3(p.mse[0] * 1e3),
-                    fmt::sig3(p.mse[1] * 1e3),
-                    fmt::sig3(p.msat[0]),
-                    fmt::sig3(p.msat[1]),
-                    fmt::sig3(p.ts)
-                );
-            }
-            let _ = writeln!(
-                s,
-                "| armlab {}{} | {} | {} | {} | {} | {} | {} | {} |",
-                kind.label(),
-                if c.paper.is_none() {
-                    " (not in the paper)"
-                } else {
-                    ""
-                },
-                na(c.msse[0], 1e4),
-                na(c.msse[1], 1e4),
-                na(c.mse[0], 1e3),
-                na(c.mse[1], 1e3),
-                na(c.msat[0], 1.0),
-                na(c.msat[1], 1.0),
-                na(c.ts_max, 1.0)
-            );
-            if let Some(v) = &c.verdicts {
-                let cells: Vec<String> = v
-                    .cells()
-                    .iter()
-                    .map(|(_, _, c)| match c.verdict {
-                        Verdict::Agrees => cell_text(c),
-                        Verdict::Departs => format!(
-                            "departs ×{}: {}",
-                            c.ratio.map_or("–".into(), fmt_ratio),
-                            c.reason.map_or("", Reason::short)
-                        ),
-                    })
-                    .collect();
-                let _ = writeln!(s, "| verdict | {} |", cells.join(" | "));
-                for line in departure_lines(v, "").lines() {
-                    let _ = writeln!(notes, "- {}: {line}", kind.label());
-                }
-            }
-        }
-        if !notes.is_empty() {
-            let _ = writeln!(s, "\n{notes}");
-        } else {
-            s.push('\n');
-        }
+        markdown_table(&mut s, r);
     }
     s
+}
+
+/// One report's table in [`markdown`], with its departures after it.
+fn markdown_table(s: &mut String, r: &Report) {
+    let table = r.params.paper.as_ref().and_then(|p| p.table);
+    let _ = writeln!(
+        s,
+        "## Table {} — {} (`{}`)\n",
+        table.map_or("-".to_string(), |t| t.to_string()),
+        r.params.name,
+        r.preset
+    );
+    let names: Vec<String> = PAPER_COLUMNS
+        .iter()
+        .map(|&(m, j)| cell_name(m, j))
+        .collect();
+    let _ = write!(s, "| |");
+    for n in &names {
+        let _ = write!(s, " {n} |");
+    }
+    let _ = writeln!(s, "\n|---|{}", "---|".repeat(names.len()));
+    let mut notes = String::new();
+    for c in &MeasureTable::of_report(r).controllers {
+        let label = c.kind.label();
+        if c.in_paper {
+            s.push_str(&markdown_row(&format!("paper {label}"), &paper_cells(c)));
+        }
+        let mark = if c.in_paper {
+            ""
+        } else {
+            " (not in the paper)"
+        };
+        s.push_str(&markdown_row(
+            &format!("armlab {label}{mark}"),
+            &armlab_cells(c),
+        ));
+        if let Some(v) = &c.verdicts {
+            let cells: Vec<String> = v
+                .cells()
+                .iter()
+                .map(|(_, _, c)| markdown_verdict(c))
+                .collect();
+            s.push_str(&markdown_row("verdict", &cells));
+            for line in departure_lines(v, "").lines() {
+                let _ = writeln!(notes, "- {label}: {line}");
+            }
+        }
+    }
+    if !notes.is_empty() {
+        let _ = writeln!(s, "\n{notes}");
+    } else {
+        s.push('\n');
+    }
 }
 
 #[cfg(test)]
@@ -361,6 +599,20 @@ mod tests {
         assert_eq!(
             wrap("ab abcdefghij cd", 6, "", " "),
             "ab\n abcdefghij\n cd\n"
+        );
+    }
+
+    #[test]
+    fn the_units_read_as_the_paper_gives_them() {
+        let labels = Measure::ALL.map(paper_unit_label);
+        assert_eq!(labels, ["1e-4 rad", "1e-3 rad²", "N²m²", "s"]);
+        assert_eq!(in_paper_units(Measure::Msse, 8.36e-5), "0.836");
+        assert_eq!(
+            paper_units_line(),
+            format!(
+                "{:<24} {:>17}  {:>15}  {:>19}  {:>5}\n",
+                "", "(1e-4 rad)", "(1e-3 rad²)", "(N²m²)", "(s)"
+            )
         );
     }
 }

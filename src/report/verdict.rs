@@ -47,8 +47,9 @@ pub fn tolerance(m: Measure) -> Tolerance {
     }
 }
 
-/// The paper's table unit of `m`: (factor to it, its exponent suffix, the SI unit).
-fn table_unit(m: Measure) -> (f64, &'static str, &'static str) {
+/// The paper's table unit of `m`: (factor to it, its exponent suffix, the SI unit), as its
+/// tables give them (msse 1e-4 rad, mse 1e-3 rad², msat N²m², ts s).
+pub fn table_unit(m: Measure) -> (f64, &'static str, &'static str) {
     match m {
         Measure::Msse => (1e4, "e-4", "rad"),
         Measure::Mse => (1e3, "e-3", "rad²"),
