@@ -11,7 +11,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 use unicode_width::UnicodeWidthStr;
 
+use super::theme::Theme;
 use super::{View, block};
+use crate::sim::ControllerKind;
 use crate::sim::fuzzy::{FuzzyParams, Surface};
 
 /// The last sampled surface and what it was sampled for.
@@ -53,7 +55,8 @@ pub fn cell_of(s: &Surface, em: f64, dem: f64, nx: usize, ny: usize) -> Option<(
     Some((c.min(nx - 1), ny - 1 - r.min(ny - 1)))
 }
 
-/// The surface panel.
+/// The surface panel: a title, then (when the panel holds it) the legend, the sampled cells
+/// with their axes, the joints' trails and operating points, and the points as numbers.
 pub fn surface_panel(
     view: &View,
     cache: &mut SurfaceCache,
@@ -61,11 +64,46 @@ pub fn surface_panel(
     area: Rect,
     buf: &mut Buffer,
 ) {
+    let fuzzy = &view.app.lab().scenario().ctl.fuzzy;
+    let b = block(view, surface_title(view, fuzzy, area), focused);
+    let inner = b.inner(area);
+    b.render(area, buf);
+    // Rows: legend, plot…, x axis labels, operating points (one line per joint when room).
+    let point_rows: u16 = if inner.height >= 10 { 2 } else { 1 };
+    if inner.height < 4 + point_rows || inner.width < Y_LABEL_W + 10 {
+        return;
+    }
+    let plot = Rect {
+        x: inner.x + Y_LABEL_W,
+        y: inner.y + 1,
+        width: inner.width - Y_LABEL_W,
+        height: inner.height - 2 - point_rows,
+    };
+    let s = cache.get(fuzzy, plot.width as usize, plot.height as usize);
+    legend(view.theme, s, inner, buf);
+    cells(view.theme, s, plot, buf);
+    axes(view.theme, s, inner, plot, buf);
+    // Trails, then the points, of fuzzy + FNN (or of the fuzzy controller alone when fuzzy +
+    // FNN does not run).
+    let Some((kind, slots)) = view.fuzzy_source() else {
+        return;
+    };
+    let last = view.now(kind);
+    let sig = |slot: usize, j: usize| last.map_or(f64::NAN, |r| r.signals[slot][j]);
+    trails_and_points(view, s, kind, slots, &sig, plot, buf);
+    // Operating points as numbers, under the x labels.
+    let rows = Rect {
+        y: plot.y + plot.height + 1,
+        height: point_rows,
+        ..inner
+    };
+    readout(view, slots, &sig, rows, buf);
+}
+
+/// The panel's title. An imported controller names its file; the title drops the axis note
+/// (the axes are labelled) before the file name would be cut at the border.
+fn surface_title(view: &View, fuzzy: &FuzzyParams, area: Rect) -> Line<'static> {
     let t = view.theme;
-    let app = view.app;
-    let fuzzy = &app.lab().scenario().ctl.fuzzy;
-    // An imported controller names its file; the title drops the axis note (the axes are
-    // labelled) before the file name would be cut at the border.
     let room = usize::from(area.width.saturating_sub(4));
     let mut title = vec![];
     match &fuzzy.file {
@@ -90,26 +128,11 @@ pub fn surface_panel(
             title.push(Span::styled(name, t.faint()));
         }
     }
-    let title = Line::from(title);
-    let b = block(view, title, focused);
-    let inner = b.inner(area);
-    b.render(area, buf);
-    // Rows: legend, plot…, x axis labels, operating points (one line per joint when room).
-    let point_rows: u16 = if inner.height >= 10 { 2 } else { 1 };
-    if inner.height < 4 + point_rows || inner.width < Y_LABEL_W + 10 {
-        return;
-    }
-    let plot = Rect {
-        x: inner.x + Y_LABEL_W,
-        y: inner.y + 1,
-        width: inner.width - Y_LABEL_W,
-        height: inner.height - 2 - point_rows,
-    };
-    let (nx, ny) = (plot.width as usize, plot.height as usize);
-    let s = cache.get(fuzzy, nx, ny);
-    let gu = s.gu.abs().max(f64::MIN_POSITIVE);
+    Line::from(title)
+}
 
-    // Legend: the scale, low to high, with its numbers.
+/// The legend on the first row of `inner`: the scale, low to high, with its numbers.
+fn legend(t: &Theme, s: &Surface, inner: Rect, buf: &mut Buffer) {
     let mut x = inner.x;
     let y = inner.y;
     buf.set_string(x, y, "ėm ↑  ", t.strong());
@@ -136,8 +159,17 @@ pub fn surface_panel(
     if uncovered && x + note.width() as u16 <= inner.right() {
         buf.set_string(x, y, &note, t.faint());
     }
+}
 
-    // The cells.
+/// The surface's magnitude scale: |gu|, never zero.
+fn scale_of(s: &Surface) -> f64 {
+    s.gu.abs().max(f64::MIN_POSITIVE)
+}
+
+/// The sampled cells, one a character of `plot` (ėm up).
+fn cells(t: &Theme, s: &Surface, plot: Rect, buf: &mut Buffer) {
+    let (nx, ny) = (plot.width as usize, plot.height as usize);
+    let gu = scale_of(s);
     for r in 0..ny {
         for c in 0..nx {
             let v = s.at(c, ny - 1 - r);
@@ -150,7 +182,10 @@ pub fn surface_panel(
             }
         }
     }
+}
 
+/// The axes' labels: ėm's left of `plot` (top, middle, bottom), em's under it.
+fn axes(t: &Theme, s: &Surface, inner: Rect, plot: Rect, buf: &mut Buffer) {
     // y labels: top, middle, bottom.
     let label = |v: f64| format!("{v:>+6.2}");
     buf.set_string(inner.x, plot.y, label(s.emd_max), t.faint());
@@ -177,14 +212,28 @@ pub fn surface_panel(
         &right,
         t.faint(),
     );
+}
 
-    // Trails, then the points (the selected joint last, on top), of fuzzy + FNN (or of the
-    // fuzzy controller alone when fuzzy + FNN does not run).
-    let Some((kind, [em_i, dem_i, tau_i])) = view.fuzzy_source() else {
-        return;
+/// Each joint's trail over the cells, then its operating point now (`sig`: the last sample
+/// taken, not the last one plotted), the selected joint last, on top.
+fn trails_and_points(
+    view: &View,
+    s: &Surface,
+    kind: ControllerKind,
+    [em_i, dem_i, _]: [usize; 3],
+    sig: &dyn Fn(usize, usize) -> f64,
+    plot: Rect,
+    buf: &mut Buffer,
+) {
+    let t = view.theme;
+    let (nx, ny) = (plot.width as usize, plot.height as usize);
+    let gu = scale_of(s);
+    let hist = view.app.history();
+    let order = if view.app.view.joint == 0 {
+        [1, 0]
+    } else {
+        [0, 1]
     };
-    let hist = app.history();
-    let order = if app.view.joint == 0 { [1, 0] } else { [0, 1] };
     for j in order {
         let skip = hist.len().saturating_sub(TRAIL_STRIDE * TRAIL_LEN);
         for smp in hist.iter().skip(skip).step_by(TRAIL_STRIDE) {
@@ -197,9 +246,6 @@ pub fn surface_panel(
             }
         }
     }
-    // The operating point now: the last sample taken, not the last one plotted.
-    let last = view.now(kind);
-    let sig = |slot: usize, j: usize| last.map_or(f64::NAN, |r| r.signals[slot][j]);
     for j in order {
         if let Some((c, r)) = cell_of(s, sig(em_i, j), sig(dem_i, j), nx, ny) {
             let v = s.at(c, ny - 1 - r) / gu;
@@ -208,26 +254,34 @@ pub fn surface_panel(
                 .set_style(t.over_heat(v));
         }
     }
+}
 
-    // Operating points as numbers.
-    let py = xl + 1;
+/// The operating points as numbers in `rows`: both joints when it has two rows, else the
+/// selected one.
+fn readout(
+    view: &View,
+    [em_i, dem_i, tau_i]: [usize; 3],
+    sig: &dyn Fn(usize, usize) -> f64,
+    rows: Rect,
+    buf: &mut Buffer,
+) {
+    let joint = view.app.view.joint;
     let point = |j: usize| {
         format!(
             "{}{} em {} ėm {} τf {}",
             j + 1,
-            if app.view.joint == j { "●" } else { " " },
+            if joint == j { "●" } else { " " },
             crate::fmt::sci_signed(sig(em_i, j)),
             crate::fmt::sci_signed(sig(dem_i, j)),
             compact(sig(tau_i, j))
         )
     };
-    let w = inner.width as usize;
-    if point_rows == 2 {
-        buf.set_stringn(inner.x, py, point(0), w, Style::new());
-        buf.set_stringn(inner.x, py + 1, point(1), w, Style::new());
+    let w = rows.width as usize;
+    if rows.height == 2 {
+        buf.set_stringn(rows.x, rows.y, point(0), w, Style::new());
+        buf.set_stringn(rows.x, rows.y + 1, point(1), w, Style::new());
     } else {
-        let j = app.view.joint;
-        buf.set_stringn(inner.x, py, point(j), w, Style::new());
+        buf.set_stringn(rows.x, rows.y, point(joint), w, Style::new());
     }
 }
 

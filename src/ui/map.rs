@@ -37,6 +37,7 @@ use super::theme::{RAMP, Theme};
 use crate::app::map::{Cell, MapState, Shown};
 use crate::schema::Key;
 use crate::sweep::rows::Row;
+use crate::sweep::spec::Vary;
 use crate::sweep::table::SweepTable;
 
 /// The colour scale of a set of values: where a value falls, 0 … 1.
@@ -163,22 +164,102 @@ fn legend(scale: Option<Scale>, unit: &str, t: &Theme, x0: u16, y: u16, w: u16, 
     }
 }
 
+/// The scale of the values among `cells` (diverged and missing runs have none).
+fn value_scale<'c>(cells: impl Iterator<Item = &'c Cell>, log: bool) -> Option<Scale> {
+    let values = cells.filter_map(|c| match c {
+        Cell::Value(v) => Some(*v),
+        _ => None,
+    });
+    Scale::of(values, log)
+}
+
+/// The unit of what the cells show: the measure's, or `×` for a ratio.
+fn shown_unit(state: &MapState) -> &'static str {
+    match state.shown {
+        Shown::Ratio => "×",
+        Shown::Controller(_) => state.measure.unit(),
+    }
+}
+
+/// Where the grid's cells go: the plot's left edge and top, the cells' size, the first cell
+/// shown on each axis (scrolled so the cursor is in view) and how many are shown.
+struct GridLayout {
+    /// The plot's left edge (right of the y labels) and first row.
+    x: u16,
+    top: u16,
+    /// The plot's width.
+    width: u16,
+    /// Width and height of one cell.
+    cw: u16,
+    ch: u16,
+    /// The first column and row shown (grid indices).
+    ox: usize,
+    oy: usize,
+    /// How many columns and rows are shown.
+    shown_x: usize,
+    shown_y: usize,
+}
+
+impl GridLayout {
+    /// The layout of an `nx × ny` grid in `inner`, its y labels `lw` wide; `None` when no row
+    /// or column is left for the plot. Rows: the legend and the name of y above the plot
+    /// (the description above them), the x labels, the x name and the readout under it.
+    fn of(inner: Rect, lw: u16, (nx, ny): (usize, usize), cursor: (usize, usize)) -> Option<Self> {
+        let plot_h = inner.height.saturating_sub(3 + 3);
+        let plot_w = inner.width.saturating_sub(lw);
+        if plot_h == 0 || plot_w == 0 {
+            return None;
+        }
+        let cw = (plot_w as usize / nx).clamp(1, 8) as u16;
+        let ch = (plot_h as usize / ny).clamp(1, 3) as u16;
+        let vis_x = (plot_w / cw) as usize;
+        let vis_y = (plot_h / ch) as usize;
+        // Scroll so the cursor is in view.
+        let off = |cur: usize, vis: usize, n: usize| -> usize {
+            if n <= vis {
+                0
+            } else {
+                cur.saturating_sub(vis / 2).min(n - vis)
+            }
+        };
+        Some(GridLayout {
+            x: inner.x + lw,
+            top: inner.y + 3,
+            width: plot_w,
+            cw,
+            ch,
+            ox: off(cursor.0, vis_x, nx),
+            oy: off(cursor.1, vis_y, ny),
+            shown_x: vis_x.min(nx),
+            shown_y: vis_y.min(ny),
+        })
+    }
+
+    /// The row under the plot: the x labels'.
+    fn bottom(&self) -> u16 {
+        self.top + self.shown_y as u16 * self.ch
+    }
+}
+
+/// The glyph and style of a cell's value on `scale`.
+fn cell_look(t: &Theme, cell: Cell, scale: Option<Scale>) -> (char, Style) {
+    match (cell, scale) {
+        (Cell::Value(v), Some(s)) => heat(t, s.at(v)),
+        (Cell::Value(_), None) => (RAMP[0], Style::new()),
+        (Cell::Diverged, _) => ('✗', t.alarm()),
+        (Cell::Missing, _) => ('·', t.faint()),
+    }
+}
+
+/// The heatmap of a grid sweep: legend, the y key's name and values, the cells, the x key's
+/// values and name, and the readout of the cursor's cell.
 fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf: &mut Buffer) {
     let (xa, ya) = table.axes();
     let Some(xa) = xa else { return };
     let (nx, ny) = table.grid_size();
     let cells = state.cells(table);
-    let scale = Scale::of(
-        cells.iter().flatten().filter_map(|(c, _)| match c {
-            Cell::Value(v) => Some(*v),
-            _ => None,
-        }),
-        state.log,
-    );
-    let unit = match state.shown {
-        Shown::Ratio => "×",
-        Shown::Controller(_) => state.measure.unit(),
-    };
+    let scale = value_scale(cells.iter().flatten().map(|(c, _)| c), state.log);
+    let unit = shown_unit(state);
     legend(scale, unit, t, inner.x, inner.y + 1, inner.width, buf);
     // y labels: the second key's values, right-aligned; above them its name.
     let ylabels: Vec<String> = match ya {
@@ -186,13 +267,9 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
         None => vec![String::new()],
     };
     let lw = ylabels.iter().map(|s| s.width()).max().unwrap_or(0) as u16 + 1;
-    let top = inner.y + 3;
-    // Rows left: name of y (1), plot, x labels (1), x name (1), readout (1).
-    let plot_h = inner.height.saturating_sub(3 + 3);
-    let plot_w = inner.width.saturating_sub(lw);
-    if plot_h == 0 || plot_w == 0 {
+    let Some(g) = GridLayout::of(inner, lw, (nx, ny), state.cursor) else {
         return;
-    }
+    };
     if let Some(ya) = ya {
         buf.set_stringn(
             inner.x,
@@ -202,89 +279,57 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
             t.strong(),
         );
     }
-    let cw = (plot_w as usize / nx).clamp(1, 8) as u16;
-    let ch = (plot_h as usize / ny).clamp(1, 3) as u16;
-    let vis_x = (plot_w / cw) as usize;
-    let vis_y = (plot_h / ch) as usize;
-    // Scroll so the cursor is in view.
-    let off = |cur: usize, vis: usize, n: usize| -> usize {
-        if n <= vis {
-            0
-        } else {
-            cur.saturating_sub(vis / 2).min(n - vis)
-        }
-    };
-    let (ox, oy) = (
-        off(state.cursor.0, vis_x, nx),
-        off(state.cursor.1, vis_y, ny),
-    );
-    let shown_y = vis_y.min(ny);
-    let shown_x = vis_x.min(nx);
-    let plot_x = inner.x + lw;
-    for ry in 0..shown_y {
-        let gy = oy + shown_y - 1 - ry; // top row: the largest y index shown
-        let y0 = top + ry as u16 * ch;
+    for ry in 0..g.shown_y {
+        let gy = g.oy + g.shown_y - 1 - ry; // top row: the largest y index shown
+        let y0 = g.top + ry as u16 * g.ch;
         let label = format!(
             "{:>w$}",
             ylabels.get(gy).map_or("", String::as_str),
             w = (lw - 1) as usize
         );
-        buf.set_string(inner.x, y0 + ch / 2, &label, t.faint());
-        for cx in 0..shown_x {
-            let gx = ox + cx;
-            let (cell, _) = cells[gx][gy];
-            let x0 = plot_x + cx as u16 * cw;
-            let (ch_, st) = match (cell, scale) {
-                (Cell::Value(v), Some(s)) => heat(t, s.at(v)),
-                (Cell::Value(_), None) => (RAMP[0], Style::new()),
-                (Cell::Diverged, _) => ('✗', t.alarm()),
-                (Cell::Missing, _) => ('·', t.faint()),
-            };
-            let cursor = (gx, gy) == state.cursor;
-            for dy in 0..ch {
-                for dx in 0..cw {
-                    let mut glyph = ch_;
-                    let mut style = st;
-                    // A gap between cells, when they are wide enough.
-                    if cw >= 3 && dx == cw - 1 {
-                        glyph = ' ';
-                        style = Style::new();
-                    }
-                    if cursor && cw >= 3 && dy == ch / 2 && (dx == 0 || dx == cw - 2) {
-                        glyph = if dx == 0 { '[' } else { ']' };
-                        style = t.over_heat(0.0);
-                    } else if cursor && cw < 3 {
-                        style = t.over_heat(0.0);
-                    }
-                    buf[(x0 + dx, y0 + dy)].set_char(glyph).set_style(style);
-                }
-            }
+        buf.set_string(inner.x, y0 + g.ch / 2, &label, t.faint());
+        for cx in 0..g.shown_x {
+            let gx = g.ox + cx;
+            let look = cell_look(t, cells[gx][gy].0, scale);
+            let at = (g.x + cx as u16 * g.cw, y0);
+            draw_cell(t, look, (gx, gy) == state.cursor, at, (g.cw, g.ch), buf);
         }
     }
-    // x labels, as many as fit without overlapping.
-    let xl = top + shown_y as u16 * ch;
-    let xlabels: Vec<String> = xa.values.iter().map(|&v| crate::fmt::short(v)).collect();
-    let widest = xlabels.iter().map(|s| s.width()).max().unwrap_or(1) as u16;
-    let every = (widest + 1).div_ceil(cw).max(1) as usize;
-    for cx in (0..shown_x).filter(|c| (ox + c) % every == 0) {
-        let x0 = plot_x + cx as u16 * cw;
-        let room = inner.right().saturating_sub(x0) as usize;
-        buf.set_stringn(x0, xl, &xlabels[ox + cx], room, t.faint());
-    }
-    buf.set_stringn(
-        plot_x,
-        xl + 1,
-        format!("{} →", axis_name(&xa.key)),
-        plot_w as usize,
-        t.strong(),
-    );
-    // The readout of the cursor's cell.
-    let ry = xl + 2;
+    x_axis(t, xa, &g, inner, buf);
+    // The readout of the cursor's cell, under the x axis.
     let (cell, row) = cells
         .get(state.cursor.0)
         .and_then(|c| c.get(state.cursor.1))
         .copied()
         .unwrap_or((Cell::Missing, None));
+    let where_ = cursor_at(state, xa, ya, (nx, ny));
+    let (x, y, w) = (inner.x, g.bottom() + 2, inner.width);
+    readout(&where_, cell, row, unit, t, x, y, w, buf);
+}
+
+/// The x axis under the grid: the first key's values, as many as fit without overlapping,
+/// and its name under them.
+fn x_axis(t: &Theme, xa: &Vary, g: &GridLayout, inner: Rect, buf: &mut Buffer) {
+    let xl = g.bottom();
+    let xlabels: Vec<String> = xa.values.iter().map(|&v| crate::fmt::short(v)).collect();
+    let widest = xlabels.iter().map(|s| s.width()).max().unwrap_or(1) as u16;
+    let every = (widest + 1).div_ceil(g.cw).max(1) as usize;
+    for cx in (0..g.shown_x).filter(|c| (g.ox + c).is_multiple_of(every)) {
+        let x0 = g.x + cx as u16 * g.cw;
+        let room = inner.right().saturating_sub(x0) as usize;
+        buf.set_stringn(x0, xl, &xlabels[g.ox + cx], room, t.faint());
+    }
+    buf.set_stringn(
+        g.x,
+        xl + 1,
+        format!("{} →", axis_name(&xa.key)),
+        g.width as usize,
+        t.strong(),
+    );
+}
+
+/// Where the cursor is, as the keys' values: `plant.m2 = 5, disturbance.b = 100`.
+fn cursor_at(state: &MapState, xa: &Vary, ya: Option<&Vary>, (nx, ny): (usize, usize)) -> String {
     let mut where_ = format!(
         "{} = {}",
         xa.key,
@@ -297,9 +342,41 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
             crate::fmt::short(ya.values[state.cursor.1.min(ny - 1)])
         ));
     }
-    readout(&where_, cell, row, unit, t, inner.x, ry, inner.width, buf);
+    where_
 }
 
+/// One cell of the grid, `cw × ch` at `(x0, y0)`, in its glyph and style: a gap at its right
+/// when cells are wide enough; the cursor's bracketed (`[▆]`) when wide, else highlighted.
+fn draw_cell(
+    t: &Theme,
+    (glyph, style): (char, Style),
+    cursor: bool,
+    (x0, y0): (u16, u16),
+    (cw, ch): (u16, u16),
+    buf: &mut Buffer,
+) {
+    for dy in 0..ch {
+        for dx in 0..cw {
+            let mut glyph = glyph;
+            let mut style = style;
+            // A gap between cells, when they are wide enough.
+            if cw >= 3 && dx == cw - 1 {
+                glyph = ' ';
+                style = Style::new();
+            }
+            if cursor && cw >= 3 && dy == ch / 2 && (dx == 0 || dx == cw - 2) {
+                glyph = if dx == 0 { '[' } else { ']' };
+                style = t.over_heat(0.0);
+            } else if cursor && cw < 3 {
+                style = t.over_heat(0.0);
+            }
+            buf[(x0 + dx, y0 + dy)].set_char(glyph).set_style(style);
+        }
+    }
+}
+
+/// The readout line at `(x, y)`: where the cell is, its value (or why it has none) and the run
+/// Enter opens.
 #[allow(clippy::too_many_arguments)]
 fn readout(
     where_: &str,
@@ -329,6 +406,8 @@ fn readout(
     buf.set_stringn(x, y, &s, w as usize, style);
 }
 
+/// The sorted distribution of a sweep without a grid: legend, the runs as bars by rank with
+/// the scale's ends beside them, the percent labels, and the readout of the cursor's run.
 fn render_distribution(
     table: &SweepTable,
     state: &MapState,
@@ -338,17 +417,8 @@ fn render_distribution(
 ) {
     let sorted = state.sorted(table);
     let n = sorted.len();
-    let scale = Scale::of(
-        sorted.iter().filter_map(|(c, _)| match c {
-            Cell::Value(v) => Some(*v),
-            _ => None,
-        }),
-        state.log,
-    );
-    let unit = match state.shown {
-        Shown::Ratio => "×",
-        Shown::Controller(_) => state.measure.unit(),
-    };
+    let scale = value_scale(sorted.iter().map(|(c, _)| c), state.log);
+    let unit = shown_unit(state);
     legend(scale, unit, t, inner.x, inner.y + 1, inner.width, buf);
     buf.set_stringn(
         inner.x,
@@ -358,90 +428,43 @@ fn render_distribution(
         t.strong(),
     );
     let lw = 9u16;
-    let top = inner.y + 3;
-    let plot_h = inner.height.saturating_sub(3 + 3);
-    let plot_w = inner.width.saturating_sub(lw);
-    if plot_h == 0 || plot_w == 0 || n == 0 {
+    let plot = Rect {
+        x: inner.x + lw,
+        y: inner.y + 3,
+        width: inner.width.saturating_sub(lw),
+        height: inner.height.saturating_sub(3 + 3),
+    };
+    if plot.height == 0 || plot.width == 0 || n == 0 {
         return;
     }
     if let Some(s) = scale {
         buf.set_string(
             inner.x,
-            top,
+            plot.y,
             format!("{:>8}", crate::fmt::short(s.hi)),
             t.faint(),
         );
         buf.set_string(
             inner.x,
-            top + plot_h - 1,
+            plot.y + plot.height - 1,
             format!("{:>8}", crate::fmt::short(s.lo)),
             t.faint(),
         );
     }
-    let plot_x = inner.x + lw;
-    // Column c shows the run at rank c·n/cols: a run has one column or more when they fit, and
-    // a column stands for n/cols runs when they do not.
-    let cols = plot_w as usize;
-    let cw = 1u16;
-    let rank_of = |c: usize| (c * n / cols).min(n - 1);
-    let cur_rank = (0..cols)
-        .map(rank_of)
-        .filter(|&r| r <= state.cursor.0)
-        .max()
-        .unwrap_or(0);
-    let eighths = f64::from(plot_h) * 8.0;
-    for c in 0..cols {
-        let (cell, _) = sorted[rank_of(c)];
-        let x0 = plot_x + c as u16 * cw;
-        let (height, glyph_style) = match (cell, scale) {
-            (Cell::Value(v), Some(s)) => {
-                let u = s.at(v);
-                (
-                    ((u * (eighths - 8.0)) as u16 + 8).min(eighths as u16),
-                    heat(t, u).1,
-                )
-            }
-            (Cell::Value(_), None) => (8, Style::new()),
-            (Cell::Diverged, _) => (eighths as u16, t.alarm()),
-            (Cell::Missing, _) => (0, t.faint()),
-        };
-        for dx in 0..cw {
-            for r in 0..plot_h {
-                let from_bottom = plot_h - 1 - r;
-                let fill = height.saturating_sub(from_bottom * 8).min(8);
-                let y = top + r;
-                let ch = match cell {
-                    Cell::Diverged => '✗',
-                    _ if fill == 0 => ' ',
-                    _ => RAMP[(fill - 1) as usize],
-                };
-                // Smooth palettes colour the background; draw bars as glyphs in their colour.
-                let style = match glyph_style.bg {
-                    Some(bg) if fill > 0 => Style::new().fg(bg),
-                    _ if fill > 0 || cell == Cell::Diverged => glyph_style,
-                    _ => Style::new(),
-                };
-                let style = if rank_of(c) == cur_rank {
-                    style.add_modifier(ratatui::style::Modifier::REVERSED)
-                } else {
-                    style
-                };
-                buf[(x0 + dx, y)].set_char(ch).set_style(style);
-            }
-        }
-    }
+    let cells: Vec<Cell> = sorted.iter().map(|(c, _)| *c).collect();
+    bars(t, &cells, scale, state.cursor.0, plot, buf);
     // Percent labels.
-    let xl = top + plot_h;
-    let right = plot_x + (cols as u16 * cw).min(plot_w);
-    buf.set_string(plot_x, xl, "0 %", t.faint());
-    let mid = plot_x + (right - plot_x) / 2;
+    let xl = plot.y + plot.height;
+    let right = plot.right();
+    buf.set_string(plot.x, xl, "0 %", t.faint());
+    let mid = plot.x + (right - plot.x) / 2;
     buf.set_string(mid.saturating_sub(2), xl, "50 %", t.faint());
     buf.set_string(right.saturating_sub(5), xl, "100 %", t.faint());
     buf.set_stringn(
-        plot_x,
+        plot.x,
         xl + 1,
         "rank of the run, smallest value first →",
-        plot_w as usize,
+        plot.width as usize,
         t.strong(),
     );
     let rank = state.cursor.0.min(n - 1);
@@ -459,17 +482,69 @@ fn render_distribution(
         100.0 * rank as f64 / (n - 1).max(1) as f64,
         vals.join(", ")
     );
-    readout(
-        &where_,
-        cell,
-        Some(row),
-        unit,
-        t,
-        inner.x,
-        xl + 2,
-        inner.width,
-        buf,
-    );
+    let (x, y, w) = (inner.x, xl + 2, inner.width);
+    readout(&where_, cell, Some(row), unit, t, x, y, w, buf);
+}
+
+/// The runs' bars in `plot`, smallest value first, their heights in eighths of a row, the
+/// column of the run at `cursor` (its rank) reversed. Column c shows the run at rank c·n/cols:
+/// a run has one column or more when they fit, and a column stands for n/cols runs when they
+/// do not.
+fn bars(
+    t: &Theme,
+    sorted: &[Cell],
+    scale: Option<Scale>,
+    cursor: usize,
+    plot: Rect,
+    buf: &mut Buffer,
+) {
+    let n = sorted.len();
+    let cols = plot.width as usize;
+    let rank_of = |c: usize| (c * n / cols).min(n - 1);
+    let cur_rank = (0..cols)
+        .map(rank_of)
+        .filter(|&r| r <= cursor)
+        .max()
+        .unwrap_or(0);
+    let plot_h = plot.height;
+    let eighths = f64::from(plot_h) * 8.0;
+    for c in 0..cols {
+        let cell = sorted[rank_of(c)];
+        let x0 = plot.x + c as u16;
+        let (height, glyph_style) = match (cell, scale) {
+            (Cell::Value(v), Some(s)) => {
+                let u = s.at(v);
+                (
+                    ((u * (eighths - 8.0)) as u16 + 8).min(eighths as u16),
+                    heat(t, u).1,
+                )
+            }
+            (Cell::Value(_), None) => (8, Style::new()),
+            (Cell::Diverged, _) => (eighths as u16, t.alarm()),
+            (Cell::Missing, _) => (0, t.faint()),
+        };
+        for r in 0..plot_h {
+            let from_bottom = plot_h - 1 - r;
+            let fill = height.saturating_sub(from_bottom * 8).min(8);
+            let ch = match cell {
+                Cell::Diverged => '✗',
+                _ if fill == 0 => ' ',
+                _ => RAMP[(fill - 1) as usize],
+            };
+            // Smooth palettes colour the background; draw bars as glyphs in their colour.
+            let style = match glyph_style.bg {
+                Some(bg) if fill > 0 => Style::new().fg(bg),
+                _ if fill > 0 || cell == Cell::Diverged => glyph_style,
+                _ => Style::new(),
+            };
+            let style = if rank_of(c) == cur_rank {
+                style.add_modifier(ratatui::style::Modifier::REVERSED)
+            } else {
+                style
+            };
+            buf[(x0, plot.y + r)].set_char(ch).set_style(style);
+        }
+    }
 }
 
 #[cfg(test)]

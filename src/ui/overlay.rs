@@ -8,6 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 use unicode_width::UnicodeWidthStr;
 
+use super::theme::Theme;
 use super::{MIN_SIZE, View};
 use crate::app::Mode;
 use crate::app::keymap::{self, keys_label};
@@ -43,8 +44,8 @@ pub fn too_small(area: Rect, buf: &mut Buffer) {
         .render(r, buf);
 }
 
-/// The help's closing line.
-/// The legend of the short controller names that run, and how to close the help.
+/// The legend of the short controller names that run, and how to close the help: the help's
+/// closing line.
 fn help_note(view: &View) -> String {
     let names: Vec<String> = view
         .app
@@ -61,134 +62,180 @@ fn help_note(view: &View) -> String {
     )
 }
 
-/// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
-/// (help texts wrapped, never cut); when even two columns do not fit, the bindings from
-/// `scroll` on, as many as fit, with `↑↓` to scroll and the title saying which are shown.
-pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
-    let t = view.theme;
-    let note_text = help_note(view);
-    let entries: Vec<(String, &str)> = keymap::help_rows()
-        .map(|b| (keys_label(b), b.help))
-        .collect();
-    let key_w = entries.iter().map(|(k, _)| k.width()).max().unwrap_or(0);
-    let block = Block::default()
-        .borders(Borders::ALL)
-        .border_style(t.focused())
-        .title(Span::styled(" Keys ", t.strong()));
-    let entry = |key: &str, help: String| {
+/// What the help shows: each binding's keys and text, the width of the keys' column, and the
+/// closing note.
+struct HelpText {
+    entries: Vec<(String, &'static str)>,
+    key_w: usize,
+    note: String,
+}
+
+impl HelpText {
+    /// The help of the keymap's bindings, with `view`'s controllers in the note.
+    fn of(view: &View) -> Self {
+        let entries: Vec<(String, &str)> = keymap::help_rows()
+            .map(|b| (keys_label(b), b.help))
+            .collect();
+        let key_w = entries.iter().map(|(k, _)| k.width()).max().unwrap_or(0);
+        HelpText {
+            entries,
+            key_w,
+            note: help_note(view),
+        }
+    }
+
+    /// A binding's line: its keys (padded to the keys' column) and its text, or a part of it.
+    fn line(&self, t: &Theme, key: &str, help: String) -> Line<'static> {
+        let key_w = self.key_w;
         Line::from(vec![
             Span::styled(format!(" {key:<key_w$}  "), t.strong()),
             Span::raw(help),
         ])
-    };
-    // One column, as long as it fits.
-    let help_w = entries.iter().map(|(_, h)| h.width()).max().unwrap_or(0);
-    let one_w = (key_w + 3 + help_w).max(note_text.width()) + 3;
-    let one_h = entries.len() + 4;
-    if one_w <= area.width as usize && one_h <= area.height as usize {
-        let mut lines: Vec<Line> = entries
-            .iter()
-            .map(|(k, h)| entry(k, (*h).to_string()))
-            .collect();
-        lines.push(Line::from(""));
-        lines.push(Line::from(Span::styled(note_text.clone(), t.faint())));
-        let r = centred(area, one_w as u16, one_h as u16);
-        Clear.render(r, buf);
-        Paragraph::new(lines).block(block).render(r, buf);
-        return;
     }
-    // Two columns across the whole width: the help texts wrapped under themselves.
-    let inner_w = (area.width as usize).saturating_sub(2);
-    let col_w = inner_w.saturating_sub(1) / 2;
-    let text_w = col_w.saturating_sub(key_w + 3).max(1);
-    let wrapped: Vec<Vec<String>> = entries.iter().map(|(_, h)| wrap(h, text_w)).collect();
-    let rows = |r: &[Vec<String>]| r.iter().map(Vec::len).sum::<usize>();
-    let split = (1..entries.len())
-        .min_by_key(|&i| rows(&wrapped[..i]).max(rows(&wrapped[i..])))
-        .unwrap_or(entries.len());
-    let note = wrap(note_text.trim_start(), inner_w.saturating_sub(1).max(1));
-    let avail = (area.height as usize).saturating_sub(2);
-    let tall = rows(&wrapped[..split]).max(rows(&wrapped[split..]));
-    let (cols, body_h): ([Vec<Line>; 2], usize) = if tall + 1 + note.len() <= avail {
-        let col = |range: std::ops::Range<usize>| {
-            let mut lines = Vec::new();
-            for i in range {
-                for (n, part) in wrapped[i].iter().enumerate() {
-                    let key = if n == 0 { entries[i].0.as_str() } else { "" };
-                    lines.push(entry(key, part.clone()));
-                }
-            }
-            lines
-        };
-        ([col(0..split), col(split..entries.len())], tall)
-    } else {
-        // Too tall: from `scroll` on, left column then right, whole entries only.
-        let first = scroll.min(entries.len().saturating_sub(1));
-        let mut cols: [Vec<Line>; 2] = [Vec::new(), Vec::new()];
-        let mut i = first;
-        for col in &mut cols {
-            while i < entries.len() && col.len() + wrapped[i].len() <= avail {
-                for (n, part) in wrapped[i].iter().enumerate() {
-                    let key = if n == 0 { entries[i].0.as_str() } else { "" };
-                    col.push(entry(key, part.clone()));
-                }
-                i += 1;
-            }
+
+    /// The lines of binding `i`, its text in the parts `wrapped` gives, the keys on the first.
+    fn lines_of(&self, t: &Theme, i: usize, wrapped: &[String]) -> Vec<Line<'static>> {
+        let mut lines = Vec::with_capacity(wrapped.len());
+        for (n, part) in wrapped.iter().enumerate() {
+            let key = if n == 0 {
+                self.entries[i].0.as_str()
+            } else {
+                ""
+            };
+            lines.push(self.line(t, key, part.clone()));
         }
-        let title = format!(
-            " Keys {}–{} of {} · {} ",
-            first + 1,
-            i,
-            entries.len(),
-            keymap::hint(Mode::Help, " · ")
-        );
-        let block = Block::default()
-            .borders(Borders::ALL)
-            .border_style(t.focused())
-            .title(Span::styled(title, t.strong()));
-        let r = centred(area, area.width, area.height);
-        Clear.render(r, buf);
-        let inner = block.inner(r);
-        block.render(r, buf);
-        let [left, _, right] = Layout::horizontal([
-            Constraint::Length(col_w as u16),
-            Constraint::Length(1),
-            Constraint::Length(col_w as u16),
-        ])
-        .areas(inner);
-        let [l, r2] = cols;
-        Paragraph::new(l).render(left, buf);
-        Paragraph::new(r2).render(right, buf);
-        return;
-    };
-    let show_note = body_h + 1 + note.len() <= avail;
-    let h = body_h + 2 + if show_note { 1 + note.len() } else { 0 };
-    let r = centred(area, area.width, h as u16);
-    Clear.render(r, buf);
-    let inner = block.inner(r);
-    block.render(r, buf);
-    let [body, _, foot] = Layout::vertical([
-        Constraint::Length(body_h as u16),
-        Constraint::Length(u16::from(show_note)),
-        Constraint::Min(0),
-    ])
-    .areas(inner);
+        lines
+    }
+}
+
+/// The help's bordered block, titled `title`.
+fn keys_block(t: &Theme, title: String) -> Block<'static> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_style(t.focused())
+        .title(Span::styled(title, t.strong()))
+}
+
+/// The two columns of lines side by side in `area`, `col_w` wide, a column apart.
+fn draw_columns([l, r]: [Vec<Line>; 2], col_w: usize, area: Rect, buf: &mut Buffer) {
     let [left, _, right] = Layout::horizontal([
         Constraint::Length(col_w as u16),
         Constraint::Length(1),
         Constraint::Length(col_w as u16),
     ])
-    .areas(body);
-    let [l, r2] = cols;
+    .areas(area);
     Paragraph::new(l).render(left, buf);
-    Paragraph::new(r2).render(right, buf);
-    if show_note {
-        let lines: Vec<Line> = note
-            .into_iter()
-            .map(|n| Line::from(Span::styled(format!(" {n}"), t.faint())))
-            .collect();
-        Paragraph::new(lines).render(foot, buf);
+    Paragraph::new(r).render(right, buf);
+}
+
+/// The help overlay: one line per keymap binding, in one column when it fits, otherwise in two
+/// (help texts wrapped, never cut); when even two columns do not fit, the bindings from
+/// `scroll` on, as many as fit, with `↑↓` to scroll and the title saying which are shown.
+pub fn help(view: &View, scroll: usize, area: Rect, buf: &mut Buffer) {
+    let t = view.theme;
+    let h = HelpText::of(view);
+    if one_column(t, &h, area, buf) {
+        return;
     }
+    // Two columns across the whole width: the help texts wrapped under themselves.
+    let inner_w = (area.width as usize).saturating_sub(2);
+    let col_w = inner_w.saturating_sub(1) / 2;
+    let text_w = col_w.saturating_sub(h.key_w + 3).max(1);
+    let wrapped: Vec<Vec<String>> = h.entries.iter().map(|(_, s)| wrap(s, text_w)).collect();
+    let rows = |r: &[Vec<String>]| r.iter().map(Vec::len).sum::<usize>();
+    let n = h.entries.len();
+    let split = (1..n)
+        .min_by_key(|&i| rows(&wrapped[..i]).max(rows(&wrapped[i..])))
+        .unwrap_or(n);
+    let note = wrap(h.note.trim_start(), inner_w.saturating_sub(1).max(1));
+    let avail = (area.height as usize).saturating_sub(2);
+    let tall = rows(&wrapped[..split]).max(rows(&wrapped[split..]));
+    if tall + 1 + note.len() > avail {
+        scrolled(t, &h, &wrapped, scroll, (col_w, avail), area, buf);
+        return;
+    }
+    let col = |range: std::ops::Range<usize>| -> Vec<Line> {
+        range.flat_map(|i| h.lines_of(t, i, &wrapped[i])).collect()
+    };
+    let cols = [col(0..split), col(split..n)];
+    // The columns, a blank row, the note.
+    let r = centred(area, area.width, (tall + 3 + note.len()) as u16);
+    Clear.render(r, buf);
+    let block = keys_block(t, " Keys ".into());
+    let inner = block.inner(r);
+    block.render(r, buf);
+    let [body, _, foot] = Layout::vertical([
+        Constraint::Length(tall as u16),
+        Constraint::Length(1),
+        Constraint::Min(0),
+    ])
+    .areas(inner);
+    draw_columns(cols, col_w, body, buf);
+    let lines: Vec<Line> = note
+        .into_iter()
+        .map(|n| Line::from(Span::styled(format!(" {n}"), t.faint())))
+        .collect();
+    Paragraph::new(lines).render(foot, buf);
+}
+
+/// The help in one column, centred, the note under it, when it fits `area` (then true).
+fn one_column(t: &Theme, h: &HelpText, area: Rect, buf: &mut Buffer) -> bool {
+    let help_w = h.entries.iter().map(|(_, s)| s.width()).max().unwrap_or(0);
+    let one_w = (h.key_w + 3 + help_w).max(h.note.width()) + 3;
+    let one_h = h.entries.len() + 4;
+    if one_w > area.width as usize || one_h > area.height as usize {
+        return false;
+    }
+    let mut lines: Vec<Line> = h
+        .entries
+        .iter()
+        .map(|(k, s)| h.line(t, k, (*s).to_string()))
+        .collect();
+    lines.push(Line::from(""));
+    lines.push(Line::from(Span::styled(h.note.clone(), t.faint())));
+    let r = centred(area, one_w as u16, one_h as u16);
+    Clear.render(r, buf);
+    Paragraph::new(lines)
+        .block(keys_block(t, " Keys ".into()))
+        .render(r, buf);
+    true
+}
+
+/// The help too tall for two columns: over the whole area, the bindings from `scroll` on,
+/// left column then right (`col_w` wide, `avail` rows), whole entries only; the title says
+/// which are shown and how to scroll.
+fn scrolled(
+    t: &Theme,
+    h: &HelpText,
+    wrapped: &[Vec<String>],
+    scroll: usize,
+    (col_w, avail): (usize, usize),
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let n = h.entries.len();
+    let first = scroll.min(n.saturating_sub(1));
+    let mut cols: [Vec<Line>; 2] = [Vec::new(), Vec::new()];
+    let mut i = first;
+    for col in &mut cols {
+        while i < n && col.len() + wrapped[i].len() <= avail {
+            col.extend(h.lines_of(t, i, &wrapped[i]));
+            i += 1;
+        }
+    }
+    let title = format!(
+        " Keys {}–{} of {} · {} ",
+        first + 1,
+        i,
+        n,
+        keymap::hint(Mode::Help, " · ")
+    );
+    let block = keys_block(t, title);
+    let r = centred(area, area.width, area.height);
+    Clear.render(r, buf);
+    let inner = block.inner(r);
+    block.render(r, buf);
+    draw_columns(cols, col_w, inner, buf);
 }
 
 /// `text` word-wrapped at spaces to lines of at most `width` columns (longer words are split).

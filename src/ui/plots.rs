@@ -12,6 +12,7 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 use unicode_width::UnicodeWidthStr;
 
 use super::fit;
+use super::theme::Theme;
 use super::{View, block};
 use crate::app::ErrorView;
 use crate::app::history::Sample;
@@ -155,43 +156,8 @@ pub fn error_chart(
     area: Rect,
     buf: &mut Buffer,
 ) {
-    let t = view.theme;
     let app = view.app;
-    let (x0, x1) = view.window;
-    let sel = if app.view.joint == j { " ●" } else { "" };
-    // Own scales need two rows a controller; short of them the strips share one scale, and the
-    // title says so (and how to get them).
-    let n_shown = view.shown.len().max(1);
-    let own_fits = usize::from(area.height.saturating_sub(2)) >= 2 * n_shown;
-    let mode = match app.view.error_view {
-        ErrorView::Own if own_fits => "own scales",
-        ErrorView::Own => "one scale (z: own)",
-        ErrorView::Shared => "one scale",
-        ErrorView::Log => "log10 |e|",
-    };
-    let ratio = match view.ratio(j) {
-        Some(r) => format!(" CT/FF {} ", crate::fmt::ratio(r)),
-        None if app.lab().has(ControllerKind::ComputedTorque)
-            && app.lab().has(ControllerKind::FuzzyFnn) =>
-        {
-            " CT/FF … ".into()
-        }
-        None => " ".into(),
-    };
-    let follow = if app.view.pan_end_s.is_some() {
-        " ◀ back"
-    } else {
-        ""
-    };
-    let title = Line::from(vec![
-        Span::styled(
-            format!("Joint {}{sel} · e (rad) · {mode}", j + 1),
-            t.strong(),
-        ),
-        Span::styled(ratio, t.marker_style()),
-        Span::styled(format!("t {x0:.1}–{x1:.1} s{follow} "), t.faint()),
-    ]);
-    let b = block(view, title, focused);
+    let b = block(view, error_title(view, j, area), focused);
     let inner = b.inner(area);
     b.render(area, buf);
     if inner.width < SIDE_W + 12 || inner.height == 0 {
@@ -217,45 +183,114 @@ pub fn error_chart(
     let n = view.shown.len().max(1);
     match app.view.error_view {
         ErrorView::Own if plot.height as usize >= 2 * n => {
-            // One strip per controller, each on its own fitted scale.
-            let strips = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(plot);
-            let sides = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(side);
-            for (i, &(k, (lo, hi))) in ranges.iter().enumerate() {
-                let (lo, hi) = fitted(lo, hi);
-                let labels = y_labels(lo, hi, strips[i].height, crate::fmt::sci_signed);
-                let series = [(k, bufs[slot(k)].as_slice())];
-                chart(view, &series, (x0, x1), (lo, hi), labels, strips[i], buf);
-                let lines = readout(view, k, j, sides[i].height);
-                Paragraph::new(lines).render(sides[i], buf);
-            }
+            own_scales(view, bufs, &ranges, j, [plot, side], buf);
         }
-        _ => {
-            let (lo, hi) = ranges
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, (_, r)| {
-                    (a.0.min(r.0), a.1.max(r.1))
-                });
-            let (lo, hi) = fitted(lo, hi);
-            let labels = if log {
-                y_labels(lo, hi, plot.height, |v| format!("{v:+.1}"))
-            } else {
-                y_labels(lo, hi, plot.height, crate::fmt::sci_signed)
-            };
-            let series: Vec<(ControllerKind, &[(f64, f64)])> = view
-                .shown
-                .iter()
-                .map(|&k| (k, bufs[slot(k)].as_slice()))
-                .collect();
-            chart(view, &series, (x0, x1), (lo, hi), labels, plot, buf);
-            let mut lines = Vec::new();
-            let rows_each = (side.height as usize / n).max(1);
-            for &k in &view.shown {
-                lines.extend(readout(view, k, j, rows_each as u16));
-            }
-            Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint()))
-                .render(side, buf);
-        }
+        _ => one_scale(view, bufs, &ranges, j, [plot, side], buf),
     }
+}
+
+/// The error chart's title: the joint (`●` when selected), the view, the ratio CT/FF and the
+/// window. Own scales need two rows a controller; short of them the strips share one scale, and
+/// the title says so (and how to get them).
+fn error_title(view: &View, j: usize, area: Rect) -> Line<'static> {
+    let t = view.theme;
+    let app = view.app;
+    let (x0, x1) = view.window;
+    let sel = if app.view.joint == j { " ●" } else { "" };
+    let n_shown = view.shown.len().max(1);
+    let own_fits = usize::from(area.height.saturating_sub(2)) >= 2 * n_shown;
+    let mode = match app.view.error_view {
+        ErrorView::Own if own_fits => "own scales",
+        ErrorView::Own => "one scale (z: own)",
+        ErrorView::Shared => "one scale",
+        ErrorView::Log => "log10 |e|",
+    };
+    let ratio = match view.ratio(j) {
+        Some(r) => format!(" CT/FF {} ", crate::fmt::ratio(r)),
+        None if app.lab().has(ControllerKind::ComputedTorque)
+            && app.lab().has(ControllerKind::FuzzyFnn) =>
+        {
+            " CT/FF … ".into()
+        }
+        None => " ".into(),
+    };
+    let follow = if app.view.pan_end_s.is_some() {
+        " ◀ back"
+    } else {
+        ""
+    };
+    Line::from(vec![
+        Span::styled(
+            format!("Joint {}{sel} · e (rad) · {mode}", j + 1),
+            t.strong(),
+        ),
+        Span::styled(ratio, t.marker_style()),
+        Span::styled(format!("t {x0:.1}–{x1:.1} s{follow} "), t.faint()),
+    ])
+}
+
+/// One strip per controller, each on its own fitted scale (`ranges`: the y range of each
+/// controller's points in `bufs`), its readout beside it.
+fn own_scales(
+    view: &View,
+    bufs: &[Vec<(f64, f64)>],
+    ranges: &[(ControllerKind, (f64, f64))],
+    j: usize,
+    [plot, side]: [Rect; 2],
+    buf: &mut Buffer,
+) {
+    let n = view.shown.len().max(1);
+    let strips = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(plot);
+    let sides = Layout::vertical(vec![Constraint::Ratio(1, n as u32); n]).split(side);
+    for (i, &(k, (lo, hi))) in ranges.iter().enumerate() {
+        let (lo, hi) = fitted(lo, hi);
+        let labels = y_labels(lo, hi, strips[i].height, crate::fmt::sci_signed);
+        let series = [(k, bufs[slot(k)].as_slice())];
+        chart(view, &series, view.window, (lo, hi), labels, strips[i], buf);
+        let lines = readout(view, k, j, sides[i].height);
+        Paragraph::new(lines).render(sides[i], buf);
+    }
+}
+
+/// Every controller on one scale (linear, or log10 |e|), the readouts beside sharing the
+/// column's rows.
+fn one_scale(
+    view: &View,
+    bufs: &[Vec<(f64, f64)>],
+    ranges: &[(ControllerKind, (f64, f64))],
+    j: usize,
+    [plot, side]: [Rect; 2],
+    buf: &mut Buffer,
+) {
+    let n = view.shown.len().max(1);
+    let (lo, hi) = ranges
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, (_, r)| {
+            (a.0.min(r.0), a.1.max(r.1))
+        });
+    let (lo, hi) = fitted(lo, hi);
+    let labels = if view.app.view.error_view == ErrorView::Log {
+        y_labels(lo, hi, plot.height, |v| format!("{v:+.1}"))
+    } else {
+        y_labels(lo, hi, plot.height, crate::fmt::sci_signed)
+    };
+    let series: Vec<(ControllerKind, &[(f64, f64)])> = view
+        .shown
+        .iter()
+        .map(|&k| (k, bufs[slot(k)].as_slice()))
+        .collect();
+    chart(view, &series, view.window, (lo, hi), labels, plot, buf);
+    let mut lines = Vec::new();
+    let rows_each = (side.height as usize / n).max(1);
+    for &k in &view.shown {
+        lines.extend(readout(view, k, j, rows_each as u16));
+    }
+    Paragraph::new(fit::fit_lines(
+        lines,
+        side.height as usize,
+        view.theme.faint(),
+    ))
+    .render(side, buf);
 }
 
 /// The readout of one controller's joint-`j` error in `rows` lines (1 to 3): legend and e now,
@@ -303,7 +338,6 @@ pub fn torque_chart(
     let t = view.theme;
     let j = view.app.view.joint;
     let tau_max = view.app.lab().scenario().plant.tau_max;
-    let (x0, x1) = view.window;
     let title = Line::from(vec![
         Span::styled(
             format!("Joint {} · applied torque τ (N·m)", j + 1),
@@ -343,15 +377,15 @@ pub fn torque_chart(
         .iter()
         .map(|&k| (k, cache.tau[slot(k)].as_slice()))
         .collect();
-    chart(
-        view,
-        &series,
-        (x0, x1),
-        (-tau_max, tau_max),
-        labels,
-        plot,
-        buf,
-    );
+    let y = (-tau_max, tau_max);
+    chart(view, &series, view.window, y, labels, plot, buf);
+    let lines = torque_readouts(view, j, tau_max, side);
+    Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
+}
+
+/// The column beside the torque chart: each controller's τ now and clamp counts, then, when
+/// a row is left, what the limit line and `✂` mean (the longest wording that fits `side`).
+fn torque_readouts(view: &View, j: usize, tau_max: f64, side: Rect) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
     for &k in &view.shown {
         let tau = view.now(k).map_or(f64::NAN, |r| r.tau[j]);
@@ -367,7 +401,6 @@ pub fn torque_chart(
         ]));
     }
     if side.height as usize > lines.len() {
-        // The longest wording that fits the column.
         let lim = limit_label(tau_max);
         let lim = lim.trim_start_matches('+');
         let long = format!("┄ ±{lim} N·m · ✂ clamped");
@@ -377,9 +410,9 @@ pub fn torque_chart(
         } else {
             short
         };
-        lines.push(Line::from(Span::styled(s, t.alarm())));
+        lines.push(Line::from(Span::styled(s, view.theme.alarm())));
     }
-    Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
+    lines
 }
 
 /// The FNN of the selected joint: the memberships of the selected input now (bright) and at
@@ -387,7 +420,6 @@ pub fn torque_chart(
 /// weights as a heat grid with their extremes; τfn and log10 |L| over the window; and the RMS
 /// error per trajectory period, first against latest.
 pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, buf: &mut Buffer) {
-    let t = view.theme;
     let app = view.app;
     let (j, i) = (app.view.joint, app.view.fnn_input.min(1));
     let kind = ControllerKind::FuzzyFnn;
@@ -395,44 +427,7 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
         return;
     };
     let fnn = &ff.fnn()[j];
-    let on = app.lab().scenario().ctl.fnn.enabled;
-    let input = if i == 0 { "em" } else { "ėm" };
-    let range = if app.view.fnn_full_range {
-        "all"
-    } else {
-        "visited"
-    };
-    let mut head = format!(
-        "FNN · joint {} · x{} = {}·{input} ({range})",
-        j + 1,
-        i + 1,
-        fnn.input_scale[i]
-    );
-    // "learning" or "OFF (f)" and the corners need 14 columns; the joint goes short first.
-    if head.width() + 14 > area.width as usize {
-        head = format!(
-            "FNN j{} · x{} = {}·{input} ({range})",
-            j + 1,
-            i + 1,
-            fnn.input_scale[i]
-        );
-    }
-    let diverged = app
-        .lab()
-        .run(ControllerKind::FuzzyFnn)
-        .is_some_and(|r| r.diverged());
-    let title = Line::from(vec![
-        Span::styled(head, t.strong()),
-        if diverged {
-            // Stopped: what it shows is where it was when it diverged.
-            Span::styled(" diverged ", t.alarm())
-        } else if on {
-            Span::styled(" learning ", t.ff())
-        } else {
-            Span::styled(" OFF (f) ", t.alarm())
-        },
-    ]);
-    let b = block(view, title, focused);
+    let b = block(view, fnn_title(view, fnn, area), focused);
     let inner = b.inner(area);
     b.render(area, buf);
     if inner.height < 4 || inner.width < 40 {
@@ -462,44 +457,89 @@ pub fn fnn_panel(view: &View, cache: &mut PlotCache, focused: bool, area: Rect, 
         Some(fnn.strengths(rec.signals[em][j], rec.signals[dem][j]))
     });
     weights(view, fnn, strengths.as_deref(), grid, buf);
+    fnn_signals(view, cache, j, charts, buf);
+    period_lines(view, j, text, buf);
+}
+
+/// The FNN panel's title: the joint, the selected input and its scale, the range shown, and
+/// whether the network learns (`learning`, `OFF (f)`, or `diverged`: stopped where it was).
+fn fnn_title(view: &View, fnn: &Fnn, area: Rect) -> Line<'static> {
+    let t = view.theme;
+    let app = view.app;
+    let (j, i) = (app.view.joint, app.view.fnn_input.min(1));
+    let on = app.lab().scenario().ctl.fnn.enabled;
+    let input = if i == 0 { "em" } else { "ėm" };
+    let range = if app.view.fnn_full_range {
+        "all"
+    } else {
+        "visited"
+    };
+    let mut head = format!(
+        "FNN · joint {} · x{} = {}·{input} ({range})",
+        j + 1,
+        i + 1,
+        fnn.input_scale[i]
+    );
+    // "learning" or "OFF (f)" and the corners need 14 columns; the joint goes short first.
+    if head.width() + 14 > area.width as usize {
+        head = format!(
+            "FNN j{} · x{} = {}·{input} ({range})",
+            j + 1,
+            i + 1,
+            fnn.input_scale[i]
+        );
+    }
+    let diverged = app
+        .lab()
+        .run(ControllerKind::FuzzyFnn)
+        .is_some_and(|r| r.diverged());
+    Line::from(vec![
+        Span::styled(head, t.strong()),
+        if diverged {
+            // Stopped: what it shows is where it was when it diverged.
+            Span::styled(" diverged ", t.alarm())
+        } else if on {
+            Span::styled(" learning ", t.ff())
+        } else {
+            Span::styled(" OFF (f) ", t.alarm())
+        },
+    ])
+}
+
+/// τfn and log10 |L| of joint `j` over the window, the upper and lower half of `charts`.
+fn fnn_signals(view: &View, cache: &mut PlotCache, j: usize, charts: Rect, buf: &mut Buffer) {
+    let kind = ControllerKind::FuzzyFnn;
     let [tfn_area, l_area] =
         Layout::vertical([Constraint::Ratio(1, 2), Constraint::Ratio(1, 2)]).areas(charts);
     let pts = samples(view);
     let sig = |key: &str| {
-        app.lab()
+        view.app
+            .lab()
             .run(kind)
             .and_then(|r| r.controller().signals().iter().position(|d| d.key == key))
     };
-    if let (Some(tfn), Some(l)) = (sig("tau_fn"), sig("l")) {
-        let series = [
-            (tfn, false, "τfn rad", tfn_area),
-            (l, true, "log|L|", l_area),
-        ];
-        for (n, (slot_i, log, name, area)) in series.into_iter().enumerate() {
-            let (lo, hi) = fill(
-                &mut cache.fnn_series[n],
-                pts.iter().map(|s| {
-                    let v = s.signal(kind, slot_i, j);
-                    (s.t_s, if log { v.abs().log10() } else { v })
-                }),
-            );
-            let now = view.now(kind).map_or(f64::NAN, |r| {
-                let v = r.signals[slot_i][j];
-                if log { v.abs().log10() } else { v }
-            });
-            mini_chart(
-                view,
-                &cache.fnn_series[n],
-                (lo, hi),
-                log,
-                name,
-                now,
-                area,
-                buf,
-            );
-        }
+    let (Some(tfn), Some(l)) = (sig("tau_fn"), sig("l")) else {
+        return;
+    };
+    let series = [
+        (tfn, false, "τfn rad", tfn_area),
+        (l, true, "log|L|", l_area),
+    ];
+    for (n, (slot_i, log, name, area)) in series.into_iter().enumerate() {
+        let (lo, hi) = fill(
+            &mut cache.fnn_series[n],
+            pts.iter().map(|s| {
+                let v = s.signal(kind, slot_i, j);
+                (s.t_s, if log { v.abs().log10() } else { v })
+            }),
+        );
+        let now = view.now(kind).map_or(f64::NAN, |r| {
+            let v = r.signals[slot_i][j];
+            if log { v.abs().log10() } else { v }
+        });
+        let series = &cache.fnn_series[n];
+        mini_chart(view, series, (lo, hi), log, name, now, area, buf);
     }
-    period_lines(view, j, text, buf);
 }
 
 /// The memberships of input `i` now and at t = 0, over the visited inputs or the whole range.
@@ -515,50 +555,7 @@ fn memberships(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let app = view.app;
-    let p = fnn.p;
-    let kind = ControllerKind::FuzzyFnn;
-    // The scaled input's current value and the range it visited in the window.
-    let slot_in = app
-        .lab()
-        .run(kind)
-        .and_then(|r| {
-            let key = if i == 0 { "em" } else { "dem" };
-            r.controller().signals().iter().position(|d| d.key == key)
-        })
-        .unwrap_or(0);
-    let xs = |s: &Sample| fnn.input_scale[i] * s.signal(kind, slot_in, j);
-    let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in samples(view) {
-        let x = xs(s);
-        if x.is_finite() {
-            vlo = vlo.min(x);
-            vhi = vhi.max(x);
-        }
-    }
-    let x_now = view
-        .now(kind)
-        .map_or(f64::NAN, |r| fnn.input_scale[i] * r.signals[slot_in][j]);
-    let (lo, hi) = if app.view.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for net in [fnn, init] {
-            for k in 0..p {
-                let (m, s) = (net.m[i][k], net.sigma[i][k]);
-                if m.is_finite() && s.is_finite() {
-                    lo = lo.min(m - 2.5 * s);
-                    hi = hi.max(m + 2.5 * s);
-                }
-            }
-        }
-        if lo.is_finite() && hi > lo {
-            (lo, hi)
-        } else {
-            (-1.0, 1.0)
-        }
-    } else {
-        let pad = 0.1 * (vhi - vlo);
-        (vlo - pad, vhi + pad)
-    };
+    let (lo, hi, x_now) = membership_range(view, fnn, init, i, j);
     curves(&mut cache.fnn_now, fnn, i, lo, hi, CURVE_POINTS);
     // t = 0's curves at a coarser step, drawn after (over) the current ones with their own
     // marker: where they coincide, both stay visible.
@@ -575,6 +572,7 @@ fn memberships(
     } else {
         Marker::Dot
     };
+    let p = fnn.p;
     let mut datasets: Vec<Dataset> = Vec::with_capacity(2 * p + 1);
     for d in cache.fnn_now.iter().take(p) {
         datasets.push(
@@ -616,6 +614,61 @@ fn memberships(
         )
         .legend_position(None)
         .render(area, buf);
+    membership_legend(t, init_marker, area, buf);
+}
+
+/// The x range of the membership chart of input `i` (scaled) of joint `j`, and the input now:
+/// the range the input visited in the window with a margin, or, when the whole range is asked
+/// for (or nothing was visited), the span of every membership (centre ± 2.5 σ) now and at
+/// t = 0.
+fn membership_range(view: &View, fnn: &Fnn, init: &Fnn, i: usize, j: usize) -> (f64, f64, f64) {
+    let app = view.app;
+    let kind = ControllerKind::FuzzyFnn;
+    // The scaled input's current value and the range it visited in the window.
+    let slot_in = app
+        .lab()
+        .run(kind)
+        .and_then(|r| {
+            let key = if i == 0 { "em" } else { "dem" };
+            r.controller().signals().iter().position(|d| d.key == key)
+        })
+        .unwrap_or(0);
+    let xs = |s: &Sample| fnn.input_scale[i] * s.signal(kind, slot_in, j);
+    let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in samples(view) {
+        let x = xs(s);
+        if x.is_finite() {
+            vlo = vlo.min(x);
+            vhi = vhi.max(x);
+        }
+    }
+    let x_now = view
+        .now(kind)
+        .map_or(f64::NAN, |r| fnn.input_scale[i] * r.signals[slot_in][j]);
+    if app.view.fnn_full_range || !(vlo.is_finite() && vhi > vlo) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for net in [fnn, init] {
+            for k in 0..fnn.p {
+                let (m, s) = (net.m[i][k], net.sigma[i][k]);
+                if m.is_finite() && s.is_finite() {
+                    lo = lo.min(m - 2.5 * s);
+                    hi = hi.max(m + 2.5 * s);
+                }
+            }
+        }
+        if lo.is_finite() && hi > lo {
+            (lo, hi, x_now)
+        } else {
+            (-1.0, 1.0, x_now)
+        }
+    } else {
+        let pad = 0.1 * (vhi - vlo);
+        (vlo - pad, vhi + pad, x_now)
+    }
+}
+
+/// The membership chart's legend (`⣿ now • t=0`) at the top right of `area`, when it fits.
+fn membership_legend(t: &Theme, init_marker: Marker, area: Rect, buf: &mut Buffer) {
     let legend = format!(
         "{} now {} t=0",
         marker_glyph(t.marker),

@@ -65,21 +65,7 @@ pub fn snapshot(view: &View) -> Option<Snapshot> {
 pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let app = view.app;
-    let who = view.fuzzy_source().map_or("", |(k, _)| k.label());
-    let head = format!("Rules · joint {} · {who}", app.view.joint + 1);
-    let tail = [
-        " · now and over the last period ",
-        " · now, last period ",
-        " ",
-    ]
-    .into_iter()
-    .find(|s| head.width() + s.width() + 4 <= area.width as usize)
-    .unwrap_or("");
-    let title = Line::from(vec![
-        Span::styled(head, t.strong()),
-        Span::styled(tail, t.faint()),
-    ]);
-    let b = block(view, title, focused);
+    let b = block(view, rules_title(view, area), focused);
     let inner = b.inner(area);
     b.render(area, buf);
     let Some(snap) = snapshot(view) else {
@@ -97,70 +83,120 @@ pub fn rules_panel(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     let n1 = snap.system.inputs()[1].terms.len() as u16;
     // The grid now: row labels (3) and a 4-column cell per column (label and digit); the
     // trail: row labels and a 3-column cell (two bar glyphs).
-    let (now_w, trail_w, band_h) = (3 + 4 * n1, 3 + 3 * n1, n0 + 1);
-    let used = snap.trail.iter().filter(|v| **v > 0.0).count();
-    let total = snap.system.rules().len();
-    if inner.width >= now_w + 1 + trail_w + 1 + 20 {
-        let [band, list] =
-            Layout::vertical([Constraint::Length(band_h), Constraint::Min(0)]).areas(inner);
-        let [now, trail, key] = Layout::horizontal([
-            Constraint::Length(now_w + 1),
-            Constraint::Length(trail_w + 1),
-            Constraint::Min(0),
-        ])
-        .areas(band);
-        grid(view, &snap, now, buf);
-        trail_grid(view, &snap, trail, buf);
-        let text = vec![
-            "rows em, cols ėm".into(),
-            "now: output and".into(),
-            "strength · <5 %,".into(),
-            "1…9 tenths, * ≥95 %".into(),
-            "Σ: strength summed".into(),
-            "over last period;".into(),
-            "▁…█, · never fired".into(),
-            format!("{used} of {total} fired"),
-        ];
-        legend(view, text, key, buf);
-        let lines = list_lines(view, &snap, list.width as usize);
-        Paragraph::new(super::fit::fit_lines(
-            lines,
-            list.height as usize,
-            t.faint(),
-        ))
-        .render(list, buf);
+    let sizes = Sizes {
+        now_w: 3 + 4 * n1,
+        trail_w: 3 + 3 * n1,
+        band_h: n0 + 1,
+    };
+    if inner.width >= sizes.now_w + 1 + sizes.trail_w + 1 + 20 {
+        side_by_side(view, &snap, sizes, inner, buf);
     } else {
-        let lines = list_lines(view, &snap, inner.width as usize);
-        let list_h = (lines.len() as u16).min(inner.height.saturating_sub(band_h));
-        let with_trail = inner.height >= 2 * band_h + list_h;
-        let [now_band, list, trail_band] = Layout::vertical([
-            Constraint::Length(band_h),
-            Constraint::Length(list_h),
-            Constraint::Length(if with_trail { band_h } else { 0 }),
-        ])
-        .areas(inner);
-        let [now, now_legend] =
-            Layout::horizontal([Constraint::Length(now_w + 1), Constraint::Min(0)]).areas(now_band);
-        grid(view, &snap, now, buf);
-        let mut text = legend_now();
-        if !with_trail {
-            text.push(format!("{used} of {total} fired"));
-            text.push("over last period".into());
-        }
-        legend(view, text, now_legend, buf);
-        Paragraph::new(super::fit::fit_lines(
-            lines,
-            list.height as usize,
-            t.faint(),
-        ))
-        .render(list, buf);
-        if with_trail {
-            let [trail, trail_legend] =
-                Layout::horizontal([Constraint::Length(trail_w + 1), Constraint::Min(0)])
-                    .areas(trail_band);
-            trail_grid(view, &snap, trail, buf);
-            legend(view, legend_trail(used, total), trail_legend, buf);
-        }
+        stacked(view, &snap, sizes, inner, buf);
+    }
+}
+
+/// The rule panel's title: the joint and whose rules, and the longest note on what the grids
+/// show that fits `area`.
+fn rules_title(view: &View, area: Rect) -> Line<'static> {
+    let t = view.theme;
+    let who = view.fuzzy_source().map_or("", |(k, _)| k.label());
+    let head = format!("Rules · joint {} · {who}", view.app.view.joint + 1);
+    let tail = [
+        " · now and over the last period ",
+        " · now, last period ",
+        " ",
+    ]
+    .into_iter()
+    .find(|s| head.width() + s.width() + 4 <= area.width as usize)
+    .unwrap_or("");
+    Line::from(vec![
+        Span::styled(head, t.strong()),
+        Span::styled(tail, t.faint()),
+    ])
+}
+
+/// The sizes of the rule panel's grids: the grid now's and the trail's widths, and the height
+/// of a band holding one.
+#[derive(Clone, Copy)]
+struct Sizes {
+    now_w: u16,
+    trail_w: u16,
+    band_h: u16,
+}
+
+/// How many rules fired over the last period, and how many there are.
+fn fired(snap: &Snapshot) -> (usize, usize) {
+    let used = snap.trail.iter().filter(|v| **v > 0.0).count();
+    (used, snap.system.rules().len())
+}
+
+/// The wide layout: a band of the grid now, the trail and one legend, the list under it.
+fn side_by_side(view: &View, snap: &Snapshot, s: Sizes, inner: Rect, buf: &mut Buffer) {
+    let (used, total) = fired(snap);
+    let [band, list] =
+        Layout::vertical([Constraint::Length(s.band_h), Constraint::Min(0)]).areas(inner);
+    let [now, trail, key] = Layout::horizontal([
+        Constraint::Length(s.now_w + 1),
+        Constraint::Length(s.trail_w + 1),
+        Constraint::Min(0),
+    ])
+    .areas(band);
+    grid(view, snap, now, buf);
+    trail_grid(view, snap, trail, buf);
+    let text = vec![
+        "rows em, cols ėm".into(),
+        "now: output and".into(),
+        "strength · <5 %,".into(),
+        "1…9 tenths, * ≥95 %".into(),
+        "Σ: strength summed".into(),
+        "over last period;".into(),
+        "▁…█, · never fired".into(),
+        format!("{used} of {total} fired"),
+    ];
+    legend(view, text, key, buf);
+    let lines = list_lines(view, snap, list.width as usize);
+    Paragraph::new(fit::fit_lines(
+        lines,
+        list.height as usize,
+        view.theme.faint(),
+    ))
+    .render(list, buf);
+}
+
+/// The narrow layout, stacked: the grid now and its legend, the list, then the trail and its
+/// legend where the rows allow (else the grid's legend counts the rules fired).
+fn stacked(view: &View, snap: &Snapshot, s: Sizes, inner: Rect, buf: &mut Buffer) {
+    let (used, total) = fired(snap);
+    let lines = list_lines(view, snap, inner.width as usize);
+    let list_h = (lines.len() as u16).min(inner.height.saturating_sub(s.band_h));
+    let with_trail = inner.height >= 2 * s.band_h + list_h;
+    let [now_band, list, trail_band] = Layout::vertical([
+        Constraint::Length(s.band_h),
+        Constraint::Length(list_h),
+        Constraint::Length(if with_trail { s.band_h } else { 0 }),
+    ])
+    .areas(inner);
+    let [now, now_legend] =
+        Layout::horizontal([Constraint::Length(s.now_w + 1), Constraint::Min(0)]).areas(now_band);
+    grid(view, snap, now, buf);
+    let mut text = legend_now();
+    if !with_trail {
+        text.push(format!("{used} of {total} fired"));
+        text.push("over last period".into());
+    }
+    legend(view, text, now_legend, buf);
+    Paragraph::new(fit::fit_lines(
+        lines,
+        list.height as usize,
+        view.theme.faint(),
+    ))
+    .render(list, buf);
+    if with_trail {
+        let [trail, trail_legend] =
+            Layout::horizontal([Constraint::Length(s.trail_w + 1), Constraint::Min(0)])
+                .areas(trail_band);
+        trail_grid(view, snap, trail, buf);
+        legend(view, legend_trail(used, total), trail_legend, buf);
     }
 }
 

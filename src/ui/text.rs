@@ -10,6 +10,7 @@ use ratatui::widgets::{Paragraph, Widget};
 use unicode_width::UnicodeWidthStr;
 
 use super::fit;
+use super::theme::Theme;
 use super::{View, block};
 use crate::app::SPEEDS;
 use crate::app::keymap::{self, KEYMAP, key_label};
@@ -45,8 +46,36 @@ fn fmt_speed(s: f64) -> String {
     }
 }
 
-/// The header line.
+/// The header line: what runs and where it is ([`header_head`]), then its marks
+/// ([`header_tail`]). Dropped first when narrow: the version, then the stem, then the step
+/// count's total.
 pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
+    let tail = header_tail(view);
+    let tail_w: usize = tail.iter().map(Span::width).sum();
+    let w = (area.width as usize).saturating_sub(tail_w);
+    let mut shown = [true, true, true];
+    let mut spans = header_head(view, shown);
+    for k in 0..3 {
+        if spans.iter().map(Span::width).sum::<usize>() <= w {
+            break;
+        }
+        shown[k] = false;
+        spans = header_head(view, shown);
+    }
+    spans.extend(tail);
+    let line = fit::fit(spans, area.width as usize, view.theme.faint());
+    Paragraph::new(line).render(area, buf);
+}
+
+/// The header's separator.
+fn sep(t: &Theme) -> Span<'static> {
+    Span::styled(" │ ", t.faint())
+}
+
+/// The header's head: the version, the scenario's name and stem, the time, the speed, the
+/// state and the step count; `shown` says whether the version, the stem and the step count's
+/// total are in it.
+fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
     let t = view.theme;
     let app = view.app;
     let lab = app.lab();
@@ -57,11 +86,51 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
     } else {
         "▶ running"
     };
-    let sep = || Span::styled(" │ ", t.faint());
+    let mut spans = Vec::new();
+    if shown[0] {
+        spans.push(Span::styled(
+            format!(" armlab {}", app.config.version),
+            t.faint(),
+        ));
+        spans.push(sep(t));
+    } else {
+        spans.push(Span::raw(" "));
+    }
+    let name = crate::fmt::printable(&lab.scenario().name).into_owned();
+    spans.push(Span::styled(name, t.strong()));
+    if shown[1] {
+        let stem = crate::fmt::printable(app.stem());
+        spans.push(Span::styled(format!(" ({stem})"), t.faint()));
+    }
+    spans.push(sep(t));
+    spans.push(Span::raw(format!(
+        "t {:.3} / {:.1} s",
+        lab.time_s(),
+        lab.scenario().sim.duration_s
+    )));
+    spans.push(sep(t));
+    spans.push(Span::raw(speed_label(view)));
+    spans.push(sep(t));
+    spans.push(Span::styled(state, t.strong()));
+    spans.push(sep(t));
+    spans.push(Span::raw(if shown[2] {
+        format!("step {}/{}", lab.steps_taken(), lab.total_steps())
+    } else {
+        format!("k {}", lab.steps_taken())
+    }));
+    spans
+}
+
+/// The header's marks, each after a separator: the controllers that diverged, the FNN off,
+/// a replay under way, and a plant changed or the tuning changed.
+fn header_tail(view: &View) -> Vec<Span<'static>> {
+    let t = view.theme;
+    let app = view.app;
+    let lab = app.lab();
     let mut tail = Vec::new();
     for kind in lab.kinds() {
         if matches!(lab.status(kind), RunStatus::Diverged { .. }) {
-            tail.push(sep());
+            tail.push(sep(t));
             tail.push(Span::styled(
                 format!("✗ {} diverged", kind.short()),
                 t.alarm(),
@@ -69,76 +138,25 @@ pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
         }
     }
     if lab.has(ControllerKind::FuzzyFnn) && !lab.scenario().ctl.fnn.enabled {
-        tail.push(sep());
+        tail.push(sep(t));
         tail.push(Span::styled("FNN off", t.alarm()));
     }
     if app.replay_pending() > 0 {
-        tail.push(sep());
+        tail.push(sep(t));
         tail.push(Span::styled("▶ replay", t.marker_style()));
     }
     let plant = app.plant_changes();
     if !plant.is_empty() {
-        tail.push(sep());
+        tail.push(sep(t));
         tail.push(Span::styled(
             format!("✎ plant {}", plant.join(", ")),
             t.marker_style(),
         ));
     } else if app.tuned() {
-        tail.push(sep());
+        tail.push(sep(t));
         tail.push(Span::styled("✎ tuned", t.marker_style()));
     }
-    let tail_w: usize = tail.iter().map(Span::width).sum();
-    let w = (area.width as usize).saturating_sub(tail_w);
-    // Dropped first when narrow: the version, then the stem, then the step count's total.
-    let steps_full = format!("step {}/{}", lab.steps_taken(), lab.total_steps());
-    let steps_short = format!("k {}", lab.steps_taken());
-    let name = crate::fmt::printable(&lab.scenario().name).into_owned();
-    let stem = crate::fmt::printable(app.stem()).into_owned();
-    let mut layout = [true, true, true];
-    let build = |l: [bool; 3]| {
-        let mut spans = Vec::new();
-        if l[0] {
-            spans.push(Span::styled(
-                format!(" armlab {}", app.config.version),
-                t.faint(),
-            ));
-            spans.push(sep());
-        } else {
-            spans.push(Span::raw(" "));
-        }
-        spans.push(Span::styled(name.clone(), t.strong()));
-        if l[1] {
-            spans.push(Span::styled(format!(" ({stem})"), t.faint()));
-        }
-        spans.push(sep());
-        spans.push(Span::raw(format!(
-            "t {:.3} / {:.1} s",
-            lab.time_s(),
-            lab.scenario().sim.duration_s
-        )));
-        spans.push(sep());
-        spans.push(Span::raw(speed_label(view)));
-        spans.push(sep());
-        spans.push(Span::styled(state, t.strong()));
-        spans.push(sep());
-        spans.push(Span::raw(if l[2] {
-            steps_full.clone()
-        } else {
-            steps_short.clone()
-        }));
-        spans
-    };
-    let mut spans = build(layout);
-    for k in 0..3 {
-        if spans.iter().map(Span::width).sum::<usize>() <= w {
-            break;
-        }
-        layout[k] = false;
-        spans = build(layout);
-    }
-    spans.extend(tail);
-    let line = fit::fit(spans, area.width as usize, t.faint());
-    Paragraph::new(line).render(area, buf);
+    tail
 }
 
 /// `s` whole if it fits in `w` columns, else cut at the last space that leaves room for `…`.
