@@ -130,61 +130,16 @@ pub fn update_and_perform(app: &mut App, action: Action) {
 /// start (a preset, a file, no terminal) comes back as the error, before the terminal is
 /// touched; once started, it ends here or exits the process itself ([`term::shutdown`]).
 pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
-    let fail = |m: &str| Err(m.to_string());
     let config = Config {
         recording: args.record.is_some(),
         ..Config::default()
     };
-    let mut app = if let Some(file) = &args.sweep {
-        if preset.is_some() || !args.set.is_empty() {
-            return fail("--sweep opens the sweep's own preset: give no PRESET and no --set");
-        }
-        let table = match crate::sweep::table::SweepTable::load(file) {
-            Ok(t) => t,
-            Err(e) => return fail(&format!("--sweep {}: {e}", file.display())),
-        };
-        let mut base: crate::sim::Scenario = match serde_json::from_value(table.meta.base.clone()) {
-            Ok(b) => b,
-            Err(e) => return fail(&format!("--sweep {}: its base preset: {e}", file.display())),
-        };
-        if let Err(e) = preset::read_fuzzy(&mut base, std::path::Path::new("")) {
-            return fail(&format!("--sweep {}: its base preset: {e}", file.display()));
-        }
-        let name = table.meta.spec.preset.clone();
-        let stem = std::path::Path::new(&name)
-            .file_stem()
-            .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
-        let mut app = App::new(base, &stem, &name, config);
-        app.set_paused(true);
-        app.set_sweep(table);
-        app
-    } else if let Some(file) = &args.replay {
-        if preset.is_some() || !args.set.is_empty() {
-            return fail("--replay plays the recorded preset: give no PRESET and no --set");
-        }
-        let j = match std::fs::read_to_string(file)
-            .map_err(|e| e.to_string())
-            .and_then(|t| crate::files::journal::Journal::parse(&t))
-        {
-            Ok(j) => j,
-            Err(e) => return fail(&format!("--replay {}: {e}", file.display())),
-        };
-        let h = &j.header;
-        let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
-        app.play(j.entries);
-        app
-    } else {
-        let loaded = match load(preset, &args.set) {
-            Ok(l) => l,
-            Err(m) => return fail(&m),
-        };
-        App::new(loaded.scenario, &loaded.stem, &loaded.source, config)
-    };
+    let mut app = open_app(preset, args, config)?;
     let mut journal = None;
     if let Some(file) = &args.record {
         match open_journal(file, &app) {
             Ok(w) => journal = Some((file.clone(), w)),
-            Err(e) => return fail(&format!("--record {}: {e}", file.display())),
+            Err(e) => return Err(format!("--record {}: {e}", file.display())),
         }
     }
     // The preset, the journal and the overrides first: a bad one is reported the same with or
@@ -218,6 +173,60 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
         // A terminal that fails to take a frame or give an event is, in practice, gone.
         Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),
     }
+}
+
+/// The app the workbench opens: a sweep's map (`--sweep`), a recorded session played
+/// (`--replay`), or the preset with its `--set` overrides.
+fn open_app(preset: Option<&str>, args: &Options, config: Config) -> Result<App, String> {
+    if let Some(file) = &args.sweep {
+        if preset.is_some() || !args.set.is_empty() {
+            return Err(
+                "--sweep opens the sweep's own preset: give no PRESET and no --set".to_string(),
+            );
+        }
+        sweep_app(file, config)
+    } else if let Some(file) = &args.replay {
+        if preset.is_some() || !args.set.is_empty() {
+            return Err(
+                "--replay plays the recorded preset: give no PRESET and no --set".to_string(),
+            );
+        }
+        let j = std::fs::read_to_string(file)
+            .map_err(|e| e.to_string())
+            .and_then(|t| crate::files::journal::Journal::parse(&t))
+            .map_err(|e| format!("--replay {}: {e}", file.display()))?;
+        let h = &j.header;
+        let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
+        app.play(j.entries);
+        Ok(app)
+    } else {
+        let loaded = load(preset, &args.set)?;
+        Ok(App::new(
+            loaded.scenario,
+            &loaded.stem,
+            &loaded.source,
+            config,
+        ))
+    }
+}
+
+/// The app of a sweep's file: its base preset, paused, the map open.
+fn sweep_app(file: &std::path::Path, config: Config) -> Result<App, String> {
+    let table = crate::sweep::table::SweepTable::load(file)
+        .map_err(|e| format!("--sweep {}: {e}", file.display()))?;
+    let base_err =
+        |e: &dyn std::fmt::Display| format!("--sweep {}: its base preset: {e}", file.display());
+    let mut base: crate::sim::Scenario =
+        serde_json::from_value(table.meta.base.clone()).map_err(|e| base_err(&e))?;
+    preset::read_fuzzy(&mut base, std::path::Path::new("")).map_err(|e| base_err(&e))?;
+    let name = table.meta.spec.preset.clone();
+    let stem = std::path::Path::new(&name)
+        .file_stem()
+        .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+    let mut app = App::new(base, &stem, &name, config);
+    app.set_paused(true);
+    app.set_sweep(table);
+    Ok(app)
 }
 
 /// Creates the session journal (never over an existing file) and writes its header.
@@ -334,48 +343,18 @@ pub fn run(
         while let Ok(a) = done_rx.try_recv() {
             dispatch(app, a, &mut edge);
         }
-        {
-            // No frame while the supervisor restores or re-enters the terminal.
-            let _screen = term::screen();
-            if term::take_redraw() {
-                // A fresh terminal object draws the next frame whole. (Terminal::clear would
-                // ask the terminal for the cursor position, and wait for an answer.)
-                ratatui::crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
-                *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
-                // Stopped for a while: the clock does not catch up on the stop.
-                last_tick = Instant::now();
-            }
-            terminal.draw(|f| {
-                let area = f.area();
-                ui::render(app, theme, &mut cache, area, f.buffer_mut());
-            })?;
-        }
+        draw(terminal, app, theme, &mut cache, &mut last_tick)?;
         if app.quit {
             return Ok(());
         }
         if !app.running() {
-            // Paused or finished: sleep until the user does something (or, while an export is
-            // written, redraw its progress a few times a second).
-            let wait = if app.exporting().is_some() {
-                Duration::from_millis(100)
-            } else {
-                IDLE_WAIT
-            };
-            if !event::poll(wait)? {
-                continue;
-            }
-            while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?, &mut edge);
-            }
-            last_tick = Instant::now();
+            idle(app, &mut edge, &mut last_tick)?;
             continue;
         }
         let deadline = last_tick + frame;
         let timeout = deadline.saturating_duration_since(Instant::now());
         if event::poll(timeout)? {
-            while event::poll(Duration::ZERO)? {
-                handle(app, &event::read()?, &mut edge);
-            }
+            handle_pending(app, &mut edge)?;
             if Instant::now() < deadline || !app.running() {
                 // Redraw at once for the key; the clock ticks on at the next deadline.
                 if !app.running() {
@@ -387,23 +366,76 @@ pub fn run(
         let now = Instant::now();
         let dt = tick_wall(now.duration_since(last_tick), frame);
         last_tick = now;
-        let before = app.lab().steps_taken();
-        let t0 = Instant::now();
-        dispatch(
-            app,
-            Action::Tick {
-                dt_wall_s: dt.as_secs_f64(),
-                max_steps,
-            },
-            &mut edge,
-        );
-        let took = t0.elapsed().as_secs_f64();
-        let taken = app.lab().steps_taken() - before;
-        if taken >= 100 && took > 0.0 {
-            let rate = taken as f64 / took;
-            let target = (rate * frame.as_secs_f64() * 0.5) as u64;
-            max_steps = target.clamp(1_000, 2_000_000);
-        }
+        tick(app, &mut edge, dt, frame, &mut max_steps);
+    }
+}
+
+/// Draws a frame, unless the supervisor is restoring or re-entering the terminal; after it
+/// re-entered, the frame is drawn whole and the clock (`last_tick`) does not catch up on the
+/// stop.
+fn draw(
+    terminal: &mut DefaultTerminal,
+    app: &App,
+    theme: &Theme,
+    cache: &mut Cache,
+    last_tick: &mut Instant,
+) -> io::Result<()> {
+    // No frame while the supervisor restores or re-enters the terminal.
+    let _screen = term::screen();
+    if term::take_redraw() {
+        // A fresh terminal object draws the next frame whole. (Terminal::clear would ask the
+        // terminal for the cursor position, and wait for an answer.)
+        ratatui::crossterm::execute!(io::stdout(), Clear(ClearType::All))?;
+        *terminal = Terminal::new(CrosstermBackend::new(io::stdout()))?;
+        // Stopped for a while: the clock does not catch up on the stop.
+        *last_tick = Instant::now();
+    }
+    terminal.draw(|f| {
+        let area = f.area();
+        ui::render(app, theme, cache, area, f.buffer_mut());
+    })?;
+    Ok(())
+}
+
+/// Paused or finished: sleeps until the user does something (or, while an export is written,
+/// wakes a few times a second to redraw its progress), then handles what came.
+fn idle(app: &mut App, edge: &mut Edge, last_tick: &mut Instant) -> io::Result<()> {
+    let wait = if app.exporting().is_some() {
+        Duration::from_millis(100)
+    } else {
+        IDLE_WAIT
+    };
+    if event::poll(wait)? {
+        handle_pending(app, edge)?;
+        *last_tick = Instant::now();
+    }
+    Ok(())
+}
+
+/// Handles every event waiting, without waiting for more.
+fn handle_pending(app: &mut App, edge: &mut Edge) -> io::Result<()> {
+    while event::poll(Duration::ZERO)? {
+        handle(app, &event::read()?, edge);
+    }
+    Ok(())
+}
+
+/// Advances the run by `dt` of wall clock, at most `max_steps` steps, and adapts `max_steps`
+/// so that a tick costs about half a `frame` on this machine.
+fn tick(app: &mut App, edge: &mut Edge, dt: Duration, frame: Duration, max_steps: &mut u64) {
+    let before = app.lab().steps_taken();
+    let t0 = Instant::now();
+    let tick = Action::Tick {
+        dt_wall_s: dt.as_secs_f64(),
+        max_steps: *max_steps,
+    };
+    dispatch(app, tick, edge);
+    let took = t0.elapsed().as_secs_f64();
+    let taken = app.lab().steps_taken() - before;
+    if taken >= 100 && took > 0.0 {
+        let rate = taken as f64 / took;
+        let target = (rate * frame.as_secs_f64() * 0.5) as u64;
+        *max_steps = target.clamp(1_000, 2_000_000);
     }
 }
 
