@@ -193,7 +193,7 @@ impl ExportJob {
     pub fn run(&self) -> Result<Vec<PathBuf>, String> {
         std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let plan = ExportPlan::unique(&self.dir, &self.stem, &self.log.kinds());
-        let session = crate::files::export::Session {
+        let session = crate::files::export::Provenance {
             initial_params: &self.initial,
             changes: &self.changes,
         };

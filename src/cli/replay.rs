@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::export::csv_sink;
 use super::out::{Exit, Failed, emit, wrote};
-use crate::files::export::{CsvSink, ExportError, ExportPlan, Session};
+use crate::files::export::{CsvSink, ExportError, ExportPlan, Provenance, Sidecar};
 use crate::files::journal::{self, Entry, Event, Journal, Replayed};
 use crate::preset;
 use crate::report::{self, Report};
@@ -27,14 +27,7 @@ pub fn read_session(file: &Path) -> Result<Journal, String> {
             .contains("armlab_journal")
     {
         // An export sidecar: the run's initial parameters and its changes.
-        #[derive(serde::Deserialize)]
-        struct Sidecar {
-            preset: String,
-            initial_params: crate::sim::Scenario,
-            changes: Vec<Entry>,
-            steps: u64,
-        }
-        let mut s: Sidecar = serde_json::from_str(&text)
+        let mut s = Sidecar::from_json(&text)
             .map_err(|e| format!("{name}: not a journal nor an export sidecar: {e}"))?;
         preset::read_fuzzy(&mut s.initial_params, Path::new(""))
             .map_err(|e| format!("{name}: initial_params: {e}"))?;
@@ -43,17 +36,18 @@ pub fn read_session(file: &Path) -> Result<Journal, String> {
         }
         let mut entries = s.changes;
         entries.push(Entry {
-            k: s.steps,
+            k: s.steps as u64,
             event: Event::End(true),
         });
-        let stem = Path::new(&s.preset)
+        let preset = s.report.preset;
+        let stem = Path::new(&preset)
             .file_stem()
-            .map_or_else(|| s.preset.clone(), |x| x.to_string_lossy().into_owned());
+            .map_or_else(|| preset.clone(), |x| x.to_string_lossy().into_owned());
         return Ok(Journal {
             header: Header {
                 armlab_journal: VERSION,
                 armlab_version: env!("CARGO_PKG_VERSION").into(),
-                source: s.preset,
+                source: preset,
                 stem,
                 preset: s.initial_params,
             },
@@ -78,7 +72,7 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Re
     if let Some(sink) = sink {
         // The run's values at its last t = 0 and its changes since, for the sidecar.
         let (initial, changes) = since_last_start(&j);
-        let session = Session {
+        let session = Provenance {
             initial_params: &initial,
             changes: &changes,
         };

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use tempfile::{NamedTempFile, TempPath};
 
 use crate::files::journal::Entry;
@@ -301,7 +301,7 @@ impl StepLog {
         plan: ExportPlan,
         force: bool,
         report: &Report,
-        session: Option<&Session<'_>>,
+        session: Option<&Provenance<'_>>,
         progress: &AtomicU64,
     ) -> Result<Vec<PathBuf>, ExportError> {
         let mut sink = CsvSink::create(plan, force, &self.signals)?;
@@ -342,18 +342,19 @@ impl StepLog {
 /// How the exported run got its parameters: those it started with at t = 0 and every change
 /// since, with the step it took effect at (a journal's events: `armlab replay` reads them).
 #[derive(Clone, Copy, Debug)]
-pub struct Session<'a> {
+pub struct Provenance<'a> {
     /// The parameters at t = 0.
     pub initial_params: &'a Scenario,
     /// The changes since, in order.
     pub changes: &'a [Entry],
 }
 
-/// The sidecar written beside the CSV files.
-#[derive(Debug, Serialize)]
-pub struct Meta<'a> {
+/// The sidecar beside an export's CSV files (`<stem>.meta.json`): written by every export,
+/// read back by `armlab replay`, which takes the run's initial parameters and changes from it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sidecar {
     /// armlab's version.
-    pub armlab_version: &'a str,
+    pub armlab_version: String,
     /// The CSV files, in controller order.
     pub files: Vec<String>,
     /// Simulated time covered (s).
@@ -362,11 +363,18 @@ pub struct Meta<'a> {
     pub steps: usize,
     /// Report with the resolved preset (as it stood at the export) and measures.
     #[serde(flatten)]
-    pub report: &'a Report,
+    pub report: Report,
     /// The parameters at t = 0 of the exported run.
-    pub initial_params: &'a Scenario,
+    pub initial_params: Scenario,
     /// The parameter changes since t = 0, each with the step it took effect at.
-    pub changes: &'a [Entry],
+    pub changes: Vec<Entry>,
+}
+
+impl Sidecar {
+    /// A sidecar from its JSON text.
+    pub fn from_json(text: &str) -> Result<Sidecar, serde_json::Error> {
+        serde_json::from_str(text)
+    }
 }
 
 /// Where an export goes: `<dir>/<stem>-<controller>.csv` per controller, `<stem>.meta.json`.
@@ -667,7 +675,7 @@ impl CsvSink {
     pub fn finish_with(
         self,
         report: &Report,
-        session: Option<&Session<'_>>,
+        session: Option<&Provenance<'_>>,
     ) -> Result<Vec<PathBuf>, ExportError> {
         let paths = self.plan.paths();
         let name = |p: &PathBuf| {
@@ -675,14 +683,14 @@ impl CsvSink {
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default()
         };
-        let meta = Meta {
-            armlab_version: env!("CARGO_PKG_VERSION"),
+        let meta = Sidecar {
+            armlab_version: env!("CARGO_PKG_VERSION").to_string(),
             files: paths[..paths.len() - 1].iter().map(name).collect(),
             t_end_s: self.t_end_s,
             steps: self.steps,
-            report,
-            initial_params: session.map_or(&report.params, |s| s.initial_params),
-            changes: session.map_or(&[], |s| s.changes),
+            report: report.clone(),
+            initial_params: session.map_or(&report.params, |s| s.initial_params).clone(),
+            changes: session.map_or(&[][..], |s| s.changes).to_vec(),
         };
         let dir = self.plan.dir.clone();
         let meta_path = self.plan.meta_path();
@@ -829,5 +837,32 @@ fn place(
                 io(e.error)
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sidecar_reads_back_as_it_was_written() {
+        let mut scn = crate::preset::parse(crate::preset::builtin("case2-b100").unwrap()).unwrap();
+        scn.sim.duration_s = 0.5;
+        scn.lab.controllers = crate::sim::ControllerKind::ALL.to_vec();
+        let mut lab = crate::sim::Lab::new(scn.clone());
+        lab.run_to_end(|_| {});
+        let sidecar = Sidecar {
+            armlab_version: "test".into(),
+            files: vec!["a.csv".into()],
+            t_end_s: 0.499,
+            steps: 500,
+            report: Report::new("case2-b100", &lab),
+            initial_params: scn,
+            changes: vec![Entry::set(3, "plant.m2", "4")],
+        };
+        let text = serde_json::to_string_pretty(&sidecar).unwrap();
+        let back = Sidecar::from_json(&text).unwrap();
+        assert_eq!(back, sidecar);
+        assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
     }
 }

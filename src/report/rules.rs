@@ -3,7 +3,7 @@
 //! strength, and the rules that never did), gathered from the controller's own inputs em, ėm
 //! step by step.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::fis::SugenoSystem;
 use crate::sim::fuzzy::{Fuzzifier, FuzzyLaw, FuzzyParams};
@@ -13,7 +13,7 @@ use crate::sim::{ByController, ControllerKind, Lab, LabStep};
 pub const FIRED: f64 = 0.01;
 
 /// One rule's share of the steps.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RuleShare {
     /// `NS·ZO → NS`: the labels of em and ėm, and the output's.
     pub rule: String,
@@ -22,7 +22,7 @@ pub struct RuleShare {
 }
 
 /// One joint's rule usage over a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointRules {
     /// The strength a rule must reach to count as fired.
     pub threshold: f64,

@@ -1,14 +1,14 @@
 //! What a finished (or paused) run amounts to: the measures of both controllers beside the
 //! paper's, as a serialisable value (for `--json`) and as text tables.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::sim::metrics::JointMeasures;
 use crate::sim::scenario::PaperRow;
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus, Scenario};
 
 /// One controller's measures, in SI units; `None` (JSON null) is "n/a".
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerReport {
     /// msse per joint (rad).
     pub msse: [Option<f64>; 2],
@@ -42,7 +42,7 @@ pub struct ControllerReport {
 /// without diverging but a measure is not a finite number (a torque so large that its square
 /// overflows). Serialised as `{"state": "ok"}`, `{"state": "diverged", "t_s", "cause"}` or
 /// `{"state": "overflow", "measures": ["msat[1]", …]}`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum Outcome {
     /// Ran (so far) with finite measures.
@@ -62,7 +62,7 @@ pub enum Outcome {
 }
 
 /// The report of one preset's run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     /// The preset's stem or path as given.
     pub preset: String,

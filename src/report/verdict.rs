@@ -18,7 +18,7 @@
 //! | [`Reason::Diverged`] | any | armlab's run has no value |
 
 use nalgebra::Vector2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::fmt;
 use crate::report::{ControllerReport, Report};
@@ -80,7 +80,7 @@ impl Tolerance {
 }
 
 /// The verdict on one cell.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
     /// Within the measure's tolerance.
     #[serde(rename = "≈")]
@@ -91,7 +91,7 @@ pub enum Verdict {
 }
 
 /// Why a cell departs: the documented list (README, "Reproduced tables").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reason {
     /// The paper's mse is below the least mse the torque limit allows from q(0) ([`mse_bound`]).
@@ -131,7 +131,7 @@ impl Reason {
 }
 
 /// One cell: armlab's value, the paper's, their ratio and the verdict.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// armlab's value (SI units; null when n/a).
     pub armlab: Option<f64>,
@@ -151,7 +151,7 @@ pub struct Cell {
 }
 
 /// The verdicts on one controller's row.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Verdicts {
     /// msse, joint 1 and 2.
     pub msse: [Cell; 2],
@@ -186,7 +186,7 @@ impl Verdicts {
 
 /// The least mse a joint can have from the initial state when its acceleration is bounded by
 /// what the torque limit allows (see [`mse_bound`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MseBound {
     /// |e(0)| (rad).
     pub e0: f64,

@@ -449,6 +449,28 @@ impl<T: Serialize> Serialize for ByController<T> {
     }
 }
 
+/// From a map of machine key to value (the JSON `controllers` object); an unknown key is an
+/// error naming it.
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for ByController<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = ByController<T>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a map from controller to value")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ByController<T>, A::Error> {
+                let mut out = ByController::new();
+                while let Some(kind) = map.next_key::<ControllerKind>()? {
+                    out.insert(kind, map.next_value()?);
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,7 +6,7 @@
 use std::fmt;
 
 use nalgebra::Vector2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::controller::{Controller, Sample, Signals};
 use super::integrator::{ArmState, StepStart, rk4_steps_with};
@@ -38,7 +38,7 @@ pub struct StepRecord {
 }
 
 /// Why a run was stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DivergenceCause {
     /// The controller asked for a torque that is not a finite number.
@@ -114,7 +114,7 @@ impl fmt::Display for DivergenceCause {
 }
 
 /// Where a run stands.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum RunStatus {
     /// Still stepping, or finished normally.
