@@ -210,19 +210,11 @@ fn schema(
     prefix: &str,
     header: Option<usize>,
 ) -> Result<(), PresetError> {
-    let tables = schema::tables();
-    let child_tables = |parent: &str| -> Vec<&'static str> {
-        tables
-            .iter()
-            .copied()
-            .filter(|c| c.rsplit_once('.').map_or("", |(a, _)| a) == parent)
-            .collect()
-    };
     for (k, v) in t.iter() {
         let path = join_key(prefix, k.get_ref());
         if let Some(p) = schema::find(&path) {
             shape(text, p, v.get_ref(), v.span())?;
-        } else if tables.contains(&path.as_str()) {
+        } else if schema::tables().contains(&path.as_str()) {
             match v.get_ref() {
                 DeValue::Table(sub) => schema(text, sub, &path, Some(v.span().start))?,
                 other => {
@@ -237,56 +229,75 @@ fn schema(
                 }
             }
         } else {
-            let mut names: Vec<&str> = schema::all()
-                .iter()
-                .filter(|p| p.table() == prefix)
-                .map(|p| p.leaf())
-                .collect();
-            let subs = child_tables(prefix);
-            names.extend(subs.iter().map(|c| c.rsplit('.').next().unwrap_or(c)));
-            let place = if prefix.is_empty() {
-                "at the top level".to_string()
-            } else {
-                format!("in [{prefix}]")
-            };
-            let mut m = format!("{path}: unknown key {place} (known: {})", names.join(", "));
-            if let Some(s) = schema::suggest(k.get_ref(), names.iter().copied()) {
-                m.push_str(&format!("; did you mean `{}`?", join_key(prefix, s)));
-            }
-            return Err(syntax(text, k.span().start, m));
+            return Err(unknown_key(text, prefix, k.get_ref(), k.span().start));
         }
     }
-    let missing = |leaf: &str| {
-        let (at, place) = match header {
-            Some(h) => (h, format!("in [{prefix}]")),
-            None => (0, "at the top level".to_string()),
-        };
-        let full = join_key(prefix, leaf);
-        let mut e = syntax(
-            text,
-            at,
-            format!("{full}: missing required key `{leaf}` {place}"),
-        );
-        if header.is_none() {
-            // Missing from the top level: no line of the file is the offending one.
-            if let PresetError::Syntax { snippet, .. } = &mut e {
-                snippet.clear();
-            }
-        }
-        e
-    };
     for p in schema::all().iter().filter(|p| p.table() == prefix) {
         if p.absent == Absent::Required && t.get(p.leaf()).is_none() {
-            return Err(missing(p.leaf()));
+            return Err(missing(text, prefix, p.leaf(), header));
         }
     }
     for sub in child_tables(prefix) {
         let leaf = sub.rsplit('.').next().unwrap_or(sub);
         if !schema::table_optional(sub) && t.get(leaf).is_none() {
-            return Err(missing(leaf));
+            return Err(missing(text, prefix, leaf, header));
         }
     }
     Ok(())
+}
+
+/// The tables directly inside `parent` (the top level for "").
+fn child_tables(parent: &str) -> Vec<&'static str> {
+    schema::tables()
+        .iter()
+        .copied()
+        .filter(|c| c.rsplit_once('.').map_or("", |(a, _)| a) == parent)
+        .collect()
+}
+
+/// The error for key `key` at byte `at`, unknown in table `prefix`: the keys known there, and
+/// the nearest one when it is near enough to suggest.
+fn unknown_key(text: &str, prefix: &str, key: &str, at: usize) -> PresetError {
+    let path = join_key(prefix, key);
+    let mut names: Vec<&str> = schema::all()
+        .iter()
+        .filter(|p| p.table() == prefix)
+        .map(|p| p.leaf())
+        .collect();
+    let subs = child_tables(prefix);
+    names.extend(subs.iter().map(|c| c.rsplit('.').next().unwrap_or(c)));
+    let place = if prefix.is_empty() {
+        "at the top level".to_string()
+    } else {
+        format!("in [{prefix}]")
+    };
+    let mut m = format!("{path}: unknown key {place} (known: {})", names.join(", "));
+    if let Some(s) = schema::suggest(key, names.iter().copied()) {
+        m.push_str(&format!("; did you mean `{}`?", join_key(prefix, s)));
+    }
+    syntax(text, at, m)
+}
+
+/// The error for required key (or table) `leaf` missing from table `prefix`, located at the
+/// table's header (no line at all when the top level misses it).
+fn missing(text: &str, prefix: &str, leaf: &str, header: Option<usize>) -> PresetError {
+    let (at, place) = match header {
+        Some(h) => (h, format!("in [{prefix}]")),
+        None => (0, "at the top level".to_string()),
+    };
+    let full = join_key(prefix, leaf);
+    let mut e = syntax(
+        text,
+        at,
+        format!("{full}: missing required key `{leaf}` {place}"),
+    );
+    if header.is_none() {
+        // Missing from the top level: no line of the file is the offending one.
+        if let PresetError::Syntax { snippet, .. } = &mut e {
+            snippet.clear();
+        }
+    }
+    e
 }
 
 /// A TOML value in words, for type errors (`string "heavy"`, `an array`).

@@ -149,95 +149,130 @@ impl Override {
     }
 }
 
+/// An override's value text `v`, as TOML where it is TOML (and as a plain word otherwise).
+struct ValueText<'a> {
+    text: &'a str,
+    toml: Option<toml::Value>,
+    shape: Shape,
+}
+
+impl<'a> ValueText<'a> {
+    fn new(text: &'a str, shape: Shape) -> Self {
+        let toml = toml::from_str::<toml::Table>(&format!("v = {text}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"));
+        ValueText { text, toml, shape }
+    }
+
+    /// "expected <shape>", with what was found when the text is TOML of another kind (a
+    /// date-time is "a date-time", not a map).
+    fn expected(&self) -> String {
+        let found = self.toml.as_ref().map(|x| match x {
+            toml::Value::Datetime(_) => "a date-time",
+            toml::Value::String(_) => "a string",
+            toml::Value::Boolean(_) => "a boolean",
+            toml::Value::Array(_) => "an array",
+            toml::Value::Table(_) => "a table",
+            toml::Value::Integer(_) | toml::Value::Float(_) => "a number",
+        });
+        match found {
+            Some(w) if w != "a number" => format!("expected {}, found {w}", self.shape.expected()),
+            _ => format!("expected {}", self.shape.expected()),
+        }
+    }
+
+    fn number(x: &toml::Value) -> Option<f64> {
+        match x {
+            toml::Value::Float(f) => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+
+    /// A number: TOML's syntax, or Rust's own (`1e3`, `inf`, `nan` are refused later by range).
+    fn as_number(&self) -> Result<Value, String> {
+        self.toml
+            .as_ref()
+            .and_then(Self::number)
+            .or_else(|| self.text.parse::<f64>().ok())
+            .map(Value::Number)
+            .ok_or_else(|| self.expected())
+    }
+
+    /// `[a, b]`.
+    fn as_pair(&self) -> Result<Value, String> {
+        match &self.toml {
+            Some(toml::Value::Array(a)) if a.len() == 2 => {
+                match (Self::number(&a[0]), Self::number(&a[1])) {
+                    (Some(x), Some(y)) => Ok(Value::Pair([x, y])),
+                    _ => Err(self.expected()),
+                }
+            }
+            Some(toml::Value::Array(a)) => {
+                Err(format!("{} (got {} elements)", self.expected(), a.len()))
+            }
+            _ => Err(self.expected()),
+        }
+    }
+
+    /// `[fuzzy_fnn, pid]`, `["fuzzy"]` or `fuzzy,pid`.
+    fn as_controllers(&self) -> Result<Value, String> {
+        let names: Vec<String> = match &self.toml {
+            Some(toml::Value::Array(a)) => a
+                .iter()
+                .map(|x| {
+                    x.as_str()
+                        .map(str::to_string)
+                        .ok_or_else(|| self.expected())
+                })
+                .collect::<Result<_, _>>()?,
+            _ => self
+                .text
+                .trim_matches(|c| c == '[' || c == ']')
+                .split(',')
+                .map(|s| s.trim().trim_matches('"').to_string())
+                .filter(|s| !s.is_empty())
+                .collect(),
+        };
+        let kinds = names
+            .iter()
+            .map(|n| {
+                ControllerKind::from_key(n).ok_or_else(|| {
+                    format!(
+                        "unknown controller `{n}` (known: {})",
+                        ControllerKind::keys()
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Value::Controllers(kinds))
+    }
+}
+
+/// The value text `v` of an override of `key`, in the key's shape.
 fn parse_value(key: Key, v: &str) -> Result<Value, String> {
     let shape = if key.elem.is_some() {
         Shape::Number
     } else {
         key.param.shape
     };
-    let toml_value = || -> Option<toml::Value> {
-        toml::from_str::<toml::Table>(&format!("v = {v}"))
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-    };
-    let number = |x: &toml::Value| match x {
-        toml::Value::Float(f) => Some(*f),
-        toml::Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    };
-    // What the value is, when it is TOML at all: a date-time is "a date-time", not a map.
-    let found = toml_value().map(|x| match x {
-        toml::Value::Datetime(_) => "a date-time",
-        toml::Value::String(_) => "a string",
-        toml::Value::Boolean(_) => "a boolean",
-        toml::Value::Array(_) => "an array",
-        toml::Value::Table(_) => "a table",
-        toml::Value::Integer(_) | toml::Value::Float(_) => "a number",
-    });
-    let expected = || match found {
-        Some(w) if w != "a number" => format!("expected {}, found {w}", shape.expected()),
-        _ => format!("expected {}", shape.expected()),
-    };
+    let t = ValueText::new(v, shape);
     match shape {
-        Shape::Number => {
-            // Rust's own float syntax too (`1e3`, `inf`, `nan` are refused later by range).
-            let x = toml_value()
-                .as_ref()
-                .and_then(number)
-                .or_else(|| v.parse::<f64>().ok())
-                .ok_or_else(expected)?;
-            Ok(Value::Number(x))
-        }
-        Shape::Pair => match toml_value() {
-            Some(toml::Value::Array(a)) if a.len() == 2 => {
-                let (Some(x), Some(y)) = (number(&a[0]), number(&a[1])) else {
-                    return Err(expected());
-                };
-                Ok(Value::Pair([x, y]))
-            }
-            Some(toml::Value::Array(a)) => {
-                Err(format!("{} (got {} elements)", expected(), a.len()))
-            }
-            _ => Err(expected()),
+        Shape::Number => t.as_number(),
+        Shape::Pair => t.as_pair(),
+        Shape::Count => match &t.toml {
+            Some(toml::Value::Integer(i)) if *i >= 0 => Ok(Value::Count(*i as usize)),
+            _ => Err(t.expected()),
         },
-        Shape::Count => match toml_value() {
-            Some(toml::Value::Integer(i)) if i >= 0 => Ok(Value::Count(i as usize)),
-            _ => Err(expected()),
-        },
-        Shape::Text => match toml_value() {
-            Some(toml::Value::String(s)) => Ok(Value::Text(s)),
+        Shape::Text => match &t.toml {
+            Some(toml::Value::String(s)) => Ok(Value::Text(s.clone())),
             _ => Ok(Value::Text(v.to_string())),
         },
         Shape::Bool => match v {
             "true" | "on" | "1" => Ok(Value::Bool(true)),
             "false" | "off" | "0" => Ok(Value::Bool(false)),
-            _ => Err(expected()),
+            _ => Err(t.expected()),
         },
-        Shape::Controllers => {
-            let names: Vec<String> = match toml_value() {
-                Some(toml::Value::Array(a)) => a
-                    .iter()
-                    .map(|x| x.as_str().map(str::to_string).ok_or_else(expected))
-                    .collect::<Result<_, _>>()?,
-                _ => v
-                    .trim_matches(|c| c == '[' || c == ']')
-                    .split(',')
-                    .map(|s| s.trim().trim_matches('"').to_string())
-                    .filter(|s| !s.is_empty())
-                    .collect(),
-            };
-            let kinds = names
-                .iter()
-                .map(|n| {
-                    ControllerKind::from_key(n).ok_or_else(|| {
-                        format!(
-                            "unknown controller `{n}` (known: {})",
-                            ControllerKind::keys()
-                        )
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            Ok(Value::Controllers(kinds))
-        }
+        Shape::Controllers => t.as_controllers(),
     }
 }

@@ -458,113 +458,35 @@ impl Plan {
     /// Checks the sweep flags against `base` (the preset with `--set` applied) and builds the
     /// plan. Errors name their flag.
     pub fn compile(args: &SpecArgs<'_>, mut base: Scenario) -> Result<Plan, String> {
-        // Which parameter each --set touches, to refuse a key that is both set and varied.
-        let mut set_paths: Vec<(String, String)> = Vec::new();
-        for s in args.set {
-            let o = Override::parse(s).map_err(|e| format!("--set {s}: {e}"))?;
-            set_paths.push((o.key.param.path.clone(), s.clone()));
-        }
+        let set_paths = set_paths(args.set)?;
         if let Some(c) = args.controllers {
-            if let Some((_, s)) = set_paths.iter().find(|(p, _)| p == "lab.controllers") {
-                return Err(format!(
-                    "--controllers {c}: the controllers are also set by --set {s}; give one"
-                ));
-            }
-            let o = Override::parse(&format!("lab.controllers={c}"))
-                .map_err(|e| format!("--controllers {c}: {e}"))?;
-            preset::apply_overrides(&mut base, std::slice::from_ref(&o))
-                .map_err(|e| format!("--controllers {c}: {}", strip_set(&e)))?;
+            apply_controllers(c, &set_paths, &mut base)?;
         }
-        let mut keys: Vec<Key> = Vec::new();
-        let mut flags: Vec<String> = Vec::new();
-        let mut taken = |key: &Key, flag: String| -> Result<(), String> {
-            if let Some(i) = keys.iter().position(|k| k.path() == key.path()) {
-                return Err(format!(
-                    "{flag}: {} is already varied by {}",
-                    key.path(),
-                    flags[i]
-                ));
-            }
-            if let Some((_, s)) = set_paths.iter().find(|(p, _)| *p == key.param.path) {
-                return Err(format!(
-                    "{flag}: {} is also set by --set {s}; give one",
-                    key.path()
-                ));
-            }
-            keys.push(*key);
-            flags.push(flag);
-            Ok(())
+        let mut claims = Claims {
+            keys: Vec::new(),
+            flags: Vec::new(),
+            set_paths: &set_paths,
         };
         let mut vary = Vec::new();
         for a in args.vary {
             let (key, v) = parse_vary(a).map_err(|e| format!("--vary {a}: {e}"))?;
-            taken(&key, format!("--vary {a}"))?;
+            claims.take(key, format!("--vary {a}"))?;
             vary.push(v);
         }
         let mut dist = Vec::new();
         for a in args.dist {
             let (key, d) = parse_dist(a).map_err(|e| format!("--dist {a}: {e}"))?;
-            taken(&key, format!("--dist {a}"))?;
+            claims.take(key, format!("--dist {a}"))?;
             dist.push(d);
         }
-        match (args.samples, dist.is_empty()) {
-            (Some(0), _) => return Err("--samples 0: expected at least 1".into()),
-            (Some(n), true) => {
-                return Err(format!(
-                    "--samples {n}: Monte Carlo needs at least one --dist KEY=LAW"
-                ));
-            }
-            (None, false) => {
-                return Err(format!(
-                    "--dist {}: Monte Carlo needs --samples N",
-                    dist[0].arg
-                ));
-            }
-            _ => {}
-        }
-        if args.seed.is_some() && args.samples.is_none() {
-            return Err("--seed: only Monte Carlo (--samples N) draws from a seed".into());
-        }
-        if vary.is_empty() && args.samples.is_none() {
-            return Err(
-                "nothing to sweep: give --vary KEY=START:STOP:N (or KEY=v1,v2,…), or \
-                 --samples N with --dist KEY=LAW"
-                    .into(),
-            );
-        }
-        let mut total: u64 = args.samples.unwrap_or(1);
-        for v in &vary {
-            total = total
-                .checked_mul(v.values.len() as u64)
-                .filter(|&t| t <= MAX_RUNS)
-                .ok_or_else(|| {
-                    format!("--vary {}: the sweep has more than {MAX_RUNS} runs", v.arg)
-                })?;
-        }
-        if total > MAX_RUNS {
-            return Err(format!(
-                "--samples: the sweep has {total} runs, more than {MAX_RUNS}"
-            ));
-        }
+        check_monte_carlo(args, &vary, &dist)?;
+        let total = count_runs(args.samples, &vary)?;
+        let keys = claims.keys;
         let nominal: Vec<f64> = keys[vary.len()..]
             .iter()
             .map(|k| k.number(&base).unwrap_or(f64::NAN))
             .collect();
-        for (d, &nom) in dist.iter().zip(&nominal) {
-            if let Law::Pct { pct } = d.law {
-                let key = keys[vary.len()..]
-                    .iter()
-                    .find(|k| k.path() == d.key)
-                    .copied();
-                if let Some(key) = key {
-                    for end in [nom * (1.0 - pct / 100.0), nom * (1.0 + pct / 100.0)] {
-                        check_value(&key, end).map_err(|e| {
-                            format!("--dist {}: around the base value {nom}: {e}", d.arg)
-                        })?;
-                    }
-                }
-            }
-        }
+        check_pct_ends(&dist, &keys[vary.len()..], &nominal)?;
         let spec = Spec {
             preset: args.preset.to_string(),
             set: args.set.to_vec(),
@@ -723,6 +645,126 @@ impl Plan {
 /// `--set X: message` → `message` (for errors of flags applied as overrides).
 fn strip_set(e: &str) -> &str {
     e.split_once(": ").map_or(e, |(_, m)| m)
+}
+
+/// The parameter each `--set` touches, with its flag, to refuse a key both set and varied.
+fn set_paths(set: &[String]) -> Result<Vec<(String, String)>, String> {
+    set.iter()
+        .map(|s| {
+            let o = Override::parse(s).map_err(|e| format!("--set {s}: {e}"))?;
+            Ok((o.key.param.path.clone(), s.clone()))
+        })
+        .collect()
+}
+
+/// `--controllers c` applied to `base` (refused when a `--set` also sets them).
+fn apply_controllers(
+    c: &str,
+    set_paths: &[(String, String)],
+    base: &mut Scenario,
+) -> Result<(), String> {
+    if let Some((_, s)) = set_paths.iter().find(|(p, _)| p == "lab.controllers") {
+        return Err(format!(
+            "--controllers {c}: the controllers are also set by --set {s}; give one"
+        ));
+    }
+    let o = Override::parse(&format!("lab.controllers={c}"))
+        .map_err(|e| format!("--controllers {c}: {e}"))?;
+    preset::apply_overrides(base, std::slice::from_ref(&o))
+        .map_err(|e| format!("--controllers {c}: {}", strip_set(&e)))
+}
+
+/// The keys the `--vary` and `--dist` flags claim, each at most once and none also `--set`.
+struct Claims<'a> {
+    keys: Vec<Key>,
+    flags: Vec<String>,
+    set_paths: &'a [(String, String)],
+}
+
+impl Claims<'_> {
+    /// Claims `key` for `flag`; the error names both flags.
+    fn take(&mut self, key: Key, flag: String) -> Result<(), String> {
+        if let Some(i) = self.keys.iter().position(|k| k.path() == key.path()) {
+            return Err(format!(
+                "{flag}: {} is already varied by {}",
+                key.path(),
+                self.flags[i]
+            ));
+        }
+        if let Some((_, s)) = self.set_paths.iter().find(|(p, _)| *p == key.param.path) {
+            return Err(format!(
+                "{flag}: {} is also set by --set {s}; give one",
+                key.path()
+            ));
+        }
+        self.keys.push(key);
+        self.flags.push(flag);
+        Ok(())
+    }
+}
+
+/// `--samples`, `--dist` and `--seed` go together, and there is something to sweep.
+fn check_monte_carlo(args: &SpecArgs<'_>, vary: &[Vary], dist: &[Dist]) -> Result<(), String> {
+    match (args.samples, dist.is_empty()) {
+        (Some(0), _) => return Err("--samples 0: expected at least 1".into()),
+        (Some(n), true) => {
+            return Err(format!(
+                "--samples {n}: Monte Carlo needs at least one --dist KEY=LAW"
+            ));
+        }
+        (None, false) => {
+            return Err(format!(
+                "--dist {}: Monte Carlo needs --samples N",
+                dist[0].arg
+            ));
+        }
+        _ => {}
+    }
+    if args.seed.is_some() && args.samples.is_none() {
+        return Err("--seed: only Monte Carlo (--samples N) draws from a seed".into());
+    }
+    if vary.is_empty() && args.samples.is_none() {
+        return Err(
+            "nothing to sweep: give --vary KEY=START:STOP:N (or KEY=v1,v2,…), or \
+             --samples N with --dist KEY=LAW"
+                .into(),
+        );
+    }
+    Ok(())
+}
+
+/// The runs of the sweep: the grid's points times the samples, at most [`MAX_RUNS`].
+fn count_runs(samples: Option<u64>, vary: &[Vary]) -> Result<u64, String> {
+    let mut total: u64 = samples.unwrap_or(1);
+    for v in vary {
+        total = total
+            .checked_mul(v.values.len() as u64)
+            .filter(|&t| t <= MAX_RUNS)
+            .ok_or_else(|| format!("--vary {}: the sweep has more than {MAX_RUNS} runs", v.arg))?;
+    }
+    if total > MAX_RUNS {
+        return Err(format!(
+            "--samples: the sweep has {total} runs, more than {MAX_RUNS}"
+        ));
+    }
+    Ok(total)
+}
+
+/// Both ends of every `pct(±P)` law, around its key's base value, are in the key's range.
+fn check_pct_ends(dist: &[Dist], keys: &[Key], nominal: &[f64]) -> Result<(), String> {
+    for (d, &nom) in dist.iter().zip(nominal) {
+        let Law::Pct { pct } = d.law else {
+            continue;
+        };
+        let Some(key) = keys.iter().find(|k| k.path() == d.key).copied() else {
+            continue;
+        };
+        for end in [nom * (1.0 - pct / 100.0), nom * (1.0 + pct / 100.0)] {
+            check_value(&key, end)
+                .map_err(|e| format!("--dist {}: around the base value {nom}: {e}", d.arg))?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -329,73 +329,9 @@ impl Summary {
             self.runs,
             if self.complete { "" } else { " (incomplete)" }
         );
-        let _ = writeln!(
-            s,
-            "{:<16} {:>5}  {:<10} {:>10} {:>10} {:>10} {:>10}  {:>6} {:>8}",
-            "controller", "joint", "measure", "min", "median", "p95", "max", "ok", "diverged"
-        );
+        self.write_quantiles(&mut s);
         for (kind, c) in self.controllers.iter() {
-            for j in 0..2 {
-                for (name, st) in [("msse rad", c.msse[j]), ("mse rad²", c.mse[j])] {
-                    let first = j == 0 && name.starts_with("msse");
-                    let _ = writeln!(
-                        s,
-                        "{:<16} {:>5}  {:<10} {:>10} {:>10} {:>10} {:>10}  {:>6} {:>8}",
-                        if first { kind.label() } else { "" },
-                        if name.starts_with("msse") {
-                            (j + 1).to_string()
-                        } else {
-                            String::new()
-                        },
-                        name,
-                        sig(st.map(|x| x.min)),
-                        sig(st.map(|x| x.median)),
-                        sig(st.map(|x| x.p95)),
-                        sig(st.map(|x| x.max)),
-                        if first {
-                            c.ok.to_string()
-                        } else {
-                            String::new()
-                        },
-                        if first {
-                            c.diverged.to_string()
-                        } else {
-                            String::new()
-                        },
-                    );
-                }
-            }
-        }
-        for (kind, c) in self.controllers.iter() {
-            if let Some(w) = &c.worst {
-                let _ = writeln!(
-                    s,
-                    "worst {}: run {} ({}): msse {} / {} rad",
-                    kind.label(),
-                    w.run,
-                    w.values.text(),
-                    sig(Some(w.msse[0])),
-                    sig(Some(w.msse[1]))
-                );
-                let mut cmd = format!("  armlab run {}", shell_word(preset));
-                for a in &w.set {
-                    cmd.push_str(&format!(" --set {}", shell_word(a)));
-                }
-                let _ = writeln!(s, "{cmd}");
-            }
-            if let Some(d) = &c.first_diverged {
-                let _ = writeln!(
-                    s,
-                    "{} diverged in {} of {} runs; first in run {} ({}) at t = {} s: {}",
-                    kind.label(),
-                    c.diverged,
-                    self.rows,
-                    d.run,
-                    d.values.text(),
-                    d.t_s,
-                    d.cause
-                );
-            }
+            self.write_worst_and_diverged(&mut s, kind, c, preset);
         }
         if let Some(c) = &self.ff_beats_ct_10x {
             let _ = writeln!(
@@ -413,6 +349,81 @@ impl Summary {
             );
         }
         s
+    }
+
+    /// The quantile table: per controller and joint, msse and mse's min, median, p95 and max,
+    /// with the runs that ran and diverged.
+    fn write_quantiles(&self, s: &mut String) {
+        let _ = writeln!(
+            s,
+            "{:<16} {:>5}  {:<10} {:>10} {:>10} {:>10} {:>10}  {:>6} {:>8}",
+            "controller", "joint", "measure", "min", "median", "p95", "max", "ok", "diverged"
+        );
+        for (kind, c) in self.controllers.iter() {
+            for j in 0..2 {
+                for (name, st) in [("msse rad", c.msse[j]), ("mse rad²", c.mse[j])] {
+                    let first = j == 0 && name.starts_with("msse");
+                    let only_first = |v: u64| if first { v.to_string() } else { String::new() };
+                    let _ = writeln!(
+                        s,
+                        "{:<16} {:>5}  {:<10} {:>10} {:>10} {:>10} {:>10}  {:>6} {:>8}",
+                        if first { kind.label() } else { "" },
+                        if name.starts_with("msse") {
+                            (j + 1).to_string()
+                        } else {
+                            String::new()
+                        },
+                        name,
+                        sig(st.map(|x| x.min)),
+                        sig(st.map(|x| x.median)),
+                        sig(st.map(|x| x.p95)),
+                        sig(st.map(|x| x.max)),
+                        only_first(c.ok),
+                        only_first(c.diverged),
+                    );
+                }
+            }
+        }
+    }
+
+    /// One controller's worst run, with the command that reruns it alone, and its first
+    /// divergence.
+    fn write_worst_and_diverged(
+        &self,
+        s: &mut String,
+        kind: ControllerKind,
+        c: &ControllerSummary,
+        preset: &str,
+    ) {
+        if let Some(w) = &c.worst {
+            let _ = writeln!(
+                s,
+                "worst {}: run {} ({}): msse {} / {} rad",
+                kind.label(),
+                w.run,
+                w.values.text(),
+                sig(Some(w.msse[0])),
+                sig(Some(w.msse[1]))
+            );
+            let mut cmd = format!("  armlab run {}", shell_word(preset));
+            for a in &w.set {
+                cmd.push_str(&format!(" --set {}", shell_word(a)));
+            }
+            let _ = writeln!(s, "{cmd}");
+        }
+        if let Some(d) = &c.first_diverged {
+            let _ = writeln!(
+                s,
+                "{} diverged in {} of {} runs; first in run {} ({}) at t = {} s: {}",
+                kind.label(),
+                c.diverged,
+                self.rows,
+                d.run,
+                d.values.text(),
+                d.t_s,
+                d.cause
+            );
+        }
     }
 }
 
