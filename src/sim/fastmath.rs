@@ -97,18 +97,18 @@ fn next_round(fnv: f64, t: f64, part: f64, tail: f64) -> (f64, f64, f64) {
     (r, w, r - w)
 }
 
-/// (sin x, cos x), bit for bit musl's `sincos(x)` for |x| < 2²⁰·π/2; `f64::sin_cos` beyond
-/// and for NaN and ±∞.
+/// (sin x, cos x), bit for bit musl's `sincos(x)` for |x| < 2²⁰·π/2; the platform's
+/// `f64::sin_cos` beyond and for NaN and ±∞ (see the branch for why not the `libm` crate's).
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     sin_cos_with::<false>(x)
 }
 
-/// [`sin_cos`], bit for bit, with its rare path (the system's libm) kept behind its branch.
-/// `f64::sin_cos` is an intrinsic the optimiser may compute ahead of the branch that needs it:
-/// in the one-plant RK4 step it did, a `sincos` call for every angle, its result unused. Kept
-/// behind an opaque value it cannot move; where the code around is larger (two plants or more)
-/// that costs registers instead, so each caller takes the one measured faster (PERF.md).
+/// [`sin_cos`], bit for bit, with its rare path kept behind its branch. `f64::sin_cos` is an
+/// intrinsic the optimiser may compute ahead of the branch that needs it: in the one-plant RK4
+/// step it did, a `sincos` call for every angle, its result unused. Kept behind an
+/// opaque value it cannot move; where the code around is larger (two plants or more) that costs
+/// registers instead, so each caller takes the one measured faster (docs/performance.md).
 #[inline(always)]
 pub fn sin_cos_kept(x: f64) -> (f64, f64) {
     sin_cos_with::<true>(x)
@@ -124,6 +124,9 @@ fn sin_cos_with<const KEPT: bool>(x: f64) -> (f64, f64) {
         return (kernel_sin(x, 0.0, false), kernel_cos(x, 0.0));
     }
     if high >= HIGH_WORD_LIMIT {
+        // The platform's sincos (an intrinsic) on this rare path: as a call to the `libm`
+        // crate's the run costs 4.8 % more instructions (146.97 M against 154.07 M for
+        // case1-m2-3, callgrind), the call's clobbers spilling the hot path's registers.
         return if KEPT {
             std::hint::black_box(x).sin_cos()
         } else {
@@ -325,15 +328,22 @@ fn exp_inline(x: f64) -> f64 {
     y * f64::from_bits(((1023 + (k >> 7)) as u64) << 52)
 }
 
-/// e^x, below 0.52 ulp; the system's `f64::exp` outside |x| ≤ 700 (where the result would be
-/// near the ends of the double range) and for NaN.
+/// e^x, below 0.52 ulp; the `libm` crate's (musl's) outside |x| ≤ 700 (where the result would
+/// be near the ends of the double range) and for NaN.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
     if x.abs() <= 700.0 {
         exp_inline(x)
     } else {
-        x.exp()
+        exp_far(x)
     }
+}
+
+/// The rare path of [`exp`]: |x| > 700 and NaN, out of line.
+#[cold]
+#[inline(never)]
+fn exp_far(x: f64) -> f64 {
+    libm::exp(x)
 }
 
 /// [`exp`] of every lane, bit for bit, with one range check for all: the lanes' arithmetic is

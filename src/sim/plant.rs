@@ -118,7 +118,8 @@ impl PlantParams {
     /// Potential energy, zero with both links horizontal (J); its gradient is g(q).
     pub fn potential_energy(&self, q: &Vector2<f64>) -> f64 {
         self.g
-            * ((self.m1 + self.m2) * self.r1 * q[0].sin() + self.m2 * self.r2 * (q[0] + q[1]).sin())
+            * ((self.m1 + self.m2) * self.r1 * libm::sin(q[0])
+                + self.m2 * self.r2 * libm::sin(q[0] + q[1]))
     }
 
     /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D), from

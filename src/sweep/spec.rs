@@ -9,8 +9,9 @@
 //! seeds a ChaCha8 stream ([`rand_chacha::ChaCha8Rng`], the same on every platform). The
 //! `--dist` draws are taken from it in command-line order: one 53-bit uniform u ∈ [0, 1) for
 //! `uniform(a,b)` (a + (b − a)·u) and `pct(±P)` (nominal·(1 + P/100·(2u − 1))), two for
-//! `normal(mu,sd)` (Box–Muller: mu + sd·√(−2 ln(1 − u1))·cos(2π u2)). So one run can be drawn
-//! again alone from its seed, and any run reproduces with `armlab run PRESET --set …` from
+//! `normal(mu,sd)` (Box–Muller: mu + sd·√(−2 ln(1 − u1))·cos(2π u2), ln and cos the `libm`
+//! crate's, so a draw is the same on every platform). So one run can be drawn again alone from
+//! its seed, and any run reproduces with `armlab run PRESET --set …` from
 //! the values its row holds ([`Plan::reproduce`]).
 
 use rand_chacha::ChaCha8Rng;
@@ -437,7 +438,7 @@ pub fn draw(law: Law, nominal: f64, rng: &mut ChaCha8Rng) -> f64 {
         Law::Pct { pct } => nominal * (1.0 + pct / 100.0 * (2.0 * unit(rng) - 1.0)),
         Law::Normal { mu, sd } => {
             let (u1, u2) = (unit(rng), unit(rng));
-            mu + sd * (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+            mu + sd * (-2.0 * libm::log(1.0 - u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2)
         }
     }
 }
