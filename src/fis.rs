@@ -51,11 +51,6 @@ fn comment_lines(comments: &[String]) -> impl Iterator<Item = String> + '_ {
     })
 }
 
-/// Shortest text that parses back to the same f64 (`{:?}`: `0.1`, `1e-7`, `300.0`, `-inf`).
-pub(crate) fn num(x: f64) -> String {
-    format!("{x:?}")
-}
-
 /// Refuses text that fuzzylite does not read whatever it holds, before parsing: a byte-order
 /// mark (fuzzylite reads it as part of the first key) and line ends of a lone CR (an old Mac
 /// file, which fuzzylite reads as one line and evaluates nothing from).

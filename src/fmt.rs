@@ -139,6 +139,126 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// A number with up to three decimals and no trailing zeros (`300`, `1.1`, `0.022`).
+pub fn decimals3(x: f64) -> String {
+    let s = format!("{x:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+/// A percentage with one decimal, or as many as it takes not to round up to 100.
+pub fn percent(share: f64) -> String {
+    let pct = share * 100.0;
+    let gap = 100.0 - pct;
+    if pct >= 99.95 && gap > 0.0 {
+        let d = (-gap.log10()).ceil().clamp(1.0, 6.0) as usize;
+        format!("{pct:.d$}")
+    } else {
+        format!("{pct:.1}")
+    }
+}
+
+/// Scientific with three significant figures, signed only when negative: `2.70e-6`.
+pub fn sci3(v: f64) -> String {
+    format!("{v:.2e}")
+}
+
+/// Shortest text that parses back to the same f64 (`{:?}`: `0.1`, `1e-7`, `300.0`, `-inf`).
+pub fn round_trip(x: f64) -> String {
+    format!("{x:?}")
+}
+
+// Typeset numbers for figures: a real minus sign, ×10ⁿ, superscripts.
+
+/// A number with a real minus sign.
+pub fn typeset_fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{:.*}", decimals, v);
+    let s = if s.trim_start_matches(['-', '0', '.']).is_empty() {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    };
+    s.replace('-', "−")
+}
+
+/// A number to `sig` significant digits, switching to ×10ⁿ outside 1e-3..1e4.
+pub fn typeset_sig(v: f64, sig: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return if v.is_nan() { "n/a".into() } else { "0".into() };
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..4).contains(&mag) {
+        let m = v / 10f64.powi(mag);
+        return format!(
+            "{}×10{}",
+            typeset_fixed(m, sig.saturating_sub(1)),
+            superscript(mag)
+        );
+    }
+    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
+    typeset_fixed(v, decimals)
+}
+
+/// A number without trailing zeros, to `sig` significant digits (for constants in titles).
+pub fn typeset_short(v: f64, sig: usize) -> String {
+    let s = typeset_sig(v, sig);
+    let trim = |m: &str| {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            m.to_string()
+        }
+    };
+    match s.split_once('×') {
+        Some((m, e)) => format!("{}×{e}", trim(m)),
+        None => trim(&s),
+    }
+}
+
+/// An integer in superscript digits (for 10⁻⁴).
+pub fn superscript(n: i32) -> String {
+    const D: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut s = String::new();
+    if n < 0 {
+        s.push('⁻');
+    }
+    for c in n.unsigned_abs().to_string().chars() {
+        s.push(D[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
+}
+
+/// A power of ten for a log-axis label: 10⁻⁴; other values (minor lines) are not labelled.
+pub fn decade(v: f64) -> String {
+    if !(v.is_finite() && v > 0.0) {
+        return String::new();
+    }
+    let e = v.log10();
+    if (e - e.round()).abs() < 1e-6 {
+        format!("10{}", superscript(e.round() as i32))
+    } else {
+        String::new()
+    }
+}
+
+/// A cell value in a few characters.
+pub fn typeset_cell(v: f64) -> String {
+    if v.is_infinite() {
+        return "∞".into();
+    }
+    let a = v.abs();
+    if a != 0.0 && !(0.01..1000.0).contains(&a) {
+        let e = a.log10().floor() as i32;
+        format!("{:.1}e{e}", v / 10f64.powi(e)).replace('-', "−")
+    } else {
+        typeset_short(v, 3)
+    }
+}
+
 /// True for the characters [`printable`] escapes: every control character (C0, DEL, C1) and
 /// the bidirectional overrides and isolates, which reorder what a terminal shows.
 fn hostile(c: char) -> bool {

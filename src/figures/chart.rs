@@ -9,10 +9,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::draw::{
-    DrawResult, Layout, OrMsg, decimals_for, fit_text, fmt_decade, fmt_fixed, font, positive,
-    tick_step,
-};
+use super::draw::{DrawResult, Layout, OrMsg, decimals_for, fit_text, font, positive, tick_step};
 
 /// A linear axis with its ticks given.
 pub(super) type Lin = Ticks<RangedCoordf64>;
@@ -74,7 +71,10 @@ pub(super) fn lin_axis(lo: f64, hi: f64, tick_range: (f64, f64), max_labels: usi
     let ticks = multiples(a, b, step);
     let minor = multiples(lo, hi, step / if step_digit(step) == 2 { 4.0 } else { 5.0 });
     let coord = Ticks::new(lo..hi, ticks, minor);
-    (coord, Box::new(move |v: &f64| fmt_fixed(*v, decimals)))
+    (
+        coord,
+        Box::new(move |v: &f64| crate::fmt::typeset_fixed(*v, decimals)),
+    )
 }
 
 /// The leading digit of a nice step (1, 2 or 5).
@@ -117,7 +117,7 @@ pub(super) fn log_axis(lo_exp: i32, hi_exp: i32) -> (Log, Fmt) {
         ticks,
         minor,
     );
-    (coord, Box::new(|v: &f64| fmt_decade(*v)))
+    (coord, Box::new(|v: &f64| crate::fmt::decade(*v)))
 }
 
 /// How many tick labels fit `px` pixels at `per_label` px each (at scale 1): 3 to 12.

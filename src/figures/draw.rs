@@ -486,22 +486,6 @@ pub(super) fn marker_points(shape: Shape, r: i32) -> Vec<(i32, i32)> {
     }
 }
 
-/// A number without trailing zeros, to `sig` significant digits (for constants in titles).
-pub(super) fn fmt_short(v: f64, sig: usize) -> String {
-    let s = fmt_sig(v, sig);
-    let trim = |m: &str| {
-        if m.contains('.') {
-            m.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            m.to_string()
-        }
-    };
-    match s.split_once('×') {
-        Some((m, e)) => format!("{}×{e}", trim(m)),
-        None => trim(&s),
-    }
-}
-
 /// A dashed polyline in pixel coordinates of `area`, with the pattern of `d`.
 pub(super) fn draw_dashed_pixels<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -583,61 +567,6 @@ pub(super) fn decimals_for(step: f64) -> usize {
     d.clamp(0.0, 9.0) as usize
 }
 
-/// A number with a real minus sign.
-pub(super) fn fmt_fixed(v: f64, decimals: usize) -> String {
-    let s = format!("{:.*}", decimals, v);
-    let s = if s.trim_start_matches(['-', '0', '.']).is_empty() {
-        s.trim_start_matches('-').to_string()
-    } else {
-        s
-    };
-    s.replace('-', "−")
-}
-
-/// A number to `sig` significant digits, switching to ×10ⁿ outside 1e-3..1e4.
-pub(super) fn fmt_sig(v: f64, sig: usize) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return if v.is_nan() { "n/a".into() } else { "0".into() };
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-3..4).contains(&mag) {
-        let m = v / 10f64.powi(mag);
-        return format!(
-            "{}×10{}",
-            fmt_fixed(m, sig.saturating_sub(1)),
-            superscript(mag)
-        );
-    }
-    let decimals = (sig as i32 - 1 - mag).max(0) as usize;
-    fmt_fixed(v, decimals)
-}
-
-/// An integer in superscript digits (for 10⁻⁴).
-pub(super) fn superscript(n: i32) -> String {
-    const D: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    let mut s = String::new();
-    if n < 0 {
-        s.push('⁻');
-    }
-    for c in n.unsigned_abs().to_string().chars() {
-        s.push(D[c.to_digit(10).unwrap_or(0) as usize]);
-    }
-    s
-}
-
-/// A power of ten for a log-axis label: 10⁻⁴; other values (minor lines) are not labelled.
-pub(super) fn fmt_decade(v: f64) -> String {
-    if !positive(v) {
-        return String::new();
-    }
-    let e = v.log10();
-    if (e - e.round()).abs() < 1e-6 {
-        format!("10{}", superscript(e.round() as i32))
-    } else {
-        String::new()
-    }
-}
-
 /// The range of the finite values, padded by `pad` of its span on each side; a flat or empty
 /// range is widened so the axis is never degenerate.
 pub(super) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
@@ -677,9 +606,9 @@ impl PowerScale {
         PowerScale {
             factor: 10f64.powi(-k),
             unit: if unit.is_empty() {
-                format!("×10{}", superscript(k))
+                format!("×10{}", crate::fmt::superscript(k))
             } else {
-                format!("10{} {unit}", superscript(k))
+                format!("10{} {unit}", crate::fmt::superscript(k))
             },
         }
     }
@@ -801,23 +730,23 @@ mod tests {
         assert_eq!(tick_step(-0.8, 0.8, 8), 0.5);
         assert_eq!(tick_step(0.0, 0.18, 8), 0.05);
         assert_eq!(tick_step(0.0, 1.0, 12), 0.1);
-        assert_eq!(fmt_short(0.004, 3), "0.004");
-        assert_eq!(fmt_short(45.0, 3), "45");
-        assert_eq!(fmt_short(1e9, 3), "1×10⁹");
-        assert_eq!(fmt_short(0.001, 3), "0.001");
+        assert_eq!(crate::fmt::typeset_short(0.004, 3), "0.004");
+        assert_eq!(crate::fmt::typeset_short(45.0, 3), "45");
+        assert_eq!(crate::fmt::typeset_short(1e9, 3), "1×10⁹");
+        assert_eq!(crate::fmt::typeset_short(0.001, 3), "0.001");
         assert_eq!(decimals_for(0.1), 1);
         assert_eq!(decimals_for(5.0), 0);
         assert_eq!(decimals_for(1.0), 0);
         assert_eq!(decimals_for(0.2), 1);
         assert_eq!(decimals_for(0.001), 3);
         assert_eq!(decimals_for(0.05), 2);
-        assert_eq!(fmt_fixed(-0.25, 2), "−0.25");
-        assert_eq!(fmt_fixed(-0.0001, 2), "0.00");
-        assert_eq!(fmt_sig(0.000123, 3), "1.23×10⁻⁴");
-        assert_eq!(fmt_sig(12.345, 3), "12.3");
-        assert_eq!(fmt_decade(1e-4), "10⁻⁴");
-        assert_eq!(fmt_decade(3e-4), "");
-        assert_eq!(superscript(12), "¹²");
+        assert_eq!(crate::fmt::typeset_fixed(-0.25, 2), "−0.25");
+        assert_eq!(crate::fmt::typeset_fixed(-0.0001, 2), "0.00");
+        assert_eq!(crate::fmt::typeset_sig(0.000123, 3), "1.23×10⁻⁴");
+        assert_eq!(crate::fmt::typeset_sig(12.345, 3), "12.3");
+        assert_eq!(crate::fmt::decade(1e-4), "10⁻⁴");
+        assert_eq!(crate::fmt::decade(3e-4), "");
+        assert_eq!(crate::fmt::superscript(12), "¹²");
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 
 use super::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
-    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, num, parse_num,
+    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, parse_num,
 };
 
 /// Writes `sys` in fuzzylite 6.0's layout.
@@ -26,17 +26,37 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     for v in &sys.inputs {
         let _ = writeln!(s, "InputVariable: {}", v.name);
         s.push_str("  enabled: true\n");
-        let _ = writeln!(s, "  range: {} {}", num(v.range[0]), num(v.range[1]));
+        let _ = writeln!(
+            s,
+            "  range: {} {}",
+            crate::fmt::round_trip(v.range[0]),
+            crate::fmt::round_trip(v.range[1])
+        );
         s.push_str("  lock-range: false\n");
         for t in &v.terms {
             let params = match t.membership {
                 Membership::Triangle(a, b, c) => {
-                    format!("Triangle {} {} {}", num(a), num(b), num(c))
+                    format!(
+                        "Triangle {} {} {}",
+                        crate::fmt::round_trip(a),
+                        crate::fmt::round_trip(b),
+                        crate::fmt::round_trip(c)
+                    )
                 }
                 Membership::Trapezoid(a, b, c, d) => {
-                    format!("Trapezoid {} {} {} {}", num(a), num(b), num(c), num(d))
+                    format!(
+                        "Trapezoid {} {} {} {}",
+                        crate::fmt::round_trip(a),
+                        crate::fmt::round_trip(b),
+                        crate::fmt::round_trip(c),
+                        crate::fmt::round_trip(d)
+                    )
                 }
-                Membership::Gaussian { mean, sd } => format!("Gaussian {} {}", num(mean), num(sd)),
+                Membership::Gaussian { mean, sd } => format!(
+                    "Gaussian {} {}",
+                    crate::fmt::round_trip(mean),
+                    crate::fmt::round_trip(sd)
+                ),
             };
             let _ = writeln!(s, "  term: {} {params}", t.name);
         }
@@ -44,7 +64,12 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     let o = &sys.output;
     let _ = writeln!(s, "OutputVariable: {}", o.name);
     s.push_str("  enabled: true\n");
-    let _ = writeln!(s, "  range: {} {}", num(o.range[0]), num(o.range[1]));
+    let _ = writeln!(
+        s,
+        "  range: {} {}",
+        crate::fmt::round_trip(o.range[0]),
+        crate::fmt::round_trip(o.range[1])
+    );
     s.push_str("  lock-range: false\n");
     s.push_str("  aggregation: none\n");
     let defuzz = match sys.defuzzifier {
@@ -55,7 +80,12 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     s.push_str("  default: nan\n");
     s.push_str("  lock-previous: false\n");
     for t in &o.terms {
-        let _ = writeln!(s, "  term: {} Constant {}", t.name, num(t.value));
+        let _ = writeln!(
+            s,
+            "  term: {} Constant {}",
+            t.name,
+            crate::fmt::round_trip(t.value)
+        );
     }
     s.push_str("RuleBlock: rules\n");
     s.push_str("  enabled: true\n");

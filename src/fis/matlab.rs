@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 
 use super::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
-    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, num, parse_num,
+    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, parse_num,
 };
 
 /// Writes `sys` as MATLAB writes a Sugeno system (`writefis`, Version 2.0).
@@ -50,21 +50,43 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     for (i, v) in sys.inputs.iter().enumerate() {
         let _ = writeln!(s, "\n[Input{}]", i + 1);
         let _ = writeln!(s, "Name='{}'", v.name);
-        let _ = writeln!(s, "Range=[{} {}]", num(v.range[0]), num(v.range[1]));
+        let _ = writeln!(
+            s,
+            "Range=[{} {}]",
+            crate::fmt::round_trip(v.range[0]),
+            crate::fmt::round_trip(v.range[1])
+        );
         let _ = writeln!(s, "NumMFs={}", v.terms.len());
         for (k, t) in v.terms.iter().enumerate() {
             let (kind, params) = match t.membership {
-                Membership::Triangle(a, b, c) => {
-                    ("trimf", format!("{} {} {}", num(a), num(b), num(c)))
-                }
+                Membership::Triangle(a, b, c) => (
+                    "trimf",
+                    format!(
+                        "{} {} {}",
+                        crate::fmt::round_trip(a),
+                        crate::fmt::round_trip(b),
+                        crate::fmt::round_trip(c)
+                    ),
+                ),
                 Membership::Trapezoid(a, b, c, d) => (
                     "trapmf",
-                    format!("{} {} {} {}", num(a), num(b), num(c), num(d)),
+                    format!(
+                        "{} {} {} {}",
+                        crate::fmt::round_trip(a),
+                        crate::fmt::round_trip(b),
+                        crate::fmt::round_trip(c),
+                        crate::fmt::round_trip(d)
+                    ),
                 ),
                 // MATLAB's gaussmf takes [sigma c].
-                Membership::Gaussian { mean, sd } => {
-                    ("gaussmf", format!("{} {}", num(sd), num(mean)))
-                }
+                Membership::Gaussian { mean, sd } => (
+                    "gaussmf",
+                    format!(
+                        "{} {}",
+                        crate::fmt::round_trip(sd),
+                        crate::fmt::round_trip(mean)
+                    ),
+                ),
             };
             let _ = writeln!(s, "MF{}='{}':'{kind}',[{params}]", k + 1, t.name);
         }
@@ -72,10 +94,21 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     let o = &sys.output;
     s.push_str("\n[Output1]\n");
     let _ = writeln!(s, "Name='{}'", o.name);
-    let _ = writeln!(s, "Range=[{} {}]", num(o.range[0]), num(o.range[1]));
+    let _ = writeln!(
+        s,
+        "Range=[{} {}]",
+        crate::fmt::round_trip(o.range[0]),
+        crate::fmt::round_trip(o.range[1])
+    );
     let _ = writeln!(s, "NumMFs={}", o.terms.len());
     for (k, t) in o.terms.iter().enumerate() {
-        let _ = writeln!(s, "MF{}='{}':'constant',[{}]", k + 1, t.name, num(t.value));
+        let _ = writeln!(
+            s,
+            "MF{}='{}':'constant',[{}]",
+            k + 1,
+            t.name,
+            crate::fmt::round_trip(t.value)
+        );
     }
     s.push_str("\n[Rules]\n");
     for r in &sys.rules {

@@ -505,17 +505,6 @@ fn in_unit(m: Measure, v: f64) -> String {
     }
 }
 
-/// A number with up to three decimals and no trailing zeros (`300`, `1.1`, `0.022`).
-fn trim(x: f64) -> String {
-    let s = format!("{x:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s.is_empty() || s == "-" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
-}
-
 fn tighter_or_unexplained(m: Measure, a: f64, p: f64) -> Why {
     if a < p {
         why(
@@ -550,13 +539,13 @@ fn why_mse(scn: &Scenario, joint: usize, a: f64, p: f64, ev: &JointEvidence) -> 
                  ms){}",
                 in_unit(Measure::Mse, p),
                 in_unit(Measure::Mse, b.mse),
-                trim(scn.plant.tau_max),
-                trim(b.e0),
+                fmt::decimals3(scn.plant.tau_max),
+                fmt::decimals3(b.e0),
                 b.a,
                 b.t_close * 1e3,
                 share.map_or(String::new(), |s| format!(
                     "; {} % of armlab's Σe² is in the first {OPENING_S} s",
-                    fmt_pct(s)
+                    fmt::percent(s)
                 )),
             ),
             bound: Some(b.mse),
@@ -572,7 +561,7 @@ fn why_mse(scn: &Scenario, joint: usize, a: f64, p: f64, ev: &JointEvidence) -> 
             format!(
                 "{} % of Σe² falls in the first {OPENING_S} s, closing the error from q(0); the \
                  rest of the run adds {} to the mse",
-                fmt_pct(s),
+                fmt::percent(s),
                 in_unit(Measure::Mse, after)
             ),
         );
@@ -591,7 +580,7 @@ fn why_msat(scn: &Scenario, a: f64, p: f64, ev: &JointEvidence, e: &Evidence) ->
                 format!(
                     "the first {OPENING_S} s (the opening, at up to ±{} N·m) brings {} of it; the \
                      rest of the run alone has {}, {:.2}× the paper's",
-                    trim(scn.plant.tau_max),
+                    fmt::decimals3(scn.plant.tau_max),
                     in_unit(Measure::Msat, opening_part),
                     in_unit(Measure::Msat, steady),
                     steady / p
@@ -626,8 +615,8 @@ fn why_ts(
             let other = match (jev.paper_band, jev.last_above_paper_band) {
                 (Some(b), last) => format!(
                     "; the paper's msse gives {} rad, and a ts of {} s",
-                    fmt_e(b),
-                    trim(last.map_or(0.0, |k| e.t(k + 1)))
+                    fmt::sci3(b),
+                    fmt::decimals3(last.map_or(0.0, |k| e.t(k + 1)))
                 ),
                 _ => String::new(),
             };
@@ -637,10 +626,10 @@ fn why_ts(
                     "joint {} settles last, into {}·msse = {} rad (above the {} % floor, {} rad), \
                      which its own steady peaks nearly reach{other}",
                     j + 1,
-                    trim(scn.measures.band_msse),
-                    fmt_e(band),
-                    trim(scn.measures.band_rel * 100.0),
-                    fmt_e(floor),
+                    fmt::decimals3(scn.measures.band_msse),
+                    fmt::sci3(band),
+                    fmt::decimals3(scn.measures.band_rel * 100.0),
+                    fmt::sci3(floor),
                 ),
             );
         }
@@ -654,12 +643,12 @@ fn why_ts(
                     "joint {j1} settles last, into the {} % band ({} rad), {:.2} s after em{j1} \
                      comes back inside the fuzzy input range ±1/Ge = {} rad at {} s: τfn{j1} \
                      built up to {} rad in the opening and unwinds at the FNN's rate",
-                    trim(scn.measures.band_rel * 100.0),
-                    fmt_e(floor),
+                    fmt::decimals3(scn.measures.band_rel * 100.0),
+                    fmt::sci3(floor),
                     a - end,
-                    trim(1.0 / scn.ctl.fuzzy.ge),
-                    trim(end),
-                    trim(jev.tau_fn_peak),
+                    fmt::decimals3(1.0 / scn.ctl.fuzzy.ge),
+                    fmt::decimals3(end),
+                    fmt::decimals3(jev.tau_fn_peak),
                     j1 = j + 1,
                 ),
             );
@@ -673,22 +662,6 @@ fn why_ts(
             fmt::sig3(p)
         ),
     )
-}
-
-/// A percentage with one decimal, or as many as it takes not to round up to 100.
-fn fmt_pct(share: f64) -> String {
-    let pct = share * 100.0;
-    let gap = 100.0 - pct;
-    if pct >= 99.95 && gap > 0.0 {
-        let d = (-gap.log10()).ceil().clamp(1.0, 6.0) as usize;
-        format!("{pct:.d$}")
-    } else {
-        format!("{pct:.1}")
-    }
-}
-
-fn fmt_e(v: f64) -> String {
-    format!("{v:.2e}")
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@ use super::text::{subtitle, title};
 use crate::figures::chart::{Lin, Ticks, build, lin_axis, max_labels, mesh};
 use crate::figures::draw::{
     DASHED, DashPath, DrawResult, Layout, LegendEntry, OrMsg, PowerScale, SeriesStyle, Swatch,
-    controller_style, fmt_short, fmt_sig, font, header, rgb, text_on,
+    controller_style, font, header, rgb, text_on,
 };
 use crate::figures::{FigureData, FnnData, INITIAL_COLOUR, OpPoint};
 use crate::sim::fnn::Fnn;
@@ -103,7 +103,10 @@ fn membership_legend(d: &FigureData, l: &Layout) -> Vec<LegendEntry> {
         },
         LegendEntry {
             swatch: Swatch::Line(final_style(), l.line_w()),
-            label: format!("final (t = {} s)", fmt_short(d.duration_s, 3)),
+            label: format!(
+                "final (t = {} s)",
+                crate::fmt::typeset_short(d.duration_s, 3)
+            ),
         },
         LegendEntry {
             swatch: Swatch::Box(SEEN_BAND),
@@ -199,9 +202,9 @@ fn membership_caption(p: &MembershipPanel, scale: f64) -> String {
     format!(
         "joint {}, {name} (x = {}·{name}): max |Δm| {}, |Δσ| {}",
         p.joint + 1,
-        fmt_short(scale, 3),
-        fmt_short(dm, 2),
-        fmt_short(ds, 2)
+        crate::fmt::typeset_short(scale, 3),
+        crate::fmt::typeset_short(dm, 2),
+        crate::fmt::typeset_short(ds, 2)
     )
 }
 
@@ -267,7 +270,7 @@ pub(super) fn weights<DB: DrawingBackend>(
         root,
         l,
         &title(
-            &format!("FNN rule weights w ({p} × {p} rules) at t = {} s", fmt_short(d.duration_s, 3)),
+            &format!("FNN rule weights w ({p} × {p} rules) at t = {} s", crate::fmt::typeset_short(d.duration_s, 3)),
             d,
         ),
         &subtitle(
@@ -346,8 +349,12 @@ fn draw_weight_cells<DB: DrawingBackend>(
                 let st = font(l.tick_font())
                     .color(&tc)
                     .pos(Pos::new(HPos::Center, VPos::Center));
-                c.draw_series(std::iter::once(Text::new(fmt_sig(v, 3), (x, y), st)))
-                    .msg()?;
+                c.draw_series(std::iter::once(Text::new(
+                    crate::fmt::typeset_sig(v, 3),
+                    (x, y),
+                    st,
+                )))
+                .msg()?;
             }
         }
     }

@@ -11,7 +11,7 @@ use super::text::{subtitle, title};
 use crate::figures::chart::{Lin, build, lin_axis, max_labels, mesh};
 use crate::figures::draw::{
     DASHED, DashPath, DrawResult, Layout, LegendEntry, OrMsg, SHORT_DASH, SOLID, SeriesStyle,
-    Swatch, clip_polyline, fmt_short, header, rgb,
+    Swatch, clip_polyline, header, rgb,
 };
 use crate::figures::{FigureData, FnnData, JOINT_PATH_COLOURS};
 use crate::sim::fuzzy::{FuzzyParams, Surface};
@@ -126,15 +126,15 @@ fn surface_note(fz: &FuzzyParams) -> String {
             std::path::Path::new(file)
                 .file_name()
                 .map_or_else(|| file.clone(), |n| n.to_string_lossy().into_owned()),
-            fmt_short(fz.ge, 3),
-            fmt_short(fz.gde, 3),
-            fmt_short(fz.gu, 3)
+            crate::fmt::typeset_short(fz.ge, 3),
+            crate::fmt::typeset_short(fz.gde, 3),
+            crate::fmt::typeset_short(fz.gu, 3)
         ),
         None => format!(
             "paper Table 1 rules, Figs. 2–3 memberships · Ge = {}, Gde = {}, Gu = {} N·m",
-            fmt_short(fz.ge, 3),
-            fmt_short(fz.gde, 3),
-            fmt_short(fz.gu, 3)
+            crate::fmt::typeset_short(fz.ge, 3),
+            crate::fmt::typeset_short(fz.gde, 3),
+            crate::fmt::typeset_short(fz.gu, 3)
         ),
     }
 }

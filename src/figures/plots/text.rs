@@ -1,7 +1,7 @@
 //! The texts of the run figures: titles, subtitles, the paper's figures that correspond, and
 //! the controllers' legend entries.
 
-use crate::figures::draw::{Layout, LegendEntry, Swatch, controller_style, fmt_short};
+use crate::figures::draw::{Layout, LegendEntry, Swatch, controller_style};
 use crate::figures::{ControllerData, FigureData};
 
 /// The subscripts of joint 1 and joint 2 (`q₁`).
@@ -59,7 +59,11 @@ pub(super) fn paper_error_caption(d: &FigureData, j: usize) -> Option<String> {
 /// The controller's legend label, with the time it diverged at if it did.
 pub(super) fn controller_label(c: &ControllerData) -> String {
     match c.diverged_at_s {
-        Some(t) => format!("{} (diverged at {} s)", c.label, fmt_short(t, 3)),
+        Some(t) => format!(
+            "{} (diverged at {} s)",
+            c.label,
+            crate::fmt::typeset_short(t, 3)
+        ),
         None => c.label.clone(),
     }
 }

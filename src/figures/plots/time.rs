@@ -15,7 +15,7 @@ use crate::figures::chart::{
 };
 use crate::figures::draw::{
     DashPath, DrawResult, Layout, LegendEntry, OrMsg, SHORT_DASH, SOLID, SeriesStyle, Swatch,
-    controller_style, fmt_short, header, marker_points, marker_shape, padded_range, rgb,
+    controller_style, header, marker_points, marker_shape, padded_range, rgb,
 };
 use crate::figures::{ControllerData, FigureData, FnnData, REFERENCE_COLOUR};
 
@@ -353,7 +353,11 @@ pub(super) fn torque<DB: DrawingBackend>(
             .map(|c| format!("{} {}", c.label, c.clamped_s[j].len()))
             .collect();
         let (left, right) = row.split_horizontally(w * 34 / 100);
-        let opening = format!("joint {}, first {} s", j + 1, fmt_short(zoom, 2));
+        let opening = format!(
+            "joint {}, first {} s",
+            j + 1,
+            crate::fmt::typeset_short(zoom, 2)
+        );
         time_panel(&left, d, l, axis.panel(d, l, j, opening, (0.0, zoom)))?;
         let whole = format!(
             "joint {}, whole run — clamped steps: {}",
@@ -375,7 +379,10 @@ fn torque_legend(d: &FigureData, l: &Layout, scales: &[TorqueScale; 2]) -> Vec<L
     let mut legend = controller_entries(d, l);
     legend.push(LegendEntry {
         swatch: Swatch::Line(LIMIT_STYLE, l.px(1.0)),
-        label: format!("±τmax = ±{} N·m{off_scale}", fmt_short(d.tau_max, 3)),
+        label: format!(
+            "±τmax = ±{} N·m{off_scale}",
+            crate::fmt::typeset_short(d.tau_max, 3)
+        ),
     });
     legend.push(LegendEntry {
         swatch: Swatch::Box(CLAMP_SWATCH),
@@ -415,7 +422,7 @@ pub(super) fn learning<DB: DrawingBackend>(
             d,
             Some(format!(
                 "one point per period 2π/ω = {} s · no counterpart in the paper",
-                fmt_short(d.period_s(), 3)
+                crate::fmt::typeset_short(d.period_s(), 3)
             )),
         ),
         &learning_legend(d, l),

@@ -12,7 +12,7 @@ use crate::figures::chart::{
     Lin, Ticks, build, colour_bar_chart, log_axis, max_labels, mesh, two_rows,
 };
 use crate::figures::draw::{
-    DrawResult, Layout, LegendEntry, OrMsg, Swatch, fmt_short, font, header, rgb, text_on,
+    DrawResult, Layout, LegendEntry, OrMsg, Swatch, font, header, rgb, text_on,
 };
 use crate::figures::{MapCell, RATIO_CLAIM, SweepAxis, SweepData, SweepMap};
 
@@ -200,7 +200,7 @@ fn value_labels(axis: Option<&SweepAxis>) -> impl Fn(&f64) -> String + use<> {
         }
         values
             .get(i as usize)
-            .map_or(String::new(), |x| fmt_short(*x, 4))
+            .map_or(String::new(), |x| crate::fmt::typeset_short(*x, 4))
     }
 }
 
@@ -246,7 +246,7 @@ fn cell_look(cell: MapCell, range: (i32, i32), room: CellRoom) -> ([u8; 3], Opti
     match cell {
         MapCell::Value(v) => (
             sequential(position(v, range)),
-            room.value.then(|| cell_text(v)),
+            room.value.then(|| crate::fmt::typeset_cell(v)),
         ),
         MapCell::Diverged => (DIVERGED_COLOUR, room.mark.then(|| "×".to_string())),
         MapCell::Missing => (MISSING_COLOUR, room.mark.then(|| "·".to_string())),
@@ -262,20 +262,6 @@ fn position(v: f64, (lo, hi): (i32, i32)) -> f64 {
         return 0.0;
     }
     ((v.log10() - lo as f64) / (hi - lo) as f64).clamp(0.0, 1.0)
-}
-
-/// A cell value in a few characters.
-fn cell_text(v: f64) -> String {
-    if v.is_infinite() {
-        return "∞".into();
-    }
-    let a = v.abs();
-    if a != 0.0 && !(0.01..1000.0).contains(&a) {
-        let e = a.log10().floor() as i32;
-        format!("{:.1}e{e}", v / 10f64.powi(e)).replace('-', "−")
-    } else {
-        fmt_short(v, 3)
-    }
 }
 
 /// Draws the cells, then the outlines, then the texts.
@@ -355,9 +341,9 @@ mod tests {
 
     #[test]
     fn cell_texts_are_short() {
-        assert_eq!(cell_text(1.234e-4), "1.2e−4");
-        assert_eq!(cell_text(42.0), "42");
-        assert_eq!(cell_text(f64::INFINITY), "∞");
+        assert_eq!(crate::fmt::typeset_cell(1.234e-4), "1.2e−4");
+        assert_eq!(crate::fmt::typeset_cell(42.0), "42");
+        assert_eq!(crate::fmt::typeset_cell(f64::INFINITY), "∞");
         assert_eq!(
             index_ticks(33, 10),
             (0..33).step_by(4).map(|i| i as f64).collect::<Vec<_>>()
