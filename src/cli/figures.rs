@@ -25,7 +25,7 @@ pub const TABLES_FILE: &str = "tables.md";
 
 /// What to draw: one preset, or the paper's three tabled cases.
 #[derive(Debug, Clone)]
-pub enum Source<'a> {
+pub enum FigureSource<'a> {
     /// A preset file or built-in stem, with `--set` overrides.
     Preset {
         /// The preset as given.
@@ -39,17 +39,17 @@ pub enum Source<'a> {
     Sweep(&'a Path),
 }
 
-impl<'a> Source<'a> {
+impl<'a> FigureSource<'a> {
     /// What the arguments of `armlab figures` ask to draw: `--sweep`, else a preset, else
     /// `--paper` (clap lets only one through).
-    pub fn of(a: &'a FiguresArgs) -> Source<'a> {
+    pub fn of(a: &'a FiguresArgs) -> FigureSource<'a> {
         match (&a.preset, a.paper, &a.sweep) {
-            (_, _, Some(csv)) => Source::Sweep(csv),
-            (Some(p), false, None) => Source::Preset {
+            (_, _, Some(csv)) => FigureSource::Sweep(csv),
+            (Some(p), false, None) => FigureSource::Preset {
                 preset: p,
                 set: &a.set,
             },
-            _ => Source::Paper,
+            _ => FigureSource::Paper,
         }
     }
 }
@@ -69,10 +69,10 @@ impl Job {
 
 /// `armlab figures`.
 pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
-    let source = Source::of(a);
+    let source = FigureSource::of(a);
     let (out, force) = (a.out.as_path(), a.force);
     let size = figures::parse_size(&a.size).map_err(|e| format!("--size: {e}"))?;
-    if let Source::Sweep(csv) = source {
+    if let FigureSource::Sweep(csv) = source {
         return sweep(csv, out, Format::from(a.format), size, force);
     }
     let jobs = jobs(&source)?;
@@ -82,7 +82,7 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         .iter()
         .flat_map(|j| figures::file_names(&j.stem, j.with_fnn(), format))
         .collect();
-    if matches!(source, Source::Paper) {
+    if matches!(source, FigureSource::Paper) {
         names.push(TABLES_FILE.to_string());
     }
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
@@ -103,7 +103,7 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         let rendered = figures::render(&data, &opts).map_err(|e| format!("{}: {e}", job.stem))?;
         files.extend(rendered);
     }
-    if matches!(source, Source::Paper) {
+    if matches!(source, FigureSource::Paper) {
         let md = crate::report::table::markdown(&paper_reports());
         files.push((TABLES_FILE.to_string(), md.into_bytes()));
     }
@@ -321,17 +321,17 @@ fn axis_name(key: &str) -> String {
     }
 }
 
-fn jobs(source: &Source<'_>) -> Result<Vec<Job>, String> {
+fn jobs(source: &FigureSource<'_>) -> Result<Vec<Job>, String> {
     match source {
-        Source::Preset { preset, set } => {
+        FigureSource::Preset { preset, set } => {
             let loaded = load(preset, set)?;
             Ok(vec![Job {
                 stem: loaded.stem,
                 scenario: loaded.scenario,
             }])
         }
-        Source::Sweep(_) => Ok(vec![]),
-        Source::Paper => preset::TABLED
+        FigureSource::Sweep(_) => Ok(vec![]),
+        FigureSource::Paper => preset::TABLED
             .iter()
             .map(|stem| {
                 let text = preset::builtin(stem)

@@ -150,7 +150,7 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
     let jobs = a.jobs.map_or_else(default_jobs, usize::from);
     let progress = std::io::stderr().is_terminal() && !a.quiet;
     let t0 = Instant::now();
-    let rows = Rows {
+    let rows = RowSink {
         out,
         file,
         columns: &columns,
@@ -319,7 +319,7 @@ struct Ran {
 
 /// Where the rows of a sweep go: the CSV `out`, open as `file`, in `columns`; with a progress
 /// bar on standard error when `progress`.
-struct Rows<'a> {
+struct RowSink<'a> {
     out: &'a Path,
     file: File,
     columns: &'a Columns,
@@ -328,8 +328,8 @@ struct Rows<'a> {
 
 /// Runs `todo` on `jobs` threads, each row appended to the CSV and flushed as it comes, in
 /// order, until done or `stop`; the file synced at the end.
-fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: Rows<'_>) -> Ran {
-    let Rows {
+fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: RowSink<'_>) -> Ran {
+    let RowSink {
         out,
         file,
         columns,

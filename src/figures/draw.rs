@@ -10,7 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use crate::sim::ControllerKind;
-use crate::sim::controller::Shape;
+use crate::sim::controller::MarkerShape;
 
 /// Every drawing call returns this; the message is plotters' own.
 pub(super) type DrawResult<T = ()> = Result<T, String>;
@@ -121,8 +121,8 @@ pub(super) fn controller_style(key: &str) -> SeriesStyle {
 
 /// The marker shape of the controller with machine key `key` (the registry's; a circle for a
 /// key it does not know).
-pub(super) fn marker_shape(key: &str) -> Shape {
-    ControllerKind::from_key(key).map_or(Shape::Circle, |k| k.style().marker)
+pub(super) fn marker_shape(key: &str) -> MarkerShape {
+    ControllerKind::from_key(key).map_or(MarkerShape::Circle, |k| k.style().marker)
 }
 
 /// A polyline in data coordinates drawn with any dash pattern (plotters' own dashed series has
@@ -284,7 +284,7 @@ pub(super) enum Swatch {
     /// A filled box.
     Box([u8; 3]),
     /// A line sample with a marker in its middle.
-    LineMarker(SeriesStyle, u32, Shape),
+    LineMarker(SeriesStyle, u32, MarkerShape),
 }
 
 /// One legend entry.
@@ -468,9 +468,9 @@ fn draw_swatch<DB: DrawingBackend>(
 }
 
 /// The outline of marker `shape` of radius `r`, relative to its centre (px).
-pub(super) fn marker_points(shape: Shape, r: i32) -> Vec<(i32, i32)> {
+pub(super) fn marker_points(shape: MarkerShape, r: i32) -> Vec<(i32, i32)> {
     match shape {
-        Shape::Circle => (0..16)
+        MarkerShape::Circle => (0..16)
             .map(|k| {
                 let a = k as f64 * std::f64::consts::TAU / 16.0;
                 (
@@ -479,10 +479,10 @@ pub(super) fn marker_points(shape: Shape, r: i32) -> Vec<(i32, i32)> {
                 )
             })
             .collect(),
-        Shape::Square => vec![(-r, -r), (r, -r), (r, r), (-r, r)],
-        Shape::Triangle => vec![(0, -r - 1), (r + 1, r), (-r - 1, r)],
-        Shape::Diamond => vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
-        Shape::TriangleDown => vec![(0, r + 1), (r + 1, -r), (-r - 1, -r)],
+        MarkerShape::Square => vec![(-r, -r), (r, -r), (r, r), (-r, r)],
+        MarkerShape::Triangle => vec![(0, -r - 1), (r + 1, r), (-r - 1, r)],
+        MarkerShape::Diamond => vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
+        MarkerShape::TriangleDown => vec![(0, r + 1), (r + 1, -r), (-r - 1, -r)],
     }
 }
 

@@ -18,7 +18,7 @@ use super::{FigureData, FnnData};
 
 /// Which figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Kind {
+pub(super) enum RunFigureKind {
     Positions,
     Error,
     ErrorLog,
@@ -35,7 +35,7 @@ pub(super) enum Kind {
 pub(super) struct RunFigure {
     pub name: &'static str,
     pub needs_fnn: bool,
-    pub kind: Kind,
+    pub kind: RunFigureKind,
 }
 
 /// Every figure, in output order.
@@ -43,47 +43,47 @@ pub(super) const FIGURES: &[RunFigure] = &[
     RunFigure {
         name: "positions",
         needs_fnn: false,
-        kind: Kind::Positions,
+        kind: RunFigureKind::Positions,
     },
     RunFigure {
         name: "error",
         needs_fnn: false,
-        kind: Kind::Error,
+        kind: RunFigureKind::Error,
     },
     RunFigure {
         name: "error-log",
         needs_fnn: false,
-        kind: Kind::ErrorLog,
+        kind: RunFigureKind::ErrorLog,
     },
     RunFigure {
         name: "torque",
         needs_fnn: false,
-        kind: Kind::Torque,
+        kind: RunFigureKind::Torque,
     },
     RunFigure {
         name: "learning",
         needs_fnn: false,
-        kind: Kind::Learning,
+        kind: RunFigureKind::Learning,
     },
     RunFigure {
         name: "surface",
         needs_fnn: true,
-        kind: Kind::Surface,
+        kind: RunFigureKind::Surface,
     },
     RunFigure {
         name: "fnn-memberships",
         needs_fnn: true,
-        kind: Kind::Memberships,
+        kind: RunFigureKind::Memberships,
     },
     RunFigure {
         name: "fnn-weights",
         needs_fnn: true,
-        kind: Kind::Weights,
+        kind: RunFigureKind::Weights,
     },
     RunFigure {
         name: "fnn-output",
         needs_fnn: true,
-        kind: Kind::FnnOutput,
+        kind: RunFigureKind::FnnOutput,
     },
 ];
 
@@ -112,21 +112,21 @@ pub(super) fn bitmap(fig: &RunFigure, data: &FigureData, size: (u32, u32)) -> Dr
 
 /// Draws figure `kind` of `d` onto `root`.
 fn draw_figure<DB: DrawingBackend>(
-    kind: Kind,
+    kind: RunFigureKind,
     root: &DrawingArea<DB, Shift>,
     d: &FigureData,
     l: &Layout,
 ) -> DrawResult {
     match kind {
-        Kind::Positions => time::positions(root, d, l),
-        Kind::Error => time::error(root, d, l, false),
-        Kind::ErrorLog => time::error(root, d, l, true),
-        Kind::Torque => time::torque(root, d, l),
-        Kind::Learning => time::learning(root, d, l),
-        Kind::Surface => with_fnn(d, |f| surface::surface(root, d, f, l)),
-        Kind::Memberships => with_fnn(d, |f| fnn::memberships(root, d, f, l)),
-        Kind::Weights => with_fnn(d, |f| fnn::weights(root, d, f, l)),
-        Kind::FnnOutput => with_fnn(d, |f| time::fnn_output(root, d, f, l)),
+        RunFigureKind::Positions => time::positions(root, d, l),
+        RunFigureKind::Error => time::error(root, d, l, false),
+        RunFigureKind::ErrorLog => time::error(root, d, l, true),
+        RunFigureKind::Torque => time::torque(root, d, l),
+        RunFigureKind::Learning => time::learning(root, d, l),
+        RunFigureKind::Surface => with_fnn(d, |f| surface::surface(root, d, f, l)),
+        RunFigureKind::Memberships => with_fnn(d, |f| fnn::memberships(root, d, f, l)),
+        RunFigureKind::Weights => with_fnn(d, |f| fnn::weights(root, d, f, l)),
+        RunFigureKind::FnnOutput => with_fnn(d, |f| time::fnn_output(root, d, f, l)),
     }
 }
 

@@ -24,52 +24,44 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     }
     let _ = writeln!(s, "Engine: {}", sys.name);
     for v in &sys.inputs {
-        let _ = writeln!(s, "InputVariable: {}", v.name);
-        s.push_str("  enabled: true\n");
-        let _ = writeln!(
-            s,
-            "  range: {} {}",
-            crate::fmt::round_trip(v.range[0]),
-            crate::fmt::round_trip(v.range[1])
-        );
-        s.push_str("  lock-range: false\n");
-        for t in &v.terms {
-            let params = match t.membership {
-                Membership::Triangle(a, b, c) => {
-                    format!(
-                        "Triangle {} {} {}",
-                        crate::fmt::round_trip(a),
-                        crate::fmt::round_trip(b),
-                        crate::fmt::round_trip(c)
-                    )
-                }
-                Membership::Trapezoid(a, b, c, d) => {
-                    format!(
-                        "Trapezoid {} {} {} {}",
-                        crate::fmt::round_trip(a),
-                        crate::fmt::round_trip(b),
-                        crate::fmt::round_trip(c),
-                        crate::fmt::round_trip(d)
-                    )
-                }
-                Membership::Gaussian { mean, sd } => format!(
-                    "Gaussian {} {}",
-                    crate::fmt::round_trip(mean),
-                    crate::fmt::round_trip(sd)
-                ),
-            };
-            let _ = writeln!(s, "  term: {} {params}", t.name);
-        }
+        write_input(&mut s, v);
     }
+    write_output(&mut s, sys);
+    write_rules(&mut s, sys);
+    s
+}
+
+/// Numbers in their shortest round-trip form, space-separated.
+fn numbers(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|&v| crate::fmt::round_trip(v))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// One `InputVariable:` block.
+fn write_input(s: &mut String, v: &InputVariable) {
+    let _ = writeln!(s, "InputVariable: {}", v.name);
+    s.push_str("  enabled: true\n");
+    let _ = writeln!(s, "  range: {}", numbers(&v.range));
+    s.push_str("  lock-range: false\n");
+    for t in &v.terms {
+        let params = match t.membership {
+            Membership::Triangle(a, b, c) => format!("Triangle {}", numbers(&[a, b, c])),
+            Membership::Trapezoid(a, b, c, d) => format!("Trapezoid {}", numbers(&[a, b, c, d])),
+            Membership::Gaussian { mean, sd } => format!("Gaussian {}", numbers(&[mean, sd])),
+        };
+        let _ = writeln!(s, "  term: {} {params}", t.name);
+    }
+}
+
+/// The `OutputVariable:` block.
+fn write_output(s: &mut String, sys: &SugenoSystem) {
     let o = &sys.output;
     let _ = writeln!(s, "OutputVariable: {}", o.name);
     s.push_str("  enabled: true\n");
-    let _ = writeln!(
-        s,
-        "  range: {} {}",
-        crate::fmt::round_trip(o.range[0]),
-        crate::fmt::round_trip(o.range[1])
-    );
+    let _ = writeln!(s, "  range: {}", numbers(&o.range));
     s.push_str("  lock-range: false\n");
     s.push_str("  aggregation: none\n");
     let defuzz = match sys.defuzzifier {
@@ -80,13 +72,12 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     s.push_str("  default: nan\n");
     s.push_str("  lock-previous: false\n");
     for t in &o.terms {
-        let _ = writeln!(
-            s,
-            "  term: {} Constant {}",
-            t.name,
-            crate::fmt::round_trip(t.value)
-        );
+        let _ = writeln!(s, "  term: {} Constant {}", t.name, numbers(&[t.value]));
     }
+}
+
+/// The `RuleBlock:` block.
+fn write_rules(s: &mut String, sys: &SugenoSystem) {
     s.push_str("RuleBlock: rules\n");
     s.push_str("  enabled: true\n");
     let conj = match sys.conjunction {
@@ -97,7 +88,7 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     s.push_str("  disjunction: none\n");
     s.push_str("  implication: none\n");
     s.push_str("  activation: General\n");
-    let [i0, i1] = &sys.inputs;
+    let ([i0, i1], o) = (&sys.inputs, &sys.output);
     for r in &sys.rules {
         let _ = writeln!(
             s,
@@ -110,7 +101,6 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
             o.terms[r.output].name
         );
     }
-    s
 }
 
 /// Term classes fuzzylite 6.0 knows, for messages that name what is not supported.
@@ -149,7 +139,7 @@ const HEDGES: &[&str] = &["not", "any", "very", "somewhat", "seldom", "extremely
 /// activation methods other than General, bad numbers and missing items.
 pub fn parse_fll(text: &str) -> Result<SugenoSystem, FisError> {
     super::check_text(text)?;
-    let mut parser = Parser::default();
+    let mut parser = FllParser::default();
     let mut last_line = 1;
     for (i, raw) in text.lines().enumerate() {
         last_line = i + 1;
@@ -173,7 +163,7 @@ enum Block {
 /// What [`parse_fll`] has read so far: the engine's name, the blocks as drafts, and the block
 /// that the next `key: value` line belongs to.
 #[derive(Default)]
-struct Parser {
+struct FllParser {
     engine: Option<String>,
     inputs: Vec<FllVarDraft>,
     output: Option<OutDraft>,
@@ -182,7 +172,7 @@ struct Parser {
     seen: SeenKeys,
 }
 
-impl Parser {
+impl FllParser {
     /// Reads line `ln` (1-based): blank and comment-only lines are skipped, `Engine:` names the
     /// system, a block's header opens that block, and any other `key: value` belongs to the open
     /// block.

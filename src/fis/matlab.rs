@@ -27,6 +27,35 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
             let _ = writeln!(s, "% {line}");
         }
     }
+    write_system(&mut s, sys);
+    for (i, v) in sys.inputs.iter().enumerate() {
+        write_input(&mut s, i, v);
+    }
+    write_output(&mut s, &sys.output);
+    s.push_str("\n[Rules]\n");
+    for r in &sys.rules {
+        let _ = writeln!(
+            s,
+            "{} {}, {} (1) : 1",
+            r.inputs[0] + 1,
+            r.inputs[1] + 1,
+            r.output + 1
+        );
+    }
+    s
+}
+
+/// Numbers in their shortest round-trip form, space-separated.
+fn numbers(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|&v| crate::fmt::round_trip(v))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The `[System]` section.
+fn write_system(s: &mut String, sys: &SugenoSystem) {
     s.push_str("[System]\n");
     let _ = writeln!(s, "Name='{}'", sys.name);
     s.push_str("Type='sugeno'\n");
@@ -47,59 +76,30 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
         Defuzzifier::WeightedSum => "wtsum",
     };
     let _ = writeln!(s, "DefuzzMethod='{defuzz}'");
-    for (i, v) in sys.inputs.iter().enumerate() {
-        let _ = writeln!(s, "\n[Input{}]", i + 1);
-        let _ = writeln!(s, "Name='{}'", v.name);
-        let _ = writeln!(
-            s,
-            "Range=[{} {}]",
-            crate::fmt::round_trip(v.range[0]),
-            crate::fmt::round_trip(v.range[1])
-        );
-        let _ = writeln!(s, "NumMFs={}", v.terms.len());
-        for (k, t) in v.terms.iter().enumerate() {
-            let (kind, params) = match t.membership {
-                Membership::Triangle(a, b, c) => (
-                    "trimf",
-                    format!(
-                        "{} {} {}",
-                        crate::fmt::round_trip(a),
-                        crate::fmt::round_trip(b),
-                        crate::fmt::round_trip(c)
-                    ),
-                ),
-                Membership::Trapezoid(a, b, c, d) => (
-                    "trapmf",
-                    format!(
-                        "{} {} {} {}",
-                        crate::fmt::round_trip(a),
-                        crate::fmt::round_trip(b),
-                        crate::fmt::round_trip(c),
-                        crate::fmt::round_trip(d)
-                    ),
-                ),
-                // MATLAB's gaussmf takes [sigma c].
-                Membership::Gaussian { mean, sd } => (
-                    "gaussmf",
-                    format!(
-                        "{} {}",
-                        crate::fmt::round_trip(sd),
-                        crate::fmt::round_trip(mean)
-                    ),
-                ),
-            };
-            let _ = writeln!(s, "MF{}='{}':'{kind}',[{params}]", k + 1, t.name);
-        }
+}
+
+/// The `[Input<i + 1>]` section.
+fn write_input(s: &mut String, i: usize, v: &InputVariable) {
+    let _ = writeln!(s, "\n[Input{}]", i + 1);
+    let _ = writeln!(s, "Name='{}'", v.name);
+    let _ = writeln!(s, "Range=[{}]", numbers(&v.range));
+    let _ = writeln!(s, "NumMFs={}", v.terms.len());
+    for (k, t) in v.terms.iter().enumerate() {
+        let (kind, params) = match t.membership {
+            Membership::Triangle(a, b, c) => ("trimf", numbers(&[a, b, c])),
+            Membership::Trapezoid(a, b, c, d) => ("trapmf", numbers(&[a, b, c, d])),
+            // MATLAB's gaussmf takes [sigma c].
+            Membership::Gaussian { mean, sd } => ("gaussmf", numbers(&[sd, mean])),
+        };
+        let _ = writeln!(s, "MF{}='{}':'{kind}',[{params}]", k + 1, t.name);
     }
-    let o = &sys.output;
+}
+
+/// The `[Output1]` section.
+fn write_output(s: &mut String, o: &OutputVariable) {
     s.push_str("\n[Output1]\n");
     let _ = writeln!(s, "Name='{}'", o.name);
-    let _ = writeln!(
-        s,
-        "Range=[{} {}]",
-        crate::fmt::round_trip(o.range[0]),
-        crate::fmt::round_trip(o.range[1])
-    );
+    let _ = writeln!(s, "Range=[{}]", numbers(&o.range));
     let _ = writeln!(s, "NumMFs={}", o.terms.len());
     for (k, t) in o.terms.iter().enumerate() {
         let _ = writeln!(
@@ -107,20 +107,9 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
             "MF{}='{}':'constant',[{}]",
             k + 1,
             t.name,
-            crate::fmt::round_trip(t.value)
+            numbers(&[t.value])
         );
     }
-    s.push_str("\n[Rules]\n");
-    for r in &sys.rules {
-        let _ = writeln!(
-            s,
-            "{} {}, {} (1) : 1",
-            r.inputs[0] + 1,
-            r.inputs[1] + 1,
-            r.output + 1
-        );
-    }
-    s
 }
 
 /// Parses MATLAB `.fis` text into a [`SugenoSystem`], refusing (with the 1-based line) what the
@@ -132,7 +121,7 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
 /// (`NumMFs`, `NumRules`, `NumInputs`, `NumOutputs`) and missing sections or keys.
 pub fn parse_fis(text: &str) -> Result<SugenoSystem, FisError> {
     super::check_text(text)?;
-    let mut parser = Parser::default();
+    let mut parser = FisParser::default();
     let mut last_line = 1;
     for (i, raw) in text.lines().enumerate() {
         last_line = i + 1;
@@ -176,7 +165,7 @@ impl Section {
 /// What [`parse_fis`] has read so far: the sections as drafts, the rules (their MF indices not
 /// yet checked against the variables) and the section that the next line belongs to.
 #[derive(Default)]
-struct Parser {
+struct FisParser {
     system: Option<SystemDraft>,
     /// `[Input1]`, `[Input2]`, `[Output1]`.
     vars: [Option<FisVarDraft>; 3],
@@ -187,7 +176,7 @@ struct Parser {
     section: Option<Section>,
 }
 
-impl Parser {
+impl FisParser {
     /// Reads line `ln` (1-based): blank lines and comments (`%` or `#` first) are skipped, a
     /// `[Section]` header opens that section, and any other line belongs to the open section.
     fn read_line(&mut self, raw: &str, ln: usize) -> Result<(), FisError> {

@@ -10,7 +10,7 @@ use crate::sim::ControllerKind;
 use crate::sim::disturbance::Disturbance;
 use crate::sim::kind::ControllerTables;
 use crate::sim::metrics::MeasureParams;
-use crate::sim::param::{Absent, Range, Row, Rows, Shape};
+use crate::sim::param::{Absent, ParamRow, Range, Shape, TableRows};
 use crate::sim::plant::PlantParams;
 use crate::sim::scenario::{
     DivergenceLimits, InitialState, LabParams, PaperRef, Scenario, SimParams,
@@ -91,13 +91,13 @@ pub fn describe(range: Range, leaf: &str) -> String {
 /// controller kind that owns it.
 struct Table {
     path: &'static str,
-    rows: Rows,
+    rows: TableRows,
     optional: bool,
     owner: Option<ControllerKind>,
 }
 
 impl Table {
-    fn own(path: &'static str, rows: Vec<Row>, optional: bool) -> Table {
+    fn own(path: &'static str, rows: Vec<ParamRow>, optional: bool) -> Table {
         Table {
             path,
             rows: rows.into(),

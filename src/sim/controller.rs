@@ -21,7 +21,7 @@ use serde::de::DeserializeOwned;
 use super::fuzzy::FuzzyParams;
 use super::integrator::ArmState;
 use super::model::ModelParams;
-use super::param::Rows;
+use super::param::TableRows;
 use super::plant::{PlantParams, Trig};
 use super::trajectory::Reference;
 
@@ -125,7 +125,7 @@ pub trait Kind: Controller + Sized {
     type Params: Clone + fmt::Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync;
 
     /// The keys of its table, in schema order.
-    fn rows() -> Rows;
+    fn rows() -> TableRows;
 
     /// The tables it reads besides its own (`fuzzy` for fuzzy + FNN), whose keys therefore
     /// concern it too (the tuning panel offers them when it runs).
@@ -178,7 +178,7 @@ pub struct Style {
     /// The figures' dash pattern: on/off lengths in px at scale 1; empty is solid.
     pub dash: &'static [u32],
     /// The figures' marker shape.
-    pub marker: Shape,
+    pub marker: MarkerShape,
 }
 
 /// The 16-colour palette entries the workbench uses for series.
@@ -198,7 +198,7 @@ pub enum Ansi {
 
 /// A figure marker's outline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
+pub enum MarkerShape {
     /// A circle.
     Circle,
     /// A square.

@@ -8,7 +8,7 @@ use super::fastmath::sin_cos;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::param::{Range, Row};
+use super::param::{ParamRow, Range};
 
 /// Disturbance parameters; `b = 0` (the default) means none.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -71,9 +71,9 @@ impl StepLoad {
 
 impl Disturbance {
     /// The `[disturbance]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::number(
+            ParamRow::number(
                 "b",
                 "N·m·s/rad²",
                 Range::Any,

@@ -19,7 +19,7 @@
 //! `μ = η / k1²`, so one η serves any fuzzy gain.
 
 use super::fastmath::{exp, exp_lanes};
-use super::param::{Range, Row, Shape};
+use super::param::{ParamRow, Range, Shape};
 use super::sugeno::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
     Rule, SugenoSystem, Term,
@@ -402,48 +402,48 @@ fn fused<const N: usize>(f: &mut Fnn, p: usize, x: [f64; 2], r: &Rates, first: b
 
 impl FnnParams {
     /// The `[fnn]` table's keys.
-    pub fn rows() -> Vec<Row> {
-        let rate = |key, doc| Row::number(key, "", Range::NonNegative, doc).live();
+    pub fn rows() -> Vec<ParamRow> {
+        let rate = |key, doc| ParamRow::number(key, "", Range::NonNegative, doc).live();
         vec![
-            Row::new(
+            ParamRow::new(
                 "p",
                 Shape::Count,
                 "Gaussian memberships per FNN input (p² rules)",
             )
             .range(Range::Whole(2, MAX_P)),
-            Row::pair(
+            ParamRow::pair(
                 "input_scale",
                 "",
                 Range::Positive,
                 "FNN inputs x1 = s1·em, x2 = s2·ėm",
             ),
-            Row::pair(
+            ParamRow::pair(
                 "centre_span",
                 "",
                 Range::NonNegative,
                 "initial centres evenly on ±centre_span (scaled units)",
             ),
-            Row::pair(
+            ParamRow::pair(
                 "width",
                 "",
                 Range::Positive,
                 "initial widths σ (scaled units)",
             ),
-            Row::number("weight0", "rad", Range::Any, "initial rule weight").or_default(),
+            ParamRow::number("weight0", "rad", Range::Any, "initial rule weight").or_default(),
             rate(
                 "eta_w",
                 "normalised learning rate of the weights, μw = eta_w / k1²",
             ),
             rate("eta_m", "normalised learning rate of the centres"),
             rate("eta_sigma", "normalised learning rate of the widths"),
-            Row::number(
+            ParamRow::number(
                 "sigma_min",
                 "",
                 Range::Positive,
                 "floor of the widths (scaled units)",
             )
             .live(),
-            Row::new(
+            ParamRow::new(
                 "enabled",
                 Shape::Bool,
                 "the compensator on; off, τfn = 0 and nothing learns (the workbench's f key)",

@@ -21,7 +21,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use super::param::{Absent, Range, Row, Shape};
+use super::param::{Absent, ParamRow, Range, Shape};
 use super::sugeno::{
     Conjunction, Defuzzifier, FisError, InputVariable, MAX_INPUT_TERMS, Membership, OutputTerm,
     OutputVariable, Rule, SugenoSystem, Term,
@@ -167,7 +167,7 @@ impl FuzzyParams {
     }
 
     /// The built-in table's surface on an `nx × ny` grid over the input universe, em ∈ [−1/Ge,
-    /// 1/Ge] along x and ėm ∈ [−1/Gde, 1/Gde] along y. Row-major with row 0 at the *lowest* ėm;
+    /// 1/Ge] along x and ėm ∈ [−1/Gde, 1/Gde] along y. ParamRow-major with row 0 at the *lowest* ėm;
     /// values in N·m. (With an import, [`FuzzyLaw::surface`] of [`FuzzyParams::law`].)
     pub fn surface(&self, nx: usize, ny: usize) -> Surface {
         let (em_max, emd_max) = (1.0 / self.ge, 1.0 / self.gde);
@@ -217,7 +217,7 @@ fn fuzzify(x: f64, h: i64) -> (i64, f64) {
 pub struct Surface {
     /// Columns (em axis).
     pub nx: usize,
-    /// Rows (ėm axis).
+    /// TableRows (ėm axis).
     pub ny: usize,
     /// Half-range of em (rad).
     pub em_max: f64,
@@ -225,7 +225,7 @@ pub struct Surface {
     pub emd_max: f64,
     /// Output scale: values lie in [−gu, gu] (N·m).
     pub gu: f64,
-    /// Row-major values, row 0 at ėm = −emd_max, column 0 at em = −em_max (N·m).
+    /// ParamRow-major values, row 0 at ėm = −emd_max, column 0 at em = −em_max (N·m).
     pub values: Vec<f64>,
 }
 
@@ -415,31 +415,31 @@ impl FuzzyParams {
 
 impl FuzzyParams {
     /// The `[fuzzy]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::number(
+            ParamRow::number(
                 "ge",
                 "1/rad",
                 Range::Positive,
                 "input scaling of em: em = ±1/Ge is the edge of the universe",
             )
             .live(),
-            Row::number("gde", "s/rad", Range::Positive, "input scaling of ėm").live(),
-            Row::number(
+            ParamRow::number("gde", "s/rad", Range::Positive, "input scaling of ėm").live(),
+            ParamRow::number(
                 "gu",
                 "N·m",
                 Range::Positive,
                 "output scaling: the largest fuzzy torque",
             )
             .live(),
-            Row::new(
+            ParamRow::new(
                 "labels",
                 Shape::Count,
                 "labels per input (NB NM NS ZO PS PM PB for 7); not used with fuzzy.file",
             )
             .range(Range::Odd(3, 99))
             .or_default(),
-            Row::new(
+            ParamRow::new(
                 "file",
                 Shape::Text,
                 "a Sugeno fuzzy controller file (.fll fuzzylite, .fis MATLAB) used instead of \
@@ -447,7 +447,7 @@ impl FuzzyParams {
                  folder); ge, gde, gu then only give k1, k2 of the FNN learning law",
             )
             .absent(Absent::Empty),
-            Row::new(
+            ParamRow::new(
                 "file_digest",
                 Shape::Text,
                 "fnv1a64: and 16 hex digits, the digest of fuzzy.file's bytes, filled in when \

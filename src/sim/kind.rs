@@ -17,7 +17,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::controller::{Context, Controller, Info, Kind, Style};
 use super::controller::{computed_torque, fuzzy, fuzzy_fnn, pid, smc};
-use super::param::Rows;
+use super::param::TableRows;
 use super::plant::PlantParams;
 
 /// The order in which the first release wrote the controller tables into presets, sidecars and
@@ -55,7 +55,7 @@ macro_rules! registry {
             }
 
             /// The keys of its table.
-            pub fn rows(self) -> Rows {
+            pub fn rows(self) -> TableRows {
                 match self {
                     $(ControllerKind::$variant => <$module::$ty as Kind>::rows(),)+
                 }
@@ -278,8 +278,8 @@ impl Serialize for ControllerTables {
 
 impl<'de> Deserialize<'de> for ControllerTables {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
+        struct TablesVisitor;
+        impl<'de> Visitor<'de> for TablesVisitor {
             type Value = ControllerTables;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("the controllers' tables")
@@ -302,7 +302,7 @@ impl<'de> Deserialize<'de> for ControllerTables {
                 draft.finish()
             }
         }
-        d.deserialize_map(V)
+        d.deserialize_map(TablesVisitor)
     }
 }
 
@@ -453,8 +453,8 @@ impl<T: Serialize> Serialize for ByController<T> {
 /// error naming it.
 impl<'de, T: Deserialize<'de>> Deserialize<'de> for ByController<T> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V<T>(std::marker::PhantomData<T>);
-        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+        struct ByKindVisitor<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for ByKindVisitor<T> {
             type Value = ByController<T>;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("a map from controller to value")
@@ -467,7 +467,7 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for ByController<T> {
                 Ok(out)
             }
         }
-        d.deserialize_map(V(std::marker::PhantomData))
+        d.deserialize_map(ByKindVisitor(std::marker::PhantomData))
     }
 }
 

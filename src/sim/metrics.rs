@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::param::{Range, Row};
+use super::param::{ParamRow, Range};
 
 /// How the measures are taken (the paper leaves these open; SPEC §6 fixes them).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -171,23 +171,23 @@ impl JointAccumulator {
 
 impl MeasureParams {
     /// The `[measures]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::number(
+            ParamRow::number(
                 "steady_window_s",
                 "s",
                 Range::Positive,
                 "msse is the largest |e| over the last steady_window_s of the run",
             )
             .or_default(),
-            Row::number(
+            ParamRow::number(
                 "band_rel",
                 "",
                 Range::NonNegative,
                 "settling band relative to |e(0)|",
             )
             .or_default(),
-            Row::number(
+            ParamRow::number(
                 "band_msse",
                 "",
                 Range::NonNegative,

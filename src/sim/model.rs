@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::param::{Absent, Range, Row};
+use super::param::{Absent, ParamRow, Range};
 use super::plant::PlantParams;
 
 /// What the controller believes of the arm. Masses are required; the rest default to the plant's.
@@ -87,7 +87,7 @@ pub enum ModelUse {
 
 impl ModelParams {
     /// The keys of a model table, nested under `table`.
-    pub fn rows(table: &str, usage: ModelUse) -> Vec<Row> {
+    pub fn rows(table: &str, usage: ModelUse) -> Vec<ParamRow> {
         let fields: [(&str, &str, Range, &'static str); 7] = [
             ("m1", "kg", Range::Positive, "believed m1"),
             ("m2", "kg", Range::Positive, "believed m2"),
@@ -107,7 +107,7 @@ impl ModelParams {
                     }
                     _ => doc,
                 };
-                let row = Row::number(key, unit, range, doc).nested(table);
+                let row = ParamRow::number(key, unit, range, doc).nested(table);
                 match (mass, usage) {
                     (true, ModelUse::Shared) => row.live(),
                     (true, ModelUse::Own) => row,

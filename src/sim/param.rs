@@ -85,7 +85,7 @@ pub enum Absent {
 
 /// One key of a table.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Row {
+pub struct ParamRow {
     /// The key within its table: `m2`, or `model.m1` for a key of a nested table.
     pub key: String,
     /// Value shape.
@@ -102,10 +102,10 @@ pub struct Row {
     pub live: bool,
 }
 
-impl Row {
+impl ParamRow {
     /// A required key of `shape`, any finite number (no range for text, lists and switches).
-    pub fn new(key: &str, shape: Shape, doc: &'static str) -> Row {
-        Row {
+    pub fn new(key: &str, shape: Shape, doc: &'static str) -> ParamRow {
+        ParamRow {
             key: key.to_string(),
             shape,
             unit: "",
@@ -120,47 +120,49 @@ impl Row {
     }
 
     /// A number in `unit`, in `range`.
-    pub fn number(key: &str, unit: &'static str, range: Range, doc: &'static str) -> Row {
-        Row::new(key, Shape::Number, doc).unit(unit).range(range)
+    pub fn number(key: &str, unit: &'static str, range: Range, doc: &'static str) -> ParamRow {
+        ParamRow::new(key, Shape::Number, doc)
+            .unit(unit)
+            .range(range)
     }
 
     /// A `[joint 1, joint 2]` pair in `unit`, each in `range`.
-    pub fn pair(key: &str, unit: &'static str, range: Range, doc: &'static str) -> Row {
-        Row::new(key, Shape::Pair, doc).unit(unit).range(range)
+    pub fn pair(key: &str, unit: &'static str, range: Range, doc: &'static str) -> ParamRow {
+        ParamRow::new(key, Shape::Pair, doc).unit(unit).range(range)
     }
 
     /// The same row in `unit`.
-    pub fn unit(mut self, unit: &'static str) -> Row {
+    pub fn unit(mut self, unit: &'static str) -> ParamRow {
         self.unit = unit;
         self
     }
 
     /// The same row in `range`.
-    pub fn range(mut self, range: Range) -> Row {
+    pub fn range(mut self, range: Range) -> ParamRow {
         self.range = range;
         self
     }
 
     /// The same row, with its type's default when absent.
-    pub fn or_default(mut self) -> Row {
+    pub fn or_default(mut self) -> ParamRow {
         self.absent = Absent::Default;
         self
     }
 
     /// The same row with `absent`.
-    pub fn absent(mut self, absent: Absent) -> Row {
+    pub fn absent(mut self, absent: Absent) -> ParamRow {
         self.absent = absent;
         self
     }
 
     /// The same row, tunable while a run goes on.
-    pub fn live(mut self) -> Row {
+    pub fn live(mut self) -> ParamRow {
         self.live = true;
         self
     }
 
     /// The same row as a key of the nested table `table` (`model.m1`).
-    pub fn nested(mut self, table: &str) -> Row {
+    pub fn nested(mut self, table: &str) -> ParamRow {
         self.key = format!("{table}.{}", self.key);
         self
     }
@@ -168,16 +170,16 @@ impl Row {
 
 /// The rows of a table with the nested tables a preset may leave out (`model` of `[pid]`).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Rows {
+pub struct TableRows {
     /// The keys, in schema order.
-    pub rows: Vec<Row>,
+    pub rows: Vec<ParamRow>,
     /// Nested tables (relative to the table) that may be left out whole.
     pub optional: Vec<&'static str>,
 }
 
-impl From<Vec<Row>> for Rows {
-    fn from(rows: Vec<Row>) -> Rows {
-        Rows {
+impl From<Vec<ParamRow>> for TableRows {
+    fn from(rows: Vec<ParamRow>) -> TableRows {
+        TableRows {
             rows,
             optional: Vec::new(),
         }

@@ -17,7 +17,7 @@ use super::fastmath::{sin_cos, sin_cos_kept};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::param::{Range, Row};
+use super::param::{ParamRow, Range};
 
 /// Physical parameters of the arm. Units: kg, m, kg·m², m/s², N·m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -256,8 +256,8 @@ pub fn clamp_torque(tau: &Vector2<f64>, tau_max: f64) -> (Vector2<f64>, [bool; 2
 
 impl PlantParams {
     /// The `[plant]` table's keys.
-    pub fn rows() -> Vec<Row> {
-        let n = |key, unit, range, doc| Row::number(key, unit, range, doc).live();
+    pub fn rows() -> Vec<ParamRow> {
+        let n = |key, unit, range, doc| ParamRow::number(key, unit, range, doc).live();
         vec![
             n("m1", "kg", Range::Positive, "mass at the end of link 1"),
             n(

@@ -10,7 +10,7 @@ use super::controller::Context;
 use super::disturbance::Disturbance;
 use super::kind::{ByController, ControllerKind, ControllerTables};
 use super::metrics::MeasureParams;
-use super::param::{Absent, Range, Row, Shape};
+use super::param::{Absent, ParamRow, Range, Shape};
 use super::plant::PlantParams;
 use super::trajectory::Trajectory;
 
@@ -116,8 +116,8 @@ impl Serialize for PaperRef {
 
 impl<'de> Deserialize<'de> for PaperRef {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
+        struct PaperVisitor;
+        impl<'de> Visitor<'de> for PaperVisitor {
             type Value = PaperRef;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("a [paper] table")
@@ -144,7 +144,7 @@ impl<'de> Deserialize<'de> for PaperRef {
                 })
             }
         }
-        d.deserialize_map(V)
+        d.deserialize_map(PaperVisitor)
     }
 }
 
@@ -224,10 +224,10 @@ impl Scenario {
 
 impl Scenario {
     /// The top-level keys (the tables have rows of their own).
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::new("name", Shape::Text, "short human name"),
-            Row::new(
+            ParamRow::new("name", Shape::Text, "short human name"),
+            ParamRow::new(
                 "description",
                 Shape::Text,
                 "what the case is and how its parameters were chosen",
@@ -239,24 +239,24 @@ impl Scenario {
 
 impl SimParams {
     /// The `[sim]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::number(
+            ParamRow::number(
                 "dt_s",
                 "s",
                 Range::UpTo(0.01),
                 "sample time of controllers and integrator",
             ),
-            Row::number("duration_s", "s", Range::UpTo(3600.0), "length of the run"),
+            ParamRow::number("duration_s", "s", Range::UpTo(3600.0), "length of the run"),
         ]
     }
 }
 
 impl LabParams {
     /// The `[lab]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::new(
+            ParamRow::new(
                 "controllers",
                 Shape::Controllers,
                 "the controllers run in lockstep on identical plants (a set)",
@@ -268,26 +268,26 @@ impl LabParams {
 
 impl InitialState {
     /// The `[initial]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::pair("q_rad", "rad", Range::Any, "q(0)"),
-            Row::pair("dq_rad_s", "rad/s", Range::Any, "q̇(0)").or_default(),
+            ParamRow::pair("q_rad", "rad", Range::Any, "q(0)"),
+            ParamRow::pair("dq_rad_s", "rad/s", Range::Any, "q̇(0)").or_default(),
         ]
     }
 }
 
 impl DivergenceLimits {
     /// The `[limits]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::number(
+            ParamRow::number(
                 "max_dq_rad_s",
                 "rad/s",
                 Range::Positive,
                 "a run whose |q̇| passes this has diverged",
             )
             .or_default(),
-            Row::number(
+            ParamRow::number(
                 "max_q_rad",
                 "rad",
                 Range::Positive,
@@ -301,14 +301,14 @@ impl DivergenceLimits {
 impl PaperRef {
     /// The `[paper]` table's keys: its source and table number, and a row of the paper's
     /// measures per controller (`[paper.fuzzy_fnn]`, …).
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         let mut rows = vec![
-            Row::new(
+            ParamRow::new(
                 "source",
                 Shape::Text,
                 "bibliographic source of the paper's numbers",
             ),
-            Row::new(
+            ParamRow::new(
                 "table",
                 Shape::Count,
                 "the paper's table number, when the case is tabled",
@@ -317,13 +317,14 @@ impl PaperRef {
             .absent(Absent::Empty),
         ];
         for &kind in ControllerKind::ALL {
-            let r =
-                |key, unit, doc| Row::pair(key, unit, Range::NonNegative, doc).nested(kind.key());
+            let r = |key, unit, doc| {
+                ParamRow::pair(key, unit, Range::NonNegative, doc).nested(kind.key())
+            };
             rows.extend([
                 r("msse", "rad", "the paper's msse per joint"),
                 r("mse", "rad²", "the paper's mse per joint"),
                 r("msat", "N²·m²", "the paper's msat per joint"),
-                Row::number(
+                ParamRow::number(
                     "ts",
                     "s",
                     Range::NonNegative,

@@ -5,7 +5,7 @@ use super::fastmath::sin_cos;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::param::{Range, Row};
+use super::param::{ParamRow, Range};
 
 /// A sinusoid per joint (rad, rad/s).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,22 +63,22 @@ impl Trajectory {
 
 impl Trajectory {
     /// The `[trajectory]` table's keys.
-    pub fn rows() -> Vec<Row> {
+    pub fn rows() -> Vec<ParamRow> {
         vec![
-            Row::pair(
+            ParamRow::pair(
                 "amplitude_rad",
                 "rad",
                 Range::Any,
                 "qd_i = offset_i + amplitude_i sin(omega_i t + phase_i)",
             ),
-            Row::pair(
+            ParamRow::pair(
                 "omega_rad_s",
                 "rad/s",
                 Range::Any,
                 "angular frequency of the reference",
             ),
-            Row::pair("phase_rad", "rad", Range::Any, "phase of the reference"),
-            Row::pair(
+            ParamRow::pair("phase_rad", "rad", Range::Any, "phase of the reference"),
+            ParamRow::pair(
                 "offset_rad",
                 "rad",
                 Range::Any,

@@ -11,9 +11,9 @@ use std::any::Any;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, Style};
+use super::{Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, Style};
 use crate::sim::model::{ModelParams, ModelUse};
-use crate::sim::param::{Range, Row, Rows};
+use crate::sim::param::{ParamRow, Range, TableRows};
 use crate::sim::plant::PlantParams;
 
 /// Gains and nominal model of the computed-torque controller.
@@ -96,13 +96,13 @@ impl Kind for ComputedTorque {
             ansi: Ansi::Magenta,
             figure: [0xd5, 0x5e, 0x00],
             dash: &[12, 6],
-            marker: Shape::Square,
+            marker: MarkerShape::Square,
         },
     };
 
     type Params = ComputedTorqueParams;
 
-    fn rows() -> Rows {
+    fn rows() -> TableRows {
         ComputedTorqueParams::rows()
     }
 
@@ -122,16 +122,16 @@ impl Kind for ComputedTorque {
 impl ComputedTorqueParams {
     /// The `[computed_torque]` table's keys, its `model` the nominal model every model-based
     /// controller shares.
-    pub fn rows() -> Rows {
+    pub fn rows() -> TableRows {
         let mut rows = vec![
-            Row::pair(
+            ParamRow::pair(
                 "kp",
                 "1/s²",
                 Range::NonNegative,
                 "computed-torque position gain per joint",
             )
             .live(),
-            Row::pair(
+            ParamRow::pair(
                 "kv",
                 "1/s",
                 Range::NonNegative,

@@ -7,9 +7,11 @@ use std::any::Any;
 
 use nalgebra::Vector2;
 
-use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
+use super::{
+    Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, SignalDef, Signals, Style,
+};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
-use crate::sim::param::Rows;
+use crate::sim::param::TableRows;
 
 /// The signals the fuzzy controller exposes: its inputs and output.
 pub const SIGNALS: &[SignalDef] = &[
@@ -121,13 +123,13 @@ impl Kind for FuzzyOnly {
             ansi: Ansi::LightBlue,
             figure: [0x00, 0x9e, 0x73],
             dash: &[3, 5],
-            marker: Shape::Triangle,
+            marker: MarkerShape::Triangle,
         },
     };
 
     type Params = FuzzyParams;
 
-    fn rows() -> Rows {
+    fn rows() -> TableRows {
         FuzzyParams::rows().into()
     }
 

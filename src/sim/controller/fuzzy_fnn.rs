@@ -12,10 +12,12 @@ use std::any::Any;
 
 use nalgebra::Vector2;
 
-use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
+use super::{
+    Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, SignalDef, Signals, Style,
+};
 use crate::sim::fnn::{Fnn, FnnParams, Teach};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
-use crate::sim::param::Rows;
+use crate::sim::param::TableRows;
 
 /// Per-joint signals of the last sample, for display.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -226,7 +228,7 @@ impl Kind for FuzzyFnn {
             ansi: Ansi::Green,
             figure: [0x00, 0x72, 0xb2],
             dash: &[],
-            marker: Shape::Circle,
+            marker: MarkerShape::Circle,
         },
     };
 
@@ -234,7 +236,7 @@ impl Kind for FuzzyFnn {
 
     const READS: &'static [&'static str] = &["fuzzy"];
 
-    fn rows() -> Rows {
+    fn rows() -> TableRows {
         FnnParams::rows().into()
     }
 

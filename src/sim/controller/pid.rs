@@ -13,9 +13,11 @@ use std::any::Any;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
+use super::{
+    Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, SignalDef, Signals, Style,
+};
 use crate::sim::model::{ModelParams, ModelUse};
-use crate::sim::param::{Range, Row, Rows};
+use crate::sim::param::{ParamRow, Range, TableRows};
 use crate::sim::plant::PlantParams;
 
 /// Gains of the PID, per joint, and the nominal model of its gravity compensation.
@@ -145,7 +147,7 @@ impl Kind for Pid {
             ansi: Ansi::Yellow,
             figure: [0xe6, 0x9f, 0x00],
             dash: &[12, 5, 3, 5],
-            marker: Shape::Diamond,
+            marker: MarkerShape::Diamond,
         },
     };
 
@@ -153,7 +155,7 @@ impl Kind for Pid {
 
     const READS: &'static [&'static str] = &["computed_torque.model"];
 
-    fn rows() -> Rows {
+    fn rows() -> TableRows {
         PidParams::rows()
     }
 
@@ -181,9 +183,9 @@ impl Kind for Pid {
 
 impl PidParams {
     /// The `[pid]` table's keys; its `model` may be left out whole.
-    pub fn rows() -> Rows {
+    pub fn rows() -> TableRows {
         let gain = |key, unit, doc| {
-            Row::pair(key, unit, Range::NonNegative, doc)
+            ParamRow::pair(key, unit, Range::NonNegative, doc)
                 .or_default()
                 .live()
         };
@@ -197,7 +199,7 @@ impl PidParams {
             gain("kd", "N·m·s/rad", "PID derivative gain per joint"),
         ];
         rows.extend(ModelParams::rows("model", ModelUse::Own));
-        Rows {
+        TableRows {
             rows,
             optional: vec!["model"],
         }

@@ -16,8 +16,10 @@ use std::any::Any;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::{Ansi, Context, Controller, Info, Kind, Sample, Shape, SignalDef, Signals, Style};
-use crate::sim::param::{Range, Row, Rows};
+use super::{
+    Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, SignalDef, Signals, Style,
+};
+use crate::sim::param::{ParamRow, Range, TableRows};
 use crate::sim::plant::PlantParams;
 
 /// The sliding-mode gains per joint.
@@ -132,7 +134,7 @@ impl Kind for Smc {
             ansi: Ansi::LightCyan,
             figure: [0xcc, 0x79, 0xa7],
             dash: &[6, 5],
-            marker: Shape::TriangleDown,
+            marker: MarkerShape::TriangleDown,
         },
     };
 
@@ -140,7 +142,7 @@ impl Kind for Smc {
 
     const READS: &'static [&'static str] = &["computed_torque.model"];
 
-    fn rows() -> Rows {
+    fn rows() -> TableRows {
         SmcParams::rows()
     }
 
@@ -161,9 +163,9 @@ impl Kind for Smc {
 
 impl SmcParams {
     /// The `[smc]` table's keys.
-    pub fn rows() -> Rows {
+    pub fn rows() -> TableRows {
         let pair = |key, unit, doc| {
-            Row::pair(key, unit, Range::Positive, doc)
+            ParamRow::pair(key, unit, Range::Positive, doc)
                 .or_default()
                 .live()
         };
