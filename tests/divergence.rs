@@ -2,8 +2,8 @@
 //! with the same payload, whatever the step loop does to be fast. The expected statuses are
 //! compared exactly (time and values as printed with `{:?}`, which round-trips f64).
 //!
-//! They were recorded before the first speed-ups (PERF.md), which left every one bit for bit,
-//! and recorded again after the inlined sin/cos and exp and the FNN's one division per
+//! They were recorded before the first speed-ups (docs/performance.md), which left every one bit
+//! for bit, and recorded again after the inlined sin/cos and exp and the FNN's one division per
 //! membership, which round differently: every step and cause stayed; three payloads moved in
 //! their last digits (1, 6 and 1 ulp). One outcome changed, for the better: with η_w = 1e200 and no
 //! limits the widths grow past 1e154, where the old gradient formed σ², which overflowed to

@@ -1,7 +1,7 @@
 //! Fuzzes the fuzzylite (`.fll`) and MATLAB (`.fis`) parsers: any text gives a system or an
 //! error whose line lies inside the text, never a panic; a system read back from what the
-//! writers make of it is the same system, and is written the same way again (the round trip the
-//! README promises). Run: `cargo +nightly fuzz run fis`.
+//! writers make of it is the same system, and is written the same way again (the round trip
+//! docs/interchange.md promises). Run: `cargo +nightly fuzz run fis`.
 #![no_main]
 
 use armlab::fis::{FisError, SugenoSystem, parse_fis, parse_fll};

@@ -264,7 +264,7 @@ pub fn markdown(reports: &[Report]) -> String {
         s,
         "armlab {}. Units as in the paper: msse 1e-4 rad, mse 1e-3 rad², msat N²m², ts s. `≈ r`: \
          within the tolerance (msse, mse: ratio within 1/1.5–1.5; msat: 1/1.1–1.1; ts: ±0.5 s), \
-         r = armlab / paper. The reasons are explained in armlab's README, \"Reproduced tables\".\n",
+         r = armlab / paper. The reasons are explained in armlab's docs/reproduction.md, \"Verdicts\".\n",
         env!("CARGO_PKG_VERSION")
     );
     for r in reports {

@@ -61,8 +61,8 @@ impl Measure {
         }
     }
 
-    /// The tolerance within which armlab's value agrees with the paper's (README, "Reproduced
-    /// tables", says why each).
+    /// The tolerance within which armlab's value agrees with the paper's (docs/reproduction.md,
+    /// "Verdicts", says why each).
     pub fn tolerance(self) -> Tolerance {
         match self {
             Measure::Msse | Measure::Mse => Tolerance::Ratio(1.5),
@@ -115,7 +115,7 @@ pub enum Verdict {
     Departs,
 }
 
-/// Why a cell departs: the documented list (README, "Reproduced tables").
+/// Why a cell departs: the documented list (docs/reproduction.md, "Verdicts").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reason {

@@ -11,7 +11,8 @@
 //! by joint angles and trajectory phases) and for NaN and ±∞, it falls back to `f64::sin_cos`.
 //!
 //! Against `f64::sin_cos` (a call into the system's libm per angle) it is inlined where the
-//! integrator needs it and picks the quadrant without a branch; measured in PERF.md.
+//! integrator needs it and picks the quadrant without a branch; measured in
+//! docs/performance.md.
 //!
 //! **exp** (the FNN's Gaussians): a table of 2^(j/128) and a degree-5 polynomial, below 0.52
 //! ulp (the budget is at [`exp_inline`]); within 1 ulp of FreeBSD msun's (the `libm` crate's) and
@@ -108,7 +109,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `f64::sin_cos` is an intrinsic the optimiser may compute ahead of the branch that needs it:
 /// in the one-plant RK4 step it did, a `sincos` call for every angle, its result unused. Kept
 /// behind an opaque value it cannot move; where the code around is larger (two plants or more)
-/// that costs registers instead, so each caller takes the one measured faster (PERF.md).
+/// that costs registers instead, so each caller takes the one measured faster
+/// (docs/performance.md).
 #[inline(always)]
 pub fn sin_cos_kept(x: f64) -> (f64, f64) {
     sin_cos_with::<true>(x)

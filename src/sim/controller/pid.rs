@@ -34,7 +34,8 @@ pub struct PidParams {
 }
 
 impl Default for PidParams {
-    /// The calibration armlab uses for every preset (README, "Choices where the paper is silent").
+    /// The calibration armlab uses for every preset (docs/reproduction.md, "The other
+    /// controllers").
     fn default() -> Self {
         PidParams {
             kp: [20000.0, 20000.0],
