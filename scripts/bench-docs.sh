@@ -6,7 +6,7 @@
 # docs comes from, so run it (on a quiet machine) rather than edit those lines by hand: the
 # opening marker carries the block's POSIX cksum, and tests/docs.rs fails when they disagree.
 #
-#   scripts/bench-docs.sh            # about ten minutes on two cores, most of it cargo bench
+#   scripts/bench-docs.sh            # long: cargo bench runs every bench but the sweep one
 #   QUICK=1 scripts/bench-docs.sh    # shorter criterion runs, noisier figures
 set -euo pipefail
 cd "$(dirname "$0")/.."
