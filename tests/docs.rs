@@ -688,7 +688,7 @@ fn written_blocks(text: &str, problems: &mut Vec<String>) {
             + rest[line_end..]
                 .find("<!-- end: bench -->")
                 .expect("an end marker");
-        let got = cksum(rest[line_end..end].as_bytes());
+        let got = cksum(&rest.as_bytes()[line_end..end]);
         if got != want {
             problems.push(format!(
                 "the block under `{}` was not written by its script (cksum {got}, the marker says \
@@ -929,10 +929,10 @@ fn links_resolve() {
                 normalise(&base.join(file))
             };
             let key = path.to_string_lossy().to_string();
-            if *page == "README.md" {
-                if let Some(seen) = linked.get_mut(&key) {
-                    *seen = true;
-                }
+            if *page == "README.md"
+                && let Some(seen) = linked.get_mut(&key)
+            {
+                *seen = true;
             }
             if !root().join(&path).exists() {
                 broken.push(format!("{page}: {target}: no such file"));
