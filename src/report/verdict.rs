@@ -90,7 +90,7 @@ pub enum Verdict {
     Departs,
 }
 
-/// Why a cell departs: the documented list (README, "Reproduced tables").
+/// Why a cell departs: the documented list (docs/reproduction.md, "Verdicts").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reason {

@@ -11,7 +11,8 @@
 //! by joint angles and trajectory phases) and for NaN and ±∞, it falls back to `f64::sin_cos`.
 //!
 //! Against `f64::sin_cos` (a call into the system's libm per angle) it is inlined where the
-//! integrator needs it and picks the quadrant without a branch; measured in PERF.md.
+//! integrator needs it and picks the quadrant without a branch; measured in
+//! docs/performance.md.
 //!
 //! **exp** (the FNN's Gaussians): a table of 2^(j/128) and a degree-5 polynomial, below 0.52
 //! ulp (the budget is at [`exp_inline`]); within 1 ulp of FreeBSD msun's (the `libm` crate's) and
