@@ -157,17 +157,17 @@ const STUDY: &[&str] = &[
     "nominal",
 ];
 
-const KINDS: &[(&str, &str)] = &[
-    ("fuzzy_fnn", "fuzzy + FNN"),
-    ("computed_torque", "computed torque"),
-    ("fuzzy", "fuzzy"),
-    ("pid", "PID"),
-    ("smc", "sliding mode"),
-];
+/// Every controller kind as (machine key, label), from the registry.
+fn kinds() -> Vec<(&'static str, &'static str)> {
+    armlab::sim::ControllerKind::ALL
+        .iter()
+        .map(|k| (k.key(), k.label()))
+        .collect()
+}
 
 /// `armlab run PRESET --set lab.controllers=… --json` of every study preset, in parallel.
 fn every_run() -> Vec<(String, Value)> {
-    let all = KINDS.iter().map(|k| k.0).collect::<Vec<_>>().join(",");
+    let all = kinds().iter().map(|k| k.0).collect::<Vec<_>>().join(",");
     let handles: Vec<_> = STUDY
         .iter()
         .map(|p| {
@@ -219,23 +219,23 @@ fn every_preset() -> String {
         "msse in 1e-4 rad and mse in 1e-3 rad², joint 1 / joint 2; ts the larger joint's, s.\n\n\
          | preset | measure |",
     );
-    for (_, label) in KINDS {
+    for (_, label) in kinds() {
         s.push_str(&format!(" {label} |"));
     }
     s.push_str("\n|---|---|");
-    s.push_str(&"---|".repeat(KINDS.len()));
+    s.push_str(&"---|".repeat(kinds().len()));
     s.push('\n');
     for (p, v) in &runs {
         for (m, scale) in [("msse", 1e4), ("mse", 1e3)] {
             s.push_str(&format!("| {p} | {m} |"));
-            for (c, _) in KINDS {
+            for (c, _) in kinds() {
                 let (a, b) = (num(v, c, m, 0) * scale, num(v, c, m, 1) * scale);
                 s.push_str(&format!(" {} / {} |", sig3(a), sig3(b)));
             }
             s.push('\n');
         }
         s.push_str(&format!("| {p} | ts |"));
-        for (c, _) in KINDS {
+        for (c, _) in kinds() {
             let ts = v["controllers"][c]["ts_max"].as_f64().unwrap();
             s.push_str(&format!(" {ts:.2} |"));
         }
@@ -385,10 +385,11 @@ fn calibration() -> String {
 
 /// The tolerance of each measure and the thresholds of the reasons, from the code.
 fn verdict_rules() -> String {
-    use armlab::report::verdict::{self, Measure, Tolerance};
+    use armlab::report::verdict::{self, Tolerance};
+    use armlab::sim::metrics::Measure;
     let mut s = String::from("| measure | `≈` when |\n|---|---|\n");
-    for m in [Measure::Msse, Measure::Mse, Measure::Msat, Measure::Ts] {
-        let when = match m.tolerance() {
+    for m in Measure::ALL {
+        let when = match verdict::tolerance(m) {
             Tolerance::Ratio(f) => format!("1/{f} ≤ r ≤ {f}"),
             Tolerance::Within(d) => format!("\\|armlab − paper\\| ≤ {d} s"),
         };
@@ -417,7 +418,7 @@ fn verdict_count() -> String {
     let (mut agree, mut all) = (0, 0);
     for t in &tables {
         let table = &t["params"]["paper"]["table"];
-        for (key, label) in KINDS {
+        for (key, label) in kinds() {
             let Some(v) = t["controllers"][key]["verdicts"].as_object() else {
                 continue;
             };
