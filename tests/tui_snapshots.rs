@@ -4,8 +4,6 @@
 //! cell by cell below.
 
 use armlab::app::{Action, App, Config};
-use armlab::sim::ControllerKind::FuzzyFnn as FF;
-use armlab::sim::controller::fuzzy_fnn::FuzzyFnn;
 
 /// Applies an action and carries out its effects, as the workbench's loop does.
 fn update(app: &mut App, action: Action) {
@@ -249,33 +247,74 @@ fn heatmap_without_colour_uses_the_glyph_ramp() {
 fn operating_points_are_not_transposed() {
     let f = armlab::preset::parse(CASE).unwrap().ctl.fuzzy;
     let s = f.surface(21, 11);
-    // em at +half range, ėm near the bottom: right of centre, low on screen.
-    let (c, r) = cell_of(&s, 0.5 * s.em_max, -0.9 * s.emd_max, 21, 11).unwrap();
-    assert_eq!(c, 15);
-    assert_eq!(r, 10);
+    // Points at the centres of their cells (half a cell from either rounding edge), so the
+    // cell is decided by the axes, not by how the last bit of a tie rounds. em at +half
+    // range, ėm at −0.8 of its range: right of centre (column 15 of 0..20), low on screen
+    // (row 9 of 0..10, counted from the top).
+    assert_eq!(
+        cell_of(&s, 0.5 * s.em_max, -0.8 * s.emd_max, 21, 11),
+        Some((15, 9))
+    );
+    // And the other way round, left of centre and high: transposed axes would swap them.
+    assert_eq!(
+        cell_of(&s, -0.3 * s.em_max, 0.6 * s.emd_max, 21, 11),
+        Some((7, 2))
+    );
     // Far outside: clamped to the corner (top left = lowest em, highest ėm).
     assert_eq!(cell_of(&s, -1.0, 1e3, 21, 11), Some((0, 0)));
     assert_eq!(cell_of(&s, f64::NAN, 0.0, 21, 11), None);
 }
 
+/// What a frame shows is a function of the state alone. `render` takes the app by shared
+/// reference, so it cannot step the simulation (the compiler sees to that); what it does
+/// mutate is the cache of plot buffers and of the sampled rule surface, which the workbench
+/// keeps from frame to frame. A frame drawn with that cache, warmed on other sizes, other
+/// panels and other parameters, is the frame a fresh cache draws.
 #[test]
-fn rendering_never_steps_the_simulation() {
+fn a_frame_depends_on_the_state_not_on_the_cache() {
+    let theme = colour();
+    let render = |a: &App, cache: &mut Cache, w: u16, h: u16| {
+        let area = ratatui::layout::Rect::new(0, 0, w, h);
+        let mut buf = Buffer::empty(area);
+        ui::render(a, &theme, cache, area, &mut buf);
+        buf
+    };
+    let mut kept = Cache::default();
     let mut a = app();
+    // Cells and their styles alike (the heatmap's colours are in the styles).
+    let mut check = |a: &App, what: &str| {
+        for (w, h) in [(120, 40), (80, 24), (200, 50), (30, 10), (120, 40)] {
+            let fresh = render(a, &mut Cache::default(), w, h);
+            let warm = render(a, &mut kept, w, h);
+            assert!(
+                warm == fresh,
+                "{what} at {w}x{h}: the kept cache draws\n{}\ninstead of\n{}",
+                ui::ansi::plain(&warm),
+                ui::ansi::plain(&fresh)
+            );
+        }
+    };
+    check(&a, "t = 0");
     run_paused(&mut a, 0.3);
-    let before = (
-        a.lab().steps_taken(),
-        a.lab().controller::<FuzzyFnn>(FF).unwrap().outputs().em,
+    check(&a, "t = 0.3 s");
+    // Errors → Rule surface: the surface panel at every size.
+    update(&mut a, Action::FocusNext);
+    check(&a, "the surface focused");
+    // Another surface: gu up by a nudge (the sampled surface must follow).
+    update(&mut a, Action::FocusTuning);
+    update(&mut a, Action::Down);
+    update(&mut a, Action::Down);
+    assert_eq!(a.tunable().path(), "fuzzy.gu");
+    update(
+        &mut a,
+        Action::Nudge {
+            up: true,
+            big: false,
+        },
     );
-    for (w, h) in [(120, 40), (80, 24), (200, 50), (30, 10)] {
-        frame(&a, &colour(), w, h);
-    }
-    assert_eq!(
-        before,
-        (
-            a.lab().steps_taken(),
-            a.lab().controller::<FuzzyFnn>(FF).unwrap().outputs().em
-        )
-    );
+    check(&a, "gu nudged");
+    update(&mut a, Action::Step { ms: 200 });
+    check(&a, "after a step");
 }
 
 #[test]
