@@ -445,38 +445,36 @@ mod tests {
         }
     }
 
+    fn bits((s, c): (f64, f64)) -> (u64, u64) {
+        (s.to_bits(), c.to_bits())
+    }
+
+    /// Beyond the reduction (|x| ≥ 2²⁰·π/2) and off the finite line, `sin_cos` is
+    /// `f64::sin_cos`, whatever that computes; `sin_cos_kept` is `sin_cos` everywhere. Both are
+    /// properties of this file's routing, not of the platform's libm (whose results are never
+    /// compared with a bound here: accuracy is checked against musl's, bit for bit, above).
     #[test]
-    fn within_one_ulp_of_the_system_libm_and_of_std_beyond_the_reduction() {
-        let mut rng = Rng(42);
-        let (mut differ, n) = (0u32, 400_000);
-        for i in 0..n {
-            let span = if i % 2 == 0 { 3.0 } else { 100.0 };
-            let x = (2.0 * rng.unit() - 1.0) * span;
-            let (s, c) = sin_cos(x);
-            let (ls, lc) = x.sin_cos();
-            let worst = ulps(s, ls).max(ulps(c, lc));
-            assert!(
-                worst <= 1,
-                "sin_cos({x:e}) is {worst} ulp from the system's"
-            );
-            differ += u32::from(worst > 0);
+    fn beyond_the_reduction_it_is_std_and_kept_is_the_same_function() {
+        let limit = f64::from_bits(u64::from(HIGH_WORD_LIMIT) << 32);
+        for x in [limit, -limit, limit.next_up(), 1.7e6, -1e9, 1e300, f64::MAX] {
+            assert_eq!(bits(sin_cos(x)), bits(x.sin_cos()), "{x:e}");
         }
-        // Both are below 1 ulp; they differ by one in a small share of cases.
-        assert!(differ < n / 5, "{differ} of {n} differ");
-        for x in [1.7e6, -1e9, 1e300] {
-            let (s, c) = sin_cos(x);
-            assert_eq!((s.to_bits(), c.to_bits()), {
-                let (a, b) = x.sin_cos();
-                (a.to_bits(), b.to_bits())
-            });
+        let mut rng = Rng(42);
+        let spans = [3.0, 100.0, 1e7];
+        for i in 0..300_000 {
+            let x = (2.0 * rng.unit() - 1.0) * spans[i % 3];
+            assert_eq!(bits(sin_cos(x)), bits(sin_cos_kept(x)), "{x:e}");
+        }
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0] {
+            assert_eq!(bits(sin_cos(v)), bits(sin_cos_kept(v)), "{v}");
         }
     }
 
     #[test]
-    fn exp_within_one_ulp_of_msun_and_of_the_system_libm() {
+    fn exp_within_one_ulp_of_msun() {
         let mut rng = Rng(7);
         let n = 600_000;
-        let (mut vs_msun, mut vs_system) = (0u32, 0u32);
+        let mut vs_msun = 0u32;
         for i in 0..n {
             // The FNN's arguments (−u², mostly in [−50, 0]), then the whole inline range.
             let x = match i % 3 {
@@ -485,22 +483,13 @@ mod tests {
                 _ => (2.0 * rng.unit() - 1.0) * 700.0,
             };
             let e = exp(x);
-            let (m, l) = (libm::exp(x), x.exp());
-            assert!(
-                ulps(e, m) <= 1 && ulps(e, l) <= 1,
-                "exp({x:e}) = {e:e}: msun {m:e}, system {l:e}"
-            );
+            let m = libm::exp(x);
+            assert!(ulps(e, m) <= 1, "exp({x:e}) = {e:e}: msun {m:e}");
             vs_msun += u32::from(e != m);
-            vs_system += u32::from(e != l);
         }
         // The `libm` crate's exp is FreeBSD msun's (below 1 ulp), so the last bit differs from it
-        // in about a tenth of the arguments; glibc's is below about 0.51 ulp, as this one is, and
-        // differs rarely.
+        // in about a tenth of the arguments.
         assert!(vs_msun < n / 5, "{vs_msun} of {n} differ from msun's");
-        assert!(
-            vs_system < n / 100,
-            "{vs_system} of {n} differ from the system's"
-        );
     }
 
     #[test]
@@ -510,16 +499,20 @@ mod tests {
         assert_eq!(exp(f64::NEG_INFINITY), 0.0);
         assert_eq!(exp(f64::INFINITY), f64::INFINITY);
         assert!(exp(f64::NAN).is_nan());
+        // The ends of the inline range, against msun's.
+        for x in [700.0f64, -700.0, 699.9, -699.9] {
+            let (e, m) = (exp(x), libm::exp(x));
+            assert!(ulps(e, m) <= 1, "exp({x}) = {e:e}, msun {m:e}");
+        }
+        // Outside it, `f64::exp` itself.
         for x in [
-            700.0f64,
-            -700.0,
             700.0f64.next_up(),
             (-700.0f64).next_down(),
             -745.0,
             709.7,
+            1e3,
         ] {
-            let (e, l) = (exp(x), x.exp());
-            assert!(ulps(e, l) <= 1, "exp({x}) = {e:e}, system {l:e}");
+            assert_eq!(exp(x).to_bits(), x.exp().to_bits(), "exp({x})");
         }
     }
 
