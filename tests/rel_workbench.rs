@@ -10,7 +10,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use armlab::signals::SIGTERM;
-use pty::{ALT_ON, Attach, PATIENCE, Pty, armlab, preset_with, workdir};
+use pty::{ALT_ON, Attach, CURSOR_HIDE, PATIENCE, Pty, armlab, find, preset_with, workdir};
 
 fn write(dir: &Path, name: &str, text: &str) {
     std::fs::write(dir.join(name), text).unwrap();
@@ -88,12 +88,31 @@ fn a_huge_preset_in_the_picker_is_refused_with_its_size() {
     quit(p);
 }
 
-/// Repro 7: at `--fps 1` simulated time still follows the wall clock at 1×: over four
-/// simulated seconds, the wall clock advances about as much (it used to take four times as
-/// long, each one-second frame advancing only 250 ms). The bound is loose (a ratio above ½),
-/// to hold on a loaded machine.
+/// The simulated time of every whole frame in `out`, in order. ratatui ends each frame by
+/// hiding the cursor (after the frame's cells, in the same flush), so the screen at each
+/// `CURSOR_HIDE` is a frame drawn whole, never one half-written.
+fn frame_times(out: &[u8]) -> Vec<f64> {
+    let mut parser = vt100::Parser::new(40, 120, 0);
+    let mut times = Vec::new();
+    let mut at = 0;
+    while let Some(i) = find(&out[at..], CURSOR_HIDE) {
+        let end = at + i + CURSOR_HIDE.len();
+        parser.process(&out[at..end]);
+        at = end;
+        if let Some(t) = number_after(&parser.screen().contents(), "│ t ") {
+            times.push(t);
+        }
+    }
+    times
+}
+
+/// Repro 7: at `--fps 1` simulated time still follows the wall clock at 1×: every tick
+/// advances the whole frame it stands for, a second or more (it used to advance 250 ms).
+/// Counted, not timed: the loop's rule (`tui::tick_wall`, the step budget's floor of 1000
+/// steps) makes each tick at 1× one to two seconds of simulated time whatever the machine's
+/// load, so the test reads the frames' simulated times and measures no time of its own.
 #[test]
-fn at_one_frame_a_second_time_still_follows_the_wall_clock() {
+fn at_one_frame_a_second_each_tick_advances_a_whole_second() {
     let dir = workdir();
     let p = Pty::spawn(
         &armlab(),
@@ -101,21 +120,22 @@ fn at_one_frame_a_second_time_still_follows_the_wall_clock() {
         dir.path(),
         Attach::Controlling,
     );
-    let sim_t = |s: &str| number_after(s, "│ t ");
-    let first = p.wait_screen("a frame past t = 0", |s| sim_t(s).is_some_and(|t| t > 0.0));
-    let (t0, w0) = (sim_t(&first).unwrap(), Instant::now());
-    let later = p.wait_screen("four more simulated seconds", |s| {
-        sim_t(s).is_some_and(|t| t >= t0 + 4.0)
-    });
-    let (t1, w1) = (sim_t(&later).unwrap(), Instant::now());
-    let ratio = (t1 - t0) / (w1 - w0).as_secs_f64();
-    assert!(
-        ratio > 0.5,
-        "simulated {:.2} s in {:.2} s of wall clock",
-        t1 - t0,
-        (w1 - w0).as_secs_f64()
-    );
-    assert!(later.contains("1×"), "{later}");
+    // Five ticks: six frames, each at a later simulated time than the one before.
+    let ticks = |times: &[f64]| times.windows(2).filter(|w| w[1] != w[0]).count();
+    p.wait_for(0, "five ticks", |b| ticks(&frame_times(b)) >= 5);
+    let times = frame_times(&p.output());
+    assert_eq!(times[0], 0.0, "the first frame is at t = 0: {times:?}");
+    for w in times.windows(2) {
+        let d = w[1] - w[0];
+        // A frame drawn again without a tick (d = 0), or one tick of 1 to 2 s (1000 to 2000
+        // steps of 1 ms, shown to the step).
+        assert!(
+            d == 0.0 || (1.0 - 1e-9..=2.001 + 1e-9).contains(&d),
+            "a tick advanced {d:.3} s: frames at {times:?}"
+        );
+    }
+    let screen = p.screen();
+    assert!(screen.contains("1×"), "{screen}");
     quit(p);
 }
 
