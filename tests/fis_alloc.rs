@@ -1,10 +1,11 @@
-#![allow(unsafe_code)] // a counting global allocator needs an unsafe impl
 //! `SugenoSystem::eval` allocates nothing: a counting global allocator (per thread) watches it
 //! evaluate the fuzzy controller, the FNN and a system with more active terms than the stack
 //! buffer holds (the slower path), inside, outside and at the edges of the ranges.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting.rs"]
+mod counting;
+
+use counting::allocations;
 
 use armlab::fis::{
     Conjunction, Defuzzifier, InputVariable, Membership, OutputTerm, OutputVariable, Rule,
@@ -12,33 +13,6 @@ use armlab::fis::{
 };
 use armlab::preset;
 use armlab::sim::fnn::Fnn;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    ALLOCS.with(Cell::get)
-}
 
 /// 40 overlapping Gaussians per input: every term is active everywhere, more than eval's stack
 /// buffer holds.
