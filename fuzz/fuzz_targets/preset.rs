@@ -26,7 +26,8 @@ fuzz_target!(|data: &[u8]| {
             let problems = preset::validate(&scn);
             assert!(
                 problems.is_empty()
-                    || (scn.fuzzy.file.is_some() && problems.iter().all(|i| i.key == "fuzzy.file"))
+                    || (scn.ctl.fuzzy.file.is_some()
+                        && problems.iter().all(|i| i.key == "fuzzy.file"))
             );
         }
         Err(PresetError::Syntax { line, column, .. }) => {

@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 use armlab::schema::Override;
 use armlab::sim::Scenario;
-use armlab::{fmt, preset, presets};
+use armlab::{fmt, preset};
 use libfuzzer_sys::fuzz_target;
 
 fn check_message(arg: &str, msg: &str) {
