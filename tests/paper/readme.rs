@@ -3,7 +3,7 @@
 //! default the registry does not have. Its reproduced tables, verdicts included, are what
 //! `armlab paper` prints.
 
-const README: &str = include_str!("../README.md");
+const README: &str = include_str!("../../README.md");
 
 /// The lines of the README from the schema table's header to its last row.
 fn readme_table() -> String {
