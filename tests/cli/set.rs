@@ -4,7 +4,7 @@
 
 use assert_cmd::Command;
 
-const NOMINAL: &str = include_str!("../presets/nominal.toml");
+const NOMINAL: &str = include_str!("../../presets/nominal.toml");
 
 fn armlab() -> Command {
     let mut c = Command::cargo_bin("armlab").expect("the armlab binary is built");

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use assert_cmd::Command;
 use predicates::prelude::*;
 
-const NOMINAL: &str = include_str!("../presets/nominal.toml");
+const NOMINAL: &str = include_str!("../../presets/nominal.toml");
 
 fn armlab() -> Command {
     let mut c = Command::cargo_bin("armlab").expect("the armlab binary is built");

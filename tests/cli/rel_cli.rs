@@ -2,8 +2,7 @@
 //! the built binary: unwritable stderr, closed stdout, no terminal, huge files, bytes that are
 //! not text, control characters, tables given as arrays, numbers of any size.
 
-#[path = "support/pty.rs"]
-mod pty;
+use crate::pty;
 
 use std::fs::File;
 use std::io::Write as _;

@@ -11,7 +11,7 @@ use armlab::files::journal::{self, Header};
 use armlab::report::Report;
 use assert_cmd::Command;
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
 
 /// Applies an action, carrying out effects as the event loop does; journal lines are kept.
 fn drive(app: &mut App, a: Action, journal: &mut Vec<String>, exported: &mut Vec<PathBuf>) {

@@ -1,0 +1,19 @@
+//! The headless command line through the built binary: output that goes away, bad presets and
+//! their messages, `--set` overrides, hostile input and broken descriptors (issue 13), record →
+//! replay, and `armlab frame`'s readouts.
+
+#[path = "support/pty.rs"]
+mod pty;
+
+#[path = "cli/frame_now.rs"]
+mod frame_now;
+#[path = "cli/output.rs"]
+mod output;
+#[path = "cli/presets.rs"]
+mod presets;
+#[path = "cli/rel_cli.rs"]
+mod rel_cli;
+#[path = "cli/replay.rs"]
+mod replay;
+#[path = "cli/set.rs"]
+mod set;
