@@ -6,8 +6,7 @@ use std::path::Path;
 use assert_cmd::Command;
 use predicates::prelude::*;
 
-#[path = "support/files.rs"]
-mod files;
+use crate::files;
 
 use files::{NOMINAL_FILES, names};
 

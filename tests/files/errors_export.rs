@@ -9,8 +9,7 @@ use armlab::preset;
 use armlab::report::Report;
 use armlab::sim::Lab;
 
-#[path = "support/files.rs"]
-mod files;
+use crate::files;
 
 use files::{NOMINAL_FILES, names};
 

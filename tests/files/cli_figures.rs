@@ -8,8 +8,7 @@ use std::path::Path;
 use assert_cmd::Command;
 use predicates::prelude::*;
 
-#[path = "support/files.rs"]
-mod files;
+use crate::files;
 
 use files::names;
 
