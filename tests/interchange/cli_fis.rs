@@ -4,8 +4,7 @@
 //! same files and the same run, bit for bit; what cannot be represented is refused with the file,
 //! the line and the feature.
 
-#[path = "support/fuzzylite.rs"]
-mod fuzzylite;
+use crate::fuzzylite;
 
 use std::path::{Path, PathBuf};
 

@@ -38,8 +38,7 @@
 //! When the `fuzzylite` command is missing: with `CI=true` in the environment every test fails
 //! loudly; otherwise each prints a notice on stderr and returns (passes) without checking.
 
-#[path = "support/fuzzylite.rs"]
-mod fuzzylite;
+use crate::fuzzylite;
 
 use armlab::fis::{Conjunction, FisError, Membership, parse_fis, parse_fll};
 use armlab::preset;
