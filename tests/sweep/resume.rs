@@ -1,10 +1,8 @@
 //! Interrupting a sweep with a real signal and finishing it with `--resume`, through the built
 //! binary; a resume whose spec differs from the sidecar's; shards joined by `sweep merge`.
 
-#[path = "support/files.rs"]
-mod files;
-#[path = "support/pty.rs"]
-mod pty;
+use crate::files;
+use crate::pty;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

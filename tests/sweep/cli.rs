@@ -2,8 +2,7 @@
 //! `armlab run --set`, divergence rows, refusals of bad input, existing files, and the summary.
 //! Short runs (`sim.duration_s` 1–2 s) keep the debug build fast.
 
-#[path = "support/files.rs"]
-mod files;
+use crate::files;
 
 use std::path::{Path, PathBuf};
 

@@ -1,0 +1,15 @@
+//! Sweeps: `armlab sweep` through the built binary (expansion, ordering, reproduction by
+//! `--set`, refusals, the summary), interrupted by a real signal and finished with `--resume`,
+//! shards merged, and the robustness map drawn from a sweep table (insta snapshots).
+
+#[path = "support/files.rs"]
+mod files;
+#[path = "support/pty.rs"]
+mod pty;
+
+#[path = "sweep/cli.rs"]
+mod cli;
+#[path = "sweep/map.rs"]
+mod map;
+#[path = "sweep/resume.rs"]
+mod resume;
