@@ -10,7 +10,7 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
 
 fn with(edits: &[(&str, &str)]) -> String {
     let mut text = CASE.to_string();

@@ -18,8 +18,8 @@ use ratatui::buffer::Buffer;
 use ratatui::style::Color;
 use ratatui::symbols::Marker;
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
-const DIVERGE: &str = include_str!("tui_fixture/diverge-demo.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
+const DIVERGE: &str = include_str!("../tui_fixture/diverge-demo.toml");
 
 fn app_of(text: &str, stem: &str) -> App {
     let scn = armlab::preset::parse(text).expect("fixture parses");

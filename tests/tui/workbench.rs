@@ -12,7 +12,7 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
 
 fn update(app: &mut App, a: Action) {
     armlab::tui::update_and_perform(app, a);

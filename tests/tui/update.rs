@@ -16,7 +16,7 @@ fn key(path: &str) -> Key {
     Key::parse(path).unwrap()
 }
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
 
 fn app_in(export_dir: &std::path::Path) -> App {
     let scn = armlab::preset::parse(CASE).expect("fixture parses");

@@ -3,8 +3,7 @@
 //! every frame), so the bound is held here rather than in a timed test.
 //! `cargo test --test frame_bytes -- --nocapture` prints the figures.
 
-#[path = "support/frames.rs"]
-mod frames;
+use crate::frames;
 
 use armlab::ui::theme::ColorMode;
 

@@ -12,8 +12,8 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 
-const CASE: &str = include_str!("tui_fixture/case1-m2-3.toml");
-const DIVERGE: &str = include_str!("tui_fixture/diverge-demo.toml");
+const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
+const DIVERGE: &str = include_str!("../tui_fixture/diverge-demo.toml");
 
 #[derive(Clone, Debug)]
 enum Input {
