@@ -3,8 +3,7 @@
 //! cursor shown, bracketed paste off, canonical mode and echo on), exits with the documented
 //! status, and never spins.
 
-#[path = "support/pty.rs"]
-mod pty;
+use crate::pty;
 
 use std::time::{Duration, Instant};
 

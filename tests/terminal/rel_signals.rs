@@ -3,8 +3,7 @@
 //! part files, and the next export into that folder removes them, never those of an export
 //! still running.
 
-#[path = "support/pty.rs"]
-mod pty;
+use crate::pty;
 
 use std::path::Path;
 use std::process::Child;

@@ -3,8 +3,7 @@
 //! without freezing, keeps time at any `--fps`, escapes what it shows, writes one export at a
 //! time off the UI thread, and leaves nothing behind when killed during one.
 
-#[path = "support/pty.rs"]
-mod pty;
+use crate::pty;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
