@@ -4,6 +4,10 @@
 #[path = "support/counting.rs"]
 mod counting;
 
+// The other allocation tests share this binary's allocator (a binary has one).
+#[path = "alloc/fis_alloc.rs"]
+mod fis_alloc;
+
 use counting::allocations;
 
 use armlab::preset;

@@ -2,8 +2,7 @@
 //! evaluate the fuzzy controller, the FNN and a system with more active terms than the stack
 //! buffer holds (the slower path), inside, outside and at the edges of the ranges.
 
-#[path = "support/counting.rs"]
-mod counting;
+use crate::counting;
 
 use counting::allocations;
 
