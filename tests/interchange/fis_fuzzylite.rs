@@ -33,7 +33,7 @@
 //! forward pass 0. A NaN input is left out of the `eval` comparison: fuzzylite's `Op::min`
 //! ignores a NaN operand, so under minimum AND it evaluates the other input alone, where `eval`
 //! returns NaN. The numbers of points and the worst differences are printed
-//! (`cargo test --test fis_fuzzylite -- --nocapture`).
+//! (`cargo test --test interchange fis_fuzzylite -- --nocapture`).
 //!
 //! When the `fuzzylite` command is missing: with `CI=true` in the environment every test fails
 //! loudly; otherwise each prints a notice on stderr and returns (passes) without checking.

@@ -2,7 +2,7 @@
 //! equals `FuzzyParams::eval` to 1e-12 relative, `from_fnn(f).eval` equals `Fnn::forward`, the
 //! writers and parsers round-trip byte for byte, the parsers refuse every unsupported feature with
 //! its line, and nothing panics on mutated files. The comparison with the real fuzzylite is in
-//! `tests/fis_fuzzylite.rs`.
+//! `tests/interchange/fis_fuzzylite.rs`.
 
 use armlab::fis::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,

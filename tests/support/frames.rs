@@ -1,4 +1,4 @@
-//! Shared by tests/frame_bytes.rs and benches/frame.rs: the workbench drawn through a real
+//! Shared by tests/tui/frame_bytes.rs and benches/frame.rs: the workbench drawn through a real
 //! crossterm backend into a byte-counting writer, driven by simulated time only.
 
 #![allow(dead_code)]

@@ -1,6 +1,6 @@
-//! Shared by tests/fis_fuzzylite.rs and tests/cli_fis.rs: fuzzylite's own command run on FLL and
-//! FIS text, a transcription of its arithmetic, and the comparison with armlab's evaluation (see
-//! tests/fis_fuzzylite.rs for the method and its tolerances).
+//! Shared by tests/interchange/fis_fuzzylite.rs and tests/interchange/cli_fis.rs: fuzzylite's
+//! own command run on FLL and FIS text, a transcription of its arithmetic, and the comparison with
+//! armlab's evaluation (see tests/interchange/fis_fuzzylite.rs for the method and its tolerances).
 
 #![allow(dead_code)]
 

@@ -1,7 +1,7 @@
 //! Output sized for SSH: the bytes one steady-state animated frame writes through a crossterm
 //! backend, at 120×40 and 80×24, in every colour mode. Deterministic (simulated time drives
 //! every frame), so the bound is held here rather than in a timed test.
-//! `cargo test --test frame_bytes -- --nocapture` prints the figures.
+//! `cargo test --test tui frame_bytes -- --nocapture` prints the figures.
 
 use crate::frames;
 
