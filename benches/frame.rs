@@ -1,7 +1,7 @@
 //! Benchmarks of the workbench's frames: one full frame rendered at 120×40 into a Buffer
 //! (TestBackend's path), and one steady-state frame rendered, diffed and written through a
 //! crossterm backend. The bytes such a frame writes are printed first (they are deterministic;
-//! tests/frame_bytes.rs holds the bound).
+//! tests/tui/frame_bytes.rs holds the bound).
 //! `cargo bench --bench frame`
 
 #[path = "../tests/support/frames.rs"]

@@ -93,7 +93,7 @@ sweep=(sweep case1-m2-3 --vary plant.m2=1:9:1000 --out "$work/x.csv" --quiet --f
         done
     fi
     echo
-    echo "Bytes a steady animated frame writes (deterministic; \`tests/frame_bytes.rs\` holds the bound):"
+    echo "Bytes a steady animated frame writes (deterministic; \`tests/tui/frame_bytes.rs\` holds the bound):"
     echo
     grep '^bytes per steady frame' "$work/frame.txt" | sed 's/^bytes per steady frame /- /'
 } >"$work/block.md"

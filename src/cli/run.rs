@@ -110,7 +110,7 @@ fn exported(
 /// in one core). With more, the controllers are dealt round-robin into that many groups, each
 /// group's lab steps on a thread of its own, and the reports are put together (the least
 /// wall-clock time). A plant's arithmetic does not depend on the plants beside it, so every
-/// grouping gives the same report bit for bit (tests/determinism.rs). Where a thread cannot be
+/// grouping gives the same report bit for bit (tests/sim/determinism.rs). Where a thread cannot be
 /// started, its group runs on the calling thread.
 pub fn run_report(preset: &str, scenario: &Scenario, rules: bool, jobs: usize) -> Report {
     let one = |kinds: Vec<ControllerKind>| -> Report {
