@@ -23,7 +23,8 @@ fn main() -> ExitCode {
         .iter()
         .map(|a| Override::parse(a).map_err(|e| format!("{a}: {e}")))
         .collect();
-    let loaded = match overrides.and_then(|o| preset::load_with(preset, &o)) {
+    let loaded = overrides.and_then(|o| preset::load_with(preset, &o).map_err(|e| e.to_string()));
+    let loaded = match loaded {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");

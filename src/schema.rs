@@ -15,9 +15,9 @@ pub mod value;
 pub use crate::sim::param::{Absent, Range, Shape};
 pub use check::check;
 pub use docs::markdown_table;
-pub use key::{Key, Override, suggest};
+pub use key::{Key, KeyError, Override, OverrideError, suggest};
 pub use registry::{Param, all, find, table_optional, tables};
-pub use value::Value;
+pub use value::{Value, ValueError};
 
 #[cfg(test)]
 mod tests {
@@ -46,10 +46,11 @@ mod tests {
             ("computed_torque.kp", Some(1))
         );
         assert_eq!(k.path(), "computed_torque.kp[2]");
-        let e = Key::parse("plant.mm2").unwrap_err();
+        let e = Key::parse("plant.mm2").unwrap_err().to_string();
         assert!(e.contains("did you mean plant.m2"), "{e}");
-        assert!(Key::parse("plant.m2[1]").unwrap_err().contains("not a"));
-        assert!(Key::parse("fuzzy.ge[3]").unwrap_err().contains("1 or 2"));
+        let e = |k: &str| Key::parse(k).unwrap_err().to_string();
+        assert!(e("plant.m2[1]").contains("not a"));
+        assert!(e("fuzzy.ge[3]").contains("1 or 2"));
     }
 
     #[test]
@@ -74,25 +75,11 @@ mod tests {
             s.lab.controllers,
             [ControllerKind::Fuzzy, ControllerKind::Pid]
         );
-        assert_eq!(
-            Override::parse("plant.m2=abc").unwrap_err(),
-            "expected a number"
-        );
-        assert!(
-            Override::parse("fnn.width=[1]")
-                .unwrap_err()
-                .contains("got 1")
-        );
-        assert!(
-            Override::parse("lab.controllers=lqr")
-                .unwrap_err()
-                .contains("unknown")
-        );
-        assert!(
-            Override::parse("plant.m2")
-                .unwrap_err()
-                .contains("KEY=VALUE")
-        );
+        let e = |arg: &str| Override::parse(arg).unwrap_err().to_string();
+        assert_eq!(e("plant.m2=abc"), "expected a number");
+        assert!(e("fnn.width=[1]").contains("got 1"));
+        assert!(e("lab.controllers=lqr").contains("unknown"));
+        assert!(e("plant.m2").contains("KEY=VALUE"));
     }
 
     #[test]

@@ -18,6 +18,7 @@
 //! wrote it. File writing is the caller's ([`crate::cli::sweep`]); nothing here prints.
 
 pub mod engine;
+pub mod error;
 pub mod rows;
 pub mod shard;
 pub mod spec;
@@ -29,6 +30,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 pub use engine::execute;
+pub use error::{ArgError, FileError, RowError, SweepError};
 pub use rows::{Columns, Row, RowOutcome, RowStatus};
 pub use shard::{Shard, Todo};
 pub use spec::{Plan, Spec, SpecArgs};
@@ -114,15 +116,14 @@ impl SweepMeta {
     }
 
     /// Reads the sidecar at `path`. The error names the file.
-    pub fn read(path: &Path) -> Result<SweepMeta, String> {
+    pub fn read(path: &Path) -> Result<SweepMeta, SweepError> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not an armlab sweep sidecar: {e}", path.display()))
+            .map_err(|e| SweepError::file(path, FileError::Read(e)))?;
+        serde_json::from_str(&text).map_err(|e| SweepError::file(path, FileError::NotASidecar(e)))
     }
 
     /// The columns of its CSV.
-    pub fn layout(&self) -> Result<Columns, String> {
+    pub fn layout(&self) -> Result<Columns, RowError> {
         Columns::from_header(&self.columns)
     }
 }

@@ -534,6 +534,8 @@ fn the_map_reads_what_the_binary_wrote_and_enter_reproduces_the_row() {
         &h,
         &rows[open.run as usize],
     );
-    let missing = SweepTable::load(&dir.path().join("nothing.csv")).unwrap_err();
+    let missing = SweepTable::load(&dir.path().join("nothing.csv"))
+        .unwrap_err()
+        .to_string();
     assert!(missing.contains("nothing.meta.json"), "{missing}");
 }

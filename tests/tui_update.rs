@@ -632,7 +632,9 @@ fn the_picker_and_preset_loading_are_effects() {
     );
     pure(
         &mut a,
-        Action::PresetLoaded(Box::new(armlab::preset::load("case1-m2-2"))),
+        Action::PresetLoaded(Box::new(
+            armlab::preset::load("case1-m2-2").map_err(|e| e.to_string()),
+        )),
     );
     assert_eq!(a.stem(), "case1-m2-2");
     pure(

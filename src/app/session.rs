@@ -385,7 +385,7 @@ impl Session {
     /// Applies a `KEY=VALUE` change through the journal's own path (so a replay computes the
     /// same), notes it among this run's changes, and keeps the tuned mark right.
     pub(super) fn apply_set(&mut self, set: &str) -> Result<(), String> {
-        journal::apply_set(&mut self.lab, set)?;
+        journal::apply_set(&mut self.lab, set).map_err(|e| e.to_string())?;
         self.changes.push(journal::Entry {
             k: self.lab.steps_taken(),
             event: Event::Set(set.to_string()),

@@ -128,7 +128,7 @@ fn sweep(
     size: (u32, u32),
     force: bool,
 ) -> Result<Exit, Failed> {
-    let table = SweepTable::load(csv)?;
+    let table = SweepTable::load(csv).map_err(|e| Failed::Input(e.to_string()))?;
     if table.rows.is_empty() {
         return Err(Failed::Input(format!(
             "{}: the sweep has no rows yet",

@@ -7,7 +7,7 @@ use std::path::Path;
 use super::export::csv_sink;
 use super::out::{Exit, Failed, emit, wrote};
 use crate::files::export::{CsvSink, ExportError, ExportPlan, Provenance, Sidecar};
-use crate::files::journal::{self, Entry, Event, Journal, Replayed};
+use crate::files::journal::{self, Entry, Event, Journal, JournalError, Replayed};
 use crate::preset;
 use crate::report::{self, Report};
 use crate::sim::{ControllerKind, Lab, Scenario};
@@ -107,7 +107,7 @@ fn streamed(
     j: &Journal,
     export: Option<&Path>,
     force: bool,
-) -> Result<(Result<Lab, String>, Option<CsvSink>), ExportError> {
+) -> Result<(Result<Lab, JournalError>, Option<CsvSink>), ExportError> {
     let mut sink: Option<CsvSink> = None;
     let mut failed: Option<ExportError> = None;
     let lab = journal::replay(j, |lab, r| {

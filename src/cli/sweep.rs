@@ -89,12 +89,13 @@ fn write_meta(out: &Path, meta: &SweepMeta) -> Result<(), String> {
 
 /// Reads a CSV back into its summary.
 fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String> {
-    let columns = meta.layout()?;
+    let columns = meta.layout().map_err(|e| e.to_string())?;
     let mut b = Builder::new(&columns, &meta.spec);
     for_each_row(out, &columns, |row| {
         b.add(&row);
         Ok(())
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     Ok(b.finish(&out.display().to_string(), runs))
 }
 
@@ -226,10 +227,11 @@ fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
         samples: a.samples,
         seed: a.seed,
         dist: &a.dist,
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     let all = Todo::of(plan.total(), shard);
     for i in all.indices() {
-        plan.check(i)?;
+        plan.check(i).map_err(|e| e.to_string())?;
     }
     check_out(
         out,
@@ -281,7 +283,7 @@ fn resume(
             out.display()
         ));
     }
-    let done = scan_for_resume(out, columns, all)?;
+    let done = scan_for_resume(out, columns, all).map_err(|e| e.to_string())?;
     meta.started = old.started;
     let file = std::fs::OpenOptions::new()
         .append(true)
@@ -446,7 +448,8 @@ fn merge_files(
     let metas = inputs
         .iter()
         .map(|p| SweepMeta::read(&meta_path(p)))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let first = &metas[0];
     for (p, m) in inputs.iter().zip(&metas).skip(1) {
         if let Some(d) = first.differs(m, true) {
@@ -466,7 +469,7 @@ fn merge_files(
     check_out(out, &out_meta, force, "use --force to replace it")?;
     let dir = dir_of(out);
     export::remove_stale_parts(&dir);
-    let header = first.layout()?.header();
+    let header = first.layout().map_err(|e| e.to_string())?.header();
     let mut ins = inputs
         .iter()
         .map(|p| Input::open(p, &header))

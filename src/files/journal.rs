@@ -28,11 +28,75 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::schema::Override;
+use crate::preset::{FuzzyError, Invalid, SetError};
+use crate::schema::{Override, OverrideError};
 use crate::sim::{Lab, Scenario};
 
 /// The journal format's version.
 pub const VERSION: u32 = 1;
+
+/// Why a journal cannot be read or replayed.
+#[derive(Debug, thiserror::Error)]
+pub enum JournalError {
+    /// A line that is not what a journal holds there: `line 3: …`.
+    #[error("line {line}: {problem}")]
+    Line {
+        /// 1-based.
+        line: usize,
+        /// What is wrong with it.
+        problem: LineError,
+    },
+    /// A change that does not apply: `plant.m2=-1: plant.m2: must be > 0 …`.
+    #[error("{set}: {source}")]
+    Set {
+        /// The change, `KEY=VALUE`.
+        set: String,
+        /// Why.
+        source: SetError,
+    },
+    /// Another preset opened at step `k`, invalid.
+    #[error("open at k = {k}: {invalid}")]
+    Open {
+        /// The step.
+        k: u64,
+        /// The first invalid key.
+        invalid: Invalid,
+    },
+}
+
+/// What is wrong with a line of a journal ([`JournalError::Line`]).
+#[derive(Debug, thiserror::Error)]
+pub enum LineError {
+    /// No line at all.
+    #[error("empty journal")]
+    Empty,
+    /// The first line is not a header.
+    #[error("not a journal header: {0}")]
+    Header(serde_json::Error),
+    /// A header of another version of the format.
+    #[error("journal version {0} (this armlab reads {VERSION})")]
+    Version(u32),
+    /// The header's preset names a fuzzy controller file that cannot be used.
+    #[error("the preset: {0}")]
+    PresetFile(FuzzyError),
+    /// The header's preset is invalid.
+    #[error("the preset: {0}")]
+    PresetInvalid(Invalid),
+    /// A line that is no entry.
+    #[error("{0}")]
+    Entry(serde_json::Error),
+    /// A preset opened names a fuzzy controller file that cannot be used.
+    #[error("the preset opened: {0}")]
+    OpenedFile(FuzzyError),
+    /// A change that does not parse: `plant.mass=3: unknown key plant.mass`.
+    #[error("{set}: {source}")]
+    Set {
+        /// The change, `KEY=VALUE`.
+        set: String,
+        /// Why.
+        source: OverrideError,
+    },
+}
 
 /// The first line of a journal.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,36 +170,38 @@ pub fn entry_line(e: &Entry) -> String {
 
 impl Journal {
     /// Parses journal text; the error names the line.
-    pub fn parse(text: &str) -> Result<Journal, String> {
+    pub fn parse(text: &str) -> Result<Journal, JournalError> {
+        let at = |line: usize| move |problem| JournalError::Line { line, problem };
         let mut lines = text
             .lines()
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty());
-        let (_, first) = lines.next().ok_or("line 1: empty journal")?;
-        let mut header: Header = serde_json::from_str(first)
-            .map_err(|e| format!("line 1: not a journal header: {e}"))?;
+        let (_, first) = lines.next().ok_or(at(1)(LineError::Empty))?;
+        let mut header: Header =
+            serde_json::from_str(first).map_err(|e| at(1)(LineError::Header(e)))?;
         if header.armlab_journal != VERSION {
-            return Err(format!(
-                "line 1: journal version {} (this armlab reads {VERSION})",
-                header.armlab_journal
-            ));
+            return Err(at(1)(LineError::Version(header.armlab_journal)));
         }
         let here = std::path::Path::new("");
         crate::preset::read_fuzzy(&mut header.preset, here)
-            .map_err(|e| format!("line 1: the preset: {e}"))?;
+            .map_err(|e| at(1)(LineError::PresetFile(e)))?;
         if let Some(p) = crate::preset::validate(&header.preset).into_iter().next() {
-            return Err(format!("line 1: the preset: {p}"));
+            return Err(at(1)(LineError::PresetInvalid(p)));
         }
         let mut entries = Vec::new();
         for (i, l) in lines {
-            let mut e: Entry =
-                serde_json::from_str(l).map_err(|e| format!("line {}: {e}", i + 1))?;
+            let line = at(i + 1);
+            let mut e: Entry = serde_json::from_str(l).map_err(|e| line(LineError::Entry(e)))?;
             if let Event::Open(scn) = &mut e.event {
-                crate::preset::read_fuzzy(scn, here)
-                    .map_err(|m| format!("line {}: the preset opened: {m}", i + 1))?;
+                crate::preset::read_fuzzy(scn, here).map_err(|e| line(LineError::OpenedFile(e)))?;
             }
             if let Event::Set(s) = &e.event {
-                Override::parse(s).map_err(|m| format!("line {}: {s}: {m}", i + 1))?;
+                Override::parse(s).map_err(|e| {
+                    line(LineError::Set {
+                        set: s.clone(),
+                        source: e,
+                    })
+                })?;
             }
             entries.push(e);
         }
@@ -144,12 +210,16 @@ impl Journal {
 }
 
 /// Applies a parameter change to the lab from its next step, validated as `--set` is.
-pub fn apply_set(lab: &mut Lab, set: &str) -> Result<(), String> {
-    let o = Override::parse(set).map_err(|e| format!("{set}: {e}"))?;
+pub fn apply_set(lab: &mut Lab, set: &str) -> Result<(), JournalError> {
+    let fail = |source| JournalError::Set {
+        set: set.to_string(),
+        source,
+    };
+    let o = Override::parse(set).map_err(|e| fail(e.into()))?;
     let mut s = lab.scenario().clone();
-    o.apply(&mut s).map_err(|e| format!("{set}: {e}"))?;
+    o.apply(&mut s).map_err(|e| fail(e.into()))?;
     if let Some(p) = crate::preset::validate(&s).into_iter().next() {
-        return Err(format!("{set}: {p}"));
+        return Err(fail(SetError::Invalid(p)));
     }
     lab.retune(&s);
     Ok(())
@@ -166,7 +236,7 @@ pub enum Replayed<'a> {
 
 /// Replays `j` headless: the base preset, each event at its step, to the `end` event (or the end
 /// of the run without one). Returns the lab as it stands at the end.
-pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab, String> {
+pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab, JournalError> {
     let mut lab = Lab::new(j.header.preset.clone());
     let run_to = |lab: &mut Lab, k: u64, on: &mut dyn FnMut(&Lab, Replayed<'_>)| {
         while lab.steps_taken() < k {
@@ -186,8 +256,8 @@ pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab
                 on(&lab, Replayed::Restart);
             }
             Event::Open(scn) => {
-                if let Some(p) = crate::preset::validate(scn).into_iter().next() {
-                    return Err(format!("open at k = {}: {p}", e.k));
+                if let Some(invalid) = crate::preset::validate(scn).into_iter().next() {
+                    return Err(JournalError::Open { k: e.k, invalid });
                 }
                 lab = Lab::new((**scn).clone());
                 on(&lab, Replayed::Restart);
@@ -244,10 +314,14 @@ mod tests {
             "{}\n{{\"k\":1,\"set\":\"plant.mass=3\"}}",
             header_line(&header())
         );
-        let e = Journal::parse(&text).unwrap_err();
-        assert!(e.starts_with("line 2: plant.mass=3: unknown key"), "{e}");
-        assert!(Journal::parse("").unwrap_err().contains("empty"));
-        assert!(Journal::parse("{}").unwrap_err().starts_with("line 1:"));
+        let e = |text: &str| Journal::parse(text).unwrap_err().to_string();
+        let bad = e(&text);
+        assert!(
+            bad.starts_with("line 2: plant.mass=3: unknown key"),
+            "{bad}"
+        );
+        assert!(e("").contains("empty"));
+        assert!(e("{}").starts_with("line 1:"));
     }
 
     #[test]

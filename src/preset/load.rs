@@ -7,7 +7,8 @@ use std::os::unix::fs::FileTypeExt as _;
 use std::path::{Path, PathBuf};
 
 use super::builtin;
-use super::text::{self, Location, PresetError};
+use super::error::{FUZZY_FILE, FuzzyError, FuzzyProblem, LoadError, ReadError, SetError};
+use super::text::{self, Location};
 use crate::fis::{self, FisError, SugenoSystem};
 use crate::schema::Override;
 use crate::sim::Scenario;
@@ -18,9 +19,6 @@ pub const MAX_PRESET_BYTES: u64 = 1 << 20;
 
 /// The largest fuzzy controller file read (`[fuzzy] file`; the 7×7 controller is about 5 KB).
 pub const MAX_FUZZY_BYTES: u64 = MAX_PRESET_BYTES;
-
-/// What [`read_text_limited`] calls a fuzzy controller file in its messages.
-const FUZZY_FILE: &str = "a fuzzy controller file";
 
 /// A preset as loaded: where from, its stem, and the scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,67 +54,90 @@ impl Source {
 
 /// Reads and validates a preset given as a path or a built-in stem (a file wins over a
 /// built-in of the same name).
-pub fn load(arg: &str) -> Result<Loaded, String> {
+pub fn load(arg: &str) -> Result<Loaded, LoadError> {
     let path = Path::new(arg);
     match std::fs::metadata(path) {
         Ok(m) if m.is_file() => load_source(&Source::File(path.to_path_buf()), arg),
         Ok(_) => match builtin_stem(arg) {
             Some(stem) => load_source(&Source::Builtin(stem), arg),
-            None => Err(format!("{arg}: not a file")),
+            None => Err(LoadError::NotAFile(arg.to_string())),
         },
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => match builtin_stem(arg) {
             Some(stem) => load_source(&Source::Builtin(stem), arg),
-            None => {
-                let names: Vec<&str> = builtin::BUILTIN.iter().map(|(s, _)| *s).collect();
-                Err(format!(
-                    "{arg}: no such file, and no built-in preset of that name (built-in: {})",
-                    names.join(", ")
-                ))
-            }
+            None => Err(LoadError::NotFound(arg.to_string())),
         },
         // Permission denied, a symlink loop, …: the OS's own words.
-        Err(e) => Err(format!("{arg}: cannot read: {e}")),
+        Err(e) => Err(LoadError::Read {
+            arg: arg.to_string(),
+            source: ReadError::Io(e),
+        }),
     }
 }
 
 /// [`load`], then `overrides` applied in order, each validated; a bad one is named by its flag:
 /// `--set plant.m2=abc: expected a number`.
-pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded, String> {
+pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded, LoadError> {
     let mut l = load(arg)?;
     apply_overrides(&mut l.scenario, overrides)?;
     Ok(l)
 }
 
-/// Applies `overrides` to `scn` in order, each validated. `--set fuzzy.file=PATH` reads the file,
-/// relative to the current folder; `--set fuzzy.file=` (empty) goes back to the built-in table.
-pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(), String> {
+/// Parses `--set` arguments; the error names the flag: `--set plant.m2=abc: expected a number`.
+pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, LoadError> {
+    args.iter()
+        .map(|a| {
+            Override::parse(a).map_err(|e| LoadError::Set {
+                arg: a.clone(),
+                source: e.into(),
+            })
+        })
+        .collect()
+}
+
+/// Applies `overrides` to `scn` in order, each validated ([`apply_override`]); a bad one is
+/// named by its flag.
+pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(), LoadError> {
     for o in overrides {
-        o.apply(scn).map_err(|e| format!("--set {}: {e}", o.text))?;
-        if o.key.param.path == "fuzzy.file" {
-            // Another file: what was read, and the digest recorded of the last one, go.
-            scn.ctl.fuzzy.imported = None;
-            scn.ctl.fuzzy.file_digest = None;
-            read_fuzzy(scn, Path::new("")).map_err(|e| format!("--set {}: {e}", o.text))?;
-        }
-        if let Some(p) = text::validate(scn).into_iter().next() {
-            return Err(format!("--set {}: {}", o.text, p));
-        }
+        apply_override(scn, o).map_err(|e| LoadError::Set {
+            arg: o.text.clone(),
+            source: e,
+        })?;
     }
     Ok(())
 }
 
+/// Applies `o` to `scn`, validated. `--set fuzzy.file=PATH` reads the file, relative to the
+/// current folder; `--set fuzzy.file=` (empty) goes back to the built-in table.
+pub fn apply_override(scn: &mut Scenario, o: &Override) -> Result<(), SetError> {
+    o.apply(scn)?;
+    if o.key.param.path == "fuzzy.file" {
+        // Another file: what was read, and the digest recorded of the last one, go.
+        scn.ctl.fuzzy.imported = None;
+        scn.ctl.fuzzy.file_digest = None;
+        read_fuzzy(scn, Path::new(""))?;
+    }
+    match text::validate(scn).into_iter().next() {
+        Some(p) => Err(SetError::Invalid(p)),
+        None => Ok(()),
+    }
+}
+
 /// Reads and validates the preset at `source`; `arg` is how it is named in messages.
-pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
+pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, LoadError> {
     match source {
         Source::Builtin(stem) => {
             let text =
-                builtin::builtin(stem).ok_or_else(|| format!("{stem}: no such built-in preset"))?;
-            let scenario = text::parse(text).map_err(|e| preset_message(stem, &e))?;
+                builtin::builtin(stem).ok_or_else(|| LoadError::NoBuiltin(stem.to_string()))?;
+            let scenario = text::parse(text).map_err(|e| LoadError::Preset {
+                file: stem.to_string(),
+                source: e,
+            })?;
             if let Some(f) = &scenario.ctl.fuzzy.file {
                 // It would have no folder to be relative to.
-                return Err(format!(
-                    "{stem}: fuzzy.file = {f:?}: a built-in preset cannot name a fuzzy controller file"
-                ));
+                return Err(LoadError::BuiltinFuzzyFile {
+                    stem: stem.to_string(),
+                    file: f.clone(),
+                });
             }
             Ok(Loaded {
                 source: source.label(),
@@ -126,10 +147,19 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
             })
         }
         Source::File(path) => {
-            let text = read_text(path).map_err(|e| format!("{arg}: {e}"))?;
-            let mut scenario = text::parse(&text).map_err(|e| preset_message(arg, &e))?;
+            let text = read_text(path).map_err(|e| LoadError::Read {
+                arg: arg.to_string(),
+                source: e,
+            })?;
+            let mut scenario = text::parse(&text).map_err(|e| LoadError::Preset {
+                file: arg.to_string(),
+                source: e,
+            })?;
             let folder = path.parent().unwrap_or(Path::new(""));
-            read_fuzzy(&mut scenario, folder).map_err(|e| format!("{arg}: {e}"))?;
+            read_fuzzy(&mut scenario, folder).map_err(|e| LoadError::Fuzzy {
+                arg: arg.to_string(),
+                source: e,
+            })?;
             let stem = path
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -151,7 +181,7 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, String> {
 /// report, a journal or a saved preset carries, and reads again from anywhere; and
 /// `scn.fuzzy.imported` holds its system. The error is whole, led by the key and the file:
 /// `fuzzy.file: presets/ctl.fis: line 3: …`, the unsupported feature named.
-pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
+pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), FuzzyError> {
     let Some(name) = scn.ctl.fuzzy.file.clone() else {
         scn.ctl.fuzzy.imported = None;
         return Ok(());
@@ -159,26 +189,26 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
     if scn.ctl.fuzzy.import().is_ok() {
         return Ok(());
     }
-    let lead = "fuzzy.file";
     let path = folder.join(&name);
-    let shown = path.display().to_string();
-    let (system, digest) = read_system(&path).map_err(|e| format!("{lead}: {shown}: {e}"))?;
+    let fail = |problem| FuzzyError {
+        path: path.clone(),
+        problem,
+    };
+    let (system, digest) = read_system(&path).map_err(fail)?;
     match &scn.ctl.fuzzy.file_digest {
         // Recorded with the run (an export sidecar, a journal, a saved preset): the file must
         // still be the one that ran, or a replay would run another controller.
         Some(recorded) if *recorded != digest => {
-            return Err(format!(
-                "{lead}: {shown}: the file has changed since it was recorded (fuzzy.file_digest \
-                 {recorded}, the file now {digest}); restore it, or remove fuzzy.file_digest to \
-                 run the file as it is now"
-            ));
+            return Err(fail(FuzzyProblem::Changed {
+                recorded: recorded.clone(),
+                now: digest,
+            }));
         }
         _ => scn.ctl.fuzzy.file_digest = Some(digest),
     }
-    let absolute = std::path::absolute(&path)
-        .map_err(|e| format!("{lead}: {shown}: cannot make the path absolute: {e}"))?;
+    let absolute = std::path::absolute(&path).map_err(|e| fail(FuzzyProblem::Absolute(e)))?;
     let Some(absolute) = absolute.to_str() else {
-        return Err(format!("{lead}: {shown}: the path is not UTF-8"));
+        return Err(fail(FuzzyProblem::NotUtf8Path));
     };
     scn.ctl.fuzzy.file = Some(absolute.to_string());
     scn.ctl.fuzzy.imported = Some(Imported {
@@ -190,7 +220,7 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), String> {
 
 /// The system in the file at `path`, by its extension, and the digest of the file's bytes
 /// ([`digest`]); the error says why (for a refused feature: `line N: …`).
-pub fn read_system(path: &Path) -> Result<(SugenoSystem, String), String> {
+pub fn read_system(path: &Path) -> Result<(SugenoSystem, String), FuzzyProblem> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -198,14 +228,10 @@ pub fn read_system(path: &Path) -> Result<(SugenoSystem, String), String> {
     let parse: fn(&str) -> Result<SugenoSystem, FisError> = match ext.as_deref() {
         Some("fll") => fis::parse_fll,
         Some("fis") => fis::parse_fis,
-        _ => {
-            return Err(
-                "the extension says the format: .fll (fuzzylite) or .fis (MATLAB)".to_string(),
-            );
-        }
+        _ => return Err(FuzzyProblem::Extension),
     };
     let text = read_text_limited(path, MAX_FUZZY_BYTES, FUZZY_FILE)?;
-    let system = parse(&text).map_err(|e| e.to_string())?;
+    let system = parse(&text)?;
     Ok((system, digest(text.as_bytes())))
 }
 
@@ -229,16 +255,16 @@ pub fn default_preset() -> Loaded {
 
 /// The text of a preset file: refused above [`MAX_PRESET_BYTES`] before it is read whole, and
 /// refused when it is not UTF-8 (with the line and column of the first bad byte).
-pub fn read_text(path: &Path) -> Result<String, String> {
+pub fn read_text(path: &Path) -> Result<String, ReadError> {
     read_text_limited(path, MAX_PRESET_BYTES, "a preset")
 }
 
 /// [`read_text`] with another size limit, for another kind of file (`what`: journals and
 /// sidecars hold a preset and more).
-pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, String> {
+pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, ReadError> {
     // Only regular files (through symlinks): opening a FIFO waits for a writer forever, and a
     // device (/dev/stdin, /dev/zero) is not a file of text to read whole.
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         let ft = meta.file_type();
         let kind = if ft.is_dir() {
@@ -252,30 +278,23 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, 
         } else {
             "something else"
         };
-        return Err(format!(
-            "{kind}, not a regular file ({what} is read from one)"
-        ));
+        return Err(ReadError::NotAFile {
+            kind,
+            what: what.to_string(),
+        });
     }
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let file = std::fs::File::open(path)?;
     let len = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let (typical, kind) = if what == FUZZY_FILE {
-        (
-            "the 7×7 controller is about 5 KB",
-            "fuzzylite and MATLAB files are text",
-        )
-    } else {
-        ("a preset is about 3 KB", "presets are UTF-8 TOML")
-    };
-    let too_big = |len: u64| {
-        format!("{len} bytes is too large for {what} (at most {limit} bytes; {typical})")
+    let too_big = |len: u64| ReadError::TooLarge {
+        len,
+        limit,
+        what: what.to_string(),
     };
     if len > limit {
         return Err(too_big(len));
     }
     let mut bytes = Vec::with_capacity(len.min(limit) as usize);
-    file.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot read: {e}"))?;
+    file.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
         // It grew while being read, or its size was not known (a pipe).
         return Err(too_big(bytes.len() as u64));
@@ -285,10 +304,13 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, 
         let bytes = e.as_bytes();
         let before = String::from_utf8_lossy(&bytes[..good]);
         let at = Location::of(&before, before.len());
-        format!(
-            "line {}, column {}: not UTF-8 text (byte {good} is 0x{:02x}); {kind}",
-            at.line, at.column, bytes[good]
-        )
+        ReadError::NotUtf8 {
+            line: at.line,
+            column: at.column,
+            byte: good,
+            value: bytes[good],
+            what: what.to_string(),
+        }
     })
 }
 
@@ -302,18 +324,6 @@ pub fn builtin_stem(arg: &str) -> Option<&'static str> {
         .iter()
         .find(|(s, _)| *s == stem)
         .map(|(s, _)| *s)
-}
-
-/// `<file>: line L, column C: …` or one line per invalid key, each prefixed with the file.
-pub fn preset_message(file: &str, e: &PresetError) -> String {
-    match e {
-        PresetError::Syntax { .. } => format!("{file}: {e}"),
-        PresetError::Invalid(list) => list
-            .iter()
-            .map(|i| format!("{file}: {i}"))
-            .collect::<Vec<_>>()
-            .join("\nerror: "),
-    }
 }
 
 /// One entry of the preset picker.

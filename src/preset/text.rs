@@ -93,6 +93,8 @@ impl fmt::Display for Invalid {
     }
 }
 
+impl std::error::Error for Invalid {}
+
 /// Why a preset was refused.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PresetError {

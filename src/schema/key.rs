@@ -2,9 +2,43 @@
 //! ([`Key`]), and `--set KEY=VALUE` overrides ([`Override`]), parsed into the key's shape.
 
 use super::registry::{Param, all, find};
-use super::value::Value;
+use super::value::{Value, ValueError};
 use crate::sim::param::Shape;
 use crate::sim::{ControllerKind, Scenario};
+
+/// Why a key's name is refused ([`Key::parse`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum KeyError {
+    /// `kp[3]`, `kp[x]`: the text of the key with its index.
+    #[error("{0}: element index must be 1 or 2")]
+    Element(String),
+    /// No key has this path; the nearest one, when near enough.
+    #[error("unknown key {path}{}", .suggestion.map(|s| format!("; did you mean {s}?")).unwrap_or_default())]
+    Unknown {
+        /// The path as given.
+        path: String,
+        /// The nearest key.
+        suggestion: Option<&'static str>,
+    },
+    /// An element index on a key that is no pair.
+    #[error("{0} is not a [joint 1, joint 2] pair")]
+    NotAPair(String),
+}
+
+/// Why a `KEY=VALUE` override is refused ([`Override::parse`]): the message after
+/// `--set KEY=VALUE: `.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OverrideError {
+    /// No `=`.
+    #[error("expected KEY=VALUE")]
+    NoEquals,
+    /// The key.
+    #[error(transparent)]
+    Key(#[from] KeyError),
+    /// The value, for the key's shape.
+    #[error(transparent)]
+    Value(#[from] ValueError),
+}
 
 /// A key with an optional element index: `plant.m2`, `computed_torque.kp[1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,28 +51,22 @@ pub struct Key {
 
 impl Key {
     /// Parses `plant.m2` or `computed_torque.kp[2]`. The error says why, with the nearest key.
-    pub fn parse(text: &str) -> Result<Key, String> {
+    pub fn parse(text: &str) -> Result<Key, KeyError> {
         let (path, elem) = match text.strip_suffix(']').and_then(|t| t.rsplit_once('[')) {
-            Some((p, i)) => {
-                let n: usize = i
-                    .parse()
-                    .map_err(|_| format!("{text}: element index must be 1 or 2"))?;
-                if !(1..=2).contains(&n) {
-                    return Err(format!("{text}: element index must be 1 or 2"));
-                }
-                (p, Some(n - 1))
-            }
+            Some((p, i)) => match i.parse::<usize>() {
+                Ok(n) if (1..=2).contains(&n) => (p, Some(n - 1)),
+                _ => return Err(KeyError::Element(text.to_string())),
+            },
             None => (text, None),
         };
         let Some(param) = find(path) else {
-            let mut m = format!("unknown key {path}");
-            if let Some(s) = suggest(path, all().iter().map(|p| p.path.as_str())) {
-                m.push_str(&format!("; did you mean {s}?"));
-            }
-            return Err(m);
+            return Err(KeyError::Unknown {
+                path: path.to_string(),
+                suggestion: suggest(path, all().iter().map(|p| p.path.as_str())),
+            });
         };
         if elem.is_some() && param.shape != Shape::Pair {
-            return Err(format!("{path} is not a [joint 1, joint 2] pair"));
+            return Err(KeyError::NotAPair(path.to_string()));
         }
         Ok(Key { param, elem })
     }
@@ -87,11 +115,11 @@ impl Key {
     }
 
     /// Sets its number in `s` (an element of a pair leaves the other one).
-    pub fn set_number(&self, s: &mut Scenario, v: f64) -> Result<(), String> {
+    pub fn set_number(&self, s: &mut Scenario, v: f64) -> Result<(), ValueError> {
         match (self.param.shape, self.elem) {
             (Shape::Pair, Some(i)) => {
                 let Value::Pair(mut p) = self.param.get(s) else {
-                    return Err("absent".into());
+                    return Err(ValueError::Absent);
                 };
                 p[i] = v;
                 self.param.set(s, Value::Pair(p))
@@ -126,9 +154,9 @@ impl Override {
     /// Parses `KEY=VALUE`: a number, `[a, b]` for a pair (or one element as `key[1]=a`), a
     /// whole number, text, or controller names (`[fuzzy, pid]` or `fuzzy,pid`). The error is
     /// the message after `--set KEY=VALUE: `.
-    pub fn parse(arg: &str) -> Result<Override, String> {
+    pub fn parse(arg: &str) -> Result<Override, OverrideError> {
         let Some((k, v)) = arg.split_once('=') else {
-            return Err("expected KEY=VALUE".into());
+            return Err(OverrideError::NoEquals);
         };
         let (k, v) = (k.trim(), v.trim());
         let key = Key::parse(k)?;
@@ -141,7 +169,7 @@ impl Override {
     }
 
     /// Applies it to `s` (not validated: run [`crate::preset::validate`] after every override).
-    pub fn apply(&self, s: &mut Scenario) -> Result<(), String> {
+    pub fn apply(&self, s: &mut Scenario) -> Result<(), ValueError> {
         match (&self.value, self.key.elem) {
             (Value::Number(x), Some(_)) => self.key.set_number(s, *x),
             (v, _) => self.key.param.set(s, v.clone()),
@@ -166,7 +194,12 @@ impl<'a> ValueText<'a> {
 
     /// "expected <shape>", with what was found when the text is TOML of another kind (a
     /// date-time is "a date-time", not a map).
-    fn expected(&self) -> String {
+    fn expected(&self) -> ValueError {
+        self.expected_of(None)
+    }
+
+    /// [`ValueText::expected`], for an array of `elements` elements when one is given.
+    fn expected_of(&self, elements: Option<usize>) -> ValueError {
         let found = self.toml.as_ref().map(|x| match x {
             toml::Value::Datetime(_) => "a date-time",
             toml::Value::String(_) => "a string",
@@ -175,9 +208,10 @@ impl<'a> ValueText<'a> {
             toml::Value::Table(_) => "a table",
             toml::Value::Integer(_) | toml::Value::Float(_) => "a number",
         });
-        match found {
-            Some(w) if w != "a number" => format!("expected {}, found {w}", self.shape.expected()),
-            _ => format!("expected {}", self.shape.expected()),
+        ValueError::Expected {
+            expected: self.shape.expected(),
+            found: found.filter(|&w| w != "a number"),
+            elements,
         }
     }
 
@@ -190,7 +224,7 @@ impl<'a> ValueText<'a> {
     }
 
     /// A number: TOML's syntax, or Rust's own (`1e3`, `inf`, `nan` are refused later by range).
-    fn as_number(&self) -> Result<Value, String> {
+    fn as_number(&self) -> Result<Value, ValueError> {
         self.toml
             .as_ref()
             .and_then(Self::number)
@@ -200,7 +234,7 @@ impl<'a> ValueText<'a> {
     }
 
     /// `[a, b]`.
-    fn as_pair(&self) -> Result<Value, String> {
+    fn as_pair(&self) -> Result<Value, ValueError> {
         match &self.toml {
             Some(toml::Value::Array(a)) if a.len() == 2 => {
                 match (Self::number(&a[0]), Self::number(&a[1])) {
@@ -208,15 +242,13 @@ impl<'a> ValueText<'a> {
                     _ => Err(self.expected()),
                 }
             }
-            Some(toml::Value::Array(a)) => {
-                Err(format!("{} (got {} elements)", self.expected(), a.len()))
-            }
+            Some(toml::Value::Array(a)) => Err(self.expected_of(Some(a.len()))),
             _ => Err(self.expected()),
         }
     }
 
     /// `[fuzzy_fnn, pid]`, `["fuzzy"]` or `fuzzy,pid`.
-    fn as_controllers(&self) -> Result<Value, String> {
+    fn as_controllers(&self) -> Result<Value, ValueError> {
         let names: Vec<String> = match &self.toml {
             Some(toml::Value::Array(a)) => a
                 .iter()
@@ -237,12 +269,7 @@ impl<'a> ValueText<'a> {
         let kinds = names
             .iter()
             .map(|n| {
-                ControllerKind::from_key(n).ok_or_else(|| {
-                    format!(
-                        "unknown controller `{n}` (known: {})",
-                        ControllerKind::keys()
-                    )
-                })
+                ControllerKind::from_key(n).ok_or_else(|| ValueError::UnknownController(n.clone()))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Value::Controllers(kinds))
@@ -250,7 +277,7 @@ impl<'a> ValueText<'a> {
 }
 
 /// The value text `v` of an override of `key`, in the key's shape.
-fn parse_value(key: Key, v: &str) -> Result<Value, String> {
+fn parse_value(key: Key, v: &str) -> Result<Value, ValueError> {
     let shape = if key.elem.is_some() {
         Shape::Number
     } else {

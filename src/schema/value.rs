@@ -6,8 +6,71 @@
 use std::fmt;
 
 use super::registry::Param;
+use crate::sim::kind::TableError;
 use crate::sim::param::{Absent, Shape};
 use crate::sim::{ControllerKind, Scenario};
+
+/// Why a value cannot be read from an override's text or written into a scenario: the
+/// message after `--set KEY=VALUE: `.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ValueError {
+    /// A value of another shape than the key's: `expected a number`, with what the text is
+    /// when it is TOML of another kind (`expected a number, found a string`) and how many
+    /// elements an array of the wrong length has.
+    #[error("{}", expected_text(.expected, *.found, *.elements))]
+    Expected {
+        /// What the key takes ([`Shape::expected`]).
+        expected: &'static str,
+        /// What the text is instead, when it is TOML of another kind.
+        found: Option<&'static str>,
+        /// The length of an array of the wrong length.
+        elements: Option<usize>,
+    },
+    /// A controller name that no controller has.
+    #[error("unknown controller `{}` (known: {})", .0, ControllerKind::keys())]
+    UnknownController(String),
+    /// A whole number too large for a preset (TOML's integers are 64-bit).
+    #[error("too large")]
+    TooLarge,
+    /// One element of a pair set where the pair is absent.
+    #[error("absent")]
+    Absent,
+    /// The key's table is not in the scenario (a paper row of a preset without `[paper]`).
+    #[error("this preset has no [{0}] table")]
+    NoTable(String),
+    /// A key's parent is a value, not a table.
+    #[error("not a table")]
+    NotATable,
+    /// The written table does not read back as its type.
+    #[error(transparent)]
+    Table(#[from] TableError),
+    /// A table that does not serialise (a controller's model, to start its own from).
+    #[error("{0}")]
+    Serialize(#[from] toml::ser::Error),
+}
+
+/// `expected <what>[, found <kind>][ (got N elements)]`.
+fn expected_text(expected: &str, found: Option<&str>, elements: Option<usize>) -> String {
+    let mut m = format!("expected {expected}");
+    if let Some(w) = found {
+        m.push_str(&format!(", found {w}"));
+    }
+    if let Some(n) = elements {
+        m.push_str(&format!(" (got {n} elements)"));
+    }
+    m
+}
+
+impl ValueError {
+    /// A value not of `shape`.
+    pub fn expected(shape: Shape) -> Self {
+        ValueError::Expected {
+            expected: shape.expected(),
+            found: None,
+            elements: None,
+        }
+    }
+}
 
 /// A value read from or written into a scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,10 +128,9 @@ pub fn table_value(s: &Scenario, top: &str) -> Option<toml::Value> {
 }
 
 /// Replaces one top-level table of `s` by `v`, read as its type.
-fn set_table(s: &mut Scenario, top: &str, v: toml::Value) -> Result<(), String> {
-    fn read<T: serde::de::DeserializeOwned>(v: toml::Value) -> Result<T, String> {
-        v.try_into()
-            .map_err(|e: toml::de::Error| e.message().to_string())
+fn set_table(s: &mut Scenario, top: &str, v: toml::Value) -> Result<(), TableError> {
+    fn read<T: serde::de::DeserializeOwned>(v: toml::Value) -> Result<T, TableError> {
+        v.try_into().map_err(TableError::Read)
     }
     match top {
         "sim" => s.sim = read(v)?,
@@ -130,19 +192,18 @@ impl Param {
     }
 
     /// `v` as the TOML value this key holds; the error says what the key expects.
-    fn to_toml(&self, v: Value) -> Result<Option<toml::Value>, String> {
-        let wrong = || format!("expected {}", self.shape.expected());
+    fn to_toml(&self, v: Value) -> Result<Option<toml::Value>, ValueError> {
         Ok(Some(match (self.shape, v) {
             (Shape::Number, Value::Number(x)) => toml::Value::Float(x),
             (Shape::Pair, Value::Pair([a, b])) => {
                 toml::Value::Array(vec![toml::Value::Float(a), toml::Value::Float(b)])
             }
             (Shape::Count, Value::Count(n)) => {
-                toml::Value::Integer(i64::try_from(n).map_err(|_| "too large".to_string())?)
+                toml::Value::Integer(i64::try_from(n).map_err(|_| ValueError::TooLarge)?)
             }
             (Shape::Count, Value::Number(x)) if x.fract() == 0.0 && x >= 0.0 => {
                 if x > i64::MAX as f64 {
-                    return Err("too large".into());
+                    return Err(ValueError::TooLarge);
                 }
                 toml::Value::Integer(x as i64)
             }
@@ -157,13 +218,13 @@ impl Param {
                     .map(|k| toml::Value::String(k.key().to_string()))
                     .collect(),
             ),
-            _ => return Err(wrong()),
+            _ => return Err(ValueError::expected(self.shape)),
         }))
     }
 
     /// Sets its value in `s`. Fails (saying why) when the value has the wrong shape, or the
     /// key's table does not exist in `s` (a paper row of a preset without one).
-    pub fn set(&self, s: &mut Scenario, v: Value) -> Result<(), String> {
+    pub fn set(&self, s: &mut Scenario, v: Value) -> Result<(), ValueError> {
         let new = self.to_toml(v)?;
         match (self.path.as_str(), new) {
             ("name", Some(toml::Value::String(t))) => s.name = t,
@@ -178,7 +239,7 @@ impl Param {
                     let within = format!("{top}.{}", keys[..=i].join("."));
                     at = self.nested_for_writing(at, k, &within, s)?;
                 }
-                let map = at.as_table_mut().ok_or("not a table")?;
+                let map = at.as_table_mut().ok_or(ValueError::NotATable)?;
                 match new {
                     Some(v) => map.insert(leaf.to_string(), v),
                     None => map.remove(*leaf),
@@ -191,11 +252,11 @@ impl Param {
 
     /// The serialised top-level table this key is written into: the current one, or a new
     /// `[paper]` for its source.
-    fn table_for_writing(&self, s: &Scenario) -> Result<toml::Value, String> {
+    fn table_for_writing(&self, s: &Scenario) -> Result<toml::Value, ValueError> {
         match table_value(s, self.top()) {
             Some(t) => Ok(t),
             None if self.path == "paper.source" => Ok(toml::Value::Table(toml::Table::new())),
-            None => Err(format!("this preset has no [{}] table", self.top())),
+            None => Err(ValueError::NoTable(self.top().to_string())),
         }
     }
 
@@ -207,14 +268,13 @@ impl Param {
         key: &str,
         within: &str,
         s: &Scenario,
-    ) -> Result<&'a mut toml::Value, String> {
-        let map = at.as_table_mut().ok_or("not a table")?;
+    ) -> Result<&'a mut toml::Value, ValueError> {
+        let map = at.as_table_mut().ok_or(ValueError::NotATable)?;
         if !map.contains_key(key) {
             if key != "model" {
-                return Err(format!("this preset has no [{within}] table"));
+                return Err(ValueError::NoTable(within.to_string()));
             }
-            let shared =
-                toml::Value::try_from(s.ctl.computed_torque.model).map_err(|e| e.to_string())?;
+            let shared = toml::Value::try_from(s.ctl.computed_torque.model)?;
             map.insert(key.to_string(), shared);
         }
         Ok(map.get_mut(key).expect("present"))

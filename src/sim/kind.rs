@@ -25,6 +25,19 @@ use super::plant::PlantParams;
 /// files stay byte for byte what they were.
 const FIRST_TABLES: [&str; 4] = ["computed_torque", "pid", "fuzzy", "fnn"];
 
+/// Why a table of a scenario cannot be replaced by a TOML value
+/// ([`ControllerTables::set_value`], and the schema's writes of any top-level table).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// The value does not read as the table's type: serde's message, without its location
+    /// (the value is no text of the user's).
+    #[error("{}", .0.message())]
+    Read(toml::de::Error),
+    /// No controller has a table of this name.
+    #[error("no table [{0}]")]
+    NoTable(String),
+}
+
 macro_rules! registry {
     ($($variant:ident: $module:ident::$ty:ident, table $table:ident;)+) => {
         /// Which controller.
@@ -120,17 +133,17 @@ macro_rules! registry {
             }
 
             /// Replaces table `name` by `value` read as its type, keeping what serialisation
-            /// leaves out (a fuzzy controller read from a file). The error is serde's.
-            pub fn set_value(&mut self, name: &str, value: toml::Value) -> Result<(), String> {
+            /// leaves out (a fuzzy controller read from a file).
+            pub fn set_value(&mut self, name: &str, value: toml::Value) -> Result<(), TableError> {
                 match name {
                     $(stringify!($table) => {
                         let mut new: <$module::$ty as Kind>::Params =
-                            value.try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+                            value.try_into().map_err(TableError::Read)?;
                         <$module::$ty as Kind>::carry(&mut new, &self.$table);
                         self.$table = new;
                         Ok(())
                     })+
-                    _ => Err(format!("no table [{name}]")),
+                    _ => Err(TableError::NoTable(name.to_string())),
                 }
             }
 

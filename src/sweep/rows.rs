@@ -15,6 +15,7 @@ use std::fs::File;
 use std::io::{Read as _, Seek as _, SeekFrom};
 use std::path::Path;
 
+use super::error::{FileError, RowError, SweepError};
 use super::shard::Todo;
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
 
@@ -146,8 +147,8 @@ impl Columns {
     }
 
     /// The columns a header names (the inverse of [`Columns::header`]).
-    pub fn from_header(h: &[String]) -> Result<Columns, String> {
-        let bad = || "not an armlab sweep header".to_string();
+    pub fn from_header(h: &[String]) -> Result<Columns, RowError> {
+        let bad = || RowError::NotASweepHeader;
         if h.len() < 2 || h[0] != "run" || h[1] != "seed" {
             return Err(bad());
         }
@@ -223,23 +224,28 @@ impl Columns {
     }
 
     /// Parses one record. The error says which field is wrong.
-    pub fn parse(&self, rec: &csv::StringRecord) -> Result<Row, String> {
+    pub fn parse(&self, rec: &csv::StringRecord) -> Result<Row, RowError> {
         let want = 2 + self.keys.len() + PER_CONTROLLER * self.kinds.len();
         if rec.len() != want {
-            return Err(format!("{} fields, expected {want}", rec.len()));
+            return Err(RowError::Fields {
+                got: rec.len(),
+                want,
+            });
         }
         let field = |i: usize| rec.get(i).unwrap_or("");
-        let int = |i: usize| -> Result<u64, String> {
-            field(i)
-                .parse()
-                .map_err(|_| format!("field {}: `{}` is not a whole number", i + 1, field(i)))
+        let int = |i: usize| -> Result<u64, RowError> {
+            field(i).parse().map_err(|_| RowError::NotWhole {
+                field: i + 1,
+                text: field(i).to_string(),
+            })
         };
-        let num = |i: usize| -> Result<f64, String> {
-            field(i)
-                .parse()
-                .map_err(|_| format!("field {}: `{}` is not a number", i + 1, field(i)))
+        let num = |i: usize| -> Result<f64, RowError> {
+            field(i).parse().map_err(|_| RowError::NotNumber {
+                field: i + 1,
+                text: field(i).to_string(),
+            })
         };
-        let opt = |i: usize| -> Result<Option<f64>, String> {
+        let opt = |i: usize| -> Result<Option<f64>, RowError> {
             if field(i).is_empty() {
                 Ok(None)
             } else {
@@ -277,10 +283,10 @@ impl Columns {
                     cause: field(b + 12).to_string(),
                 },
                 other => {
-                    return Err(format!(
-                        "field {}: status `{other}`, expected ok or diverged",
-                        b + 11
-                    ));
+                    return Err(RowError::Status {
+                        field: b + 11,
+                        text: other.to_string(),
+                    });
                 }
             };
             results.insert(k, o);
@@ -319,9 +325,9 @@ pub fn csv_reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
 pub fn for_each_row(
     path: &Path,
     columns: &Columns,
-    f: impl FnMut(Row) -> Result<(), String>,
-) -> Result<(), String> {
-    let file = File::open(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    f: impl FnMut(Row) -> Result<(), RowError>,
+) -> Result<(), SweepError> {
+    let file = File::open(path).map_err(|e| SweepError::file(path, FileError::Read(e)))?;
     for_each_record(
         &path.display().to_string(),
         std::io::BufReader::new(file),
@@ -335,21 +341,25 @@ pub fn for_each_record<R: std::io::Read>(
     name: &str,
     reader: R,
     columns: &Columns,
-    mut f: impl FnMut(Row) -> Result<(), String>,
-) -> Result<(), String> {
+    mut f: impl FnMut(Row) -> Result<(), RowError>,
+) -> Result<(), SweepError> {
     let mut rd = csv_reader(reader);
     let mut rec = csv::StringRecord::new();
-    let at = |line: u64, e: String| format!("{name}: line {line}: {e}");
+    let at = |line: u64, problem: RowError| SweepError::Line {
+        file: name.into(),
+        line,
+        problem,
+    };
     let mut line = 0;
     let header = columns.header();
     while rd
         .read_record(&mut rec)
-        .map_err(|e| at(line + 1, e.to_string()))?
+        .map_err(|e| at(line + 1, RowError::Csv(e)))?
     {
         line += 1;
         if line == 1 {
             if rec.iter().ne(header.iter().map(String::as_str)) {
-                return Err(at(1, "the header is not this sweep's".into()));
+                return Err(at(1, RowError::OtherHeader));
             }
             continue;
         }
@@ -357,7 +367,7 @@ pub fn for_each_record<R: std::io::Read>(
         f(row).map_err(|e| at(line, e))?;
     }
     if line == 0 {
-        return Err(format!("{name}: empty, no header"));
+        return Err(SweepError::file(name, FileError::Empty));
     }
     Ok(())
 }
@@ -365,8 +375,8 @@ pub fn for_each_record<R: std::io::Read>(
 /// Prepares a sweep CSV for `--resume`: cuts a last line left incomplete (a killed process),
 /// checks the header and that the rows are the first runs of `todo` in order, and returns how
 /// many there are. The next run to do is `todo.index(count)`.
-pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u64, String> {
-    let io = |e: std::io::Error| format!("{}: {e}", path.display());
+pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u64, SweepError> {
+    let io = |e: std::io::Error| SweepError::file(path, FileError::Io(e));
     let mut file = std::fs::OpenOptions::new()
         .read(true)
         .write(true)
@@ -392,25 +402,16 @@ pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u6
     }
     drop(file);
     if end == 0 {
-        return Err(format!(
-            "{}: holds no header (use --force to start again)",
-            path.display()
-        ));
+        return Err(SweepError::file(path, FileError::NoHeader));
     }
     let mut n = 0u64;
     for_each_row(path, columns, |row| {
         let want = todo.index(n);
         if n >= todo.len() || row.index != want {
-            return Err(format!(
-                "run {} where run {} was due: not rows this sweep wrote in order \
-                 (use --force to start again)",
-                row.index,
-                if n >= todo.len() {
-                    "none".to_string()
-                } else {
-                    want.to_string()
-                }
-            ));
+            return Err(RowError::OutOfOrder {
+                run: row.index,
+                due: (n < todo.len()).then_some(want),
+            });
         }
         n += 1;
         Ok(())
@@ -487,7 +488,10 @@ mod tests {
         let c = cols();
         let mut f = c.fields(&row(0));
         f[2] = "x".into();
-        let e = c.parse(&csv::StringRecord::from(f)).unwrap_err();
+        let e = c
+            .parse(&csv::StringRecord::from(f))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("field 3"), "{e}");
         assert!(c.parse(&csv::StringRecord::from(vec!["1"])).is_err());
         assert!(Columns::from_header(&["run".to_string()]).is_err());

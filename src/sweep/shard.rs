@@ -5,6 +5,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::error::ArgError;
+
 /// `--shard I/N`: the runs whose index is ≡ I (mod N).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -23,16 +25,16 @@ impl fmt::Display for Shard {
 
 impl Shard {
     /// Parses `I/N` (0 ≤ I < N). The error is the message after `--shard I/N: `.
-    pub fn parse(text: &str) -> Result<Shard, String> {
+    pub fn parse(text: &str) -> Result<Shard, ArgError> {
         let (i, n) = text
             .split_once('/')
-            .ok_or_else(|| "expected I/N, e.g. 0/4".to_string())?;
+            .ok_or(ArgError::Refused("expected I/N, e.g. 0/4".into()))?;
         let (i, n): (u64, u64) = match (i.trim().parse(), n.trim().parse()) {
             (Ok(i), Ok(n)) => (i, n),
             _ => return Err("expected I/N with whole numbers, e.g. 0/4".into()),
         };
         if n == 0 || i >= n {
-            return Err(format!("expected 0 <= I < N (got I = {i}, N = {n})"));
+            return Err(format!("expected 0 <= I < N (got I = {i}, N = {n})").into());
         }
         Ok(Shard { index: i, count: n })
     }

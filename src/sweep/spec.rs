@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use super::error::{ArgError, SweepError};
 use super::rows::Columns;
 use crate::preset;
 use crate::schema::{Key, Override, Shape};
@@ -235,52 +236,52 @@ pub struct Plan {
 }
 
 /// Parses a number of a flag: Rust's float syntax, finite.
-fn number(text: &str) -> Result<f64, String> {
+fn number(text: &str) -> Result<f64, ArgError> {
     let t = text.trim();
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(format!("`{t}` is not a finite number")),
-        Err(_) => Err(format!("`{t}` is not a number")),
+        Ok(_) => Err(format!("`{t}` is not a finite number").into()),
+        Err(_) => Err(format!("`{t}` is not a number").into()),
     }
 }
 
 /// A key a sweep may vary: a number, a whole number, or one element of a pair.
-fn numeric_key(text: &str, dist: bool) -> Result<Key, String> {
+fn numeric_key(text: &str, dist: bool) -> Result<Key, ArgError> {
     let key = Key::parse(text.trim())?;
-    match (key.param.shape, key.elem) {
-        (Shape::Number, _) | (Shape::Pair, Some(_)) => Ok(key),
-        (Shape::Count, _) if !dist => Ok(key),
-        (Shape::Count, _) => Err(format!(
+    let refused = match (key.param.shape, key.elem) {
+        (Shape::Number, _) | (Shape::Pair, Some(_)) => return Ok(key),
+        (Shape::Count, _) if !dist => return Ok(key),
+        (Shape::Count, _) => format!(
             "{} takes whole numbers; vary it with --vary instead",
             key.path()
-        )),
-        (Shape::Pair, None) => Err(format!(
+        ),
+        (Shape::Pair, None) => format!(
             "{0} is a [joint 1, joint 2] pair: vary one element, {0}[1] or {0}[2]",
             key.param.path
-        )),
-        _ => Err(format!(
+        ),
+        _ => format!(
             "{} is not a number (sweeps vary numbers; --controllers sets the controllers)",
             key.param.path
-        )),
-    }
+        ),
+    };
+    Err(ArgError::Refused(refused))
 }
 
 /// Whether `v` is a value `key` accepts on its own (its range, whole for a count).
-fn check_value(key: &Key, v: f64) -> Result<(), String> {
+fn check_value(key: &Key, v: f64) -> Result<(), ArgError> {
     let p = key.param;
     if p.shape == Shape::Count && v.fract() != 0.0 {
-        return Err(format!(
-            "{} takes whole numbers; {v} is not one",
-            key.path()
-        ));
+        return Err(ArgError::NotWhole {
+            key: key.path(),
+            value: v,
+        });
     }
     if !p.range.allows(v) {
-        return Err(format!(
-            "{} is out of range for {} (allowed: {})",
-            format_value(key, v),
-            key.path(),
-            p.allowed()
-        ));
+        return Err(ArgError::OutOfRange {
+            value: format_value(key, v),
+            key: key.path(),
+            allowed: p.allowed(),
+        });
     }
     Ok(())
 }
@@ -293,7 +294,7 @@ pub fn format_value(key: &Key, v: f64) -> String {
 
 /// Parses one `--vary` value: `KEY=START:STOP:N` (N evenly spaced values, both ends included)
 /// or `KEY=v1,v2,…`. The error is the message after `--vary ARG: `.
-pub fn parse_vary(arg: &str) -> Result<(Key, Vary), String> {
+pub fn parse_vary(arg: &str) -> Result<(Key, Vary), ArgError> {
     let Some((k, v)) = arg.split_once('=') else {
         return Err("expected KEY=START:STOP:N or KEY=v1,v2,…".into());
     };
@@ -313,7 +314,7 @@ pub fn parse_vary(arg: &str) -> Result<(Key, Vary), String> {
             return Err("N must be at least 1".into());
         }
         if n > MAX_RUNS {
-            return Err(format!("N = {n} is more than {MAX_RUNS} values"));
+            return Err(format!("N = {n} is more than {MAX_RUNS} values").into());
         }
         if n == 1 && a.to_bits() != b.to_bits() {
             return Err("N = 1 gives one value: START and STOP must be equal".into());
@@ -333,10 +334,7 @@ pub fn parse_vary(arg: &str) -> Result<(Key, Vary), String> {
     for (i, &x) in values.iter().enumerate() {
         check_value(&key, x)?;
         if values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
-            return Err(format!(
-                "the value {} is listed twice",
-                format_value(&key, x)
-            ));
+            return Err(format!("the value {} is listed twice", format_value(&key, x)).into());
         }
     }
     Ok((
@@ -351,7 +349,7 @@ pub fn parse_vary(arg: &str) -> Result<(Key, Vary), String> {
 
 /// Parses one `--dist` value: `KEY=uniform(a,b)`, `KEY=normal(mu,sd)` or `KEY=pct(±P)`. The
 /// error is the message after `--dist ARG: `.
-pub fn parse_dist(arg: &str) -> Result<(Key, Dist), String> {
+pub fn parse_dist(arg: &str) -> Result<(Key, Dist), ArgError> {
     let expected = "expected KEY=uniform(a,b), KEY=normal(mu,sd) or KEY=pct(±P)";
     let Some((k, v)) = arg.split_once('=') else {
         return Err(expected.into());
@@ -367,7 +365,7 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), String> {
         ("uniform", [a, b]) => {
             let (lo, hi) = (number(a)?, number(b)?);
             if lo >= hi {
-                return Err(format!("uniform(a,b) needs a < b (got {lo}, {hi})"));
+                return Err(format!("uniform(a,b) needs a < b (got {lo}, {hi})").into());
             }
             check_value(&key, lo)?;
             check_value(&key, hi)?;
@@ -376,7 +374,7 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), String> {
         ("normal", [mu, sd]) => {
             let (mu, sd) = (number(mu)?, number(sd)?);
             if sd <= 0.0 {
-                return Err(format!("normal(mu,sd) needs sd > 0 (got {sd})"));
+                return Err(format!("normal(mu,sd) needs sd > 0 (got {sd})").into());
             }
             Law::Normal { mu, sd }
         }
@@ -389,18 +387,19 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), String> {
                 .unwrap_or(p);
             let pct = number(p)?;
             if !(pct > 0.0 && pct < 100.0) {
-                return Err(format!("pct(±P) needs 0 < P < 100 (got {pct})"));
+                return Err(format!("pct(±P) needs 0 < P < 100 (got {pct})").into());
             }
             Law::Pct { pct }
         }
         ("uniform" | "normal", _) => {
-            return Err(format!("{} takes two numbers", name.trim()));
+            return Err(format!("{} takes two numbers", name.trim()).into());
         }
         ("pct", _) => return Err("pct takes one number, pct(±20)".into()),
         (other, _) => {
             return Err(format!(
                 "unknown distribution `{other}`: expected uniform(a,b), normal(mu,sd) or pct(±P)"
-            ));
+            )
+            .into());
         }
     };
     Ok((
@@ -446,19 +445,15 @@ pub fn draw(law: Law, nominal: f64, rng: &mut ChaCha8Rng) -> f64 {
 impl Plan {
     /// Loads the preset, applies `--set` and `--controllers`, and checks the sweep flags. Every
     /// error names its flag (`--vary plant.m2=0:9:10: 0 is out of range …`).
-    pub fn load(args: &SpecArgs<'_>) -> Result<Plan, String> {
-        let overrides = args
-            .set
-            .iter()
-            .map(|a| Override::parse(a).map_err(|e| format!("--set {a}: {e}")))
-            .collect::<Result<Vec<_>, _>>()?;
+    pub fn load(args: &SpecArgs<'_>) -> Result<Plan, SweepError> {
+        let overrides = preset::parse_overrides(args.set)?;
         let loaded = preset::load_with(args.preset, &overrides)?;
         Plan::compile(args, loaded.scenario)
     }
 
     /// Checks the sweep flags against `base` (the preset with `--set` applied) and builds the
     /// plan. Errors name their flag.
-    pub fn compile(args: &SpecArgs<'_>, mut base: Scenario) -> Result<Plan, String> {
+    pub fn compile(args: &SpecArgs<'_>, mut base: Scenario) -> Result<Plan, SweepError> {
         let set_paths = set_paths(args.set)?;
         if let Some(c) = args.controllers {
             apply_controllers(c, &set_paths, &mut base)?;
@@ -470,13 +465,13 @@ impl Plan {
         };
         let mut vary = Vec::new();
         for a in args.vary {
-            let (key, v) = parse_vary(a).map_err(|e| format!("--vary {a}: {e}"))?;
+            let (key, v) = parse_vary(a).map_err(|e| SweepError::flag(format!("--vary {a}"), e))?;
             claims.take(key, format!("--vary {a}"))?;
             vary.push(v);
         }
         let mut dist = Vec::new();
         for a in args.dist {
-            let (key, d) = parse_dist(a).map_err(|e| format!("--dist {a}: {e}"))?;
+            let (key, d) = parse_dist(a).map_err(|e| SweepError::flag(format!("--dist {a}"), e))?;
             claims.take(key, format!("--dist {a}"))?;
             dist.push(d);
         }
@@ -603,10 +598,10 @@ impl Plan {
     }
 
     /// Validates the scenario of run `index`: the error names the flag and the run.
-    pub fn check(&self, index: u64) -> Result<(), String> {
+    pub fn check(&self, index: u64) -> Result<(), SweepError> {
         let p = self.point(index);
         let s = self.scenario(&p);
-        let Some(bad) = preset::validate(&s).into_iter().next() else {
+        let Some(invalid) = preset::validate(&s).into_iter().next() else {
             return Ok(());
         };
         let values: Vec<String> = self
@@ -617,7 +612,7 @@ impl Plan {
             .collect();
         // The flag of the invalid key, or, for a rule that ties keys together (the step
         // count, say), every flag of the run.
-        let flag = self.flag_of(&bad.key).unwrap_or_else(|| {
+        let flags = self.flag_of(&invalid.key).unwrap_or_else(|| {
             let n = self.spec.vary.len();
             (0..self.keys.len())
                 .map(|i| {
@@ -630,10 +625,12 @@ impl Plan {
                 .collect::<Vec<_>>()
                 .join(", ")
         });
-        Err(format!(
-            "{flag}: run {index} ({}) is invalid: {bad}",
-            values.join(", ")
-        ))
+        Err(SweepError::InvalidRun {
+            flags,
+            index,
+            values: values.join(", "),
+            invalid: Box::new(invalid),
+        })
     }
 
     /// The `--set` arguments that make `armlab run PRESET` run `point` alone, bit-identically:
@@ -643,19 +640,13 @@ impl Plan {
     }
 }
 
-/// `--set X: message` → `message` (for errors of flags applied as overrides).
-fn strip_set(e: &str) -> &str {
-    e.split_once(": ").map_or(e, |(_, m)| m)
-}
-
 /// The parameter each `--set` touches, with its flag, to refuse a key both set and varied.
-fn set_paths(set: &[String]) -> Result<Vec<(String, String)>, String> {
-    set.iter()
-        .map(|s| {
-            let o = Override::parse(s).map_err(|e| format!("--set {s}: {e}"))?;
-            Ok((o.key.param.path.clone(), s.clone()))
-        })
-        .collect()
+fn set_paths(set: &[String]) -> Result<Vec<(String, String)>, SweepError> {
+    let overrides = preset::parse_overrides(set)?;
+    Ok(overrides
+        .into_iter()
+        .map(|o| (o.key.param.path.clone(), o.text))
+        .collect())
 }
 
 /// `--controllers c` applied to `base` (refused when a `--set` also sets them).
@@ -663,16 +654,17 @@ fn apply_controllers(
     c: &str,
     set_paths: &[(String, String)],
     base: &mut Scenario,
-) -> Result<(), String> {
+) -> Result<(), SweepError> {
+    let flag = || format!("--controllers {c}");
     if let Some((_, s)) = set_paths.iter().find(|(p, _)| p == "lab.controllers") {
-        return Err(format!(
-            "--controllers {c}: the controllers are also set by --set {s}; give one"
+        return Err(SweepError::flag(
+            flag(),
+            format!("the controllers are also set by --set {s}; give one"),
         ));
     }
     let o = Override::parse(&format!("lab.controllers={c}"))
-        .map_err(|e| format!("--controllers {c}: {e}"))?;
-    preset::apply_overrides(base, std::slice::from_ref(&o))
-        .map_err(|e| format!("--controllers {c}: {}", strip_set(&e)))
+        .map_err(|e| SweepError::flag(flag(), e))?;
+    preset::apply_override(base, &o).map_err(|e| SweepError::flag(flag(), e))
 }
 
 /// The keys the `--vary` and `--dist` flags claim, each at most once and none also `--set`.
@@ -684,19 +676,14 @@ struct Claims<'a> {
 
 impl Claims<'_> {
     /// Claims `key` for `flag`; the error names both flags.
-    fn take(&mut self, key: Key, flag: String) -> Result<(), String> {
+    fn take(&mut self, key: Key, flag: String) -> Result<(), SweepError> {
         if let Some(i) = self.keys.iter().position(|k| k.path() == key.path()) {
-            return Err(format!(
-                "{flag}: {} is already varied by {}",
-                key.path(),
-                self.flags[i]
-            ));
+            let m = format!("{} is already varied by {}", key.path(), self.flags[i]);
+            return Err(SweepError::flag(flag, m));
         }
         if let Some((_, s)) = self.set_paths.iter().find(|(p, _)| *p == key.param.path) {
-            return Err(format!(
-                "{flag}: {} is also set by --set {s}; give one",
-                key.path()
-            ));
+            let m = format!("{} is also set by --set {s}; give one", key.path());
+            return Err(SweepError::flag(flag, m));
         }
         self.keys.push(key);
         self.flags.push(flag);
@@ -705,54 +692,60 @@ impl Claims<'_> {
 }
 
 /// `--samples`, `--dist` and `--seed` go together, and there is something to sweep.
-fn check_monte_carlo(args: &SpecArgs<'_>, vary: &[Vary], dist: &[Dist]) -> Result<(), String> {
+fn check_monte_carlo(args: &SpecArgs<'_>, vary: &[Vary], dist: &[Dist]) -> Result<(), SweepError> {
     match (args.samples, dist.is_empty()) {
-        (Some(0), _) => return Err("--samples 0: expected at least 1".into()),
+        (Some(0), _) => return Err(SweepError::flag("--samples 0", "expected at least 1")),
         (Some(n), true) => {
-            return Err(format!(
-                "--samples {n}: Monte Carlo needs at least one --dist KEY=LAW"
+            return Err(SweepError::flag(
+                format!("--samples {n}"),
+                "Monte Carlo needs at least one --dist KEY=LAW",
             ));
         }
         (None, false) => {
-            return Err(format!(
-                "--dist {}: Monte Carlo needs --samples N",
-                dist[0].arg
+            return Err(SweepError::flag(
+                format!("--dist {}", dist[0].arg),
+                "Monte Carlo needs --samples N",
             ));
         }
         _ => {}
     }
     if args.seed.is_some() && args.samples.is_none() {
-        return Err("--seed: only Monte Carlo (--samples N) draws from a seed".into());
+        return Err(SweepError::flag(
+            "--seed",
+            "only Monte Carlo (--samples N) draws from a seed",
+        ));
     }
     if vary.is_empty() && args.samples.is_none() {
-        return Err(
-            "nothing to sweep: give --vary KEY=START:STOP:N (or KEY=v1,v2,…), or \
-             --samples N with --dist KEY=LAW"
-                .into(),
-        );
+        return Err(SweepError::NothingToSweep);
     }
     Ok(())
 }
 
 /// The runs of the sweep: the grid's points times the samples, at most [`MAX_RUNS`].
-fn count_runs(samples: Option<u64>, vary: &[Vary]) -> Result<u64, String> {
+fn count_runs(samples: Option<u64>, vary: &[Vary]) -> Result<u64, SweepError> {
     let mut total: u64 = samples.unwrap_or(1);
     for v in vary {
         total = total
             .checked_mul(v.values.len() as u64)
             .filter(|&t| t <= MAX_RUNS)
-            .ok_or_else(|| format!("--vary {}: the sweep has more than {MAX_RUNS} runs", v.arg))?;
+            .ok_or_else(|| {
+                SweepError::flag(
+                    format!("--vary {}", v.arg),
+                    format!("the sweep has more than {MAX_RUNS} runs"),
+                )
+            })?;
     }
     if total > MAX_RUNS {
-        return Err(format!(
-            "--samples: the sweep has {total} runs, more than {MAX_RUNS}"
+        return Err(SweepError::flag(
+            "--samples",
+            format!("the sweep has {total} runs, more than {MAX_RUNS}"),
         ));
     }
     Ok(total)
 }
 
 /// Both ends of every `pct(±P)` law, around its key's base value, are in the key's range.
-fn check_pct_ends(dist: &[Dist], keys: &[Key], nominal: &[f64]) -> Result<(), String> {
+fn check_pct_ends(dist: &[Dist], keys: &[Key], nominal: &[f64]) -> Result<(), SweepError> {
     for (d, &nom) in dist.iter().zip(nominal) {
         let Law::Pct { pct } = d.law else {
             continue;
@@ -761,8 +754,15 @@ fn check_pct_ends(dist: &[Dist], keys: &[Key], nominal: &[f64]) -> Result<(), St
             continue;
         };
         for end in [nom * (1.0 - pct / 100.0), nom * (1.0 + pct / 100.0)] {
-            check_value(&key, end)
-                .map_err(|e| format!("--dist {}: around the base value {nom}: {e}", d.arg))?;
+            check_value(&key, end).map_err(|e| {
+                SweepError::flag(
+                    format!("--dist {}", d.arg),
+                    ArgError::AroundBase {
+                        nominal: nom,
+                        problem: Box::new(e),
+                    },
+                )
+            })?;
         }
     }
     Ok(())
@@ -777,7 +777,7 @@ mod tests {
         preset::parse(preset::builtin("case1-m2-3").unwrap()).unwrap()
     }
 
-    fn plan(vary: &[&str], samples: Option<u64>, dist: &[&str]) -> Result<Plan, String> {
+    fn plan(vary: &[&str], samples: Option<u64>, dist: &[&str]) -> Result<Plan, SweepError> {
         let vary: Vec<String> = vary.iter().map(|s| s.to_string()).collect();
         let dist: Vec<String> = dist.iter().map(|s| s.to_string()).collect();
         let args = SpecArgs {
@@ -827,7 +827,7 @@ mod tests {
             ("computed_torque.kp=1,2", "vary one element"),
             ("name=1,2", "not a number"),
         ] {
-            let e = parse_vary(arg).unwrap_err();
+            let e = parse_vary(arg).unwrap_err().to_string();
             assert!(e.contains(want), "{arg}: {e}");
         }
     }
@@ -844,7 +844,7 @@ mod tests {
             ("plant.m1=uniform", "expected KEY="),
             ("fnn.p=uniform(2,3)", "whole numbers"),
         ] {
-            let e = parse_dist(arg).unwrap_err();
+            let e = parse_dist(arg).unwrap_err().to_string();
             assert!(e.contains(want), "{arg}: {e}");
         }
         for ok in [
@@ -943,7 +943,7 @@ mod tests {
                 "--dist plant.m2=pct(10): plant.m2 is already varied",
             ),
         ] {
-            let e = plan(vary, samples, dist).unwrap_err();
+            let e = plan(vary, samples, dist).unwrap_err().to_string();
             assert!(e.contains(want), "{e}");
         }
     }
@@ -951,7 +951,10 @@ mod tests {
     #[test]
     fn a_draw_out_of_range_is_found_by_check() {
         let p = plan(&[], Some(200), &["plant.m1=normal(0.4,1)"]).unwrap();
-        let bad = (0..p.total()).find_map(|i| p.check(i).err()).unwrap();
+        let bad = (0..p.total())
+            .find_map(|i| p.check(i).err())
+            .unwrap()
+            .to_string();
         assert!(
             bad.starts_with("--dist plant.m1=normal(0.4,1): run "),
             "{bad}"
@@ -963,8 +966,8 @@ mod tests {
     fn a_rule_across_keys_names_the_flags_of_the_run() {
         // 1 s at dt = 1e-7 s is 1e7 steps: allowed; 30 s is not.
         let p = plan(&["sim.dt_s=0.001,1e-7"], None, &[]).unwrap();
-        assert_eq!(p.check(0), Ok(()));
-        let e = p.check(1).unwrap_err();
+        assert!(p.check(0).is_ok());
+        let e = p.check(1).unwrap_err().to_string();
         assert!(e.starts_with("--vary sim.dt_s=0.001,1e-7: run 1"), "{e}");
         assert!(e.contains("sim.duration_s"), "{e}");
     }

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use super::error::{FileError, SweepError};
 use super::rows::{Columns, Row, for_each_record};
 use super::{SweepMeta, meta_path};
 
@@ -21,10 +22,10 @@ pub struct SweepTable {
 
 impl SweepTable {
     /// Reads `csv` and the sidecar beside it (`FILE.meta.json`). Errors name the file.
-    pub fn load(csv: &Path) -> Result<SweepTable, String> {
+    pub fn load(csv: &Path) -> Result<SweepTable, SweepError> {
         let meta = SweepMeta::read(&meta_path(csv))?;
         let file =
-            std::fs::File::open(csv).map_err(|e| format!("{}: cannot read: {e}", csv.display()))?;
+            std::fs::File::open(csv).map_err(|e| SweepError::file(csv, FileError::Read(e)))?;
         let name = csv
             .file_name()
             .map_or_else(|| csv.display().to_string(), |n| n.to_string_lossy().into());
@@ -36,8 +37,10 @@ impl SweepTable {
         name: &str,
         meta: SweepMeta,
         csv: impl std::io::Read,
-    ) -> Result<SweepTable, String> {
-        let columns = meta.layout().map_err(|e| format!("{name}: {e}"))?;
+    ) -> Result<SweepTable, SweepError> {
+        let columns = meta
+            .layout()
+            .map_err(|e| SweepError::file(name, FileError::Columns(e)))?;
         let mut rows = Vec::new();
         for_each_record(name, csv, &columns, |r| {
             rows.push(r);

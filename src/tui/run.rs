@@ -19,7 +19,6 @@ use ratatui::{DefaultTerminal, Terminal};
 use crate::app::keymap::action_for;
 use crate::app::{Action, App, Config, Effect, update};
 use crate::preset::{self, Loaded};
-use crate::schema::Override;
 use crate::tui::term;
 use crate::ui::{self, Cache, ColorMode, Theme};
 
@@ -54,18 +53,15 @@ pub fn theme_from_env(m: Marker) -> Theme {
 /// The preset to open: the named one, or the built-in default, with `--set` overrides (an
 /// error names the flag: `--set plant.m2=abc: expected a number`).
 pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
-    let overrides = set
-        .iter()
-        .map(|a| Override::parse(a).map_err(|e| format!("--set {a}: {e}")))
-        .collect::<Result<Vec<_>, _>>()?;
-    match preset {
+    let loaded = preset::parse_overrides(set).and_then(|overrides| match preset {
         Some(p) => preset::load_with(p, &overrides),
         None => {
             let mut l = preset::default_preset();
             preset::apply_overrides(&mut l.scenario, &overrides)?;
             Ok(l)
         }
-    }
+    });
+    loaded.map_err(|e| e.to_string())
 }
 
 /// Carries out one effect, blocking, and returns the action that reports its result (none for
@@ -77,7 +73,8 @@ pub fn perform(effect: Effect) -> Option<Action> {
         Effect::ListPresets { dir } => Action::PresetsListed(preset::list(dir.as_deref())),
         Effect::LoadPreset(source) => {
             let arg = source.label();
-            Action::PresetLoaded(Box::new(preset::load_source(&source, &arg)))
+            let loaded = preset::load_source(&source, &arg).map_err(|e| e.to_string());
+            Action::PresetLoaded(Box::new(loaded))
         }
         Effect::SavePreset { dir, stem, text } => {
             Action::PresetSaved(save_preset(&dir, &stem, &text))
@@ -164,7 +161,7 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
         }
         let j = match std::fs::read_to_string(file)
             .map_err(|e| e.to_string())
-            .and_then(|t| crate::files::journal::Journal::parse(&t))
+            .and_then(|t| crate::files::journal::Journal::parse(&t).map_err(|e| e.to_string()))
         {
             Ok(j) => j,
             Err(e) => return fail(&format!("--replay {}: {e}", file.display())),
