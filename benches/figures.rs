@@ -5,7 +5,7 @@
 
 use std::hint::black_box;
 
-use armlab::figures::{self, FigureData, Format, Options};
+use armlab::figures::{self, FigureData, FigureOptions, Format};
 use armlab::preset;
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -22,9 +22,9 @@ fn benches(c: &mut Criterion) {
             b.iter(|| black_box(FigureData::from_lab_run(&scn, stem)))
         });
         g.bench_function(format!("{stem}_30s_collect_and_render_both"), |b| {
-            let opts = Options {
+            let opts = FigureOptions {
                 format: Format::Both,
-                ..Options::default()
+                ..FigureOptions::default()
             };
             b.iter(|| {
                 let data = FigureData::from_lab_run(black_box(&scn), stem);
@@ -33,9 +33,9 @@ fn benches(c: &mut Criterion) {
         });
         let data = FigureData::from_lab_run(&scn, stem);
         for format in [Format::Svg, Format::Png, Format::Both] {
-            let opts = Options {
+            let opts = FigureOptions {
                 format,
-                ..Options::default()
+                ..FigureOptions::default()
             };
             g.bench_function(format!("{stem}_30s_render_all_{format}"), |b| {
                 b.iter(|| {

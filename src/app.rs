@@ -34,6 +34,7 @@ pub use session::{
 pub use tune::{TUNE_CEILING, TUNE_FLOOR};
 pub use update::update;
 pub use view::{
-    ErrorView, Leave, MIN_WINDOW_S, Mode, Overlay, Panel, StatusLine, View, WINDOW_S, panels_of,
+    ErrorView, Leave, MIN_WINDOW_S, Mode, Overlay, Panel, StatusLine, ViewState, WINDOW_S,
+    panels_of,
 };
 pub use workbench::{App, Config};

@@ -41,6 +41,7 @@ use plotters::style::FontStyle;
 
 use crate::sim::fnn::Fnn;
 use crate::sim::fuzzy::FuzzyParams;
+pub use crate::sweep::table::MapCell;
 
 pub use adapter::{MinMaxDecimator, RmsCurve};
 
@@ -207,16 +208,16 @@ pub enum Format {
 
 /// Rendering options.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Options {
+pub struct FigureOptions {
     /// File formats.
     pub format: Format,
     /// Width and height (px), within [`WIDTH_RANGE`] × [`HEIGHT_RANGE`].
     pub size: (u32, u32),
 }
 
-impl Default for Options {
+impl Default for FigureOptions {
     fn default() -> Self {
-        Options {
+        FigureOptions {
             format: Format::Svg,
             size: DEFAULT_SIZE,
         }
@@ -344,7 +345,10 @@ pub fn file_names(stem: &str, with_fnn: bool, format: Format) -> Vec<String> {
 
 /// Renders every figure of `data`: (file name, bytes) pairs, `<stem>-<figure>.svg` and/or `.png`
 /// in the order of [`figure_names`] (the names of [`file_names`]).
-pub fn render(data: &FigureData, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
+pub fn render(
+    data: &FigureData,
+    opts: &FigureOptions,
+) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
     check_size(opts.size).map_err(|why| FigureError::Size {
         given: format!("{}x{}", opts.size.0, opts.size.1),
         why,
@@ -373,17 +377,6 @@ pub fn render(data: &FigureData, opts: &Options) -> Result<Vec<(String, Vec<u8>)
         }
     }
     Ok(out)
-}
-
-/// One cell of a robustness map.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum MapCell {
-    /// The value shown (the worst of the cell's runs).
-    Value(f64),
-    /// The controller shown diverged (in the ratio map: fuzzy + FNN did).
-    Diverged,
-    /// No run there, or the measure is undefined.
-    Missing,
 }
 
 /// A `--vary` axis of a sweep.
@@ -494,7 +487,7 @@ pub fn sweep_file_names(data: &SweepData, format: Format) -> Vec<String> {
 /// Renders the figures of a sweep: (file name, bytes) in the order of [`sweep_file_names`].
 pub fn render_sweep(
     data: &SweepData,
-    opts: &Options,
+    opts: &FigureOptions,
 ) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
     check_size(opts.size).map_err(|why| FigureError::Size {
         given: format!("{}x{}", opts.size.0, opts.size.1),

@@ -10,8 +10,8 @@ pub mod text;
 pub use builtin::{BUILTIN, TABLED, builtin};
 pub use error::{FuzzyError, FuzzyProblem, LoadError, ReadError, SetError, preset_message};
 pub use load::{
-    Entry, Loaded, MAX_FUZZY_BYTES, MAX_PRESET_BYTES, Source, apply_override, apply_overrides,
-    builtin_stem, default_preset, digest, list, load, load_source, load_with, parse_overrides,
-    read_fuzzy, read_system, read_text, read_text_limited,
+    Loaded, MAX_FUZZY_BYTES, MAX_PRESET_BYTES, PresetEntry, Source, apply_override,
+    apply_overrides, builtin_stem, default_preset, digest, list, load, load_source, load_with,
+    parse_overrides, read_fuzzy, read_system, read_text, read_text_limited,
 };
 pub use text::{Invalid, Location, MAX_STEPS, PresetError, parse, validate};

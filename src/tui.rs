@@ -1,6 +1,8 @@
 //! The workbench's edge: the only code that touches the terminal. [`run`] is the event loop,
-//! [`term`] the hold on the terminal (raw mode, signals, a lost terminal).
+//! [`term`] the hold on the terminal (raw mode, signals, a lost terminal), [`effects`] the file
+//! I/O the workbench asks for.
 
+pub mod effects;
 pub mod run;
 pub mod term;
 

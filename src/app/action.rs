@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 
-use crate::files::export::{ExportPlan, StepLog};
+use crate::files::export::StepLog;
 use crate::files::journal;
-use crate::preset::{Entry, Loaded, Source};
+use crate::preset::{Loaded, PresetEntry, Source};
 use crate::report::Report;
 use crate::sim::Scenario;
 
@@ -120,7 +120,7 @@ pub enum Action {
     /// An [`Effect::Export`] finished: the files written, or the whole message of its failure.
     ExportDone(Result<Vec<PathBuf>, String>),
     /// An [`Effect::ListPresets`] finished.
-    PresetsListed(Vec<Entry>),
+    PresetsListed(Vec<PresetEntry>),
     /// An [`Effect::LoadPreset`] finished: the preset, or the whole message of its failure.
     PresetLoaded(Box<Result<Loaded, String>>),
     /// An [`Effect::SavePreset`] finished: the file written, or the whole message of its failure.
@@ -169,7 +169,8 @@ pub enum Effect {
     Record(String),
 }
 
-/// An export, as data: the log snapshot, where it goes, and what the sidecar says.
+/// An export, as data: the log snapshot, where it goes, and what the sidecar says. The edge
+/// carries it out ([`crate::tui::effects::export`], on a worker thread).
 #[derive(Debug)]
 pub struct ExportJob {
     /// The target folder (created when missing).
@@ -186,19 +187,4 @@ pub struct ExportJob {
     pub initial: Scenario,
     /// Rows written so far, for the status line.
     pub progress: Arc<AtomicU64>,
-}
-
-impl ExportJob {
-    /// Carries the export out (blocking: file I/O). Never overwrites a file.
-    pub fn run(&self) -> Result<Vec<PathBuf>, String> {
-        std::fs::create_dir_all(&self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
-        let plan = ExportPlan::unique(&self.dir, &self.stem, &self.log.kinds());
-        let session = crate::files::export::Provenance {
-            initial_params: &self.initial,
-            changes: &self.changes,
-        };
-        self.log
-            .export(plan, false, &self.report, Some(&session), &self.progress)
-            .map_err(|e| e.to_string())
-    }
 }

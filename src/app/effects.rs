@@ -7,7 +7,7 @@ use super::action::Effect;
 use super::view::{Leave, Overlay};
 use super::workbench::App;
 use crate::files::journal::Event;
-use crate::preset::{Entry, Loaded, Source};
+use crate::preset::{Loaded, PresetEntry, Source};
 
 impl App {
     /// Exports the run so far (unless one is still being written, or nothing ran yet).
@@ -144,7 +144,7 @@ impl App {
     }
 
     /// The preset list arrived: the picker opens on the preset open now.
-    pub(super) fn open_picker(&mut self, entries: Vec<Entry>) {
+    pub(super) fn open_picker(&mut self, entries: Vec<PresetEntry>) {
         let stem = self.stem();
         let cursor = entries
             .iter()

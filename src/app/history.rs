@@ -1,4 +1,4 @@
-//! History for the plots: the whole run so far as decimated samples ([`Trace`], which halves its
+//! History for the plots: the whole run so far as decimated samples ([`PlotTrace`], which halves its
 //! resolution when full, so a run of any length fits), and the RMS error per trajectory period.
 
 use crate::sim::controller::Signals;
@@ -17,17 +17,17 @@ pub struct CtlSample {
 
 /// One plotted sample of every controller still running.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Sample {
+pub struct PlotSample {
     /// Simulated time (s).
     pub t_s: f64,
     /// By controller; a stopped (diverged) controller has none.
     pub ctl: ByController<CtlSample>,
 }
 
-impl Sample {
+impl PlotSample {
     /// The sample of one lockstep step.
     pub fn from_step(step: &LabStep) -> Self {
-        Sample {
+        PlotSample {
             t_s: step.t_s,
             ctl: step.records.map(|_, r| CtlSample {
                 e: finite(r.e),
@@ -63,18 +63,18 @@ fn finite(v: [f64; 2]) -> [f64; 2] {
 /// The whole run so far, decimated: a sample every `every` steps, at most `cap` samples. When
 /// full, every other sample goes and `every` doubles, so the trace always spans t = 0 to now.
 #[derive(Clone, Debug)]
-pub struct Trace {
-    samples: Vec<Sample>,
+pub struct PlotTrace {
+    samples: Vec<PlotSample>,
     every: u64,
     base: u64,
     cap: usize,
 }
 
-impl Trace {
+impl PlotTrace {
     /// An empty trace sampling every `every` (≥ 1) steps, holding at most `cap` (≥ 4) samples.
     pub fn new(every: u64, cap: usize) -> Self {
         let every = every.max(1);
-        Trace {
+        PlotTrace {
             samples: Vec::new(),
             every,
             base: every,
@@ -83,7 +83,7 @@ impl Trace {
     }
 
     /// Offers the sample of step `k`; kept when `k` falls on the current decimation.
-    pub fn offer(&mut self, k: u64, sample: impl FnOnce() -> Sample) {
+    pub fn offer(&mut self, k: u64, sample: impl FnOnce() -> PlotSample) {
         if !k.is_multiple_of(self.every) {
             return;
         }
@@ -122,19 +122,19 @@ impl Trace {
     }
 
     /// Samples oldest first.
-    pub fn iter(&self) -> std::slice::Iter<'_, Sample> {
+    pub fn iter(&self) -> std::slice::Iter<'_, PlotSample> {
         self.samples.iter()
     }
 
     /// The samples with t in [t0, t1].
-    pub fn between(&self, t0: f64, t1: f64) -> &[Sample] {
+    pub fn between(&self, t0: f64, t1: f64) -> &[PlotSample] {
         let a = self.samples.partition_point(|s| s.t_s < t0);
         let b = self.samples.partition_point(|s| s.t_s <= t1);
         &self.samples[a..b.max(a)]
     }
 
     /// The newest sample.
-    pub fn last(&self) -> Option<&Sample> {
+    pub fn last(&self) -> Option<&PlotSample> {
         self.samples.last()
     }
 
@@ -217,7 +217,7 @@ impl<T: Clone> Ring<T> {
 /// learning signal over a run (the FNN's should fall period by period), one
 /// [`metrics::PeriodRms`] per controller and joint.
 #[derive(Clone, Debug)]
-pub struct PeriodRms {
+pub struct PeriodLog {
     period_s: f64,
     acc: ByController<[metrics::PeriodRms; 2]>,
     /// Finished periods, oldest first: by controller, RMS e per joint (rad); NaN for a
@@ -229,7 +229,7 @@ pub struct PeriodRms {
     pub count: u64,
 }
 
-impl PeriodRms {
+impl PeriodLog {
     /// Accumulates periods of `period_s` for `kinds`, keeping the last `cap`.
     pub fn new(
         period_s: f64,
@@ -237,7 +237,7 @@ impl PeriodRms {
         kinds: impl IntoIterator<Item = crate::sim::ControllerKind>,
     ) -> Self {
         let acc = metrics::PeriodRms::new(period_s);
-        PeriodRms {
+        PeriodLog {
             period_s,
             acc: ByController::from_kinds(kinds, |_| [acc; 2]),
             done: Ring::new(cap),
@@ -247,7 +247,7 @@ impl PeriodRms {
     }
 
     /// Adds one sample at time `t_s`.
-    pub fn push(&mut self, s: &Sample) {
+    pub fn push(&mut self, s: &PlotSample) {
         let mut closed: Option<ByController<[f64; 2]>> = None;
         for (k, acc) in self.acc.iter_mut() {
             for j in 0..2 {
@@ -293,8 +293,8 @@ impl PeriodRms {
 mod tests {
     use super::*;
 
-    fn sample(t: f64) -> Sample {
-        Sample {
+    fn sample(t: f64) -> PlotSample {
+        PlotSample {
             t_s: t,
             ctl: ByController::new(),
         }
@@ -302,7 +302,7 @@ mod tests {
 
     #[test]
     fn the_trace_spans_the_whole_run_at_any_length() {
-        let mut tr = Trace::new(10, 8);
+        let mut tr = PlotTrace::new(10, 8);
         for k in 0..1000u64 {
             tr.offer(k, || sample(k as f64));
         }
@@ -341,14 +341,14 @@ mod tests {
     #[test]
     fn period_rms_of_a_constant_is_the_constant() {
         use crate::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
-        let mut p = PeriodRms::new(1.0, 8, [FF, CT]);
+        let mut p = PeriodLog::new(1.0, 8, [FF, CT]);
         let ctl = |e: [f64; 2]| CtlSample {
             e,
             tau: [0.0; 2],
             signals: Default::default(),
         };
         for k in 0..3000 {
-            let mut s = Sample {
+            let mut s = PlotSample {
                 t_s: k as f64 * 1e-3,
                 ctl: ByController::new(),
             };

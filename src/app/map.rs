@@ -3,63 +3,52 @@
 //! action; [`crate::ui::map`] draws it.
 
 use crate::sim::ControllerKind;
+use crate::sim::metrics::Measure;
 use crate::sweep::rows::{Row, RowOutcome};
-use crate::sweep::table::SweepTable;
+use crate::sweep::table::{MapCell, SweepTable};
 
-/// A measure a cell shows.
+/// What a cell shows: one of the paper's measures, or the steps with the torque clamped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Measure {
-    /// Largest |e| over the steady window (rad).
-    Msse,
-    /// Mean-square error (rad²).
-    Mse,
-    /// Mean-square torque (N²·m²).
-    Msat,
-    /// Settling time (s).
-    Ts,
+pub enum MapMeasure {
+    /// One of the paper's measures.
+    Paper(Measure),
     /// Steps with the torque clamped.
     Clamped,
 }
 
-impl Measure {
+impl MapMeasure {
     /// Every measure, in the order `next_measure` cycles.
-    pub const ALL: [Measure; 5] = [
-        Measure::Msse,
-        Measure::Mse,
-        Measure::Msat,
-        Measure::Ts,
-        Measure::Clamped,
+    pub const ALL: [MapMeasure; 5] = [
+        MapMeasure::Paper(Measure::Msse),
+        MapMeasure::Paper(Measure::Mse),
+        MapMeasure::Paper(Measure::Msat),
+        MapMeasure::Paper(Measure::Ts),
+        MapMeasure::Clamped,
     ];
 
     /// Its name.
     pub fn name(self) -> &'static str {
         match self {
-            Measure::Msse => "msse",
-            Measure::Mse => "mse",
-            Measure::Msat => "msat",
-            Measure::Ts => "ts",
-            Measure::Clamped => "clamped steps",
+            MapMeasure::Paper(m) => m.name(),
+            MapMeasure::Clamped => "clamped steps",
         }
     }
 
     /// Its unit.
     pub fn unit(self) -> &'static str {
         match self {
-            Measure::Msse => "rad",
-            Measure::Mse => "rad²",
-            Measure::Msat => "N²·m²",
-            Measure::Ts => "s",
-            Measure::Clamped => "steps",
+            MapMeasure::Paper(m) => m.unit(),
+            MapMeasure::Clamped => "steps",
         }
     }
 
     fn of(self, o: &RowOutcome, j: usize) -> Option<f64> {
         match self {
-            Measure::Msse => o.msse[j],
-            Measure::Mse => o.mse[j],
-            Measure::Msat => o.msat[j],
-            Measure::Ts => o.ts[j],
-            Measure::Clamped => Some(o.clamped[j] as f64),
+            MapMeasure::Paper(Measure::Msse) => o.msse[j],
+            MapMeasure::Paper(Measure::Mse) => o.mse[j],
+            MapMeasure::Paper(Measure::Msat) => o.msat[j],
+            MapMeasure::Paper(Measure::Ts) => o.ts[j],
+            MapMeasure::Clamped => Some(o.clamped[j] as f64),
         }
     }
 }
@@ -71,17 +60,6 @@ pub enum Shown {
     Controller(ControllerKind),
     /// Computed torque's measure over fuzzy + FNN's: how many times lower fuzzy + FNN's is.
     Ratio,
-}
-
-/// What one cell (or run) holds.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Cell {
-    /// A value.
-    Value(f64),
-    /// A controller shown diverged.
-    Diverged,
-    /// No run there, or the measure is undefined.
-    Missing,
 }
 
 /// What `Enter` opens: a preset with the `--set` overrides of one run.
@@ -101,7 +79,7 @@ pub struct MapState {
     /// Grid: the cell (x, y from the bottom). Distribution: (rank, 0), rank 0 the smallest.
     pub cursor: (usize, usize),
     /// The measure.
-    pub measure: Measure,
+    pub measure: MapMeasure,
     /// The joint (0 or 1).
     pub joint: usize,
     /// The controller, or the CT / FF ratio.
@@ -122,7 +100,7 @@ impl MapState {
             .unwrap_or(ControllerKind::FuzzyFnn);
         MapState {
             cursor: (0, 0),
-            measure: Measure::Msse,
+            measure: MapMeasure::Paper(Measure::Msse),
             joint: 0,
             shown: Shown::Controller(kind),
             log: true,
@@ -147,11 +125,11 @@ impl MapState {
 
     /// The next measure (msse → mse → msat → ts → clamped → msse).
     pub fn next_measure(&mut self) {
-        let i = Measure::ALL
+        let i = MapMeasure::ALL
             .iter()
             .position(|&m| m == self.measure)
             .unwrap_or(0);
-        self.measure = Measure::ALL[(i + 1) % Measure::ALL.len()];
+        self.measure = MapMeasure::ALL[(i + 1) % MapMeasure::ALL.len()];
     }
 
     /// Joint 1 ↔ joint 2.
@@ -181,45 +159,48 @@ impl MapState {
     }
 
     /// The value of one run.
-    pub fn value(&self, row: &Row) -> Cell {
+    pub fn value(&self, row: &Row) -> MapCell {
         let j = self.joint.min(1);
         let get = |k: ControllerKind| row.results.get(k);
         match self.shown {
             Shown::Controller(k) => match get(k) {
-                None => Cell::Missing,
-                Some(o) if o.diverged() => Cell::Diverged,
-                Some(o) => self.measure.of(o, j).map_or(Cell::Missing, Cell::Value),
+                None => MapCell::Missing,
+                Some(o) if o.diverged() => MapCell::Diverged,
+                Some(o) => self
+                    .measure
+                    .of(o, j)
+                    .map_or(MapCell::Missing, MapCell::Value),
             },
             Shown::Ratio => {
                 let (Some(ff), Some(ct)) = (
                     get(ControllerKind::FuzzyFnn),
                     get(ControllerKind::ComputedTorque),
                 ) else {
-                    return Cell::Missing;
+                    return MapCell::Missing;
                 };
                 if ff.diverged() {
-                    return Cell::Diverged;
+                    return MapCell::Diverged;
                 }
                 if ct.diverged() {
-                    return Cell::Value(f64::INFINITY);
+                    return MapCell::Value(f64::INFINITY);
                 }
                 match (self.measure.of(ct, j), self.measure.of(ff, j)) {
-                    (Some(c), Some(f)) if f > 0.0 => Cell::Value(c / f),
-                    (Some(c), Some(_)) if c > 0.0 => Cell::Value(f64::INFINITY),
-                    _ => Cell::Missing,
+                    (Some(c), Some(f)) if f > 0.0 => MapCell::Value(c / f),
+                    (Some(c), Some(_)) if c > 0.0 => MapCell::Value(f64::INFINITY),
+                    _ => MapCell::Missing,
                 }
             }
         }
     }
 
     /// Which of two values of one cell is worse (the one the cell shows).
-    fn worse(&self, a: Cell, b: Cell) -> bool {
+    fn worse(&self, a: MapCell, b: MapCell) -> bool {
         match (a, b) {
-            (Cell::Diverged, _) => false,
-            (_, Cell::Diverged) => true,
-            (_, Cell::Missing) => false,
-            (Cell::Missing, _) => true,
-            (Cell::Value(x), Cell::Value(y)) => match self.shown {
+            (MapCell::Diverged, _) => false,
+            (_, MapCell::Diverged) => true,
+            (_, MapCell::Missing) => false,
+            (MapCell::Missing, _) => true,
+            (MapCell::Value(x), MapCell::Value(y)) => match self.shown {
                 Shown::Ratio => y < x,
                 Shown::Controller(_) => y > x,
             },
@@ -227,9 +208,9 @@ impl MapState {
     }
 
     /// Grid: per cell (x, y from the bottom), the shown value and the row showing it.
-    pub fn cells<'t>(&self, table: &'t SweepTable) -> Vec<Vec<(Cell, Option<&'t Row>)>> {
+    pub fn cells<'t>(&self, table: &'t SweepTable) -> Vec<Vec<(MapCell, Option<&'t Row>)>> {
         let (nx, ny) = table.grid_size();
-        let mut out = vec![vec![(Cell::Missing, None); ny]; nx];
+        let mut out = vec![vec![(MapCell::Missing, None); ny]; nx];
         for row in &table.rows {
             let (x, y) = table.cell_of(row.index);
             let Some(slot) = out.get_mut(x).and_then(|c| c.get_mut(y)) else {
@@ -245,12 +226,12 @@ impl MapState {
 
     /// Distribution: the runs sorted by their shown value (smallest first; diverged, then
     /// missing, last).
-    pub fn sorted<'t>(&self, table: &'t SweepTable) -> Vec<(Cell, &'t Row)> {
-        let mut v: Vec<(Cell, &Row)> = table.rows.iter().map(|r| (self.value(r), r)).collect();
-        let key = |c: &Cell| match c {
-            Cell::Value(x) => (0, *x),
-            Cell::Diverged => (1, 0.0),
-            Cell::Missing => (2, 0.0),
+    pub fn sorted<'t>(&self, table: &'t SweepTable) -> Vec<(MapCell, &'t Row)> {
+        let mut v: Vec<(MapCell, &Row)> = table.rows.iter().map(|r| (self.value(r), r)).collect();
+        let key = |c: &MapCell| match c {
+            MapCell::Value(x) => (0, *x),
+            MapCell::Diverged => (1, 0.0),
+            MapCell::Missing => (2, 0.0),
         };
         v.sort_by(|a, b| {
             let (ka, kb) = (key(&a.0), key(&b.0));
@@ -262,7 +243,7 @@ impl MapState {
     }
 
     /// The run under the cursor and its value.
-    pub fn selected<'t>(&self, table: &'t SweepTable) -> Option<(Cell, &'t Row)> {
+    pub fn selected<'t>(&self, table: &'t SweepTable) -> Option<(MapCell, &'t Row)> {
         if table.is_grid() {
             let cells = self.cells(table);
             let (c, r) = *cells.get(self.cursor.0)?.get(self.cursor.1)?;

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::action::ExportJob;
-use super::history::{PeriodRms, Sample, Trace};
+use super::history::{PeriodLog, PlotSample, PlotTrace};
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
 use crate::report::Report;
@@ -165,8 +165,8 @@ pub struct Session {
     stem: String,
     source: String,
     fnn_initial: Option<Fnn>,
-    history: Trace,
-    periods: PeriodRms,
+    history: PlotTrace,
+    periods: PeriodLog,
     log: StepLog,
     /// This run's parameter changes since t = 0, and its values at t = 0.
     changes: Vec<journal::Entry>,
@@ -201,7 +201,7 @@ impl Session {
         let lab = Lab::new(scenario.clone());
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let period = scenario.trajectory.period_s();
-        let periods = PeriodRms::new(period, 64, kinds.iter().copied());
+        let periods = PeriodLog::new(period, 64, kinds.iter().copied());
         let signals = lab.runs().map(|_, r| r.controller().signals());
         Session {
             log: StepLog::new(dt, MAX_RECORDS, signals),
@@ -213,7 +213,7 @@ impl Session {
             preset: scenario,
             stem: crate::fmt::printable(stem).into_owned(),
             source: crate::fmt::printable(source).into_owned(),
-            history: Trace::new(sample_every, TRACE_CAP),
+            history: PlotTrace::new(sample_every, TRACE_CAP),
             periods,
             changes: Vec::new(),
             saved: None,
@@ -257,7 +257,7 @@ impl Session {
     }
 
     /// The plot history: the whole run so far, decimated.
-    pub fn history(&self) -> &Trace {
+    pub fn history(&self) -> &PlotTrace {
         &self.history
     }
 
@@ -267,7 +267,7 @@ impl Session {
     }
 
     /// RMS error per trajectory period.
-    pub fn periods(&self) -> &PeriodRms {
+    pub fn periods(&self) -> &PeriodLog {
         &self.periods
     }
 
@@ -541,9 +541,9 @@ fn differs(a: &Scenario, b: &Scenario) -> bool {
 }
 
 /// One lockstep step into the export log, the period RMS and the plot history.
-fn record(log: &mut StepLog, history: &mut Trace, periods: &mut PeriodRms, step: &LabStep) {
+fn record(log: &mut StepLog, history: &mut PlotTrace, periods: &mut PeriodLog, step: &LabStep) {
     log.push(step);
-    let sample = Sample::from_step(step);
+    let sample = PlotSample::from_step(step);
     periods.push(&sample);
     history.offer(step.k, || sample);
 }

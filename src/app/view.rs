@@ -3,7 +3,7 @@
 //! session (another preset) keeps the user's choices of focus, joint and error view.
 
 use super::map::MapState;
-use crate::preset::{Entry, Source};
+use crate::preset::{PresetEntry, Source};
 use crate::schema::Key;
 use crate::sim::{ByController, ControllerKind};
 use crate::sweep::table::SweepTable;
@@ -82,7 +82,7 @@ pub enum Overlay {
     /// The preset picker.
     Picker {
         /// Entries: the folder's files first, then the built-ins they do not replace.
-        entries: Vec<Entry>,
+        entries: Vec<PresetEntry>,
         /// The selected entry.
         cursor: usize,
     },
@@ -205,7 +205,7 @@ pub struct StatusLine {
 
 /// The view state: everything about how the session is shown, nothing about what it computes.
 #[derive(Debug)]
-pub struct View {
+pub struct ViewState {
     /// The focused panel (the visible tab in the compact layout).
     pub focus: Panel,
     /// The focused panel alone on the whole screen (`z`).
@@ -236,9 +236,9 @@ pub struct View {
     pub(super) sweep: Option<Box<(SweepTable, MapState)>>,
 }
 
-impl Default for View {
+impl Default for ViewState {
     fn default() -> Self {
-        View {
+        ViewState {
             focus: Panel::Errors,
             zoomed: false,
             joint: 0,
@@ -257,11 +257,11 @@ impl Default for View {
     }
 }
 
-impl View {
+impl ViewState {
     /// The view of another session: a fresh one that keeps the focus (when `panels` has it),
     /// the joint, the error view and the sweep.
-    pub(super) fn reopened(&mut self, panels: &[Panel]) -> View {
-        View {
+    pub(super) fn reopened(&mut self, panels: &[Panel]) -> ViewState {
+        ViewState {
             focus: if panels.contains(&self.focus) {
                 self.focus
             } else {
@@ -270,7 +270,7 @@ impl View {
             joint: self.joint,
             error_view: self.error_view,
             sweep: self.sweep.take(),
-            ..View::default()
+            ..ViewState::default()
         }
     }
 

@@ -1,14 +1,14 @@
 //! The workbench state: [`App`] holds the fixed [`Config`], the simulation [`Session`] and the
-//! [`View`] of it, and offers the UI one read API over both. Stepping the session (ticks,
+//! [`ViewState`] of it, and offers the UI one read API over both. Stepping the session (ticks,
 //! single steps, a replay's events) is here too, since a replay may open a preset or speak.
 
 use std::path::PathBuf;
 
 use super::action::Effect;
-use super::history::{PeriodRms, Trace};
+use super::history::{PeriodLog, PlotTrace};
 use super::map::MapState;
 use super::session::{Exporting, MAX_STEPS_PER_TICK, Session};
-use super::view::{Mode, Overlay, Panel, View, panels_of};
+use super::view::{Mode, Overlay, Panel, ViewState, panels_of};
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
 use crate::preset::Loaded;
@@ -51,7 +51,7 @@ pub struct App {
     /// [`App::advance`] for headless frames).
     session: Session,
     /// How the session is shown.
-    pub view: View,
+    pub view: ViewState,
     /// Set when the workbench should end.
     pub quit: bool,
 }
@@ -62,7 +62,7 @@ impl App {
         App {
             config,
             session: Session::new(scenario, stem, source),
-            view: View::default(),
+            view: ViewState::default(),
             quit: false,
         }
     }
@@ -136,12 +136,12 @@ impl App {
     }
 
     /// The plot history: the whole run so far, decimated.
-    pub fn history(&self) -> &Trace {
+    pub fn history(&self) -> &PlotTrace {
         self.session.history()
     }
 
     /// RMS error per trajectory period.
-    pub fn periods(&self) -> &PeriodRms {
+    pub fn periods(&self) -> &PeriodLog {
         self.session.periods()
     }
 
@@ -332,7 +332,7 @@ impl App {
     }
 
     /// A new session on `l`, keeping the clock's settings, an export under way, and the
-    /// view's choices (see [`View::reopened`]).
+    /// view's choices (see [`ViewState::reopened`]).
     pub(super) fn load(&mut self, l: Loaded) {
         let mut session = Session::new(l.scenario, &l.stem, &l.source);
         session.carry_over(&mut self.session);

@@ -10,13 +10,14 @@ use super::args::FiguresArgs;
 use super::load::load;
 use super::out::{Exit, Failed, emit, wrote};
 use super::paper::paper_reports;
-use crate::app::map::{self, MapState, Measure, Shown};
+use crate::app::map::{MapMeasure, MapState, Shown};
 use crate::figures::{
-    self, FigureData, Format, MapCell, Options, SweepAxis, SweepData, SweepDistribution, SweepMap,
-    SweepShape,
+    self, FigureData, FigureOptions, Format, MapCell, SweepAxis, SweepData, SweepDistribution,
+    SweepMap, SweepShape,
 };
 use crate::files::export::{check_targets, write_files};
 use crate::preset;
+use crate::sim::metrics::Measure;
 use crate::sim::{ControllerKind, Scenario};
 use crate::sweep::table::SweepTable;
 
@@ -87,7 +88,7 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
     }
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
     check_targets(out, &paths, force)?;
-    let opts = Options { format, size };
+    let opts = FigureOptions { format, size };
     let mut files = Vec::with_capacity(names.len());
     let mut diverged = Vec::new();
     for job in &jobs {
@@ -139,14 +140,14 @@ fn sweep(
     let names = figures::sweep_file_names(&data, format);
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
     check_targets(out, &paths, force)?;
-    let files = figures::render_sweep(&data, &Options { format, size })
+    let files = figures::render_sweep(&data, &FigureOptions { format, size })
         .map_err(|e| format!("{}: {e}", csv.display()))?;
     let written = write_files(out, &files, force)?;
     Ok(emit(&wrote(&written), Exit::Success))
 }
 
 /// The measure the sweep figures draw: msse, the paper's robustness measure.
-const SWEEP_MEASURE: Measure = Measure::Msse;
+const SWEEP_MEASURE: MapMeasure = MapMeasure::Paper(Measure::Msse);
 
 /// What a sweep CSV shows, ready to draw: for a grid, msse per controller and joint over the
 /// first two `--vary` keys (the worst run of each cell) and computed torque's over fuzzy +
@@ -224,7 +225,7 @@ fn grid(table: &SweepTable, state: &mut MapState) -> SweepShape {
                 state
                     .cells(table)
                     .into_iter()
-                    .map(|col| col.into_iter().map(|(c, _)| map_cell(c)).collect())
+                    .map(|col| col.into_iter().map(|(c, _)| c).collect())
                     .collect()
             });
             sweep_map(s, cells)
@@ -284,12 +285,12 @@ fn distribution(table: &SweepTable, state: &mut MapState) -> SweepShape {
                 let sorted = state.sorted(table);
                 diverged = sorted
                     .iter()
-                    .filter(|(c, _)| matches!(c, map::Cell::Diverged))
+                    .filter(|(c, _)| matches!(c, MapCell::Diverged))
                     .count();
                 sorted
                     .into_iter()
                     .filter_map(|(c, _)| match c {
-                        map::Cell::Value(v) if v.is_finite() => Some(v),
+                        MapCell::Value(v) if v.is_finite() => Some(v),
                         _ => None,
                     })
                     .collect()
@@ -303,14 +304,6 @@ fn distribution(table: &SweepTable, state: &mut MapState) -> SweepShape {
         })
         .collect();
     SweepShape::Distribution { controllers }
-}
-
-fn map_cell(c: map::Cell) -> MapCell {
-    match c {
-        map::Cell::Value(v) => MapCell::Value(v),
-        map::Cell::Diverged => MapCell::Diverged,
-        map::Cell::Missing => MapCell::Missing,
-    }
 }
 
 /// The axis name with its unit: `plant.m2 (kg)`.

@@ -328,7 +328,7 @@ pub fn builtin_stem(arg: &str) -> Option<&'static str> {
 
 /// One entry of the preset picker.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Entry {
+pub struct PresetEntry {
     /// What the list shows.
     pub label: String,
     /// What opening it loads.
@@ -337,7 +337,7 @@ pub struct Entry {
 
 /// The picker's list: the `*.toml` files of `dir` (sorted), then the built-ins whose stem no
 /// file there has. A file of a built-in's stem wins and says so.
-pub fn list(dir: Option<&Path>) -> Vec<Entry> {
+pub fn list(dir: Option<&Path>) -> Vec<PresetEntry> {
     let mut files: Vec<PathBuf> = dir
         .and_then(|d| std::fs::read_dir(d).ok())
         .map(|rd| {
@@ -348,7 +348,7 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
         .unwrap_or_default();
     files.sort();
     let stem_of = |p: &Path| p.file_stem().map(|s| s.to_string_lossy().into_owned());
-    let mut out: Vec<Entry> = files
+    let mut out: Vec<PresetEntry> = files
         .iter()
         .map(|p| {
             let shadows = stem_of(p).is_some_and(|s| builtin_stem(&s).is_some());
@@ -360,7 +360,7 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
             } else {
                 name.into_owned()
             };
-            Entry {
+            PresetEntry {
                 label,
                 source: Source::File(p.clone()),
             }
@@ -369,7 +369,7 @@ pub fn list(dir: Option<&Path>) -> Vec<Entry> {
     for (stem, _) in builtin::BUILTIN {
         let shadowed = files.iter().any(|p| stem_of(p).as_deref() == Some(*stem));
         if !shadowed {
-            out.push(Entry {
+            out.push(PresetEntry {
                 label: format!("{stem} (built-in)"),
                 source: Source::Builtin(stem),
             });

@@ -7,6 +7,18 @@ use super::error::{FileError, SweepError};
 use super::rows::{Columns, Row, for_each_record};
 use super::{SweepMeta, meta_path};
 
+/// One cell of a robustness map (or one run of a distribution), as the workbench's map and the
+/// sweep figures show it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MapCell {
+    /// The value shown (the worst of the cell's runs).
+    Value(f64),
+    /// The controller shown diverged (in the ratio map: fuzzy + FNN did).
+    Diverged,
+    /// No run there, or the measure is undefined.
+    Missing,
+}
+
 /// A sweep CSV and its sidecar, read whole.
 #[derive(Clone, Debug)]
 pub struct SweepTable {

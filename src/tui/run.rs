@@ -69,7 +69,7 @@ pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
 /// exports on a worker thread instead; tests call this directly.
 pub fn perform(effect: Effect) -> Option<Action> {
     Some(match effect {
-        Effect::Export(job) => Action::ExportDone(job.run()),
+        Effect::Export(job) => Action::ExportDone(super::effects::export(&job)),
         Effect::ListPresets { dir } => Action::PresetsListed(preset::list(dir.as_deref())),
         Effect::LoadPreset(source) => {
             let arg = source.label();
@@ -259,7 +259,7 @@ fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
                 Effect::Export(job) => {
                     let tx = edge.done.clone();
                     std::thread::spawn(move || {
-                        let _ = tx.send(Action::ExportDone(job.run()));
+                        let _ = tx.send(Action::ExportDone(super::effects::export(&job)));
                     });
                 }
                 Effect::Record(line) => {

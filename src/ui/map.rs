@@ -33,9 +33,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Widget};
 
 use super::theme::{RAMP, Theme};
-use crate::app::map::{Cell, MapState, Shown};
+use crate::app::map::{MapState, Shown};
 use crate::schema::Key;
 use crate::sweep::rows::Row;
+use crate::sweep::table::MapCell;
 use crate::sweep::table::SweepTable;
 
 /// The colour scale of a set of values: where a value falls, 0 … 1.
@@ -169,7 +170,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
     let cells = state.cells(table);
     let scale = Scale::of(
         cells.iter().flatten().filter_map(|(c, _)| match c {
-            Cell::Value(v) => Some(*v),
+            MapCell::Value(v) => Some(*v),
             _ => None,
         }),
         state.log,
@@ -234,10 +235,10 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
             let (cell, _) = cells[gx][gy];
             let x0 = plot_x + cx as u16 * cw;
             let (ch_, st) = match (cell, scale) {
-                (Cell::Value(v), Some(s)) => heat(t, s.at(v)),
-                (Cell::Value(_), None) => (RAMP[0], Style::new()),
-                (Cell::Diverged, _) => ('✗', t.alarm()),
-                (Cell::Missing, _) => ('·', t.faint()),
+                (MapCell::Value(v), Some(s)) => heat(t, s.at(v)),
+                (MapCell::Value(_), None) => (RAMP[0], Style::new()),
+                (MapCell::Diverged, _) => ('✗', t.alarm()),
+                (MapCell::Missing, _) => ('·', t.faint()),
             };
             let cursor = (gx, gy) == state.cursor;
             for dy in 0..ch {
@@ -283,7 +284,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
         .get(state.cursor.0)
         .and_then(|c| c.get(state.cursor.1))
         .copied()
-        .unwrap_or((Cell::Missing, None));
+        .unwrap_or((MapCell::Missing, None));
     let mut where_ = format!(
         "{} = {}",
         xa.key,
@@ -302,7 +303,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
 #[allow(clippy::too_many_arguments)]
 fn readout(
     where_: &str,
-    cell: Cell,
+    cell: MapCell,
     row: Option<&Row>,
     unit: &str,
     t: &Theme,
@@ -312,15 +313,15 @@ fn readout(
     buf: &mut Buffer,
 ) {
     let value = match cell {
-        Cell::Value(v) => format!("{} {unit}", crate::fmt::short(v)),
-        Cell::Diverged => "diverged".into(),
-        Cell::Missing => "no run".into(),
+        MapCell::Value(v) => format!("{} {unit}", crate::fmt::short(v)),
+        MapCell::Diverged => "diverged".into(),
+        MapCell::Missing => "no run".into(),
     };
     let mut s = format!("{where_}: {value}");
     if let Some(r) = row {
         s.push_str(&format!(" (run {}) · Enter opens it", r.index));
     }
-    let style = if cell == Cell::Diverged {
+    let style = if cell == MapCell::Diverged {
         t.alarm()
     } else {
         Style::new()
@@ -339,7 +340,7 @@ fn render_distribution(
     let n = sorted.len();
     let scale = Scale::of(
         sorted.iter().filter_map(|(c, _)| match c {
-            Cell::Value(v) => Some(*v),
+            MapCell::Value(v) => Some(*v),
             _ => None,
         }),
         state.log,
@@ -393,16 +394,16 @@ fn render_distribution(
         let (cell, _) = sorted[rank_of(c)];
         let x0 = plot_x + c as u16 * cw;
         let (height, glyph_style) = match (cell, scale) {
-            (Cell::Value(v), Some(s)) => {
+            (MapCell::Value(v), Some(s)) => {
                 let u = s.at(v);
                 (
                     ((u * (eighths - 8.0)) as u16 + 8).min(eighths as u16),
                     heat(t, u).1,
                 )
             }
-            (Cell::Value(_), None) => (8, Style::new()),
-            (Cell::Diverged, _) => (eighths as u16, t.alarm()),
-            (Cell::Missing, _) => (0, t.faint()),
+            (MapCell::Value(_), None) => (8, Style::new()),
+            (MapCell::Diverged, _) => (eighths as u16, t.alarm()),
+            (MapCell::Missing, _) => (0, t.faint()),
         };
         for dx in 0..cw {
             for r in 0..plot_h {
@@ -410,14 +411,14 @@ fn render_distribution(
                 let fill = height.saturating_sub(from_bottom * 8).min(8);
                 let y = top + r;
                 let ch = match cell {
-                    Cell::Diverged => '✗',
+                    MapCell::Diverged => '✗',
                     _ if fill == 0 => ' ',
                     _ => RAMP[(fill - 1) as usize],
                 };
                 // Smooth palettes colour the background; draw bars as glyphs in their colour.
                 let style = match glyph_style.bg {
                     Some(bg) if fill > 0 => Style::new().fg(bg),
-                    _ if fill > 0 || cell == Cell::Diverged => glyph_style,
+                    _ if fill > 0 || cell == MapCell::Diverged => glyph_style,
                     _ => Style::new(),
                 };
                 let style = if rank_of(c) == cur_rank {

@@ -10,7 +10,7 @@ use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget};
 use super::{MIN_SIZE, View};
 use crate::app::Mode;
 use crate::app::keymap::{self, keys_label};
-use crate::preset::{Entry, Source};
+use crate::preset::{PresetEntry, Source};
 
 /// A rectangle of at most `w × h` centred in `area`.
 pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
@@ -228,7 +228,7 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 }
 
 /// The preset picker.
-pub fn picker(view: &View, entries: &[Entry], cursor: usize, area: Rect, buf: &mut Buffer) {
+pub fn picker(view: &View, entries: &[PresetEntry], cursor: usize, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     let w = entries
         .iter()

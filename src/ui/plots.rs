@@ -13,7 +13,7 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget};
 use super::fit;
 use super::{View, block};
 use crate::app::ErrorView;
-use crate::app::history::Sample;
+use crate::app::history::PlotSample;
 use crate::sim::ControllerKind;
 use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fnn::Fnn;
@@ -140,7 +140,7 @@ fn chart(
         .render(plot, buf);
 }
 
-fn samples<'v>(view: &'v View) -> &'v [Sample] {
+fn samples<'v>(view: &'v View) -> &'v [PlotSample] {
     let (t0, t1) = view.window;
     view.app.history().between(t0, t1)
 }
@@ -526,7 +526,7 @@ fn memberships(
             r.controller().signals().iter().position(|d| d.key == key)
         })
         .unwrap_or(0);
-    let xs = |s: &Sample| fnn.input_scale[i] * s.signal(kind, slot_in, j);
+    let xs = |s: &PlotSample| fnn.input_scale[i] * s.signal(kind, slot_in, j);
     let (mut vlo, mut vhi) = (f64::INFINITY, f64::NEG_INFINITY);
     for s in samples(view) {
         let x = xs(s);

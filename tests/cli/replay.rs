@@ -21,7 +21,7 @@ fn drive(app: &mut App, a: Action, journal: &mut Vec<String>, exported: &mut Vec
             match e {
                 Effect::Record(line) => journal.push(line),
                 Effect::Export(job) => {
-                    let r = job.run();
+                    let r = armlab::tui::effects::export(&job);
                     if let Ok(p) = &r {
                         exported.extend(p.iter().cloned());
                     }

@@ -8,7 +8,7 @@ use std::io::Cursor;
 use std::sync::{Arc, OnceLock};
 
 use armlab::figures::{
-    self, FigureData, FigureError, Format, INITIAL_COLOUR, JOINT_PATH_COLOURS, Options,
+    self, FigureData, FigureError, FigureOptions, Format, INITIAL_COLOUR, JOINT_PATH_COLOURS,
 };
 use armlab::sim::ControllerKind;
 use resvg::tiny_skia;
@@ -32,7 +32,7 @@ fn shared() -> &'static FigureData {
 }
 
 fn render(d: &FigureData, format: Format, size: (u32, u32)) -> Vec<(String, Vec<u8>)> {
-    figures::render(d, &Options { format, size }).expect("render")
+    figures::render(d, &FigureOptions { format, size }).expect("render")
 }
 
 /// RGB pixels of a figure.
@@ -442,7 +442,7 @@ fn bad_input_is_refused_with_a_clear_error() {
     let d = shared();
     let err = figures::render(
         d,
-        &Options {
+        &FigureOptions {
             format: Format::Svg,
             size: (100, 100),
         },
@@ -452,14 +452,14 @@ fn bad_input_is_refused_with_a_clear_error() {
     assert!(err.to_string().contains("480..=4000"), "{err}");
     let mut none = d.clone();
     none.controllers.clear();
-    let err = figures::render(&none, &Options::default()).unwrap_err();
+    let err = figures::render(&none, &FigureOptions::default()).unwrap_err();
     assert!(err.to_string().contains("0 controllers"), "{err}");
     let mut many = d.clone();
     while many.controllers.len() <= figures::MAX_CONTROLLERS {
         many.controllers.push(many.controllers[0].clone());
     }
     assert!(matches!(
-        figures::render(&many, &Options::default()),
+        figures::render(&many, &FigureOptions::default()),
         Err(FigureError::Data(_))
     ));
     let mut odd = d.clone();
@@ -747,7 +747,7 @@ fn a_grid_sweep_gives_a_map_per_controller_and_the_ratio() {
     }
     let files = figures::render_sweep(
         &d,
-        &Options {
+        &FigureOptions {
             format: Format::Both,
             size: SIZE,
         },
@@ -803,7 +803,7 @@ fn a_monte_carlo_sweep_gives_its_distribution() {
     }
     let files = figures::render_sweep(
         &d,
-        &Options {
+        &FigureOptions {
             format: Format::Both,
             size: SIZE,
         },

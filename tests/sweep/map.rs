@@ -2,9 +2,11 @@
 //! whose values grow fast along x (plant.m2) and slowly along y (disturbance.b), so a
 //! transposed map would show. Snapshot text has no colours: the cells' styles are asserted.
 
-use armlab::app::map::{Cell, MapState, Measure, OpenPoint, Shown};
+use armlab::app::map::{MapMeasure, MapState, OpenPoint, Shown};
+use armlab::sim::metrics::Measure;
 use armlab::sim::{ByController, ControllerKind};
 use armlab::sweep::rows::{Row, RowOutcome, RowStatus, csv_writer};
+use armlab::sweep::table::MapCell;
 use armlab::sweep::table::SweepTable;
 use armlab::sweep::{Plan, SpecArgs, SweepMeta};
 use armlab::ui::map::render;
@@ -260,11 +262,11 @@ fn the_cursor_moves_and_enter_opens_its_point() {
     s.next_shown(&t);
     assert_eq!(s.shown, Shown::Controller(ControllerKind::FuzzyFnn));
     for m in [
-        Measure::Mse,
-        Measure::Msat,
-        Measure::Ts,
-        Measure::Clamped,
-        Measure::Msse,
+        MapMeasure::Paper(Measure::Mse),
+        MapMeasure::Paper(Measure::Msat),
+        MapMeasure::Paper(Measure::Ts),
+        MapMeasure::Clamped,
+        MapMeasure::Paper(Measure::Msse),
     ] {
         s.next_measure();
         assert_eq!(s.measure, m);
@@ -298,11 +300,11 @@ fn a_cell_of_several_runs_shows_the_worst() {
             .iter()
             .map(|r| r.values[1])
             .fold(f64::MIN, f64::max);
-        assert_eq!(col[0].0, Cell::Value(1e-5 * worst));
+        assert_eq!(col[0].0, MapCell::Value(1e-5 * worst));
     }
     // For the ratio (here 100 everywhere, up to rounding), the smallest is the worst.
     s.shown = Shown::Ratio;
-    let Cell::Value(r) = s.cells(&t)[0][0].0 else {
+    let MapCell::Value(r) = s.cells(&t)[0][0].0 else {
         panic!("a ratio")
     };
     assert!((r - 100.0).abs() < 1e-9);
