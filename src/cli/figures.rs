@@ -10,13 +10,14 @@ use super::args::FiguresArgs;
 use super::load::load;
 use super::out::{Exit, Failed, emit, wrote};
 use super::paper::paper_reports;
-use crate::app::map::{self, MapState, Measure, Shown};
+use crate::app::map::{MapMeasure, MapState, Shown};
 use crate::figures::{
-    self, FigureData, Format, MapCell, Options, SweepAxis, SweepData, SweepDistribution, SweepMap,
-    SweepShape,
+    self, FigureData, FigureOptions, Format, MapCell, SweepAxis, SweepData, SweepDistribution,
+    SweepMap, SweepShape,
 };
 use crate::files::export::{check_targets, write_files};
 use crate::preset;
+use crate::sim::metrics::Measure;
 use crate::sim::{ControllerKind, Scenario};
 use crate::sweep::table::SweepTable;
 
@@ -25,7 +26,7 @@ pub const TABLES_FILE: &str = "tables.md";
 
 /// What to draw: one preset, or the paper's three tabled cases.
 #[derive(Debug, Clone)]
-pub enum Source<'a> {
+pub enum FigureSource<'a> {
     /// A preset file or built-in stem, with `--set` overrides.
     Preset {
         /// The preset as given.
@@ -39,17 +40,17 @@ pub enum Source<'a> {
     Sweep(&'a Path),
 }
 
-impl<'a> Source<'a> {
+impl<'a> FigureSource<'a> {
     /// What the arguments of `armlab figures` ask to draw: `--sweep`, else a preset, else
     /// `--paper` (clap lets only one through).
-    pub fn of(a: &'a FiguresArgs) -> Source<'a> {
+    pub fn of(a: &'a FiguresArgs) -> FigureSource<'a> {
         match (&a.preset, a.paper, &a.sweep) {
-            (_, _, Some(csv)) => Source::Sweep(csv),
-            (Some(p), false, None) => Source::Preset {
+            (_, _, Some(csv)) => FigureSource::Sweep(csv),
+            (Some(p), false, None) => FigureSource::Preset {
                 preset: p,
                 set: &a.set,
             },
-            _ => Source::Paper,
+            _ => FigureSource::Paper,
         }
     }
 }
@@ -69,10 +70,10 @@ impl Job {
 
 /// `armlab figures`.
 pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
-    let source = Source::of(a);
+    let source = FigureSource::of(a);
     let (out, force) = (a.out.as_path(), a.force);
     let size = figures::parse_size(&a.size).map_err(|e| format!("--size: {e}"))?;
-    if let Source::Sweep(csv) = source {
+    if let FigureSource::Sweep(csv) = source {
         return sweep(csv, out, Format::from(a.format), size, force);
     }
     let jobs = jobs(&source)?;
@@ -82,12 +83,12 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         .iter()
         .flat_map(|j| figures::file_names(&j.stem, j.with_fnn(), format))
         .collect();
-    if matches!(source, Source::Paper) {
+    if matches!(source, FigureSource::Paper) {
         names.push(TABLES_FILE.to_string());
     }
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
     check_targets(out, &paths, force)?;
-    let opts = Options { format, size };
+    let opts = FigureOptions { format, size };
     let mut files = Vec::with_capacity(names.len());
     let mut diverged = Vec::new();
     for job in &jobs {
@@ -103,7 +104,7 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         let rendered = figures::render(&data, &opts).map_err(|e| format!("{}: {e}", job.stem))?;
         files.extend(rendered);
     }
-    if matches!(source, Source::Paper) {
+    if matches!(source, FigureSource::Paper) {
         let md = crate::report::table::markdown(&paper_reports());
         files.push((TABLES_FILE.to_string(), md.into_bytes()));
     }
@@ -128,7 +129,7 @@ fn sweep(
     size: (u32, u32),
     force: bool,
 ) -> Result<Exit, Failed> {
-    let table = SweepTable::load(csv)?;
+    let table = SweepTable::load(csv).map_err(|e| Failed::Input(e.to_string()))?;
     if table.rows.is_empty() {
         return Err(Failed::Input(format!(
             "{}: the sweep has no rows yet",
@@ -139,14 +140,14 @@ fn sweep(
     let names = figures::sweep_file_names(&data, format);
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
     check_targets(out, &paths, force)?;
-    let files = figures::render_sweep(&data, &Options { format, size })
+    let files = figures::render_sweep(&data, &FigureOptions { format, size })
         .map_err(|e| format!("{}: {e}", csv.display()))?;
     let written = write_files(out, &files, force)?;
     Ok(emit(&wrote(&written), Exit::Success))
 }
 
 /// The measure the sweep figures draw: msse, the paper's robustness measure.
-const SWEEP_MEASURE: Measure = Measure::Msse;
+const SWEEP_MEASURE: MapMeasure = MapMeasure::Paper(Measure::Msse);
 
 /// What a sweep CSV shows, ready to draw: for a grid, msse per controller and joint over the
 /// first two `--vary` keys (the worst run of each cell) and computed torque's over fuzzy +
@@ -224,7 +225,7 @@ fn grid(table: &SweepTable, state: &mut MapState) -> SweepShape {
                 state
                     .cells(table)
                     .into_iter()
-                    .map(|col| col.into_iter().map(|(c, _)| map_cell(c)).collect())
+                    .map(|col| col.into_iter().map(|(c, _)| c).collect())
                     .collect()
             });
             sweep_map(s, cells)
@@ -284,12 +285,12 @@ fn distribution(table: &SweepTable, state: &mut MapState) -> SweepShape {
                 let sorted = state.sorted(table);
                 diverged = sorted
                     .iter()
-                    .filter(|(c, _)| matches!(c, map::Cell::Diverged))
+                    .filter(|(c, _)| matches!(c, MapCell::Diverged))
                     .count();
                 sorted
                     .into_iter()
                     .filter_map(|(c, _)| match c {
-                        map::Cell::Value(v) if v.is_finite() => Some(v),
+                        MapCell::Value(v) if v.is_finite() => Some(v),
                         _ => None,
                     })
                     .collect()
@@ -305,14 +306,6 @@ fn distribution(table: &SweepTable, state: &mut MapState) -> SweepShape {
     SweepShape::Distribution { controllers }
 }
 
-fn map_cell(c: map::Cell) -> MapCell {
-    match c {
-        map::Cell::Value(v) => MapCell::Value(v),
-        map::Cell::Diverged => MapCell::Diverged,
-        map::Cell::Missing => MapCell::Missing,
-    }
-}
-
 /// The axis name with its unit: `plant.m2 (kg)`.
 fn axis_name(key: &str) -> String {
     match crate::schema::Key::parse(key) {
@@ -321,17 +314,17 @@ fn axis_name(key: &str) -> String {
     }
 }
 
-fn jobs(source: &Source<'_>) -> Result<Vec<Job>, String> {
+fn jobs(source: &FigureSource<'_>) -> Result<Vec<Job>, String> {
     match source {
-        Source::Preset { preset, set } => {
+        FigureSource::Preset { preset, set } => {
             let loaded = load(preset, set)?;
             Ok(vec![Job {
                 stem: loaded.stem,
                 scenario: loaded.scenario,
             }])
         }
-        Source::Sweep(_) => Ok(vec![]),
-        Source::Paper => preset::TABLED
+        FigureSource::Sweep(_) => Ok(vec![]),
+        FigureSource::Paper => preset::TABLED
             .iter()
             .map(|stem| {
                 let text = preset::builtin(stem)

@@ -89,12 +89,13 @@ fn write_meta(out: &Path, meta: &SweepMeta) -> Result<(), String> {
 
 /// Reads a CSV back into its summary.
 fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String> {
-    let columns = meta.layout()?;
+    let columns = meta.layout().map_err(|e| e.to_string())?;
     let mut b = Builder::new(&columns, &meta.spec);
     for_each_row(out, &columns, |row| {
         b.add(&row);
         Ok(())
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     Ok(b.finish(&out.display().to_string(), runs))
 }
 
@@ -150,7 +151,7 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
     let jobs = a.jobs.map_or_else(default_jobs, usize::from);
     let progress = std::io::stderr().is_terminal() && !a.quiet;
     let t0 = Instant::now();
-    let rows = Rows {
+    let rows = RowSink {
         out,
         file,
         columns: &columns,
@@ -226,10 +227,11 @@ fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
         samples: a.samples,
         seed: a.seed,
         dist: &a.dist,
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     let all = Todo::of(plan.total(), shard);
     for i in all.indices() {
-        plan.check(i)?;
+        plan.check(i).map_err(|e| e.to_string())?;
     }
     check_out(
         out,
@@ -281,7 +283,7 @@ fn resume(
             out.display()
         ));
     }
-    let done = scan_for_resume(out, columns, all)?;
+    let done = scan_for_resume(out, columns, all).map_err(|e| e.to_string())?;
     meta.started = old.started;
     let file = std::fs::OpenOptions::new()
         .append(true)
@@ -319,7 +321,7 @@ struct Ran {
 
 /// Where the rows of a sweep go: the CSV `out`, open as `file`, in `columns`; with a progress
 /// bar on standard error when `progress`.
-struct Rows<'a> {
+struct RowSink<'a> {
     out: &'a Path,
     file: File,
     columns: &'a Columns,
@@ -328,8 +330,8 @@ struct Rows<'a> {
 
 /// Runs `todo` on `jobs` threads, each row appended to the CSV and flushed as it comes, in
 /// order, until done or `stop`; the file synced at the end.
-fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: Rows<'_>) -> Ran {
-    let Rows {
+fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: RowSink<'_>) -> Ran {
+    let RowSink {
         out,
         file,
         columns,
@@ -446,7 +448,8 @@ fn merge_files(
     let metas = inputs
         .iter()
         .map(|p| SweepMeta::read(&meta_path(p)))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let first = &metas[0];
     for (p, m) in inputs.iter().zip(&metas).skip(1) {
         if let Some(d) = first.differs(m, true) {
@@ -466,7 +469,7 @@ fn merge_files(
     check_out(out, &out_meta, force, "use --force to replace it")?;
     let dir = dir_of(out);
     export::remove_stale_parts(&dir);
-    let header = first.layout()?.header();
+    let header = first.layout().map_err(|e| e.to_string())?.header();
     let mut ins = inputs
         .iter()
         .map(|p| Input::open(p, &header))

@@ -514,7 +514,7 @@ pub fn markdown(reports: &[Report]) -> String {
         s,
         "armlab {}. Units as in the paper: {}. `≈ r`: within the tolerance (msse, mse: ratio \
          within 1/1.5–1.5; msat: 1/1.1–1.1; ts: ±0.5 s), r = armlab / paper. The reasons are \
-         explained in armlab's README, \"Reproduced tables\".\n",
+         explained in armlab's docs/reproduction.md, \"Verdicts\".\n",
         env!("CARGO_PKG_VERSION"),
         units.join(", ")
     );

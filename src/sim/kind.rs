@@ -17,13 +17,26 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::controller::{Context, Controller, Info, Kind, Style};
 use super::controller::{computed_torque, fuzzy, fuzzy_fnn, pid, smc};
-use super::param::Rows;
+use super::param::TableRows;
 use super::plant::PlantParams;
 
 /// The order in which the first release wrote the controller tables into presets, sidecars and
 /// journals. They are written in this order, then every other table in registry order, so
 /// files stay byte for byte what they were.
 const FIRST_TABLES: [&str; 4] = ["computed_torque", "pid", "fuzzy", "fnn"];
+
+/// Why a table of a scenario cannot be replaced by a TOML value
+/// ([`ControllerTables::set_value`], and the schema's writes of any top-level table).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// The value does not read as the table's type: serde's message, without its location
+    /// (the value is no text of the user's).
+    #[error("{}", .0.message())]
+    Read(toml::de::Error),
+    /// No controller has a table of this name.
+    #[error("no table [{0}]")]
+    NoTable(String),
+}
 
 macro_rules! registry {
     ($($variant:ident: $module:ident::$ty:ident, table $table:ident;)+) => {
@@ -55,7 +68,7 @@ macro_rules! registry {
             }
 
             /// The keys of its table.
-            pub fn rows(self) -> Rows {
+            pub fn rows(self) -> TableRows {
                 match self {
                     $(ControllerKind::$variant => <$module::$ty as Kind>::rows(),)+
                 }
@@ -120,17 +133,17 @@ macro_rules! registry {
             }
 
             /// Replaces table `name` by `value` read as its type, keeping what serialisation
-            /// leaves out (a fuzzy controller read from a file). The error is serde's.
-            pub fn set_value(&mut self, name: &str, value: toml::Value) -> Result<(), String> {
+            /// leaves out (a fuzzy controller read from a file).
+            pub fn set_value(&mut self, name: &str, value: toml::Value) -> Result<(), TableError> {
                 match name {
                     $(stringify!($table) => {
                         let mut new: <$module::$ty as Kind>::Params =
-                            value.try_into().map_err(|e: toml::de::Error| e.message().to_string())?;
+                            value.try_into().map_err(TableError::Read)?;
                         <$module::$ty as Kind>::carry(&mut new, &self.$table);
                         self.$table = new;
                         Ok(())
                     })+
-                    _ => Err(format!("no table [{name}]")),
+                    _ => Err(TableError::NoTable(name.to_string())),
                 }
             }
 
@@ -278,8 +291,8 @@ impl Serialize for ControllerTables {
 
 impl<'de> Deserialize<'de> for ControllerTables {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
+        struct TablesVisitor;
+        impl<'de> Visitor<'de> for TablesVisitor {
             type Value = ControllerTables;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
                 f.write_str("the controllers' tables")
@@ -302,7 +315,7 @@ impl<'de> Deserialize<'de> for ControllerTables {
                 draft.finish()
             }
         }
-        d.deserialize_map(V)
+        d.deserialize_map(TablesVisitor)
     }
 }
 
@@ -446,6 +459,28 @@ impl<T: Serialize> Serialize for ByController<T> {
             m.serialize_entry(k.key(), v)?;
         }
         m.end()
+    }
+}
+
+/// From a map of machine key to value (the JSON `controllers` object); an unknown key is an
+/// error naming it.
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for ByController<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct ByKindVisitor<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for ByKindVisitor<T> {
+            type Value = ByController<T>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a map from controller to value")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ByController<T>, A::Error> {
+                let mut out = ByController::new();
+                while let Some(kind) = map.next_key::<ControllerKind>()? {
+                    out.insert(kind, map.next_value()?);
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_map(ByKindVisitor(std::marker::PhantomData))
     }
 }
 

@@ -17,7 +17,7 @@ use super::fastmath::{sin_cos, sin_cos_kept};
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::param::{Range, Row};
+use super::param::{ParamRow, Range};
 
 /// Physical parameters of the arm. Units: kg, m, kg·m², m/s², N·m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -118,7 +118,8 @@ impl PlantParams {
     /// Potential energy, zero with both links horizontal (J); its gradient is g(q).
     pub fn potential_energy(&self, q: &Vector2<f64>) -> f64 {
         self.g
-            * ((self.m1 + self.m2) * self.r1 * q[0].sin() + self.m2 * self.r2 * (q[0] + q[1]).sin())
+            * ((self.m1 + self.m2) * self.r1 * libm::sin(q[0])
+                + self.m2 * self.r2 * libm::sin(q[0] + q[1]))
     }
 
     /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D), from
@@ -255,8 +256,8 @@ pub fn clamp_torque(tau: &Vector2<f64>, tau_max: f64) -> (Vector2<f64>, [bool; 2
 
 impl PlantParams {
     /// The `[plant]` table's keys.
-    pub fn rows() -> Vec<Row> {
-        let n = |key, unit, range, doc| Row::number(key, unit, range, doc).live();
+    pub fn rows() -> Vec<ParamRow> {
+        let n = |key, unit, range, doc| ParamRow::number(key, unit, range, doc).live();
         vec![
             n("m1", "kg", Range::Positive, "mass at the end of link 1"),
             n(

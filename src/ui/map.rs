@@ -34,11 +34,11 @@ use ratatui::widgets::{Block, Borders, Widget};
 use unicode_width::UnicodeWidthStr;
 
 use super::theme::{RAMP, Theme};
-use crate::app::map::{Cell, MapState, Shown};
+use crate::app::map::{MapState, Shown};
 use crate::schema::Key;
 use crate::sweep::rows::Row;
 use crate::sweep::spec::Vary;
-use crate::sweep::table::SweepTable;
+use crate::sweep::table::{MapCell, SweepTable};
 
 /// The colour scale of a set of values: where a value falls, 0 … 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -165,9 +165,9 @@ fn legend(scale: Option<Scale>, unit: &str, t: &Theme, x0: u16, y: u16, w: u16, 
 }
 
 /// The scale of the values among `cells` (diverged and missing runs have none).
-fn value_scale<'c>(cells: impl Iterator<Item = &'c Cell>, log: bool) -> Option<Scale> {
+fn value_scale<'c>(cells: impl Iterator<Item = &'c MapCell>, log: bool) -> Option<Scale> {
     let values = cells.filter_map(|c| match c {
-        Cell::Value(v) => Some(*v),
+        MapCell::Value(v) => Some(*v),
         _ => None,
     });
     Scale::of(values, log)
@@ -242,12 +242,12 @@ impl GridLayout {
 }
 
 /// The glyph and style of a cell's value on `scale`.
-fn cell_look(t: &Theme, cell: Cell, scale: Option<Scale>) -> (char, Style) {
+fn cell_look(t: &Theme, cell: MapCell, scale: Option<Scale>) -> (char, Style) {
     match (cell, scale) {
-        (Cell::Value(v), Some(s)) => heat(t, s.at(v)),
-        (Cell::Value(_), None) => (RAMP[0], Style::new()),
-        (Cell::Diverged, _) => ('✗', t.alarm()),
-        (Cell::Missing, _) => ('·', t.faint()),
+        (MapCell::Value(v), Some(s)) => heat(t, s.at(v)),
+        (MapCell::Value(_), None) => (RAMP[0], Style::new()),
+        (MapCell::Diverged, _) => ('✗', t.alarm()),
+        (MapCell::Missing, _) => ('·', t.faint()),
     }
 }
 
@@ -301,7 +301,7 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
         .get(state.cursor.0)
         .and_then(|c| c.get(state.cursor.1))
         .copied()
-        .unwrap_or((Cell::Missing, None));
+        .unwrap_or((MapCell::Missing, None));
     let where_ = cursor_at(state, xa, ya, (nx, ny));
     let (x, y, w) = (inner.x, g.bottom() + 2, inner.width);
     readout(&where_, cell, row, unit, t, x, y, w, buf);
@@ -380,7 +380,7 @@ fn draw_cell(
 #[allow(clippy::too_many_arguments)]
 fn readout(
     where_: &str,
-    cell: Cell,
+    cell: MapCell,
     row: Option<&Row>,
     unit: &str,
     t: &Theme,
@@ -390,15 +390,15 @@ fn readout(
     buf: &mut Buffer,
 ) {
     let value = match cell {
-        Cell::Value(v) => format!("{} {unit}", crate::fmt::short(v)),
-        Cell::Diverged => "diverged".into(),
-        Cell::Missing => "no run".into(),
+        MapCell::Value(v) => format!("{} {unit}", crate::fmt::short(v)),
+        MapCell::Diverged => "diverged".into(),
+        MapCell::Missing => "no run".into(),
     };
     let mut s = format!("{where_}: {value}");
     if let Some(r) = row {
         s.push_str(&format!(" (run {}) · Enter opens it", r.index));
     }
-    let style = if cell == Cell::Diverged {
+    let style = if cell == MapCell::Diverged {
         t.alarm()
     } else {
         Style::new()
@@ -451,7 +451,7 @@ fn render_distribution(
             t.faint(),
         );
     }
-    let cells: Vec<Cell> = sorted.iter().map(|(c, _)| *c).collect();
+    let cells: Vec<MapCell> = sorted.iter().map(|(c, _)| *c).collect();
     bars(t, &cells, scale, state.cursor.0, plot, buf);
     // Percent labels.
     let xl = plot.y + plot.height;
@@ -492,7 +492,7 @@ fn render_distribution(
 /// do not.
 fn bars(
     t: &Theme,
-    sorted: &[Cell],
+    sorted: &[MapCell],
     scale: Option<Scale>,
     cursor: usize,
     plot: Rect,
@@ -512,29 +512,29 @@ fn bars(
         let cell = sorted[rank_of(c)];
         let x0 = plot.x + c as u16;
         let (height, glyph_style) = match (cell, scale) {
-            (Cell::Value(v), Some(s)) => {
+            (MapCell::Value(v), Some(s)) => {
                 let u = s.at(v);
                 (
                     ((u * (eighths - 8.0)) as u16 + 8).min(eighths as u16),
                     heat(t, u).1,
                 )
             }
-            (Cell::Value(_), None) => (8, Style::new()),
-            (Cell::Diverged, _) => (eighths as u16, t.alarm()),
-            (Cell::Missing, _) => (0, t.faint()),
+            (MapCell::Value(_), None) => (8, Style::new()),
+            (MapCell::Diverged, _) => (eighths as u16, t.alarm()),
+            (MapCell::Missing, _) => (0, t.faint()),
         };
         for r in 0..plot_h {
             let from_bottom = plot_h - 1 - r;
             let fill = height.saturating_sub(from_bottom * 8).min(8);
             let ch = match cell {
-                Cell::Diverged => '✗',
+                MapCell::Diverged => '✗',
                 _ if fill == 0 => ' ',
                 _ => RAMP[(fill - 1) as usize],
             };
             // Smooth palettes colour the background; draw bars as glyphs in their colour.
             let style = match glyph_style.bg {
                 Some(bg) if fill > 0 => Style::new().fg(bg),
-                _ if fill > 0 || cell == Cell::Diverged => glyph_style,
+                _ if fill > 0 || cell == MapCell::Diverged => glyph_style,
                 _ => Style::new(),
             };
             let style = if rank_of(c) == cur_rank {
