@@ -13,6 +13,9 @@
 //! review the diff it leaves. Timings are not here: `scripts/bench-docs.sh` writes those
 //! (docs/performance.md).
 
+#[path = "docs/house.rs"]
+mod house;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -123,14 +123,14 @@ fn panel_rows(table: &MeasureTable) -> Vec<PanelRow> {
 }
 
 /// A layout with the widths it gives: the names' column and the five value columns.
-struct Shape {
+struct ColumnWidths {
     choice: Choice,
     names: usize,
     cols: [usize; 5],
 }
 
-impl Shape {
-    fn of(choice: Choice, rows: &[PanelRow], kinds: &[ControllerKind]) -> Shape {
+impl ColumnWidths {
+    fn of(choice: Choice, rows: &[PanelRow], kinds: &[ControllerKind]) -> ColumnWidths {
         let name = |k: &ControllerKind| {
             if choice.long_names {
                 k.label()
@@ -151,7 +151,7 @@ impl Shape {
             let head = head(c, choice.long_heads).width();
             cells.max().unwrap_or(0).max(head)
         });
-        Shape {
+        ColumnWidths {
             choice,
             names,
             cols,
@@ -173,7 +173,7 @@ impl Shape {
 
 /// The widest layout that fits `w × h`, else the narrowest. A diverged controller's first row
 /// ends with a mark, which the width must hold too.
-fn choose(rows: &[PanelRow], kinds: &[ControllerKind], w: usize, h: usize) -> Shape {
+fn choose(rows: &[PanelRow], kinds: &[ControllerKind], w: usize, h: usize) -> ColumnWidths {
     let any_paper = rows.iter().any(PanelRow::has_paper);
     let mark = if rows.iter().any(|r| r.diverged) {
         DIVERGED_MARK.width()
@@ -183,12 +183,12 @@ fn choose(rows: &[PanelRow], kinds: &[ControllerKind], w: usize, h: usize) -> Sh
     CHOICES
         .into_iter()
         .filter(|c| c.paper == Paper::Hidden || any_paper)
-        .map(|c| Shape::of(c, rows, kinds))
+        .map(|c| ColumnWidths::of(c, rows, kinds))
         .find(|s| {
             let per_row = if s.choice.paper == Paper::Below { 2 } else { 1 };
             s.width() + mark <= w && rows.len() * per_row + 2 <= h
         })
-        .unwrap_or_else(|| Shape::of(CHOICES[6], rows, kinds))
+        .unwrap_or_else(|| ColumnWidths::of(CHOICES[6], rows, kinds))
 }
 
 /// A line of the table under its header: armlab's row of a joint, or the paper's under it.
@@ -200,7 +200,7 @@ enum TableLine<'r> {
 /// The panel laid out: the table's shape and lines, how many of them show (the header
 /// counted), how many are left out, and the notes under it.
 struct Picture<'r> {
-    shape: Shape,
+    shape: ColumnWidths,
     lines: Vec<TableLine<'r>>,
     shown: usize,
     more: Option<usize>,
@@ -334,7 +334,7 @@ fn visible_widths(widths: &[usize], w: usize) -> Vec<u16> {
 
 /// The value cells of a row, right-aligned in their columns; one the panel's edge cuts shows
 /// its left part, as the padded text reads.
-fn value_cells<'a>(cells: [String; 5], shape: &Shape, shown: &[u16]) -> Vec<Cell<'a>> {
+fn value_cells<'a>(cells: [String; 5], shape: &ColumnWidths, shown: &[u16]) -> Vec<Cell<'a>> {
     let mut out = Vec::with_capacity(5);
     for (c, text) in cells.into_iter().enumerate() {
         let width = shape.cols[c];
@@ -393,12 +393,12 @@ fn draw_table(view: &View, pic: &Picture, inner: Rect, buf: &mut Buffer) {
 }
 
 /// True when the label `  paper` is wider than the names' column.
-fn shifted(shape: &Shape) -> bool {
+fn shifted(shape: &ColumnWidths) -> bool {
     shape.names < PAPER_LABEL.width()
 }
 
 /// The paper's row as one text: its label padded to the names' column, then its values.
-fn paper_text(r: &PanelRow, shape: &Shape) -> String {
+fn paper_text(r: &PanelRow, shape: &ColumnWidths) -> String {
     let mut text = format!("{PAPER_LABEL:<w$}  ", w = shape.names);
     for (c, v) in r.paper.iter().enumerate() {
         text.push_str(&format!(
@@ -414,7 +414,7 @@ fn paper_text(r: &PanelRow, shape: &Shape) -> String {
 /// than the label `  paper`, the label pushes the values to the right of their columns, as the
 /// panel has always drawn them: one cell across the table (and what passes its right edge
 /// drawn after it, [`draw_marks`]).
-fn paper_row<'a>(r: &PanelRow, shape: &Shape, shown: &[u16]) -> Row<'a> {
+fn paper_row<'a>(r: &PanelRow, shape: &ColumnWidths, shown: &[u16]) -> Row<'a> {
     if shifted(shape) {
         return Row::new([Cell::from(paper_text(r, shape)).column_span(shown.len() as u16)]);
     }
