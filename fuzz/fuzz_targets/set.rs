@@ -48,17 +48,17 @@ fuzz_target!(|data: &[u8]| {
                             check_message(a, &p.to_string());
                         }
                     }
-                    Err(e) => check_message(a, &e),
+                    Err(e) => check_message(a, &e.to_string()),
                 }
                 parsed.push(o);
             }
-            Err(e) => check_message(a, &e),
+            Err(e) => check_message(a, &e.to_string()),
         }
     }
     // All in order, as the command line applies them: Ok means the result validates.
     let mut scn = base.clone();
     match preset::apply_overrides(&mut scn, &parsed) {
         Ok(()) => assert!(preset::validate(&scn).is_empty()),
-        Err(e) => check_message(text, &e),
+        Err(e) => check_message(text, &e.to_string()),
     }
 });

@@ -63,7 +63,8 @@ fuzz_target!(|data: &[u8]| {
                 assert!(plan.reproduce(&p).len() >= p.values.len());
             }
         }
-        Err(m) => {
+        Err(e) => {
+            let m = e.to_string();
             assert!(!m.is_empty());
             assert!(
                 m.starts_with("--") || m.starts_with("nothing to sweep"),
