@@ -27,7 +27,7 @@ fn main() {
         let dir = tempfile::tempdir().unwrap();
         let mut lab = Lab::new(preset::parse(preset::builtin(stem).unwrap()).unwrap());
         let kinds: Vec<_> = lab.kinds().collect();
-        let signals = armlab::cli::signal_defs(&lab);
+        let signals = lab.signal_defs();
         let mut sink =
             CsvSink::create(ExportPlan::new(dir.path(), stem, &kinds), false, &signals).unwrap();
         lab.run_to_end(|s| sink.push(s).unwrap());

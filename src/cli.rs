@@ -26,7 +26,6 @@ pub mod sweep;
 pub use args::{
     Cli, ColorArg, Command, FrameView, MarkerArg, PanelArg, RunArgs, SweepArgs, TuiArgs,
 };
-pub use export::signal_defs;
 pub use frame::{parse_size, render_frame};
 pub use load::{load, parse_overrides};
 pub use out::{Exit, Failed, diag, stdout_closed, tip, warn};

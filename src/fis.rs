@@ -39,6 +39,15 @@ impl SugenoSystem {
     }
 }
 
+/// Numbers in their shortest round-trip form, space-separated (both formats write them so).
+fn numbers(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|&v| crate::fmt::round_trip(v))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// The lines of the comments, one per line of text, control characters as spaces, trailing
 /// space removed.
 fn comment_lines(comments: &[String]) -> impl Iterator<Item = String> + '_ {

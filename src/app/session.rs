@@ -202,7 +202,7 @@ impl Session {
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let period = scenario.trajectory.period_s();
         let periods = PeriodLog::new(period, 64, kinds.iter().copied());
-        let signals = lab.runs().map(|_, r| r.controller().signals());
+        let signals = lab.signal_defs();
         Session {
             log: StepLog::new(dt, MAX_RECORDS, signals),
             fnn_initial: lab
@@ -453,11 +453,15 @@ impl Session {
     /// The plant and disturbance keys whose values differ from the preset's, as
     /// `m2 = 6 kg`: when any does, the paper's numbers are not this run's case.
     pub fn plant_changes(&self) -> Vec<String> {
+        let now = self.lab.scenario();
+        if now.plant == self.preset.plant && now.disturbance == self.preset.disturbance {
+            return Vec::new();
+        }
         crate::schema::all()
             .iter()
             .filter(|p| p.path.starts_with("plant.") || p.path.starts_with("disturbance."))
             .filter_map(|p| {
-                let (now, was) = (p.get(self.lab.scenario()), p.get(&self.preset));
+                let (now, was) = (p.get(now), p.get(&self.preset));
                 (now != was).then(|| {
                     format!("{} = {now} {}", p.leaf(), p.unit)
                         .trim_end()

@@ -4,17 +4,12 @@
 use std::path::Path;
 
 use crate::files::export::{CsvSink, ExportError, ExportPlan};
-use crate::sim::{ByController, ControllerKind, Lab};
-
-/// Each controller's signal definitions in `lab` (its CSV columns).
-pub fn signal_defs(lab: &Lab) -> ByController<&'static [crate::sim::controller::SignalDef]> {
-    lab.runs().map(|_, r| r.controller().signals())
-}
+use crate::sim::{ControllerKind, Lab};
 
 /// The export of `lab`'s controllers into `dir` as `stem`: the targets checked (existing files
 /// refused unless `force`), the part files created.
 pub fn csv_sink(lab: &Lab, dir: &Path, stem: &str, force: bool) -> Result<CsvSink, ExportError> {
     let kinds: Vec<ControllerKind> = lab.kinds().collect();
     let plan = ExportPlan::new(dir, stem, &kinds);
-    CsvSink::create(plan, force, &signal_defs(lab))
+    CsvSink::create(plan, force, &lab.signal_defs())
 }

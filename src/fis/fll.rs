@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 
 use super::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
-    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, parse_num,
+    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, numbers, parse_num,
 };
 
 /// Writes `sys` in fuzzylite 6.0's layout.
@@ -29,15 +29,6 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
     write_output(&mut s, sys);
     write_rules(&mut s, sys);
     s
-}
-
-/// Numbers in their shortest round-trip form, space-separated.
-fn numbers(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|&v| crate::fmt::round_trip(v))
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// One `InputVariable:` block.

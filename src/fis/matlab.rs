@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 
 use super::{
     Conjunction, Defuzzifier, FisError, InputVariable, Membership, OutputTerm, OutputVariable,
-    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, parse_num,
+    Rule, SugenoSystem, Term, is_valid_identifier, is_valid_system_name, numbers, parse_num,
 };
 
 /// Writes `sys` as MATLAB writes a Sugeno system (`writefis`, Version 2.0).
@@ -43,15 +43,6 @@ pub(super) fn write(sys: &SugenoSystem, comments: &[String]) -> String {
         );
     }
     s
-}
-
-/// Numbers in their shortest round-trip form, space-separated.
-fn numbers(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|&v| crate::fmt::round_trip(v))
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// The `[System]` section.

@@ -124,7 +124,6 @@ impl Key {
                 p[i] = v;
                 self.param.set(s, Value::Pair(p))
             }
-            (Shape::Count, None) => self.param.set(s, Value::Number(v)),
             _ => self.param.set(s, Value::Number(v)),
         }
     }

@@ -280,12 +280,6 @@ impl Param {
         Ok(map.get_mut(key).expect("present"))
     }
 
-    /// The numbers of its value in `s` with their key paths (`kp[1]`, `kp[2]` for a pair), for
-    /// range checks. Absent optional keys have none.
-    pub fn numbers(&self, s: &Scenario) -> Vec<(String, f64)> {
-        self.numbers_of(self.get(s))
-    }
-
     /// The numbers of `v`, a value of this key, with their key paths.
     pub fn numbers_of(&self, v: Value) -> Vec<(String, f64)> {
         match v {

@@ -167,7 +167,7 @@ impl FuzzyParams {
     }
 
     /// The built-in table's surface on an `nx × ny` grid over the input universe, em ∈ [−1/Ge,
-    /// 1/Ge] along x and ėm ∈ [−1/Gde, 1/Gde] along y. ParamRow-major with row 0 at the *lowest* ėm;
+    /// 1/Ge] along x and ėm ∈ [−1/Gde, 1/Gde] along y. Row-major with row 0 at the *lowest* ėm;
     /// values in N·m. (With an import, [`FuzzyLaw::surface`] of [`FuzzyParams::law`].)
     pub fn surface(&self, nx: usize, ny: usize) -> Surface {
         let (em_max, emd_max) = (1.0 / self.ge, 1.0 / self.gde);
@@ -217,7 +217,7 @@ fn fuzzify(x: f64, h: i64) -> (i64, f64) {
 pub struct Surface {
     /// Columns (em axis).
     pub nx: usize,
-    /// TableRows (ėm axis).
+    /// Rows (ėm axis).
     pub ny: usize,
     /// Half-range of em (rad).
     pub em_max: f64,
@@ -225,7 +225,7 @@ pub struct Surface {
     pub emd_max: f64,
     /// Output scale: values lie in [−gu, gu] (N·m).
     pub gu: f64,
-    /// ParamRow-major values, row 0 at ėm = −emd_max, column 0 at em = −em_max (N·m).
+    /// Row-major values, row 0 at ėm = −emd_max, column 0 at em = −em_max (N·m).
     pub values: Vec<f64>,
 }
 

@@ -449,6 +449,11 @@ impl Lab {
         &self.runs
     }
 
+    /// The named signals each controller reports (what an export's signal columns are).
+    pub fn signal_defs(&self) -> ByController<&'static [super::controller::SignalDef]> {
+        self.runs.map(|_, r| r.controller().signals())
+    }
+
     /// The controller of `kind` as its concrete type `C`, when it runs here.
     pub fn controller<C: Controller>(&self, kind: ControllerKind) -> Option<&C> {
         self.runs

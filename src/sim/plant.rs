@@ -70,6 +70,18 @@ impl PlantParams {
         self.mass_matrix_at(&Trig::of(q))
     }
 
+    /// The torque that gives acceleration `u` at the state `(t, dq)`, by this model:
+    /// M(q)·u + C(q, q̇) + g(q) (computed torque's law, and the nominal part of sliding mode's).
+    #[inline]
+    pub fn inverse_dynamics_at(
+        &self,
+        t: &Trig,
+        dq: &Vector2<f64>,
+        u: Vector2<f64>,
+    ) -> Vector2<f64> {
+        self.mass_matrix_at(t) * u + self.coriolis_at(t, dq) + self.gravity_at(t)
+    }
+
     /// Inertia matrix from the trigonometry of q.
     #[inline]
     pub fn mass_matrix_at(&self, t: &Trig) -> Matrix2<f64> {

@@ -247,7 +247,7 @@ fn picture<'r>(view: &View, rows: &'r [PanelRow], w: usize, h: usize) -> Picture
 /// What the notes under the table say: settling, and whose values the brackets hold.
 fn notes(view: &View, rows: &[PanelRow], paper: Paper) -> Vec<String> {
     let scn = view.app.lab().scenario();
-    let plant = view.app.plant_changes();
+    let plant = &view.plant;
     let mut notes = Vec::new();
     if rows.iter().any(|r| r.live[0] == "…" || r.live[3] == "…") {
         notes.push("… settling: msse, ts wait for a steady window".to_string());
@@ -292,7 +292,7 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     if inner.height == 0 || inner.width == 0 {
         return;
     }
-    let paper = view.app.plant_changes().is_empty();
+    let paper = view.plant.is_empty();
     let table = MeasureTable::live(view.app.lab(), paper, |k, j| view.is_settling(k, j));
     let rows = panel_rows(&table);
     let (w, h) = (usize::from(inner.width), usize::from(inner.height));

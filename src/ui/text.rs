@@ -145,7 +145,7 @@ fn header_tail(view: &View) -> Vec<Span<'static>> {
         tail.push(sep(t));
         tail.push(Span::styled("▶ replay", t.marker_style()));
     }
-    let plant = app.plant_changes();
+    let plant = &view.plant;
     if !plant.is_empty() {
         tail.push(sep(t));
         tail.push(Span::styled(

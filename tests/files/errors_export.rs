@@ -21,7 +21,7 @@ fn filled_sink(dir: &Path, force: bool) -> (CsvSink, Report) {
     let mut lab = Lab::new(scn);
     let kinds: Vec<_> = lab.kinds().collect();
     let plan = ExportPlan::new(dir, "nominal", &kinds);
-    let mut sink = CsvSink::create(plan, force, &armlab::cli::signal_defs(&lab)).unwrap();
+    let mut sink = CsvSink::create(plan, force, &lab.signal_defs()).unwrap();
     let mut err = None;
     lab.run_to_end(|s| {
         if err.is_none() {

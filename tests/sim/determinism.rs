@@ -9,7 +9,7 @@ fn export(dir: &std::path::Path) -> Vec<Vec<u8>> {
     let scn = preset::parse(preset::builtin("case2-b100").unwrap()).unwrap();
     let mut lab = Lab::new(scn);
     let kinds: Vec<ControllerKind> = lab.kinds().collect();
-    let signals = armlab::cli::signal_defs(&lab);
+    let signals = lab.signal_defs();
     let plan = ExportPlan::new(dir, "case2-b100", &kinds);
     let mut sink = CsvSink::create(plan, false, &signals).unwrap();
     lab.run_to_end(|s| sink.push(s).unwrap());

@@ -70,9 +70,7 @@ impl Controller for ComputedTorque {
         let de = r.dq - x.dq;
         let u = r.ddq + self.kv.component_mul(&de) + self.kp.component_mul(&e);
         // The controller's model sees the same angles as the plant: one trigonometry for both.
-        self.model.mass_matrix_at(s.trig) * u
-            + self.model.coriolis_at(s.trig, &x.dq)
-            + self.model.gravity_at(s.trig)
+        self.model.inverse_dynamics_at(s.trig, &x.dq, u)
     }
 
     fn reset(&mut self) {}

@@ -97,10 +97,7 @@ impl Controller for Smc {
             switch[i] = self.k[i] * (surface[i] / self.phi[i]).clamp(-1.0, 1.0);
         }
         let v = r.ddq + self.lambda.component_mul(&de);
-        self.model.mass_matrix_at(s.trig) * v
-            + self.model.coriolis_at(s.trig, &x.dq)
-            + self.model.gravity_at(s.trig)
-            + switch
+        self.model.inverse_dynamics_at(s.trig, &x.dq, v) + switch
     }
 
     fn reset(&mut self) {
