@@ -16,7 +16,7 @@ pub use crate::sim::param::{Absent, Range, Shape};
 pub use check::check;
 pub use docs::markdown_table;
 pub use key::{Key, KeyError, Override, OverrideError, suggest};
-pub use registry::{Param, all, find, table_optional, tables};
+pub use registry::{Param, all, describe, find, table_optional, tables};
 pub use value::{Value, ValueError};
 
 #[cfg(test)]
@@ -119,7 +119,10 @@ mod tests {
                 Shape::Pair => Value::Pair([0.25, 0.5]),
                 Shape::Count => Value::Count(5),
                 Shape::Bool => Value::Bool(false),
-                Shape::Text => Value::Text("t".into()),
+                Shape::Text => match p.range {
+                    Range::OneOf(words) => Value::Text(words[words.len() - 1].into()),
+                    _ => Value::Text("t".into()),
+                },
                 Shape::Controllers => Value::Controllers(vec![ControllerKind::Pid]),
             };
             if p.set(&mut s, v.clone()).is_err() {

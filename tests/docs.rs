@@ -142,6 +142,7 @@ fn generate(name: &str) -> String {
         "calibration" => calibration(),
         "verdict-rules" => verdict_rules(),
         "verdict-count" => verdict_count(),
+        "update-order" => update_order(),
         "imports" => imports(),
         "add-a-controller" => add_a_controller(),
         other => panic!("no generator `{other}`"),
@@ -405,6 +406,99 @@ fn verdict_rules() -> String {
         verdict::OPENING_S,
         verdict::TRANSIENT_SHARE * 100.0,
         verdict::WINDUP_GAP_S
+    ));
+    s
+}
+
+/// Fuzzy + FNN on the three tabled cases under both FNN update orders (`fnn.update`), beside the
+/// paper's row, and the largest relative differences between the two orders.
+fn update_order() -> String {
+    const TABLED: &[(&str, u32)] = &[("case1-m2-3", 2), ("case1-m2-7", 3), ("case2-b100", 4)];
+    let runs: Vec<_> = TABLED
+        .iter()
+        .flat_map(|&(p, t)| ["before", "after"].map(move |o| (p, t, o)))
+        .map(|(p, t, o)| {
+            std::thread::spawn(move || {
+                let out = Command::new(env!("CARGO_BIN_EXE_armlab"))
+                    .args(["run", p, "--json", "--jobs", "1"])
+                    .args(["--set", "lab.controllers=fuzzy_fnn"])
+                    .args(["--set", &format!("fnn.update={o}")])
+                    .output()
+                    .unwrap();
+                assert!(out.status.success(), "armlab run {p} fnn.update={o}");
+                let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+                (p, t, o, v)
+            })
+        })
+        .collect();
+    let runs: Vec<_> = runs.into_iter().map(|h| h.join().unwrap()).collect();
+    let cells = |c: &Value| -> Vec<f64> {
+        let pair = |m: &str, j: usize| c[m][j].as_f64().unwrap();
+        vec![
+            pair("msse", 0) * 1e4,
+            pair("msse", 1) * 1e4,
+            pair("mse", 0) * 1e3,
+            pair("mse", 1) * 1e3,
+            pair("msat", 0),
+            pair("msat", 1),
+            c["ts_max"].as_f64().unwrap(),
+        ]
+    };
+    let mut s = String::from(
+        "msse 1e-4 rad, mse 1e-3 rad², msat N²m², ts the larger joint's (s); fuzzy + FNN.\n\n\
+         | table | row | msse j1 | msse j2 | mse j1 | mse j2 | msat j1 | msat j2 | ts |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .enumerate()
+            .map(|(i, x)| match i {
+                4 | 5 => format!("{x:.1}"),
+                6 => format!("{x:.3}"),
+                _ => format!("{x:.3}"),
+            })
+            .collect::<Vec<_>>()
+            .join(" | ")
+    };
+    let (mut msat_rel, mut ts_gap, mut other_rel) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for &(p, t) in TABLED {
+        let row = |o: &str| {
+            let v = &runs.iter().find(|r| r.0 == p && r.2 == o).unwrap().3;
+            (cells(&v["controllers"]["fuzzy_fnn"]), v)
+        };
+        let ((before, v), (after, _)) = (row("before"), row("after"));
+        let paper = &v["params"]["paper"]["fuzzy_fnn"];
+        let paper = vec![
+            paper["msse"][0].as_f64().unwrap() * 1e4,
+            paper["msse"][1].as_f64().unwrap() * 1e4,
+            paper["mse"][0].as_f64().unwrap() * 1e3,
+            paper["mse"][1].as_f64().unwrap() * 1e3,
+            paper["msat"][0].as_f64().unwrap(),
+            paper["msat"][1].as_f64().unwrap(),
+            paper["ts"].as_f64().unwrap(),
+        ];
+        for (name, r) in [
+            ("paper", &paper),
+            ("before (default)", &before),
+            ("after", &after),
+        ] {
+            s.push_str(&format!("| {t} ({p}) | {name} | {} |\n", fmt(r)));
+        }
+        for i in 0..7 {
+            let rel = (after[i] - before[i]).abs() / before[i].abs();
+            match i {
+                4 | 5 => msat_rel = msat_rel.max(rel),
+                6 => ts_gap = ts_gap.max((after[i] - before[i]).abs()),
+                _ => other_rel = other_rel.max(rel),
+            }
+        }
+    }
+    s.push_str(&format!(
+        "\nBetween the two orders: msat differs by up to {:.2} %, ts by up to {:.3} s, msse and \
+         mse by up to {:.1} %.\n",
+        msat_rel * 100.0,
+        ts_gap,
+        other_rel * 100.0
     ));
     s
 }

@@ -11,3 +11,5 @@ mod cli_fis;
 mod fis_fuzzylite;
 #[path = "interchange/fis_model.rs"]
 mod fis_model;
+#[path = "interchange/one_evaluator.rs"]
+mod one_evaluator;

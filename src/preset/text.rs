@@ -343,7 +343,19 @@ fn shape(text: &str, p: &Param, v: &DeValue<'_>, span: Range<usize>) -> Result<(
     match (p.shape, v) {
         (Shape::Number, v) if is_number(v) => Ok(()),
         (Shape::Count, DeValue::Integer(i)) if !i.as_str().starts_with('-') => Ok(()),
-        (Shape::Text, DeValue::String(_)) => Ok(()),
+        (Shape::Text, DeValue::String(word)) => match p.range {
+            crate::sim::param::Range::OneOf(words) if !words.contains(&&**word) => Err(syntax(
+                text,
+                span.start,
+                format!(
+                    "{}: `{}` is not one of {}",
+                    p.path,
+                    word,
+                    crate::schema::describe(p.range, p.leaf())
+                ),
+            )),
+            _ => Ok(()),
+        },
         (Shape::Bool, DeValue::Boolean(_)) => Ok(()),
         (Shape::Pair, DeValue::Array(a)) => {
             if a.len() != 2 {

@@ -45,6 +45,9 @@ struct Counts {
     /// at.
     table: bool,
     system: SugenoSystem,
+    /// For the table: the rule of `system` whose antecedent is the table's rule k (an import may
+    /// list the table's rules in another order).
+    order: Vec<usize>,
     slots: [usize; 2],
     counts: [Vec<u64>; 2],
     steps: [u64; 2],
@@ -72,12 +75,20 @@ impl RuleCounter {
                 FuzzyLaw::Table(p) => p,
                 _ => &scn.ctl.fuzzy,
             };
+            let fuzzifier = params.fuzzifier();
+            let mut order: Vec<usize> = (0..n).collect();
+            for (r, rule) in system.rules().iter().enumerate() {
+                if let Some(k) = order.get_mut(fuzzifier.rule(rule.inputs[0], rule.inputs[1])) {
+                    *k = r;
+                }
+            }
             per.insert(
                 kind,
                 Counts {
                     table: matches!(law, FuzzyLaw::Table(_)),
-                    fuzzifier: params.fuzzifier(),
+                    fuzzifier,
                     system,
+                    order,
                     slots: [em, dem],
                     counts: [vec![0; n], vec![0; n]],
                     steps: [0; 2],
@@ -98,7 +109,7 @@ impl RuleCounter {
                     continue;
                 }
                 if c.table {
-                    count_cell(&c.fuzzifier, em, dem, &mut c.counts[j]);
+                    count_cell(&c.fuzzifier, &c.order, em, dem, &mut c.counts[j]);
                 } else {
                     for f in c.system.firing(em, dem) {
                         if f.strength >= FIRED {
@@ -142,15 +153,16 @@ impl RuleCounter {
     }
 }
 
-/// Counts the firings of the built-in table at (em, ėm) into `row` (one count per rule): the
+/// Counts the firings of the built-in table at (em, ėm) into `row` (one count per rule of the
+/// rule base, the table's rule k at `order[k]`): the
 /// block's four rules without branches (a rule of strength 0 is below [`FIRED`], and the
 /// block's labels are always the table's).
 #[inline]
-fn count_cell(fz: &Fuzzifier, em: f64, dem: f64, row: &mut [u64]) {
+fn count_cell(fz: &Fuzzifier, order: &[usize], em: f64, dem: f64, row: &mut [u64]) {
     let cell = fz.cell(em, dem);
     for (di, wa) in cell.wa.into_iter().enumerate() {
         for (dj, wb) in cell.wb.into_iter().enumerate() {
-            row[fz.rule(cell.a + di, cell.b + dj)] += u64::from(wa * wb >= FIRED);
+            row[order[fz.rule(cell.a + di, cell.b + dj)]] += u64::from(wa * wb >= FIRED);
         }
     }
 }
@@ -176,6 +188,7 @@ mod tests {
             let fz = p.fuzzifier();
             assert_eq!(sys.rules().len(), fz.side() * fz.side(), "labels {labels}");
             let (mut fast, mut full) = (vec![0; sys.rules().len()], vec![0; sys.rules().len()]);
+            let identity: Vec<usize> = (0..sys.rules().len()).collect();
             // A grid over twice the universe, its vertices exactly, and the edges.
             let (em_max, emd_max) = (1.0 / p.ge, 1.0 / p.gde);
             let mut points = Vec::new();
@@ -194,7 +207,7 @@ mod tests {
                     continue;
                 }
                 looked += 1;
-                count_cell(&fz, em, dem, &mut fast);
+                count_cell(&fz, &identity, em, dem, &mut fast);
                 for f in firing {
                     full[f.rule] += u64::from(f.strength >= FIRED);
                 }

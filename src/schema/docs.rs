@@ -6,7 +6,7 @@ use std::sync::LazyLock;
 
 use super::registry::{Param, all, table_optional};
 use super::value::Value;
-use crate::sim::param::{Absent, Shape};
+use crate::sim::param::{Absent, Range, Shape};
 use crate::sim::{ControllerKind, Scenario};
 
 /// The smallest preset text: every required key of every required table with a placeholder
@@ -70,7 +70,7 @@ pub fn markdown_table() -> String {
         String::from("| key | unit | allowed | default | meaning |\n|---|---|---|---|---|\n");
     for p in all() {
         let allowed = match p.shape {
-            Shape::Text => "text".to_string(),
+            Shape::Text if p.range == Range::None => "text".to_string(),
             Shape::Controllers => ControllerKind::ALL
                 .iter()
                 .map(|k| format!("`{}`", k.key()))

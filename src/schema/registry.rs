@@ -83,6 +83,11 @@ pub fn describe(range: Range, leaf: &str) -> String {
         Range::UpTo(max) => format!("0 < {leaf} <= {}", crate::fmt::num(max)),
         Range::Whole(lo, hi) => format!("{lo} <= {leaf} <= {hi}"),
         Range::Odd(lo, hi) => format!("odd, {lo} <= {leaf} <= {hi}"),
+        Range::OneOf(words) => words
+            .iter()
+            .map(|w| format!("`{w}`"))
+            .collect::<Vec<_>>()
+            .join(" "),
         Range::None => String::new(),
     }
 }

@@ -7,7 +7,7 @@ use std::fmt;
 
 use super::registry::Param;
 use crate::sim::kind::TableError;
-use crate::sim::param::{Absent, Shape};
+use crate::sim::param::{Absent, Range, Shape};
 use crate::sim::{ControllerKind, Scenario};
 
 /// Why a value cannot be read from an override's text or written into a scenario: the
@@ -29,6 +29,14 @@ pub enum ValueError {
     /// A controller name that no controller has.
     #[error("unknown controller `{}` (known: {})", .0, ControllerKind::keys())]
     UnknownController(String),
+    /// A word that is not one of the key's choices.
+    #[error("`{found}` is not one of {allowed}")]
+    NotOneOf {
+        /// The word given.
+        found: String,
+        /// The choices, as the docs list them.
+        allowed: String,
+    },
     /// A whole number too large for a preset (TOML's integers are 64-bit).
     #[error("too large")]
     TooLarge,
@@ -161,7 +169,15 @@ impl Param {
     pub fn get_in(&self, table: Option<&toml::Value>) -> Value {
         let rest = &self.path[self.top().len() + 1..];
         let found = table.and_then(|t| rest.split('.').try_fold(t, |v, k| v.get(k)));
-        found.map_or(Value::Absent, |v| self.shaped(v))
+        match (found, self.range) {
+            (Some(v), _) => self.shaped(v),
+            // A choice at its default is not written (sidecars and saved presets stay as they
+            // were before the key existed): absent reads as the default, the first choice.
+            (None, Range::OneOf(words)) if table.is_some() && self.absent == Absent::Default => {
+                Value::Text(words[0].to_string())
+            }
+            (None, _) => Value::Absent,
+        }
     }
 
     /// A TOML value as this key's shape (`Absent` for one of another shape).
@@ -211,7 +227,15 @@ impl Param {
             (Shape::Text, Value::Text(t)) if t.is_empty() && self.absent == Absent::Empty => {
                 return Ok(None);
             }
-            (Shape::Text, Value::Text(t)) => toml::Value::String(t),
+            (Shape::Text, Value::Text(t)) => match self.range {
+                Range::OneOf(words) if !words.contains(&t.as_str()) => {
+                    return Err(ValueError::NotOneOf {
+                        found: t,
+                        allowed: super::registry::describe(self.range, self.leaf()),
+                    });
+                }
+                _ => toml::Value::String(t),
+            },
             (Shape::Bool, Value::Bool(b)) => toml::Value::Boolean(b),
             (Shape::Controllers, Value::Controllers(k)) => toml::Value::Array(
                 k.iter()

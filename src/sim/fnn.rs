@@ -57,6 +57,40 @@ pub struct FnnParams {
     /// the networks kept as they are until it is switched back on).
     #[serde(default = "on")]
     pub enabled: bool,
+    /// Which parameters give this step's output τfn(k): those before this step's update (the
+    /// default) or the just-updated ones ([`FnnUpdate`]). Not written while at its default.
+    #[serde(default, skip_serializing_if = "FnnUpdate::is_before")]
+    pub update: FnnUpdate,
+}
+
+/// The FNN's update order within one sample k (SPEC §11), the `fnn.update` key.
+///
+/// ```text
+/// before   τfn(k) = Σ wk(k) y3k(x(k)),    then Φ(k+1) = Φ(k) − μ ∂J/∂Φ at x(k), L(k)
+/// after    Φ(k+1) = Φ(k) − μ ∂J/∂Φ at x(k), L(k),    then τfn(k) = Σ wk(k+1) y3k(x(k); Φ(k+1))
+/// ```
+///
+/// Either way τfn(k) enters em at k + 1 (the one-step delay of the algebraic loop), and the
+/// gradients of the update are the ones at x(k) with the parameters before it. The paper's
+/// Fig. 4 allows both readings; armlab's tables use `before`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FnnUpdate {
+    /// τfn(k) from the parameters before this step's update (armlab's reading, the default).
+    #[default]
+    Before,
+    /// τfn(k) from the parameters this step's update has just made.
+    After,
+}
+
+impl FnnUpdate {
+    /// The key's words, the default first.
+    pub const WORDS: &'static [&'static str] = &["before", "after"];
+
+    /// True for the default, [`FnnUpdate::Before`].
+    pub fn is_before(&self) -> bool {
+        *self == FnnUpdate::Before
+    }
 }
 
 fn on() -> bool {
@@ -189,7 +223,9 @@ impl Fnn {
     }
 
     /// One sample of the compensator: evaluates τfn at (em, ėm), then adapts every parameter with
-    /// the learning signal `l` = L. Returns τfn as evaluated before the update.
+    /// the learning signal `l` = L. Returns τfn as evaluated before the update: the output is
+    /// computed with the weights, centres and widths *before* this step's update (SPEC §11,
+    /// [`FnnUpdate::Before`]); [`Fnn::output`] after the step gives the other order's.
     ///
     /// The forward pass and the update run fused: each weight is adapted as soon as its rule has
     /// fired (τfn and the sums Σ wk y3k read it first), each centre and width as soon as its
@@ -223,6 +259,27 @@ impl Fnn {
             };
         }
         fixed!(2 3 4 5 7)
+    }
+
+    /// τfn at (em, ėm) with the parameters as they are now, without gradients: after a
+    /// [`Fnn::step`] at the same inputs, the output of the update-first order
+    /// ([`FnnUpdate::After`]). The same arithmetic as [`Fnn::forward`]'s output.
+    pub fn output(&self, em: f64, emd: f64) -> f64 {
+        let x = [self.input_scale[0] * em, self.input_scale[1] * emd];
+        let p = self.p;
+        let mut mu = [[0.0; MAX_P]; 2];
+        for i in 0..2 {
+            for j in 0..p {
+                mu[i][j] = self.membership(i, j, x[i]);
+            }
+        }
+        let mut out = 0.0;
+        for a in 0..p {
+            for b in 0..p {
+                out += self.w[a * p + b] * (mu[0][a] * mu[1][b]);
+            }
+        }
+        out
     }
 
     /// True when every learned parameter was finite after the last [`Fnn::step`] (or at
@@ -450,6 +507,12 @@ impl FnnParams {
             )
             .or_default()
             .live(),
+            ParamRow::choice(
+                "update",
+                FnnUpdate::WORDS,
+                "the FNN's update order: before, τfn(k) from the weights, centres and widths \
+                 before step k's update (armlab's tables); after, from the just-updated ones",
+            ),
         ]
     }
 }
@@ -569,6 +632,7 @@ mod tests {
             eta_sigma: 0.01,
             sigma_min: 0.05,
             enabled: true,
+            update: FnnUpdate::Before,
         }
     }
 

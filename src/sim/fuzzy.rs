@@ -114,7 +114,7 @@ impl FuzzyParams {
                 let builtin = (n % 2 == 1 && n >= 3)
                     .then(|| table.system().ok())
                     .flatten();
-                if builtin.is_some_and(|b| b.same_function(sys)) {
+                if builtin.is_some_and(|b| b.same_rule_map(sys)) {
                     FuzzyLaw::Table(table)
                 } else {
                     FuzzyLaw::System(Arc::clone(sys))
@@ -239,11 +239,13 @@ impl Surface {
 /// What a fuzzy controller evaluates, τf(em, ėm) in N·m.
 ///
 /// An imported system that computes the very function of the built-in table with the preset's
-/// gains and label count ([`SugenoSystem::same_function`] with [`SugenoSystem::from_fuzzy`]: the
-/// same memberships, constants, rules and operators, names and ranges aside) is evaluated by the
-/// built-in table itself, so a preset run with an imported copy of its own controller *is* the
-/// built-in run, bit for bit. Any other import goes through [`SugenoSystem::eval`] (which agrees
-/// with the table to about 1e-15 relative where both apply, but not bit for bit).
+/// gains and label count ([`SugenoSystem::same_rule_map`] with the table's system: the same
+/// memberships, operators and constant per pair of labels, in any rule order, names and ranges
+/// aside) is evaluated by the built-in table itself, so a preset run with an imported copy of
+/// its own controller *is* the built-in run, bit for bit. Any other import goes through
+/// [`SugenoSystem::eval`], which agrees with the table to about 1e-15 relative where both apply,
+/// not bit for bit, and whose weighted average never rounds past the constants it weighs (so
+/// where only ±Gu fires it gives ±Gu exactly, as the table does).
 #[derive(Clone, Debug)]
 pub enum FuzzyLaw {
     /// The built-in table ([`FuzzyParams::eval`]).

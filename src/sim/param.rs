@@ -50,6 +50,8 @@ pub enum Range {
     Whole(usize, usize),
     /// lo ≤ x ≤ hi, odd and whole.
     Odd(usize, usize),
+    /// One of these words (a text key that names a choice; the first is the default).
+    OneOf(&'static [&'static str]),
     /// Not a number (text, lists).
     None,
 }
@@ -58,7 +60,7 @@ impl Range {
     /// True when `v` is allowed.
     pub fn allows(self, v: f64) -> bool {
         match self {
-            Range::Any | Range::None => true,
+            Range::Any | Range::None | Range::OneOf(_) => true,
             Range::Positive => v > 0.0,
             Range::NonNegative => v >= 0.0,
             Range::UpTo(max) => v > 0.0 && v <= max,
@@ -135,6 +137,13 @@ impl ParamRow {
     pub fn unit(mut self, unit: &'static str) -> ParamRow {
         self.unit = unit;
         self
+    }
+
+    /// A text key that takes one of `choices`, the first when absent.
+    pub fn choice(key: &str, choices: &'static [&'static str], doc: &'static str) -> ParamRow {
+        ParamRow::new(key, Shape::Text, doc)
+            .range(Range::OneOf(choices))
+            .or_default()
     }
 
     /// The same row in `range`.

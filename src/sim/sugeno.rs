@@ -423,6 +423,40 @@ impl SugenoSystem {
             && self.defuzzifier == other.defuzzifier
     }
 
+    /// True when `self` and `other` compute the same function whatever the order of their rules
+    /// and output terms: the same input memberships (as [`SugenoSystem::same_function`]), the
+    /// same AND and defuzzifier, and each pair of input terms the antecedent of exactly one rule
+    /// in each, whose constants are equal (bitwise). For such systems the order of the rules
+    /// changes only the order of a sum, which the built-in table does not have: a table-shaped
+    /// import is then the table's function ([`crate::sim::fuzzy::FuzzyParams::law`]).
+    pub fn same_rule_map(&self, other: &Self) -> bool {
+        let n1 = self.inputs[1].terms.len();
+        let pairs = self.inputs[0].terms.len() * n1;
+        let map = |s: &SugenoSystem| -> Option<Vec<u64>> {
+            let mut m = vec![None; pairs];
+            for r in &s.rules {
+                let slot = m.get_mut(r.inputs[0] * n1 + r.inputs[1])?;
+                if slot.is_some() {
+                    return None;
+                }
+                // +0 for −0: the comparisons are `==` on f64, as in same_function.
+                *slot = Some((s.output.terms[r.output].value + 0.0).to_bits());
+            }
+            m.into_iter().collect()
+        };
+        let inputs = self.inputs.iter().zip(&other.inputs).all(|(a, b)| {
+            a.terms.len() == b.terms.len()
+                && a.terms
+                    .iter()
+                    .zip(&b.terms)
+                    .all(|(s, t)| s.membership == t.membership)
+        });
+        inputs
+            && self.conjunction == other.conjunction
+            && self.defuzzifier == other.defuzzifier
+            && map(self).is_some_and(|m| map(other) == Some(m))
+    }
+
     /// The system's name (FLL `Engine:`, .fis `Name=`).
     pub fn name(&self) -> &str {
         &self.name
@@ -507,7 +541,11 @@ impl SugenoSystem {
             return f64::NAN;
         }
         match self.defuzzifier {
-            Defuzzifier::WeightedAverage => acc.sum / acc.weights,
+            // A weighted average lies between the constants it weighs; the rounding of the sums
+            // must not carry it past them (at a shoulder where only ±Gu fires, sum / weights can
+            // round to one ulp beyond Gu, a step the torque limit would count as clamped where
+            // the built-in table gives Gu exactly).
+            Defuzzifier::WeightedAverage => (acc.sum / acc.weights).clamp(acc.lo, acc.hi),
             Defuzzifier::WeightedSum => acc.sum,
         }
     }
@@ -529,6 +567,8 @@ impl SugenoSystem {
             for &z in &p.pair_values[lo..hi] {
                 acc.sum += w * z;
                 acc.weights += w;
+                acc.lo = acc.lo.min(z);
+                acc.hi = acc.hi.max(z);
             }
         }
     }
@@ -590,11 +630,25 @@ impl SugenoSystem {
 }
 
 /// Sums of one evaluation.
-#[derive(Default)]
 struct EvalSums {
     sum: f64,
     weights: f64,
     fired: bool,
+    /// The smallest and largest constant of the rules that fired.
+    lo: f64,
+    hi: f64,
+}
+
+impl Default for EvalSums {
+    fn default() -> Self {
+        EvalSums {
+            sum: 0.0,
+            weights: 0.0,
+            fired: false,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
+    }
 }
 
 /// The system's name and its three variables' names: valid, and no variable name twice.

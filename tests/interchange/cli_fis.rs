@@ -310,9 +310,9 @@ fn set_reads_the_file_relative_to_the_current_folder() {
 
 #[test]
 fn another_controller_from_a_file_runs_through_the_general_evaluator() {
-    // The preset's own rules listed in reverse order: the same function, but not the built-in
-    // table's arithmetic, so SugenoSystem::eval evaluates it. The run agrees with the built-in
-    // one closely, not bit for bit; a minimum-AND variant is another controller altogether.
+    // The preset's own rules listed in reverse order: the same function, and since each pair of
+    // labels has one rule, the built-in table's (same_rule_map), so the run is the built-in one;
+    // a minimum-AND variant is another controller altogether, which SugenoSystem::eval runs.
     let dir = tempfile::tempdir().unwrap();
     export("case1-m2-3", &["--format", "fll"], dir.path());
     let fll = read(dir.path(), "case1-m2-3-fuzzy.fll");

@@ -194,6 +194,7 @@ proptest! {
             eta_sigma,
             sigma_min: 0.05,
             enabled: true,
+            update: armlab::sim::fnn::FnnUpdate::Before,
         };
         let (k1, k2) = (gu * ge, gu * gde);
         let mut fnn = Fnn::new(&params);

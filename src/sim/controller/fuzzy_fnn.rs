@@ -7,6 +7,19 @@
 //!
 //! The loop em → τf → … → τfn → em is algebraic within one sample, so em uses the FNN output of
 //! the previous sample (a one-step delay), and ėm = ė + (τfn[k−1] − τfn[k−2]) / dt.
+//!
+//! **The update order** (SPEC §11, `fnn.update`). Within sample k the FNN is evaluated at
+//! x(k) = (em(k), ėm(k)) and its weights, centres and widths are updated from L(k); by default
+//! (`before`) the output τfn(k), which enters em(k + 1), is computed with the parameters
+//! *before* that update:
+//!
+//! ```text
+//! before   τfn(k) = F(x(k); Φ(k)),      Φ(k+1) = Φ(k) + Δ(x(k), L(k); Φ(k))
+//! after    Φ(k+1) = Φ(k) + Δ(x(k), L(k); Φ(k)),      τfn(k) = F(x(k); Φ(k+1))
+//! ```
+//!
+//! The paper's Fig. 4 allows both; on the paper's three tabled cases they differ by up to 4.4 %
+//! in msat and 0.06 s in ts (docs/reproduction.md, "The FNN's update order", keeps the table).
 
 use std::any::Any;
 
@@ -15,7 +28,7 @@ use nalgebra::Vector2;
 use super::{
     Ansi, Context, Controller, Info, Kind, MarkerShape, Sample, SignalDef, Signals, Style,
 };
-use crate::sim::fnn::{Fnn, FnnParams, Teach};
+use crate::sim::fnn::{Fnn, FnnParams, FnnUpdate, Teach};
 use crate::sim::fuzzy::{FuzzyLaw, FuzzyParams};
 use crate::sim::param::TableRows;
 
@@ -167,7 +180,11 @@ impl Controller for FuzzyFnn {
                 k2,
                 dt: self.dt,
             };
-            let next = self.fnn[i].step(em, dem, &teach, &self.fnn_params);
+            let before = self.fnn[i].step(em, dem, &teach, &self.fnn_params);
+            let next = match self.fnn_params.update {
+                FnnUpdate::Before => before,
+                FnnUpdate::After => self.fnn[i].output(em, dem),
+            };
             self.tfn_prev2[i] = tfn;
             self.tfn_prev[i] = next;
             self.signals.em[i] = em;
@@ -256,6 +273,7 @@ impl Kind for FuzzyFnn {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::fnn::Gradients;
     use crate::sim::{ControllerKind, Lab};
 
     fn lab(enabled: bool) -> Lab {
@@ -279,6 +297,45 @@ mod tests {
         let ff = l.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn).unwrap();
         let fresh = Fnn::new(&l.scenario().ctl.fnn);
         assert_eq!(ff.fnn()[0].w, fresh.w, "nothing learned while off");
+    }
+
+    /// The update order (SPEC §11): τfn(k), read as the τfn in em at step k + 1, is the forward
+    /// pass at x(k) with the parameters before step k's update (`before`, bit for bit), or the
+    /// output at x(k) with those the update has just made (`after`); the orders differ.
+    #[test]
+    fn the_output_is_the_one_before_the_update() {
+        let mut seen = [0usize; 2];
+        for update in [FnnUpdate::Before, FnnUpdate::After] {
+            let mut l = lab(true);
+            let mut s = l.scenario().clone();
+            s.ctl.fnn.update = update;
+            l.retune(&s);
+            let ff = |l: &Lab| {
+                l.controller::<FuzzyFnn>(ControllerKind::FuzzyFnn)
+                    .unwrap()
+                    .clone()
+            };
+            for k in 0..400 {
+                let was = ff(&l);
+                l.step();
+                let now = ff(&l);
+                l.step();
+                let next = ff(&l);
+                for j in 0..2 {
+                    let (em, dem) = (now.outputs().em[j], now.outputs().dem[j]);
+                    let tau_fn = next.outputs().tau_fn[j];
+                    let before = was.fnn()[j].forward(em, dem, &mut Gradients::default());
+                    let after = now.fnn()[j].output(em, dem);
+                    let want = match update {
+                        FnnUpdate::Before => before,
+                        FnnUpdate::After => after,
+                    };
+                    assert_eq!(tau_fn.to_bits(), want.to_bits(), "{update:?} step {k} j{j}");
+                    seen[update as usize] += usize::from(before != after);
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 400), "the orders differ: {seen:?}");
     }
 
     #[test]
