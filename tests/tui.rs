@@ -12,6 +12,8 @@ mod frame_bytes;
 mod map;
 #[path = "tui/rel_app.rs"]
 mod rel_app;
+#[path = "tui/replay_end.rs"]
+mod replay_end;
 #[path = "tui/robust.rs"]
 mod robust;
 #[path = "tui/rules.rs"]

@@ -17,6 +17,16 @@ use crate::sim::fnn::Fnn;
 use crate::sim::{ControllerKind, Lab, Scenario};
 use crate::sweep::table::SweepTable;
 
+/// What a replay's queue did at a step ([`App::advance`]).
+enum Due {
+    /// No event was due.
+    Nothing,
+    /// An event was applied; another may be due at the same step.
+    Applied,
+    /// The recording ended here: the run pauses at this step.
+    End,
+}
+
 /// Fixed settings of a workbench session.
 #[derive(Clone, Debug)]
 pub struct Config {
@@ -261,12 +271,15 @@ impl App {
     }
 
     /// Takes up to `n` lockstep steps, recording each, and applying a replay's events at their
-    /// steps.
+    /// steps. The end of a replay's recording stops it there, whatever is left of `n`: the run
+    /// pauses at the recorded end step, with the recorded measures.
     pub fn advance(&mut self, n: u64) -> u64 {
         let mut taken = 0;
         while taken < n {
-            if self.replay_due() {
-                continue;
+            match self.replay_due() {
+                Due::Applied => continue,
+                Due::End => break,
+                Due::Nothing => {}
             }
             if !self.session.step() {
                 break;
@@ -276,10 +289,10 @@ impl App {
         taken
     }
 
-    /// Applies the replay's next event when it is due at this step; true when one was.
-    fn replay_due(&mut self) -> bool {
+    /// Applies the replay's next event when it is due at this step.
+    fn replay_due(&mut self) -> Due {
         let Some(e) = self.session.due_event() else {
-            return false;
+            return Due::Nothing;
         };
         match e.event {
             Event::Set(set) => {
@@ -306,10 +319,10 @@ impl App {
                     format!("replay: the recorded session ended here (k = {k})"),
                     false,
                 );
-                return false;
+                return Due::End;
             }
         }
-        true
+        Due::Applied
     }
 
     /// Wall time passed: the steps the clock owes, at most `max_steps`.
