@@ -21,6 +21,7 @@ pub mod history;
 pub mod keymap;
 pub mod map;
 mod session;
+pub mod settle;
 mod tune;
 mod update;
 mod view;

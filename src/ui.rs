@@ -151,35 +151,13 @@ impl<'a> View<'a> {
     }
 }
 
-/// Whether `kind`'s joint `j` is still settling: until the run is finished, its msse (the
-/// largest |e| over the steady window [t − W, t]) is shown only once that window is steady,
-/// that is, once the window's largest error is not more than `band_msse` (1.1×) above the
-/// largest error of the window without its first trajectory period. While the opening
-/// transient is still in the window, its maximum sits at the window's start and is far above
-/// the rest: the msse would be the transient's, not the steady state's. (Asking for t − W ≥ ts
-/// instead would not help: ts, taken against that same window's msse, always lies before it.)
+/// Whether `kind`'s joint `j` is still settling: until the run is finished, its msse and ts
+/// wait for the session's [`SettleGate`](crate::app::settle::SettleGate) to release them (the
+/// steady window clear of the opening transient, against a full period of the reference), and
+/// once released they stay.
 pub fn settling(app: &App, kind: ControllerKind, j: usize) -> bool {
     let lab = app.lab();
-    if lab.finished() {
-        return false;
-    }
-    let Some(run) = lab.run(kind) else {
-        return false;
-    };
-    let scn = lab.scenario();
-    let dt = scn.sim.dt_s;
-    let n = lab.steps_taken();
-    let w = (scn.measures.steady_window_s / dt).round() as u64;
-    if n < w {
-        return true;
-    }
-    let p = ((scn.trajectory.period_s() / dt).round() as u64).min(w / 2);
-    let acc = run.accumulator(j);
-    let k0 = n - w;
-    match (acc.suffix_max(k0), acc.suffix_max(k0 + p)) {
-        (Some(all), Some(rest)) => all > scn.measures.band_msse.max(1.0) * rest,
-        _ => true,
-    }
+    !lab.finished() && lab.has(kind) && !app.session().settle().released(kind, j)
 }
 
 /// Drawing buffers reused from frame to frame (plot points, the sampled surface).

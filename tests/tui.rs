@@ -18,6 +18,8 @@ mod replay_end;
 mod robust;
 #[path = "tui/rules.rs"]
 mod rules;
+#[path = "tui/settle.rs"]
+mod settle;
 #[path = "tui/snapshots.rs"]
 mod snapshots;
 #[path = "tui/update.rs"]

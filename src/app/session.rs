@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::action::ExportJob;
 use super::history::{PeriodLog, PlotSample, PlotTrace};
+use super::settle::SettleGate;
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
 use crate::report::Report;
@@ -168,6 +169,8 @@ pub struct Session {
     history: PlotTrace,
     periods: PeriodLog,
     log: StepLog,
+    /// Which joints' msse and ts the live measures show yet.
+    settle: SettleGate,
     /// This run's parameter changes since t = 0, and its values at t = 0.
     changes: Vec<journal::Entry>,
     initial: Scenario,
@@ -205,6 +208,7 @@ impl Session {
         let signals = lab.signal_defs();
         Session {
             log: StepLog::new(dt, MAX_RECORDS, signals),
+            settle: SettleGate::new(&lab),
             fnn_initial: lab
                 .has(ControllerKind::FuzzyFnn)
                 .then(|| Fnn::new(&scenario.ctl.fnn)),
@@ -366,7 +370,13 @@ impl Session {
             return false;
         };
         record(&mut self.log, &mut self.history, &mut self.periods, step);
+        self.settle.after_step(&self.lab);
         true
+    }
+
+    /// Which joints' msse and ts the live measures show yet (see [`SettleGate`]).
+    pub fn settle(&self) -> &SettleGate {
+        &self.settle
     }
 
     /// Back to t = 0 with the current parameters: the record starts again, and the tuned mark
@@ -376,6 +386,7 @@ impl Session {
         self.history.clear();
         self.periods.clear();
         self.log.clear();
+        self.settle.clear();
         self.clock.step_debt = 0.0;
         self.changes.clear();
         self.initial = self.lab.scenario().clone();
