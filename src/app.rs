@@ -32,7 +32,7 @@ pub use session::{
     Clock, DEFAULT_SPEED, Exporting, MAX_RECORDS, MAX_STEPS_PER_TICK, SAMPLE_EVERY_S, SPEEDS,
     Session, TRACE_CAP,
 };
-pub use tune::{TUNE_CEILING, TUNE_FLOOR};
+pub use tune::{NUDGE_DIGITS, TUNE_CEILING, TUNE_FLOOR, round_nudge};
 pub use update::update;
 pub use view::{
     ErrorView, Leave, MIN_WINDOW_S, Mode, Overlay, Panel, StatusLine, ViewState, WINDOW_S,

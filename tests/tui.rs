@@ -10,6 +10,8 @@ mod frames;
 mod frame_bytes;
 #[path = "tui/map.rs"]
 mod map;
+#[path = "tui/nudge_text.rs"]
+mod nudge_text;
 #[path = "tui/rel_app.rs"]
 mod rel_app;
 #[path = "tui/replay_end.rs"]

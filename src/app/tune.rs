@@ -25,8 +25,29 @@ fn default_step(key: Key) -> f64 {
     }
 }
 
-/// The value a nudge up (or down) takes `v` of `key` to: ±10 %, or ×2 / ÷2 when `big`.
+/// Significant digits a nudged value keeps: those the tuning panel shows (`sig4`).
+pub const NUDGE_DIGITS: usize = 4;
+
+/// `x` rounded to [`NUDGE_DIGITS`] significant decimal digits: the f64 nearest that decimal,
+/// whose shortest text is the decimal itself (45 × 1.1 is 49.5, not 49.50000000000001). What
+/// the panel shows is then what runs, what the journal records and what a saved preset reads
+/// back, bit for bit.
+pub fn round_nudge(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let digits = NUDGE_DIGITS - 1;
+    format!("{x:.digits$e}").parse().unwrap_or(x)
+}
+
+/// The value a nudge up (or down) takes `v` of `key` to: ±10 %, or ×2 / ÷2 when `big`,
+/// rounded to [`NUDGE_DIGITS`] significant digits ([`round_nudge`]).
 fn nudged(key: Key, v: f64, up: bool, big: bool) -> f64 {
+    round_nudge(nudged_exact(key, v, up, big))
+}
+
+/// [`nudged`] before the rounding.
+fn nudged_exact(key: Key, v: f64, up: bool, big: bool) -> f64 {
     let f = if big { 2.0 } else { 1.1 };
     // Only the disturbance gain is at home at 0 (no disturbance); it reaches 0 from below a
     // tenth of its default step.

@@ -235,9 +235,14 @@ fn tuning_selects_nudges_and_restores() {
             big: false,
         },
     );
-    assert!((a.lab().scenario().ctl.fuzzy.gu - gu * 1.1).abs() < 1e-9);
+    // 300 × 1.1 is 330 exactly: a nudge keeps four significant digits, not 330.00000000000006.
+    assert_eq!(gu, 300.0);
+    assert_eq!(a.lab().scenario().ctl.fuzzy.gu, 330.0);
     // The controller sees it at once.
-    assert!((a.lab().controller::<FuzzyFnn>(FF).unwrap().fuzzy().gu - gu * 1.1).abs() < 1e-9);
+    assert_eq!(
+        a.lab().controller::<FuzzyFnn>(FF).unwrap().fuzzy().gu,
+        330.0
+    );
     assert!(a.tuned());
     assert!(a.view.status.as_ref().unwrap().text.contains("fuzzy.gu"));
     update(

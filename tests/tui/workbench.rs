@@ -565,10 +565,7 @@ fn saved_presets_never_clobber_and_run_from_t_0() {
     );
     let text = std::fs::read_to_string(&first).unwrap();
     assert!(text.starts_with("# armlab preset, saved from the workbench\n# origin: case1-m2-3\n"));
-    assert!(
-        text.contains("#   fuzzy.ge: 45 -> 49.50000000000001"),
-        "{text}"
-    );
+    assert!(text.contains("#   fuzzy.ge: 45 -> 49.5\n"), "{text}");
     assert!(text.contains("#   fnn.enabled: true -> false"), "{text}");
     assert!(!a.unsaved());
     // The file is a preset: it loads, with the tuned values.
