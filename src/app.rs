@@ -16,6 +16,7 @@
 //! `history` (plot history), `map` (the robustness map's state).
 
 mod action;
+pub mod editor;
 mod effects;
 pub mod history;
 pub mod keymap;
@@ -32,7 +33,7 @@ pub use session::{
     Clock, DEFAULT_SPEED, Exporting, MAX_RECORDS, MAX_STEPS_PER_TICK, SAMPLE_EVERY_S, SPEEDS,
     Session, TRACE_CAP,
 };
-pub use tune::{NUDGE_DIGITS, TUNE_CEILING, TUNE_FLOOR, round_nudge};
+pub use tune::{NUDGE_DIGITS, TUNE_CEILING, TUNE_FLOOR, round_nudge, tuning_allowed};
 pub use update::update;
 pub use view::{
     ErrorView, Leave, MIN_WINDOW_S, Mode, Overlay, Panel, StatusLine, ViewState, WINDOW_S,

@@ -211,7 +211,7 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
         }
         Overlay::Picker { entries, cursor } => overlay::picker(&view, entries, *cursor, area, buf),
         Overlay::Controllers { cursor } => overlay::controllers(&view, *cursor, area, buf),
-        Overlay::Input { key, text } => overlay::input(&view, key, text, area, buf),
+        Overlay::Input { key, editor } => overlay::input(&view, key, editor, area, buf),
         Overlay::Leave { then } => overlay::leave(&view, then, area, buf),
         Overlay::Map => {
             if let Some((table, state)) = app.sweep() {

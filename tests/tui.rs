@@ -8,6 +8,8 @@ mod frames;
 
 #[path = "tui/frame_bytes.rs"]
 mod frame_bytes;
+#[path = "tui/input_line.rs"]
+mod input_line;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/nudge_text.rs"]

@@ -76,6 +76,8 @@ pub enum Action {
     TextKey(char),
     /// Backspace in the open input line.
     TextBackspace,
+    /// An editing key in the open input line: the cursor, Delete, Ctrl-U.
+    TextEdit(super::editor::LineEdit),
     /// Tuning: raise (`up`) or lower the selected parameter by 10 % (`big`: ×2 or ÷2).
     Nudge {
         /// Raise rather than lower.

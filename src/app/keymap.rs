@@ -6,6 +6,7 @@
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::action::Action;
+use super::editor::LineEdit;
 use super::view::{Mode, Panel};
 
 /// One key (with Ctrl when `ctrl`; Shift is implied by the character itself, e.g. `>`), or
@@ -443,7 +444,7 @@ pub const KEYMAP: &[Binding] = &[
         INPUT,
         &[code(KeyCode::Backspace)],
         Action::TextBackspace,
-        "input line: delete the last character",
+        "input line: delete the character before the cursor",
         &[],
     ),
     over(
@@ -452,6 +453,48 @@ pub const KEYMAP: &[Binding] = &[
         Action::TextKey(' '),
         "input line: type the value (at most 40 characters)",
         &[],
+    ),
+    over(
+        INPUT,
+        &[code(KeyCode::Left)],
+        Action::TextEdit(LineEdit::Left),
+        "input line: the cursor one character left",
+        &[],
+    ),
+    over(
+        INPUT,
+        &[code(KeyCode::Right)],
+        Action::TextEdit(LineEdit::Right),
+        "input line: the cursor one character right",
+        &[],
+    ),
+    over(
+        INPUT,
+        &[code(KeyCode::Home), ctrl('a')],
+        Action::TextEdit(LineEdit::Home),
+        "input line: the cursor to the start",
+        &[],
+    ),
+    over(
+        INPUT,
+        &[code(KeyCode::End), ctrl('e')],
+        Action::TextEdit(LineEdit::End),
+        "input line: the cursor to the end",
+        &[],
+    ),
+    over(
+        INPUT,
+        &[code(KeyCode::Delete)],
+        Action::TextEdit(LineEdit::Delete),
+        "input line: delete the character under the cursor",
+        &[],
+    ),
+    over(
+        INPUT,
+        &[ctrl('u')],
+        Action::TextEdit(LineEdit::Clear),
+        "input line: clear it",
+        &[(Mode::Input, "clear")],
     ),
     bind(
         &[ch('?')],
@@ -763,7 +806,10 @@ mod tests {
             hint(Mode::Controllers, " · "),
             "↑↓ choose · Enter show/hide · Esc"
         );
-        assert_eq!(hint(Mode::Input, " · "), "Enter set · Esc cancel");
+        assert_eq!(
+            hint(Mode::Input, " · "),
+            "Enter set · Ctrl-U clear · Esc cancel"
+        );
         assert_eq!(
             hint(Mode::Leave, " · "),
             "s save as preset · d discard · c cancel (Esc) · Ctrl-C quit"
@@ -784,14 +830,16 @@ mod tests {
     fn the_help_and_the_hints_list_every_binding() {
         // The help overlay lists every workbench row with its keys and text; a row of an
         // overlay alone is in that overlay's hint line. Only typing into the input line (its
-        // characters and Backspace, which the text cursor shows) goes without a mention.
+        // characters, Backspace, Delete and the cursor keys, which the text cursor shows) goes
+        // without a mention.
         let help: Vec<(String, &str)> = help_rows().map(|b| (keys_label(b), b.help)).collect();
         for b in KEYMAP {
             if b.applies(Mode::Main) {
                 assert!(help.contains(&(keys_label(b), b.help)), "{b:?}");
                 continue;
             }
-            if matches!(b.action, Action::TextKey(_) | Action::TextBackspace) {
+            let moves = matches!(b.action, Action::TextEdit(e) if e != LineEdit::Clear);
+            if moves || matches!(b.action, Action::TextKey(_) | Action::TextBackspace) {
                 continue;
             }
             for &mode in b.modes {

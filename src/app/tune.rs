@@ -66,14 +66,16 @@ fn nudged_exact(key: Key, v: f64, up: bool, big: bool) -> f64 {
     }
 }
 
-/// Why a nudge from `v` to `new` is refused, if it is.
+/// Why a change from `v` to `new` is refused by the tuning limits, if it is: the one home of
+/// the limits, for a nudge and a typed value alike (the schema's range is checked after, by
+/// the same validation as `--set`).
 fn refusal(v: f64, new: f64) -> Option<String> {
     if !new.is_finite() {
         Some("not a finite number".to_string())
     } else if new.abs() > TUNE_CEILING && new.abs() > v.abs() {
-        Some(format!("above {}", sig4(TUNE_CEILING)))
+        Some(format!("above {TUNE_CEILING:e}"))
     } else if new != 0.0 && new.abs() < TUNE_FLOOR && new.abs() < v.abs() {
-        Some(format!("below {}", sig4(TUNE_FLOOR)))
+        Some(format!("below {TUNE_FLOOR:e}"))
     } else {
         None
     }
@@ -182,33 +184,67 @@ impl App {
     }
 
     /// Sets the input line's value, closing it once the value is taken (or was already
-    /// there); anything but a finite number is refused and the line stays open.
+    /// there). Anything else is refused with the reason and the allowed values, on the status
+    /// line and in the line itself, which stays open with the text selected: typing replaces
+    /// it, an arrow edits it. A typed value is held to the same limits as a nudge
+    /// ([`refusal`]).
     pub(super) fn confirm_input(&mut self) -> Vec<Effect> {
-        let Overlay::Input { key, text } = &self.view.overlay else {
+        let Overlay::Input { key, editor } = &self.view.overlay else {
             return Vec::new();
         };
-        let (key, text) = (*key, text.trim().to_string());
-        match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => {
-                let before = key.number(self.lab().scenario());
-                let out = self.set_param(key, v);
-                if key.number(self.lab().scenario()) != before || Some(v) == before {
-                    self.view.overlay = Overlay::None;
-                }
-                out
-            }
+        let (key, text) = (*key, editor.value().trim().to_string());
+        let before = key.number(self.lab().scenario());
+        let v = match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => v,
             _ => {
-                self.say(
-                    format!(
-                        "{} = {} refused: expected a number (allowed: {}); Esc cancels",
-                        key.path(),
-                        crate::fmt::printable(&text).into_owned(),
-                        key.param.allowed()
-                    ),
-                    true,
-                );
-                Vec::new()
+                return self.reject_input(key, &text, "expected a number");
             }
+        };
+        if let Some(why) = refusal(before.unwrap_or(0.0), v) {
+            return self.reject_input(key, &text, &why);
         }
+        let out = self.set_param(key, v);
+        if key.number(self.lab().scenario()) != before || Some(v) == before {
+            self.view.overlay = Overlay::None;
+        } else if let Overlay::Input { editor, .. } = &mut self.view.overlay {
+            // set_param said why on the status line (`KEY refused: WHY; kept …`): the line
+            // says it too.
+            let said = self.view.status.as_ref().map_or("", |s| s.text.as_str());
+            let why = said.split_once("refused: ").map_or(said, |(_, w)| w);
+            editor.reject(why.split("; kept").next().unwrap_or(why).to_string());
+        }
+        out
     }
+
+    /// Refuses the input line's entry `text` for `why`: on the status line with the values
+    /// allowed, and in the line, which stays open.
+    fn reject_input(&mut self, key: Key, text: &str, why: &str) -> Vec<Effect> {
+        if let Overlay::Input { editor, .. } = &mut self.view.overlay {
+            editor.reject(why.to_string());
+        }
+        self.say(
+            format!(
+                "{} = {} refused: {why} (allowed: {}); Esc cancels",
+                key.path(),
+                crate::fmt::printable(text).into_owned(),
+                tuning_allowed(key)
+            ),
+            true,
+        );
+        Vec::new()
+    }
+}
+
+/// The values `key` takes from the tuning panel, in words: the schema's range, and the
+/// magnitudes a nudge or a typed value may reach ([`TUNE_FLOOR`] … [`TUNE_CEILING`], or 0).
+pub fn tuning_allowed(key: Key) -> String {
+    use crate::sim::param::Range;
+    let range = key.param.allowed();
+    let zero = if matches!(key.param.range, Range::Positive | Range::UpTo(_)) {
+        ""
+    } else {
+        "0 or "
+    };
+    let sep = if range.is_empty() { "" } else { ", " };
+    format!("{range}{sep}|v| {zero}{TUNE_FLOOR:e} … {TUNE_CEILING:e}")
 }

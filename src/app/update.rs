@@ -5,6 +5,7 @@
 //! bind.
 
 use super::action::{Action, Effect};
+use super::editor::LineEditor;
 use super::keymap;
 use super::session::MAX_STEPS_PER_TICK;
 use super::view::{Leave, Mode, Overlay, Panel, wrap};
@@ -136,9 +137,10 @@ fn tune(app: &mut App, action: Action) -> Vec<Effect> {
         Action::Confirm => {
             let key = app.tunable();
             let now = key.number(app.lab().scenario()).unwrap_or(0.0);
+            // `{}`: the shortest text that reads back as the value (49.5, not 49.500…).
             app.view.overlay = Overlay::Input {
                 key,
-                text: format!("{now}"),
+                editor: LineEditor::new(&format!("{now}")),
             };
             Vec::new()
         }
@@ -232,14 +234,13 @@ fn controllers(app: &mut App, action: Action) -> Vec<Effect> {
 
 /// The input line: typing, setting the value, cancelling.
 fn input(app: &mut App, action: Action) -> Vec<Effect> {
-    let Overlay::Input { text, .. } = &mut app.view.overlay else {
+    let Overlay::Input { editor, .. } = &mut app.view.overlay else {
         return Vec::new();
     };
     match action {
-        Action::TextKey(c) if text.chars().count() < 40 => text.push(c),
-        Action::TextBackspace => {
-            text.pop();
-        }
+        Action::TextKey(c) => editor.type_char(c),
+        Action::TextBackspace => editor.backspace(),
+        Action::TextEdit(e) => editor.edit(e),
         Action::Confirm => return app.confirm_input(),
         Action::Back => {
             app.view.overlay = Overlay::None;

@@ -95,8 +95,8 @@ pub enum Overlay {
     Input {
         /// The key being set.
         key: Key,
-        /// What has been typed.
-        text: String,
+        /// What has been typed, and where the cursor is.
+        editor: super::editor::LineEditor,
     },
     /// The robustness map of the sweep (`tui --sweep`).
     Map,

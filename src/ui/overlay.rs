@@ -352,11 +352,20 @@ pub fn controllers(view: &View, cursor: usize, area: Rect, buf: &mut Buffer) {
     }
 }
 
-/// The tuning panel's input line for an exact value.
-pub fn input(view: &View, key: &crate::schema::Key, text: &str, area: Rect, buf: &mut Buffer) {
+/// The tuning panel's input line for an exact value: the text with its cursor (`▏`; the
+/// whole text reversed while selected, to be typed over), the values allowed, the preset's,
+/// and why the last entry was refused.
+pub fn input(
+    view: &View,
+    key: &crate::schema::Key,
+    editor: &crate::app::editor::LineEditor,
+    area: Rect,
+    buf: &mut Buffer,
+) {
     let t = view.theme;
     let w = area.width.saturating_sub(4).min(76);
-    let r = centred(area, w, 5);
+    let rejected = editor.rejected();
+    let r = centred(area, w, if rejected.is_some() { 6 } else { 5 });
     Clear.render(r, buf);
     let b = Block::default()
         .borders(Borders::ALL)
@@ -368,36 +377,52 @@ pub fn input(view: &View, key: &crate::schema::Key, text: &str, area: Rect, buf:
         ));
     let inner = b.inner(r);
     b.render(r, buf);
-    let allowed = format!("allowed: {} {}", key.param.allowed(), key.param.unit);
-    let line = format!(
-        "{} = {}▏",
-        key.path(),
-        crate::fmt::printable(text).into_owned()
-    );
-    buf.set_stringn(
-        inner.x + 1,
-        inner.y,
-        line,
-        inner.width as usize - 1,
-        Style::new(),
-    );
-    buf.set_stringn(
-        inner.x + 1,
-        inner.y + 1,
-        allowed,
-        inner.width as usize - 1,
-        t.faint(),
-    );
+    let width = inner.width.saturating_sub(1) as usize;
+    let row = |y: u16, text: String, style: Style, buf: &mut Buffer| {
+        buf.set_stringn(inner.x + 1, inner.y + y, text, width, style);
+    };
+    let line = input_line(key, editor, width, t.selected());
+    Line::from(line).render(Rect::new(inner.x + 1, inner.y, width as u16, 1), buf);
+    let allowed = crate::app::tuning_allowed(*key);
+    let unit = match key.param.unit {
+        "" => String::new(),
+        u => format!(" ({u})"),
+    };
+    row(1, format!("allowed: {allowed}{unit}"), t.faint(), buf);
     let preset = key
         .number(view.app.preset())
         .map_or("n/a".into(), crate::fmt::sig4);
-    buf.set_stringn(
-        inner.x + 1,
-        inner.y + 2,
-        format!("preset: {preset}"),
-        inner.width as usize - 1,
-        t.faint(),
-    );
+    row(2, format!("preset: {preset}"), t.faint(), buf);
+    if let Some(why) = rejected {
+        let why = crate::fmt::printable(why).into_owned();
+        row(3, format!("refused: {why}"), t.alarm(), buf);
+    }
+}
+
+/// `key = text` with the cursor, scrolled so that the cursor shows in `width` columns.
+fn input_line<'a>(
+    key: &crate::schema::Key,
+    editor: &crate::app::editor::LineEditor,
+    width: usize,
+    selected: Style,
+) -> Vec<Span<'a>> {
+    let head = format!("{} = ", key.path());
+    let room = width.saturating_sub(head.chars().count() + 1).max(1);
+    let text: Vec<char> = crate::fmt::printable(editor.value()).chars().collect();
+    let skip = editor.scroll(room).min(text.len());
+    let cursor = editor.cursor().min(text.len()).max(skip);
+    let before: String = text[skip..cursor].iter().collect();
+    let after: String = text[cursor..].iter().collect();
+    if editor.selected() {
+        let all: String = text[skip..].iter().collect();
+        return vec![Span::raw(head), Span::styled(all, selected), Span::raw("▏")];
+    }
+    vec![
+        Span::raw(head),
+        Span::raw(before),
+        Span::raw("▏"),
+        Span::raw(after),
+    ]
 }
 
 /// Unsaved tuning before leaving: save, discard or cancel.
