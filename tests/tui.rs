@@ -8,14 +8,22 @@ mod frames;
 
 #[path = "tui/frame_bytes.rs"]
 mod frame_bytes;
+#[path = "tui/input_line.rs"]
+mod input_line;
 #[path = "tui/map.rs"]
 mod map;
+#[path = "tui/nudge_text.rs"]
+mod nudge_text;
 #[path = "tui/rel_app.rs"]
 mod rel_app;
+#[path = "tui/replay_end.rs"]
+mod replay_end;
 #[path = "tui/robust.rs"]
 mod robust;
 #[path = "tui/rules.rs"]
 mod rules;
+#[path = "tui/settle.rs"]
+mod settle;
 #[path = "tui/snapshots.rs"]
 mod snapshots;
 #[path = "tui/update.rs"]
