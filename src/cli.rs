@@ -28,7 +28,7 @@ pub use args::{
 };
 pub use frame::{parse_size, render_frame};
 pub use load::{load, parse_overrides};
-pub use out::{Exit, Failed, diag, stdout_closed, tip, warn};
+pub use out::{Exit, Failed, diag, tip, warn};
 pub use paper::paper_reports;
 pub use replay::read_session;
 pub use run::{default_jobs, run_report};

@@ -6,9 +6,27 @@ use std::process::ExitCode;
 use armlab::cli::{self, Cli, Exit};
 use clap::Parser;
 
+/// Set before `main` when standard output was closed at exec (`armlab paper >&-`).
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Looks at descriptor 1 as the process was started, before Rust's runtime reopens a closed
+/// one on `/dev/null` (read and write) and so makes it look like `1<>/dev/null`: run from the
+/// ELF initialisers, as the C library calls them before `main`. The code is safe; only placing
+/// it among the initialisers is not.
+#[cfg(target_os = "linux")]
+extern "C" fn note_stdout_at_start() {
+    STDOUT_CLOSED.store(cli::out::fd_closed(1), std::sync::atomic::Ordering::SeqCst);
+}
+
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+#[used]
+#[unsafe(link_section = ".init_array")]
+static NOTE_STDOUT_AT_START: extern "C" fn() = note_stdout_at_start;
+
 fn main() -> ExitCode {
     // Before anything is printed, even --help: output to a closed descriptor would be lost.
-    if cli::stdout_closed() {
+    if STDOUT_CLOSED.load(std::sync::atomic::Ordering::SeqCst) {
         cli::diag("standard output is closed (`>&-`): nothing could be printed");
         return exit_code(Exit::BadInput);
     }

@@ -7,9 +7,12 @@
 //!   and SIGQUIT are caught on a thread of their own, which removes this process's temporary
 //!   export files ([`crate::files::export::abandon`]) and exits with 128 + the signal's number,
 //!   as a shell reports a process killed by it (130 for Ctrl-C, 143 for SIGTERM).
-//! - `sweep`, `sweep merge` ([`stop_flag`]): while the runs (or the rows) go, SIGINT and
-//!   SIGTERM ([`STOPPING`]) set a flag the work stops at, between two rows, and the command
-//!   ends with 130; a second one exits at once, with 130.
+//! - `sweep`, `sweep merge` ([`stop_flag`]): while the runs (or the rows) go, SIGINT, SIGTERM,
+//!   SIGHUP and SIGQUIT set a flag the work stops at, between two rows (the sweep's sidecar
+//!   then counts the rows written; a merge removes its part file and places nothing), and the
+//!   command ends with 128 + the signal's number, as the others do. A second one exits a sweep
+//!   at once with that status (its CSV holds complete rows; `--resume` counts them again); a
+//!   merge, whose rows take microseconds, always stops at the next one.
 //! - the workbench (`crate::tui::term`): the terminating signals restore the terminal and exit
 //!   128 + n; SIGTSTP and SIGCONT leave and enter it again.
 //! - `paper`, `frame`: nothing is caught; they write no file.
@@ -19,16 +22,13 @@
 
 use std::io;
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 pub use signal_hook::consts::signal::{SIGCONT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
 use signal_hook::iterator::Signals;
 
 /// The signals that end armlab, cleanly.
 pub const TERMINATING: [i32; 4] = [SIGINT, SIGTERM, SIGHUP, SIGQUIT];
-
-/// The signals that stop a sweep or a merge between two rows (Ctrl-C and SIGTERM).
-pub const STOPPING: [i32; 2] = [SIGINT, SIGTERM];
 
 /// The exit status for signal `sig`: 128 + its number.
 pub fn exit_status(sig: i32) -> i32 {
@@ -93,18 +93,45 @@ impl Drop for StopFlag {
     }
 }
 
-/// While the returned [`StopFlag`] lives, each signal of `sigs` not ignored on entry sets
-/// `flag` instead of ending the process; one that comes with `flag` already set exits at once
-/// with status `second`. A signal whose handler cannot be registered is left as it is.
-pub fn stop_flag(sigs: &[i32], flag: &Arc<AtomicBool>, second: i32) -> StopFlag {
+/// What stopped a sweep or a merge: the flag the work stops at, and the signal that set it.
+#[derive(Clone, Default)]
+pub struct Stop {
+    /// Set by the first signal.
+    pub flag: Arc<AtomicBool>,
+    which: Arc<AtomicUsize>,
+}
+
+impl Stop {
+    /// The signal that set the flag, if one did.
+    pub fn signal(&self) -> Option<i32> {
+        match self.which.load(Ordering::SeqCst) {
+            0 => None,
+            n => i32::try_from(n).ok(),
+        }
+    }
+}
+
+/// While the returned [`StopFlag`] lives, each of the [`TERMINATING`] signals not ignored on
+/// entry sets `stop` instead of ending the process; with `second_exits`, one that comes with
+/// the flag already set exits at once with [`exit_status`]. A signal whose handler cannot be
+/// registered is left as it is.
+pub fn stop_flag(stop: &Stop, second_exits: bool) -> StopFlag {
     use signal_hook::flag;
     let mut ids = Vec::new();
-    for sig in catchable(sigs) {
+    for sig in catchable(&TERMINATING) {
         // The shutdown first: it acts only once the flag is already set.
-        if let Ok(id) = flag::register_conditional_shutdown(sig, second, Arc::clone(flag)) {
+        if second_exits
+            && let Ok(id) =
+                flag::register_conditional_shutdown(sig, exit_status(sig), Arc::clone(&stop.flag))
+        {
             ids.push(id);
         }
-        if let Ok(id) = flag::register(sig, Arc::clone(flag)) {
+        // Which signal, before the flag the work reads.
+        let which = usize::try_from(sig).unwrap_or(0);
+        if let Ok(id) = flag::register_usize(sig, Arc::clone(&stop.which), which) {
+            ids.push(id);
+        }
+        if let Ok(id) = flag::register(sig, Arc::clone(&stop.flag)) {
             ids.push(id);
         }
     }

@@ -11,6 +11,8 @@ mod frame_now;
 mod output;
 #[path = "cli/presets.rs"]
 mod presets;
+#[path = "cli/rel3_cli.rs"]
+mod rel3_cli;
 #[path = "cli/rel_cli.rs"]
 mod rel_cli;
 #[path = "cli/replay.rs"]

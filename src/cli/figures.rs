@@ -92,15 +92,16 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
     let mut files = Vec::with_capacity(names.len());
     let mut diverged = Vec::new();
     for job in &jobs {
-        let data = FigureData::from_lab_run(&job.scenario, &job.stem);
+        let (data, lab) = FigureData::from_lab(&job.scenario, &job.stem);
         for c in &data.controllers {
             if let Some(t) = c.diverged_at_s {
                 diverged.push(format!(
-                    "{}: {} diverged at t = {t:.3} s",
+                    "{}: {} diverged at t = {t:.3} s (drawn up to there)",
                     job.stem, c.label
                 ));
             }
         }
+        diverged.extend(overflowed(&job.stem, &lab));
         let rendered = figures::render(&data, &opts).map_err(|e| format!("{}: {e}", job.stem))?;
         files.extend(rendered);
     }
@@ -114,11 +115,30 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         Exit::Success
     } else {
         for d in &diverged {
-            eprintln!("error: {d} (drawn up to there)");
+            super::out::diag(d);
         }
         Exit::Diverged
     };
     Ok(emit(&text, status))
+}
+
+/// The `error:` lines for the controllers of `lab` whose measures overflowed (the run did not
+/// diverge; `armlab run` reports them as `OVERFLOW` and exits 3, and so does `figures`).
+fn overflowed(stem: &str, lab: &crate::sim::Lab) -> Vec<String> {
+    use crate::report::Outcome;
+    let report = crate::report::Report::new(stem, lab);
+    report
+        .controllers
+        .iter()
+        .filter_map(|(kind, c)| match &c.status {
+            Outcome::Overflow { measures } => Some(format!(
+                "{stem}: {}: {} not a finite number (overflow; the run did not diverge)",
+                kind.label(),
+                measures.join(", ")
+            )),
+            _ => None,
+        })
+        .collect()
 }
 
 /// `armlab figures --sweep FILE.csv`.

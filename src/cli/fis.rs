@@ -56,11 +56,15 @@ impl At {
             return Ok(At::End);
         }
         let t: f64 = arg.parse().map_err(|_| {
-            format!("--at {arg}: expected a time in seconds (0 … {duration_s}) or `end`")
+            format!(
+                "--at {arg}: expected a time in seconds (0 … {}) or `end`",
+                crate::fmt::num(duration_s)
+            )
         })?;
         if !t.is_finite() || t < 0.0 || t > duration_s {
             return Err(format!(
-                "--at {arg}: outside the run (0 … {duration_s} s; `end` for the whole run)"
+                "--at {arg}: outside the run (0 … {} s; `end` for the whole run)",
+                crate::fmt::num(duration_s)
             ));
         }
         Ok(At::Time(t))

@@ -30,7 +30,9 @@ pub fn frame(a: &FrameArgs) -> Result<Exit, Failed> {
     let at = a.at;
     if !at.is_finite() || at < 0.0 || at > duration {
         return Err(Failed::Input(format!(
-            "--at {at}: outside the run (0 … {duration} s)"
+            "--at {}: outside the run (0 … {} s)",
+            crate::fmt::num(at),
+            crate::fmt::num(duration)
         )));
     }
     check_focus(&loaded, a.focus)?;

@@ -16,8 +16,9 @@ pub enum Exit {
     BadInput,
     /// 3: a controller diverged (`run`, `paper`, `replay`, `figures`, `fis`).
     Diverged,
-    /// 130: Ctrl-C or SIGTERM stopped a sweep or a merge between two rows.
-    Interrupted,
+    /// 128 + n: signal n stopped a sweep or a merge between two rows (130 for Ctrl-C, 143
+    /// for SIGTERM, 129 for SIGHUP, 131 for SIGQUIT).
+    Interrupted(u8),
 }
 
 impl Exit {
@@ -27,7 +28,7 @@ impl Exit {
             Exit::Success => 0,
             Exit::BadInput => 2,
             Exit::Diverged => 3,
-            Exit::Interrupted => 130,
+            Exit::Interrupted(code) => code,
         }
     }
 }
@@ -90,6 +91,14 @@ pub fn warn(msg: &str) {
     say("warning", msg);
 }
 
+/// A line of its own on standard error (a sweep's closing line), its control characters
+/// escaped; never a panic, as `eprintln!` would be on a standard error that cannot be written.
+pub fn note(msg: &str) {
+    use std::io::Write as _;
+    let line = format!("{}\n", crate::fmt::printable_lines(msg));
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
+}
+
 fn say(what: &str, msg: &str) {
     use std::io::Write as _;
     let line = format!("{what}: {}\n", crate::fmt::printable_lines(msg));
@@ -125,27 +134,32 @@ pub fn wrote<P: AsRef<std::path::Path>>(paths: &[P]) -> String {
         .collect()
 }
 
-/// True when standard output was closed when armlab started (`armlab paper >&-`). Rust's
-/// runtime reopens a closed descriptor 0–2 on `/dev/null` for reading and writing before
-/// `main`, so that writes to it succeed and output would be lost without a word; a shell's
-/// `> /dev/null` opens it for writing only. Linux (`/proc`) only; false elsewhere.
-pub fn stdout_closed() -> bool {
-    use std::os::unix::fs::MetadataExt as _;
-    let (Ok(fd1), Ok(null)) = (
-        std::fs::metadata("/proc/self/fd/1"),
-        std::fs::metadata("/dev/null"),
-    ) else {
-        return false;
+/// True when descriptor `fd` is not open (poll(2) says POLLNVAL, as Rust's runtime asks).
+/// `main` asks it for standard output before the runtime has reopened a closed descriptor on
+/// `/dev/null` for reading and writing (after which `>&-` could no longer be told from
+/// `1<>/dev/null` or Python's `stdout=DEVNULL`, which are writable and fine).
+pub fn fd_closed(fd: i32) -> bool {
+    use rustix::event::{PollFd, PollFlags, poll};
+    use std::os::fd::BorrowedFd;
+    let out = std::io::stdout();
+    let err = std::io::stderr();
+    let stdin = std::io::stdin();
+    let borrowed: BorrowedFd<'_> = {
+        use std::os::fd::AsFd as _;
+        match fd {
+            0 => stdin.as_fd(),
+            1 => out.as_fd(),
+            2 => err.as_fd(),
+            _ => return false,
+        }
     };
-    if fd1.rdev() != null.rdev() || fd1.dev() != null.dev() || fd1.ino() != null.ino() {
-        return false;
+    let mut fds = [PollFd::new(&borrowed, PollFlags::empty())];
+    let zero = rustix::event::Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    match poll(&mut fds, Some(&zero)) {
+        Ok(_) => fds[0].revents().contains(PollFlags::NVAL),
+        Err(_) => false,
     }
-    // O_ACCMODE of fd 1: 2 is O_RDWR, how the runtime opens it.
-    std::fs::read_to_string("/proc/self/fdinfo/1")
-        .ok()
-        .and_then(|info| {
-            let flags = info.lines().find_map(|l| l.strip_prefix("flags:"))?;
-            u32::from_str_radix(flags.trim(), 8).ok()
-        })
-        .is_some_and(|flags| flags & 0o3 == 0o2)
 }

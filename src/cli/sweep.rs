@@ -2,15 +2,15 @@
 //! status around [`crate::sweep`].
 //!
 //! Exit status: 0 when every run ran (diverged runs included), 2 for a bad spec or a file that
-//! cannot be read or written (nothing is written for a bad spec), 130 when Ctrl-C or SIGTERM
-//! stopped it (the CSV then holds the complete rows, in order, and `--resume` finishes it). A
+//! cannot be read or written (nothing is written for a bad spec), 128 + n when signal n stopped
+//! it (130 for Ctrl-C, 143 for SIGTERM; the CSV then holds the complete rows, in order, its
+//! sidecar counts them, and `--resume` finishes it). A
 //! signal that was ignored when the sweep started (a shell's background job, `nohup`) stays
 //! ignored: the sweep runs through it ([`crate::signals`]).
 
 use std::fs::File;
 use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -18,7 +18,7 @@ use super::args::{MergeArgs, SweepArgs, SweepCommand};
 use super::out::{Exit, Failed, emit};
 use super::run::default_jobs;
 use crate::files::export;
-use crate::signals::{self, STOPPING};
+use crate::signals::{self, Stop};
 use crate::sweep::engine::{Done, execute};
 use crate::sweep::rows::{Columns, csv_reader, csv_writer, for_each_row, scan_for_resume};
 use crate::sweep::shard::Todo;
@@ -33,10 +33,16 @@ pub fn run(args: &SweepArgs) -> Result<Exit, Failed> {
     }
 }
 
-/// Ctrl-C and SIGTERM stop the runs (or the merge) while the returned guard lives; a second
-/// one exits at once, with the interrupted status.
-fn stop_on_signals(stop: &Arc<AtomicBool>) -> signals::StopFlag {
-    signals::stop_flag(&STOPPING, stop, i32::from(Exit::Interrupted.code()))
+/// The terminating signals stop the runs (or the merge) while the returned guard lives; for a
+/// sweep (`second_exits`) a second one exits at once ([`crate::signals`]).
+fn stop_on_signals(stop: &Stop, second_exits: bool) -> signals::StopFlag {
+    signals::stop_flag(stop, second_exits)
+}
+
+/// The status of work that `stop` cut short: 128 + the signal's number.
+fn interrupted(stop: &Stop) -> Exit {
+    let sig = stop.signal().unwrap_or(signals::SIGINT);
+    Exit::Interrupted(u8::try_from(signals::exit_status(sig)).unwrap_or(130))
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
@@ -145,8 +151,8 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
         file,
         done,
     } = ready(a, preset, out)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    let signals = stop_on_signals(&stop);
+    let stop = Stop::default();
+    let signals = stop_on_signals(&stop, true);
     let todo = all.skip(done);
     let jobs = a.jobs.map_or_else(default_jobs, usize::from);
     let progress = std::io::stderr().is_terminal() && !a.quiet;
@@ -157,7 +163,7 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
         columns: &columns,
         progress,
     };
-    let ran = write_rows(&plan, &todo, jobs, &stop, rows);
+    let ran = write_rows(&plan, &todo, jobs, &stop.flag, rows);
     meta.rows = done + ran.rows;
     meta.complete = meta.rows == all.len();
     meta.finished = Some(now_utc());
@@ -190,11 +196,11 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
                 meta.rows
             )
         };
-        eprintln!("{line}");
+        super::out::note(&line);
     }
     let summary = summarise(out, &meta, all.len())?;
     let status = if ran.interrupted {
-        Exit::Interrupted
+        interrupted(&stop)
     } else {
         Exit::Success
     };
@@ -426,9 +432,10 @@ impl Input {
 
 /// `armlab sweep merge`.
 fn merge(m: &MergeArgs) -> Result<Exit, String> {
-    let (summary, preset, interrupted) = merge_files(&m.inputs, &m.out, m.force)?;
-    let status = if interrupted {
-        Exit::Interrupted
+    let stop = Stop::default();
+    let (summary, preset, cut) = merge_files(&m.inputs, &m.out, m.force, &stop)?;
+    let status = if cut {
+        interrupted(&stop)
     } else {
         Exit::Success
     };
@@ -444,6 +451,7 @@ fn merge_files(
     inputs: &[PathBuf],
     out: &Path,
     force: bool,
+    stop: &Stop,
 ) -> Result<(Option<Summary>, String, bool), String> {
     let metas = inputs
         .iter()
@@ -474,8 +482,7 @@ fn merge_files(
         .iter()
         .map(|p| Input::open(p, &header))
         .collect::<Result<Vec<_>, _>>()?;
-    let stop = Arc::new(AtomicBool::new(false));
-    let _signals = stop_on_signals(&stop);
+    let _signals = stop_on_signals(stop, false);
     let mut tmp = tempfile::Builder::new()
         .prefix(&format!(".armlab-{}-", std::process::id()))
         .suffix(".part")
@@ -486,7 +493,7 @@ fn merge_files(
         let mut w = csv_writer(std::io::BufWriter::new(tmp.as_file_mut()));
         w.write_record(&header)
             .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
-        if !interleave(&mut ins, first.runs, &mut w, out, &stop)? {
+        if !interleave(&mut ins, first.runs, &mut w, out, &stop.flag)? {
             return Ok((None, first.spec.preset.clone(), true));
         }
         w.flush().map_err(werr)?;

@@ -370,6 +370,12 @@ impl FigureData {
     /// ([`FigureData::fnn`]) are there when fuzzy + FNN is in the set. `stem` names the files.
     /// All Lab access of the figures is here.
     pub fn from_lab_run(scn: &Scenario, stem: &str) -> FigureData {
+        Self::from_lab(scn, stem).0
+    }
+
+    /// [`FigureData::from_lab_run`], and the lab at the end of the run (its measures and
+    /// statuses, for what the command reports beside the figures).
+    pub fn from_lab(scn: &Scenario, stem: &str) -> (FigureData, Lab) {
         let mut lab = Lab::new(scn.clone());
         let n = lab.total_steps();
         let dt = scn.sim.dt_s;
@@ -398,7 +404,7 @@ impl FigureData {
             .map(|(c, &kind)| c.finish(kind, lab.status(kind)))
             .collect();
         let [q0, q1] = q_ref;
-        FigureData {
+        let data = FigureData {
             preset_name: scn.name.clone(),
             stem: stem.to_string(),
             paper_table: scn.paper.as_ref().and_then(|p| p.table),
@@ -410,7 +416,8 @@ impl FigureData {
             q_ref: [q0.finish(), q1.finish()],
             controllers,
             fnn: fnn.finish(&lab),
-        }
+        };
+        (data, lab)
     }
 }
 

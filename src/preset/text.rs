@@ -479,22 +479,68 @@ fn duplicate_name(text: &str, span: Range<usize>) -> Option<String> {
     if text[line_start..span.start].trim_start().starts_with('[') {
         return Some(raw.to_string());
     }
-    let table = text[..line_start]
+    let header = text[..line_start]
         .split(['\n', '\r'])
         .rev()
         .map(str::trim)
-        .find(|l| l.starts_with('['))
-        .map(|l| {
-            let l = l.split('#').next().unwrap_or(l).trim();
-            l.trim_start_matches('[')
-                .trim_end_matches(']')
-                .trim()
-                .to_string()
-        });
-    Some(match table {
-        Some(t) if !t.is_empty() => format!("{t}.{raw}"),
-        _ => raw.to_string(),
-    })
+        .find(|l| l.starts_with('['));
+    let table = header.map(|l| {
+        let l = l.split('#').next().unwrap_or(l).trim();
+        l.trim_start_matches('[')
+            .trim_end_matches(']')
+            .trim()
+            .to_string()
+    });
+    // Inside an inline table (`model = { m1 = 0.5, m1 = 0.6 }`) the key is under its keys too.
+    let body_start = header
+        .and_then(|h| text[..line_start].rfind(h).map(|i| i + h.len()))
+        .unwrap_or(0);
+    let mut parts: Vec<String> = table.into_iter().filter(|t| !t.is_empty()).collect();
+    parts.extend(inline_tables_open(&text[body_start..span.start]));
+    parts.push(raw.to_string());
+    Some(parts.join("."))
+}
+
+/// The keys of the inline tables still open at the end of `s` (TOML after a table header),
+/// outermost first: strings and comments skipped, `{` opening the table of the key before it.
+fn inline_tables_open(s: &str) -> Vec<String> {
+    let mut open = Vec::new();
+    let (mut key, mut token) = (String::new(), String::new());
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' | '\'' => {
+                let mut escaped = false;
+                for d in chars.by_ref() {
+                    if d == c && !escaped {
+                        break;
+                    }
+                    escaped = c == '"' && d == '\\' && !escaped;
+                    token.push(d);
+                }
+            }
+            '#' => {
+                for d in chars.by_ref() {
+                    if d == '\n' {
+                        break;
+                    }
+                }
+                token.clear();
+            }
+            '=' => key = std::mem::take(&mut token).trim().to_string(),
+            '{' => {
+                open.push(std::mem::take(&mut key));
+                token.clear();
+            }
+            '}' => {
+                open.pop();
+                token.clear();
+            }
+            ',' | '\n' | '[' | ']' => token.clear(),
+            c => token.push(c),
+        }
+    }
+    open
 }
 
 /// serde's Rust type names in words a preset author knows.

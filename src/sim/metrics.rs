@@ -11,6 +11,11 @@
 //! The accumulator keeps a "suffix-maximum staircase" of |e|: the samples larger than every later
 //! one. It answers both the maximum over any suffix (msse) and the last sample above any level
 //! (ts) exactly; its capacity is reserved up front, so pushing does not allocate within it.
+//! It holds at most [`STAIR_MAX`] entries: a run whose |e| falls to a new low more often than
+//! that (only at a tiny dt: 10⁷ steps of a smoothly falling error) has its staircase halved,
+//! each two neighbours merged into one that keeps the larger value at the later index. Memory
+//! stays bounded (16 bytes an entry), and msse and ts can only come out larger (worse) than
+//! exact, by at most the span of the merged samples; below the bound they are exact.
 //! A measure that is not a finite number (a torque so large its square overflows) is "n/a".
 
 use serde::{Deserialize, Serialize};
@@ -65,6 +70,10 @@ pub struct JointMeasures {
     pub ts: Option<f64>,
 }
 
+/// The most entries a joint's staircase holds (1 MiB): more than any run at a usual dt needs
+/// (a paper case has 30 001 samples in all), so their measures are exact.
+pub const STAIR_MAX: usize = 1 << 16;
+
 /// Streaming accumulator for one joint.
 #[derive(Clone, Debug)]
 pub struct JointAccumulator {
@@ -106,8 +115,31 @@ impl JointAccumulator {
                 break;
             }
         }
+        if self.stair.len() >= STAIR_MAX {
+            self.halve();
+        }
         self.stair.push((self.n, a));
         self.n += 1;
+    }
+
+    /// Merges each two neighbours of the staircase into one: the earlier's value (the larger)
+    /// at the later's index, so every suffix maximum and last exit it answers is at least the
+    /// exact one. Still strictly decreasing in value as the index grows; no allocation.
+    #[cold]
+    fn halve(&mut self) {
+        let n = self.stair.len();
+        for m in 0..n / 2 {
+            self.stair[m] = (self.stair[2 * m + 1].0, self.stair[2 * m].1);
+        }
+        if n % 2 == 1 {
+            self.stair[n / 2] = self.stair[n - 1];
+        }
+        self.stair.truncate(n.div_ceil(2));
+    }
+
+    /// Entries on the staircase now (at most [`STAIR_MAX`]).
+    pub fn stair_len(&self) -> usize {
+        self.stair.len()
     }
 
     /// Forgets every sample (keeps the allocation).
@@ -384,6 +416,33 @@ mod tests {
         let acc = JointAccumulator::new(0.001, 10);
         let m = acc.measures(&MeasureParams::default());
         assert_eq!(m, JointMeasures::default());
+    }
+
+    #[test]
+    fn a_falling_error_keeps_the_staircase_bounded_and_errs_high() {
+        // |e| falls at every sample: each one is a new record, the worst case.
+        let n = 3 * STAIR_MAX as u64 + 7;
+        let mut acc = JointAccumulator::new(1.0, 16);
+        let e = |k: u64| 1.0 - k as f64 / n as f64;
+        for k in 0..n {
+            acc.push(e(k), 0.0);
+            assert!(acc.stair_len() <= STAIR_MAX);
+        }
+        for k0 in [0, 1, n / 3, n / 2, n - 2, n - 1] {
+            let exact = e(k0);
+            let got = acc.suffix_max(k0).unwrap();
+            assert!(got >= exact, "k0 {k0}: {got} < {exact}");
+            // At most the merged span (32 samples after five halvings) earlier.
+            assert!(got <= e(k0.saturating_sub(32)), "k0 {k0}: {got}");
+        }
+        for level in [0.9, 0.5, 0.1] {
+            let exact = (0..n).rev().find(|&k| e(k) > level).unwrap();
+            let got = acc.last_above(level).unwrap();
+            assert!(
+                got >= exact && got <= exact + 32,
+                "level {level}: {got} vs {exact}"
+            );
+        }
     }
 
     #[test]

@@ -1,20 +1,50 @@
 //! Runs a plan's runs on a rayon pool and hands their rows back in run-index order.
 //!
 //! Each of the `jobs` workers takes the next position from one shared counter, so runs start
-//! in index order and at most `jobs` are in flight: a row that finishes early waits in a small
-//! buffer (at most `jobs − 1` rows) until the rows before it are written. Memory does not grow
-//! with the number of runs: a run keeps only its measures (the Lab's streaming accumulators),
-//! never its steps. A stop flag (set by Ctrl-C or SIGTERM) makes the workers take no new run and
+//! in index order and at most `jobs` are in flight. A worker does not start run p until the
+//! rows before p − [`AHEAD`]·`jobs` are written, so the rows finished ahead of the writer (very
+//! short runs outpace a file that is flushed per row) are at most that many, held in a small
+//! buffer. Memory does not grow with the number of runs: a run keeps only its measures (the
+//! Lab's streaming accumulators), never its steps. A stop flag (set by Ctrl-C or SIGTERM) makes the workers take no new run and
 //! drop the ones in flight whole; the rows delivered are then a prefix of the order.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::mpsc;
+use std::sync::{Condvar, Mutex, mpsc};
+use std::time::Duration;
 
 use super::rows::Row;
 use super::shard::Todo;
 use super::spec::Plan;
 use crate::sim::Lab;
+
+/// How many rows per worker may be finished ahead of the one the writer waits for.
+pub const AHEAD: u64 = 4;
+
+/// Rows written so far, for the workers to wait on (they never run more than the window ahead).
+struct Written {
+    rows: Mutex<u64>,
+    more: Condvar,
+}
+
+impl Written {
+    /// Waits until run position `p` is within `window` of the rows written, or `halted`.
+    fn wait_for(&self, p: u64, window: u64, halted: impl Fn() -> bool) {
+        let mut rows = self.rows.lock().unwrap_or_else(|e| e.into_inner());
+        while p >= *rows + window && !halted() {
+            // Timed: a stop flag set by a signal wakes no one.
+            rows = match self.more.wait_timeout(rows, Duration::from_millis(50)) {
+                Ok((g, _)) => g,
+                Err(e) => e.into_inner().0,
+            };
+        }
+    }
+
+    fn set(&self, n: u64) {
+        *self.rows.lock().unwrap_or_else(|e| e.into_inner()) = n;
+        self.more.notify_all();
+    }
+}
 
 /// Steps between two looks at the stop flag inside a run.
 const STOP_CHECK_STEPS: u64 = 2048;
@@ -56,6 +86,11 @@ pub fn execute<E>(
     let n = todo.len();
     let jobs = jobs.clamp(1, n.clamp(1, 1024) as usize);
     let next = AtomicU64::new(0);
+    let window = AHEAD * jobs as u64;
+    let written = Written {
+        rows: Mutex::new(0),
+        more: Condvar::new(),
+    };
     let abort = AtomicBool::new(false);
     let halted = || stop.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
     let (tx, rx) = mpsc::channel::<(u64, Option<Row>)>();
@@ -71,6 +106,10 @@ pub fn execute<E>(
         }
         let p = next.fetch_add(1, Ordering::Relaxed);
         if p >= n {
+            break;
+        }
+        written.wait_for(p, window, halted);
+        if halted() {
             break;
         }
         // A run in flight when the stop flag is set is dropped whole; one that finished
@@ -104,6 +143,7 @@ pub fn execute<E>(
                     break;
                 }
                 delivered += 1;
+                written.set(delivered);
             }
             if error.is_some() {
                 break;

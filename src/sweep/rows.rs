@@ -9,7 +9,8 @@
 //!
 //! Numbers are written in their shortest round-trip form (as `armlab run --json` prints them),
 //! so a value read back is the same f64. A measure that is undefined (a diverged controller) is
-//! an empty field; `status` is `ok` or `diverged`, with the time and cause of the divergence.
+//! an empty field; `status` is `ok`, `diverged` (with the time and cause of the divergence) or
+//! `overflow` (the measures that are not finite numbers in the cause field).
 
 use std::fs::File;
 use std::io::{Read as _, Seek as _, SeekFrom};
@@ -30,6 +31,12 @@ pub enum RowStatus {
         t_s: f64,
         /// Why, in words.
         cause: String,
+    },
+    /// Ran to the end, but these measures are not finite numbers (`msat[1], msat[2]`): what
+    /// `armlab run` reports as `OVERFLOW` with status 3.
+    Overflow {
+        /// The measures, as `run` names them.
+        measures: String,
     },
 }
 
@@ -54,6 +61,32 @@ impl RowOutcome {
     /// True when the controller diverged.
     pub fn diverged(&self) -> bool {
         matches!(self.status, RowStatus::Diverged { .. })
+    }
+}
+
+/// `Ok`, or `Overflow` naming the measures of a run with samples that are not finite numbers
+/// (as the report does for `armlab run`).
+fn overflowed(m: &[crate::sim::metrics::JointMeasures; 2], samples: u64) -> RowStatus {
+    let mut bad = Vec::new();
+    if samples > 0 {
+        for (name, v) in [
+            ("msse", [m[0].msse, m[1].msse]),
+            ("mse", [m[0].mse, m[1].mse]),
+            ("msat", [m[0].msat, m[1].msat]),
+        ] {
+            for j in 0..2 {
+                if !v[j].is_some_and(f64::is_finite) {
+                    bad.push(format!("{name}[{}]", j + 1));
+                }
+            }
+        }
+    }
+    if bad.is_empty() {
+        RowStatus::Ok
+    } else {
+        RowStatus::Overflow {
+            measures: bad.join(", "),
+        }
     }
 }
 
@@ -82,7 +115,7 @@ impl Row {
                 ts: [m[0].ts, m[1].ts],
                 clamped: lab.clamped_steps(k),
                 status: match lab.status(k) {
-                    RunStatus::Ok => RowStatus::Ok,
+                    RunStatus::Ok => overflowed(&m, lab.run(k).map_or(0, |r| r.samples())),
                     RunStatus::Diverged { t_s, cause } => RowStatus::Diverged {
                         t_s,
                         cause: cause.to_string(),
@@ -218,6 +251,9 @@ impl Columns {
                 RowStatus::Diverged { t_s, cause } => {
                     f.extend(["diverged".to_string(), num(*t_s), cause.clone()])
                 }
+                RowStatus::Overflow { measures } => {
+                    f.extend(["overflow".to_string(), String::new(), measures.clone()])
+                }
             }
         }
         f
@@ -281,6 +317,9 @@ impl Columns {
                 "diverged" => RowStatus::Diverged {
                     t_s: num(b + 11)?,
                     cause: field(b + 12).to_string(),
+                },
+                "overflow" => RowStatus::Overflow {
+                    measures: field(b + 12).to_string(),
                 },
                 other => {
                     return Err(RowError::Status {

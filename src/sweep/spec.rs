@@ -20,12 +20,17 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{ArgError, SweepError};
 use super::rows::Columns;
+use crate::fmt::num;
 use crate::preset;
 use crate::schema::{Key, Override, Shape};
 use crate::sim::{ControllerKind, Scenario};
 
 /// The most runs one sweep may have.
 pub const MAX_RUNS: u64 = 1_000_000_000;
+
+/// The most values one `--vary` takes (its list is held in memory, 8 bytes a value): a
+/// million, refused up front above that rather than allocated.
+pub const MAX_VALUES: u64 = 1_000_000;
 
 /// One `--vary` flag: a key and the values it takes, in order.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -313,8 +318,12 @@ pub fn parse_vary(arg: &str) -> Result<(Key, Vary), ArgError> {
         if n == 0 {
             return Err("N must be at least 1".into());
         }
-        if n > MAX_RUNS {
-            return Err(format!("N = {n} is more than {MAX_RUNS} values").into());
+        if n > MAX_VALUES {
+            return Err(format!(
+                "N = {n} is more than {MAX_VALUES} values (a --vary list is held in memory, \
+                 8 bytes a value)"
+            )
+            .into());
         }
         if n == 1 && a.to_bits() != b.to_bits() {
             return Err("N = 1 gives one value: START and STOP must be equal".into());
@@ -329,11 +338,17 @@ pub fn parse_vary(arg: &str) -> Result<(Key, Vary), ArgError> {
             })
             .collect()
     } else {
+        let n = v.split(',').count();
+        if n as u64 > MAX_VALUES {
+            return Err(format!("{n} values are more than {MAX_VALUES}").into());
+        }
         v.split(',').map(number).collect::<Result<_, _>>()?
     };
-    for (i, &x) in values.iter().enumerate() {
+    // The first value listed a second time, in list order: one pass, a set of those seen.
+    let mut seen = std::collections::HashSet::with_capacity(values.len());
+    for &x in &values {
         check_value(&key, x)?;
-        if values[..i].iter().any(|y| y.to_bits() == x.to_bits()) {
+        if !seen.insert(x.to_bits()) {
             return Err(format!("the value {} is listed twice", format_value(&key, x)).into());
         }
     }
@@ -365,7 +380,9 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), ArgError> {
         ("uniform", [a, b]) => {
             let (lo, hi) = (number(a)?, number(b)?);
             if lo >= hi {
-                return Err(format!("uniform(a,b) needs a < b (got {lo}, {hi})").into());
+                return Err(
+                    format!("uniform(a,b) needs a < b (got {}, {})", num(lo), num(hi)).into(),
+                );
             }
             check_value(&key, lo)?;
             check_value(&key, hi)?;
@@ -374,7 +391,7 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), ArgError> {
         ("normal", [mu, sd]) => {
             let (mu, sd) = (number(mu)?, number(sd)?);
             if sd <= 0.0 {
-                return Err(format!("normal(mu,sd) needs sd > 0 (got {sd})").into());
+                return Err(format!("normal(mu,sd) needs sd > 0 (got {})", num(sd)).into());
             }
             Law::Normal { mu, sd }
         }
@@ -387,7 +404,7 @@ pub fn parse_dist(arg: &str) -> Result<(Key, Dist), ArgError> {
                 .unwrap_or(p);
             let pct = number(p)?;
             if !(pct > 0.0 && pct < 100.0) {
-                return Err(format!("pct(±P) needs 0 < P < 100 (got {pct})").into());
+                return Err(format!("pct(±P) needs 0 < P < 100 (got {})", num(pct)).into());
             }
             Law::Pct { pct }
         }

@@ -217,8 +217,11 @@ impl Builder {
                         });
                     }
                 }
-                RowStatus::Ok => {
-                    a.ok += 1;
+                // An overflowed run (`run` exits 3 on it) is not ok; its finite measures count.
+                RowStatus::Ok | RowStatus::Overflow { .. } => {
+                    if matches!(o.status, RowStatus::Ok) {
+                        a.ok += 1;
+                    }
                     for j in 0..2 {
                         a.msse[j].extend(o.msse[j]);
                         a.mse[j].extend(o.mse[j]);

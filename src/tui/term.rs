@@ -14,8 +14,8 @@
 use std::fs::File;
 use std::io::{self, IsTerminal, Write as _};
 use std::os::fd::{AsFd, OwnedFd};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Mutex, MutexGuard};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use ratatui::crossterm::cursor::{Hide, Show};
@@ -138,18 +138,42 @@ pub fn shutdown(code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// Leaves the terminal, stops the process (as SIGTSTP's default would), and on continuing
-/// enters it again, asking for a whole redraw.
-fn suspend() {
-    {
-        let _screen = screen();
-        let was_entered = ENTERED.load(Ordering::SeqCst);
-        leave();
-        let _ = signal_hook::low_level::emulate_default_handler(SIGTSTP);
-        // Continued (SIGCONT).
-        if was_entered {
-            resume_locked();
+/// What the last job-control signal asked, as set in the signal handlers themselves (so in
+/// the order the kernel delivered them, which the supervisor thread may see late or batched).
+const JOB_NONE: usize = 0;
+const JOB_STOP: usize = 1;
+const JOB_STOPPING: usize = 2;
+const JOB_CONT: usize = 3;
+
+/// Brings the terminal in line with the last job-control signal. After a SIGTSTP (and no
+/// SIGCONT since): leaves the terminal, then stops the process (SIGSTOP, as SIGTSTP's default
+/// would) unless a SIGCONT came meanwhile; on continuing, enters the terminal again and asks for
+/// a whole redraw. A SIGCONT that comes before the stop is not lost: the handler records it,
+/// and the stop is not taken. (Only one that lands between that last look and the stop itself,
+/// a few instructions, could still be missed; a later one continues the process as usual.)
+fn settle(job: &AtomicUsize, left: &mut bool) {
+    let _screen = screen();
+    if job.load(Ordering::SeqCst) == JOB_STOP {
+        if ENTERED.load(Ordering::SeqCst) {
+            leave();
+            *left = true;
         }
+        if job
+            .compare_exchange(JOB_STOP, JOB_STOPPING, Ordering::SeqCst, Ordering::SeqCst)
+            .is_ok()
+        {
+            let _ = signal_hook::low_level::emulate_default_handler(SIGTSTP);
+        }
+    }
+    if job.load(Ordering::SeqCst) == JOB_STOP {
+        // A new SIGTSTP while stopping: the next event stops again.
+        return;
+    }
+    // Continued (or never stopped): the terminal as it was before the SIGTSTP. After a stop we
+    // did not take ourselves (SIGSTOP), the terminal may have been reset meanwhile: enter it
+    // again too.
+    if std::mem::take(left) || ENTERED.load(Ordering::SeqCst) {
+        resume_locked();
     }
 }
 
@@ -162,23 +186,23 @@ fn resume_locked() {
 /// Starts the supervisor: one thread for signals, one watching the terminal for a hang-up.
 pub fn supervise() -> io::Result<()> {
     let mut sigs = signals::catchable(&TERMINATING);
-    sigs.extend(signals::catchable(&[SIGTSTP]));
+    let tstp = signals::catchable(&[SIGTSTP]);
+    // Recorded in the handlers first (before the iterator's wake-up), in delivery order.
+    let job = Arc::new(AtomicUsize::new(JOB_NONE));
+    for &sig in &tstp {
+        signal_hook::flag::register_usize(sig, Arc::clone(&job), JOB_STOP)?;
+    }
+    signal_hook::flag::register_usize(SIGCONT, Arc::clone(&job), JOB_CONT)?;
+    sigs.extend(tstp);
     sigs.push(SIGCONT);
     let mut signals = Signals::new(&sigs)?;
     std::thread::Builder::new()
         .name("armlab-signals".into())
         .spawn(move || {
+            let mut left = false;
             for sig in signals.forever() {
                 match sig {
-                    SIGTSTP => suspend(),
-                    SIGCONT => {
-                        // Continued after a stop we did not take ourselves (SIGSTOP): the
-                        // terminal may have been reset meanwhile.
-                        let _screen = screen();
-                        if ENTERED.load(Ordering::SeqCst) {
-                            resume_locked();
-                        }
-                    }
+                    SIGTSTP | SIGCONT => settle(&job, &mut left),
                     sig => shutdown(signals::exit_status(sig)),
                 }
             }

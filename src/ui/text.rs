@@ -103,10 +103,10 @@ fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
         spans.push(Span::styled(format!(" ({stem})"), t.faint()));
     }
     spans.push(sep(t));
-    spans.push(Span::raw(format!(
-        "t {:.3} / {:.1} s",
+    spans.push(Span::raw(header_time(
         lab.time_s(),
-        lab.scenario().sim.duration_s
+        lab.scenario().sim.dt_s,
+        lab.scenario().sim.duration_s,
     )));
     spans.push(sep(t));
     spans.push(Span::raw(speed_label(view)));
@@ -119,6 +119,24 @@ fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
         format!("k {}", lab.steps_taken())
     }));
     spans
+}
+
+/// `t 12.345 / 30.0 s`: the time with as many decimals as the step needs (3 down to dt = 1 ms,
+/// 9 at dt = 1 ns), the duration as `{:.1}` when that is exact, else in its shortest form.
+pub fn header_time(t_s: f64, dt_s: f64, duration_s: f64) -> String {
+    let need = (-dt_s.log10() - 1e-9).ceil();
+    let decimals = if need.is_finite() {
+        need.clamp(3.0, 12.0) as usize
+    } else {
+        3
+    };
+    let one = format!("{duration_s:.1}");
+    let duration = if one.parse::<f64>() == Ok(duration_s) {
+        one
+    } else {
+        crate::fmt::num(duration_s)
+    };
+    format!("t {t_s:.decimals$} / {duration} s")
 }
 
 /// The header's marks, each after a separator: the controllers that diverged, the FNN off,

@@ -471,3 +471,34 @@ pub fn default_signals_in(mut cmd: Command) -> Command {
     }
     cmd
 }
+
+/// Runs `cmd` to its end (stdout to /dev/null, stderr captured) and returns its exit code, its
+/// peak resident set in KB (VmHWM of `/proc/PID/status`, read every few milliseconds while it
+/// runs: its own high-water mark, which exec starts afresh, unlike wait4's ru_maxrss, which
+/// keeps the forking test's) and its stderr.
+pub fn peak_rss(cmd: &mut Command) -> (Option<i32>, i64, String) {
+    let err = tempfile::NamedTempFile::new().unwrap();
+    let mut child = cmd
+        .stdout(Stdio::null())
+        .stderr(err.reopen().unwrap())
+        .spawn()
+        .unwrap();
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0i64;
+    let status = loop {
+        if let Ok(s) = std::fs::read_to_string(&status_file)
+            && let Some(kb) = s
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<i64>().ok())
+        {
+            peak = peak.max(kb);
+        }
+        if let Some(st) = child.try_wait().unwrap() {
+            break st;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    let text = std::fs::read_to_string(err.path()).unwrap_or_default();
+    (status.code(), peak, text)
+}
