@@ -28,6 +28,13 @@ struct Written {
 }
 
 impl Written {
+    fn new() -> Self {
+        Written {
+            rows: Mutex::new(0),
+            more: Condvar::new(),
+        }
+    }
+
     /// Waits until run position `p` is within `window` of the rows written, or `halted`.
     fn wait_for(&self, p: u64, window: u64, halted: impl Fn() -> bool) {
         let mut rows = self.rows.lock().unwrap_or_else(|e| e.into_inner());
@@ -87,10 +94,7 @@ pub fn execute<E>(
     let jobs = jobs.clamp(1, n.clamp(1, 1024) as usize);
     let next = AtomicU64::new(0);
     let window = AHEAD * jobs as u64;
-    let written = Written {
-        rows: Mutex::new(0),
-        more: Condvar::new(),
-    };
+    let written = Written::new();
     let abort = AtomicBool::new(false);
     let halted = || stop.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
     let (tx, rx) = mpsc::channel::<(u64, Option<Row>)>();

@@ -303,3 +303,74 @@ fn many_very_short_runs_keep_memory_bounded() {
     // about 1.3 MB more here), not a backlog of rows.
     assert!(large < small + 4 * 1024, "{small} KB → {large} KB");
 }
+
+/// Starts a sweep of 400 runs of 1 s in `dir` (with `trap` the signals it ignores from the
+/// start), waits until its CSV holds a few rows, sends `sig`, and returns the exit code, the
+/// CSV's rows and the sidecar's row count.
+fn signalled_sweep(dir: &Path, ignore: &str, sig: i32) -> (Option<i32>, usize, u64) {
+    let stem = format!("s{sig}{}", ignore.len());
+    let csv = dir.join(format!("{stem}.csv"));
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "trap '' {ignore} ; exec \"$A\" sweep case1-m2-3 --set sim.duration_s=1 \
+             --vary plant.m2=1:2:400 --jobs 1 --quiet --out \"$1\""
+        ))
+        .arg("sh")
+        .arg(&csv)
+        .env("A", armlab())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let until = std::time::Instant::now() + pty::PATIENCE;
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(std::time::Instant::now() < until, "no rows");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let pid = child.id() as libc::pid_t;
+    if !ignore.is_empty() {
+        // The ignored ones do nothing: the sweep runs on.
+        for s in [libc::SIGINT, libc::SIGTERM] {
+            assert_eq!(unsafe_kill(pid, s), 0);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "an ignored signal stopped it"
+        );
+    }
+    assert_eq!(unsafe_kill(pid, sig), 0);
+    let code = child.wait().unwrap().code();
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    let meta: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join(format!("{stem}.meta.json"))).unwrap(),
+    )
+    .unwrap();
+    (code, rows, meta["rows"].as_u64().unwrap())
+}
+
+#[allow(unsafe_code)]
+fn unsafe_kill(pid: libc::pid_t, sig: i32) -> i32 {
+    // SAFETY: kill(2) on our own child's pid.
+    unsafe { libc::kill(pid, sig) }
+}
+
+#[test]
+fn a_sweep_exits_128_plus_n_and_its_sidecar_counts_the_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    for (sig, want) in [
+        (libc::SIGTERM, 143),
+        (libc::SIGHUP, 129),
+        (libc::SIGQUIT, 131),
+        (libc::SIGINT, 130),
+    ] {
+        let (code, rows, meta_rows) = signalled_sweep(dir.path(), "", sig);
+        assert_eq!(code, Some(want), "signal {sig}");
+        assert_eq!(rows as u64, meta_rows, "signal {sig}");
+        assert!(rows >= 2);
+    }
+    // SIGINT and SIGTERM ignored by the parent stay ignored; SIGQUIT still stops it.
+    let (code, rows, meta_rows) = signalled_sweep(dir.path(), "INT TERM", libc::SIGQUIT);
+    assert_eq!(code, Some(131));
+    assert_eq!(rows as u64, meta_rows);
+}
