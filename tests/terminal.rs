@@ -7,6 +7,8 @@
 #[path = "support/pty.rs"]
 mod pty;
 
+#[path = "terminal/rel3_tstp.rs"]
+mod rel3_tstp;
 #[path = "terminal/rel_signals.rs"]
 mod rel_signals;
 #[path = "terminal/rel_terminal.rs"]
