@@ -374,3 +374,35 @@ fn a_sweep_exits_128_plus_n_and_its_sidecar_counts_the_rows() {
     assert_eq!(code, Some(131));
     assert_eq!(rows as u64, meta_rows);
 }
+
+#[test]
+fn a_tiny_dt_keeps_the_measures_memory_bounded_and_the_header_says_the_time() {
+    // 5·10⁵ steps whose error falls at nearly every one: the measures' staircase held them all
+    // (16 bytes a step, 4 joints: 32 MB more); it is bounded at 65 536 entries a joint now.
+    let (code, kb, err) = pty::peak_rss(command().args([
+        "run",
+        "case1-m2-3",
+        "--set",
+        "sim.duration_s=0.0005",
+        "--set",
+        "sim.dt_s=1e-9",
+    ]));
+    assert_eq!(code, Some(0), "{err}");
+    eprintln!("peak RSS of run at dt = 1e-9 s, 5·10⁵ steps: {kb} KB");
+    assert!(kb < 32 * 1024, "peak {kb} KB");
+    let out = command()
+        .args(["frame", "case1-m2-3", "--set", "sim.duration_s=0.01"])
+        .args([
+            "--set",
+            "sim.dt_s=1e-5",
+            "--at",
+            "0.01",
+            "--size",
+            "120x40",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let frame = text(&out.stdout);
+    assert!(frame.contains("t 0.01000 / 0.01 s"), "{frame}");
+}
