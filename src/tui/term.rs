@@ -14,7 +14,7 @@
 use std::fs::File;
 use std::io::{self, IsTerminal, Write as _};
 use std::os::fd::{AsFd, OwnedFd};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
@@ -138,36 +138,33 @@ pub fn shutdown(code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// What the last job-control signal asked, as set in the signal handlers themselves (so in
-/// the order the kernel delivered them, which the supervisor thread may see late or batched).
-const JOB_NONE: usize = 0;
-const JOB_STOP: usize = 1;
-const JOB_STOPPING: usize = 2;
-const JOB_CONT: usize = 3;
+/// Set by the handlers themselves (before the supervisor thread is woken): a SIGTSTP came, a
+/// SIGCONT came, since the supervisor last looked.
+#[derive(Clone, Default)]
+struct JobSignals {
+    tstp: Arc<AtomicBool>,
+    cont: Arc<AtomicBool>,
+}
 
-/// Brings the terminal in line with the last job-control signal. After a SIGTSTP (and no
-/// SIGCONT since): leaves the terminal, then stops the process (SIGSTOP, as SIGTSTP's default
-/// would) unless a SIGCONT came meanwhile; on continuing, enters the terminal again and asks for
-/// a whole redraw. A SIGCONT that comes before the stop is not lost: the handler records it,
-/// and the stop is not taken. (Only one that lands between that last look and the stop itself,
-/// a few instructions, could still be missed; a later one continues the process as usual.)
-fn settle(job: &AtomicUsize, left: &mut bool) {
+/// Brings the terminal in line with the job-control signals that came. A SIGTSTP with no
+/// SIGCONT beside it: leaves the terminal, then stops the process (SIGSTOP, as SIGTSTP's default
+/// would) unless a SIGCONT came meanwhile; on continuing, enters the terminal again and asks
+/// for a whole redraw. A SIGTSTP and a SIGCONT seen together (`kill -TSTP; kill -CONT`: their
+/// handlers may run in either order on two threads) are taken as a stop already ended: the
+/// process stays running. Only a SIGCONT landing between the last look and the stop itself, a
+/// few instructions, could still be missed; any later one continues the process as usual.
+fn settle(job: &JobSignals, left: &mut bool) {
     let _screen = screen();
-    if job.load(Ordering::SeqCst) == JOB_STOP {
+    let tstp = job.tstp.swap(false, Ordering::SeqCst);
+    let cont = job.cont.swap(false, Ordering::SeqCst);
+    if tstp && !cont {
         if ENTERED.load(Ordering::SeqCst) {
             leave();
             *left = true;
         }
-        if job
-            .compare_exchange(JOB_STOP, JOB_STOPPING, Ordering::SeqCst, Ordering::SeqCst)
-            .is_ok()
-        {
+        if !job.cont.swap(false, Ordering::SeqCst) {
             let _ = signal_hook::low_level::emulate_default_handler(SIGTSTP);
         }
-    }
-    if job.load(Ordering::SeqCst) == JOB_STOP {
-        // A new SIGTSTP while stopping: the next event stops again.
-        return;
     }
     // Continued (or never stopped): the terminal as it was before the SIGTSTP. After a stop we
     // did not take ourselves (SIGSTOP), the terminal may have been reset meanwhile: enter it
@@ -187,12 +184,12 @@ fn resume_locked() {
 pub fn supervise() -> io::Result<()> {
     let mut sigs = signals::catchable(&TERMINATING);
     let tstp = signals::catchable(&[SIGTSTP]);
-    // Recorded in the handlers first (before the iterator's wake-up), in delivery order.
-    let job = Arc::new(AtomicUsize::new(JOB_NONE));
+    // Recorded in the handlers first, before the iterator's wake-up.
+    let job = JobSignals::default();
     for &sig in &tstp {
-        signal_hook::flag::register_usize(sig, Arc::clone(&job), JOB_STOP)?;
+        signal_hook::flag::register(sig, Arc::clone(&job.tstp))?;
     }
-    signal_hook::flag::register_usize(SIGCONT, Arc::clone(&job), JOB_CONT)?;
+    signal_hook::flag::register(SIGCONT, Arc::clone(&job.cont))?;
     sigs.extend(tstp);
     sigs.push(SIGCONT);
     let mut signals = Signals::new(&sigs)?;

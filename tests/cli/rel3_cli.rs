@@ -392,14 +392,7 @@ fn a_tiny_dt_keeps_the_measures_memory_bounded_and_the_header_says_the_time() {
     assert!(kb < 32 * 1024, "peak {kb} KB");
     let out = command()
         .args(["frame", "case1-m2-3", "--set", "sim.duration_s=0.01"])
-        .args([
-            "--set",
-            "sim.dt_s=1e-5",
-            "--at",
-            "0.01",
-            "--size",
-            "120x40",
-        ])
+        .args(["--set", "sim.dt_s=1e-5", "--at", "0.01", "--size", "120x40"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

@@ -40,7 +40,8 @@ fn rows(text: &str) -> usize {
 }
 
 /// Starts the sweep, sends `signal` once it has written a few rows, and checks what it leaves:
-/// status 130, a CSV of complete rows in order, the sidecar saying so, no temporary file. The
+/// status 128 + n (130 for SIGINT, 143 for SIGTERM), a CSV of complete rows in order, the
+/// sidecar saying so, no temporary file. The
 /// sweep starts with default signal dispositions: one it inherited as ignored (a background
 /// job's SIGINT) would stay ignored.
 fn interrupt(dir: &Path, out: &str, signal: &str) -> usize {
@@ -71,7 +72,12 @@ fn interrupt(dir: &Path, out: &str, signal: &str) -> usize {
     let status = child.wait().unwrap();
     let mut err = String::new();
     std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
-    assert_eq!(status.code(), Some(130), "{signal}: {err}");
+    let want = match signal {
+        "-INT" => 130,
+        "-TERM" => 143,
+        other => panic!("no status for {other}"),
+    };
+    assert_eq!(status.code(), Some(want), "{signal}: {err}");
     assert!(err.contains("interrupted after"), "{err}");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.ends_with('\n'), "complete rows only");
