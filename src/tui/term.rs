@@ -15,7 +15,7 @@ use std::fs::File;
 use std::io::{self, IsTerminal, Write as _};
 use std::os::fd::{AsFd, OwnedFd};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use ratatui::crossterm::cursor::{Hide, Show};
@@ -138,18 +138,39 @@ pub fn shutdown(code: i32) -> ! {
     std::process::exit(code)
 }
 
-/// Leaves the terminal, stops the process (as SIGTSTP's default would), and on continuing
-/// enters it again, asking for a whole redraw.
-fn suspend() {
-    {
-        let _screen = screen();
-        let was_entered = ENTERED.load(Ordering::SeqCst);
-        leave();
-        let _ = signal_hook::low_level::emulate_default_handler(SIGTSTP);
-        // Continued (SIGCONT).
-        if was_entered {
-            resume_locked();
+/// Set by the handlers themselves (before the supervisor thread is woken): a SIGTSTP came, a
+/// SIGCONT came, since the supervisor last looked.
+#[derive(Clone, Default)]
+struct JobSignals {
+    tstp: Arc<AtomicBool>,
+    cont: Arc<AtomicBool>,
+}
+
+/// Brings the terminal in line with the job-control signals that came. A SIGTSTP with no
+/// SIGCONT beside it: leaves the terminal, then stops the process (SIGSTOP, as SIGTSTP's default
+/// would) unless a SIGCONT came meanwhile; on continuing, enters the terminal again and asks
+/// for a whole redraw. A SIGTSTP and a SIGCONT seen together (`kill -TSTP; kill -CONT`: their
+/// handlers may run in either order on two threads) are taken as a stop already ended: the
+/// process stays running. Only a SIGCONT landing between the last look and the stop itself, a
+/// few instructions, could still be missed; any later one continues the process as usual.
+fn settle(job: &JobSignals, left: &mut bool) {
+    let _screen = screen();
+    let tstp = job.tstp.swap(false, Ordering::SeqCst);
+    let cont = job.cont.swap(false, Ordering::SeqCst);
+    if tstp && !cont {
+        if ENTERED.load(Ordering::SeqCst) {
+            leave();
+            *left = true;
         }
+        if !job.cont.swap(false, Ordering::SeqCst) {
+            let _ = signal_hook::low_level::emulate_default_handler(SIGTSTP);
+        }
+    }
+    // Continued (or never stopped): the terminal as it was before the SIGTSTP. After a stop we
+    // did not take ourselves (SIGSTOP), the terminal may have been reset meanwhile: enter it
+    // again too.
+    if std::mem::take(left) || ENTERED.load(Ordering::SeqCst) {
+        resume_locked();
     }
 }
 
@@ -162,23 +183,23 @@ fn resume_locked() {
 /// Starts the supervisor: one thread for signals, one watching the terminal for a hang-up.
 pub fn supervise() -> io::Result<()> {
     let mut sigs = signals::catchable(&TERMINATING);
-    sigs.extend(signals::catchable(&[SIGTSTP]));
+    let tstp = signals::catchable(&[SIGTSTP]);
+    // Recorded in the handlers first, before the iterator's wake-up.
+    let job = JobSignals::default();
+    for &sig in &tstp {
+        signal_hook::flag::register(sig, Arc::clone(&job.tstp))?;
+    }
+    signal_hook::flag::register(SIGCONT, Arc::clone(&job.cont))?;
+    sigs.extend(tstp);
     sigs.push(SIGCONT);
     let mut signals = Signals::new(&sigs)?;
     std::thread::Builder::new()
         .name("armlab-signals".into())
         .spawn(move || {
+            let mut left = false;
             for sig in signals.forever() {
                 match sig {
-                    SIGTSTP => suspend(),
-                    SIGCONT => {
-                        // Continued after a stop we did not take ourselves (SIGSTOP): the
-                        // terminal may have been reset meanwhile.
-                        let _screen = screen();
-                        if ENTERED.load(Ordering::SeqCst) {
-                            resume_locked();
-                        }
-                    }
+                    SIGTSTP | SIGCONT => settle(&job, &mut left),
                     sig => shutdown(signals::exit_status(sig)),
                 }
             }
