@@ -8,10 +8,12 @@ pub mod load;
 pub mod text;
 
 pub use builtin::{BUILTIN, TABLED, builtin};
-pub use error::{FuzzyError, FuzzyProblem, LoadError, ReadError, SetError, preset_message};
+pub use error::{
+    FuzzyError, FuzzyProblem, LoadError, ReadError, SWEEP_CSV, SetError, preset_message,
+};
 pub use load::{
-    Loaded, MAX_FUZZY_BYTES, MAX_PRESET_BYTES, PresetEntry, Source, apply_override,
+    Bounded, Loaded, MAX_FUZZY_BYTES, MAX_PRESET_BYTES, PresetEntry, Source, apply_override,
     apply_overrides, builtin_stem, default_preset, digest, list, load, load_source, load_with,
-    parse_overrides, read_fuzzy, read_system, read_text, read_text_limited,
+    open_limited, parse_overrides, read_fuzzy, read_system, read_text, read_text_limited,
 };
 pub use text::{Invalid, Location, MAX_STEPS, PresetError, parse, validate};

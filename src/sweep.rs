@@ -17,6 +17,7 @@
 //! This module holds the sidecar ([`SweepMeta`], `FILE.meta.json`) that ties a CSV to the sweep that
 //! wrote it. File writing is the caller's ([`crate::cli::sweep`]); nothing here prints.
 
+pub mod check;
 pub mod engine;
 pub mod error;
 pub mod rows;
@@ -35,6 +36,10 @@ pub use rows::{Columns, Row, RowOutcome, RowStatus};
 pub use shard::{Shard, Todo};
 pub use spec::{Plan, Spec, SpecArgs};
 pub use summary::Summary;
+
+/// The largest sweep sidecar read (a sidecar holds the base preset and every `--vary` value:
+/// a few KB, about 25 bytes a value).
+pub const MAX_SIDECAR_BYTES: u64 = 64 << 20;
 
 /// The sidecar of a sweep CSV: what made it, and how far it got.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,6 +65,10 @@ pub struct SweepMeta {
     pub rows: u64,
     /// True when every run of the file's shard (of the study, without a shard) has its row.
     pub complete: bool,
+    /// The process appending to the CSV while a sweep runs (it holds the CSV's lock; a second
+    /// sweep on the file is refused naming it); absent once the sweep stopped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pid: Option<u32>,
 }
 
 impl SweepMeta {
@@ -76,6 +85,7 @@ impl SweepMeta {
             finished: None,
             rows: 0,
             complete: false,
+            pid: None,
         }
     }
 
@@ -115,10 +125,11 @@ impl SweepMeta {
         v
     }
 
-    /// Reads the sidecar at `path`. The error names the file.
+    /// Reads the sidecar at `path` (through [`crate::preset::read_text_limited`]: a regular
+    /// file of at most [`MAX_SIDECAR_BYTES`]). The error names the file.
     pub fn read(path: &Path) -> Result<SweepMeta, SweepError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SweepError::file(path, FileError::Read(e)))?;
+        let text = crate::preset::read_text_limited(path, MAX_SIDECAR_BYTES, "a sweep sidecar")
+            .map_err(|e| SweepError::file(path, FileError::Open(e)))?;
         serde_json::from_str(&text).map_err(|e| SweepError::file(path, FileError::NotASidecar(e)))
     }
 
@@ -128,7 +139,7 @@ impl SweepMeta {
     }
 }
 
-fn shard_text(s: Option<Shard>) -> String {
+pub(crate) fn shard_text(s: Option<Shard>) -> String {
     s.map_or_else(|| "none".into(), |s| s.to_string())
 }
 

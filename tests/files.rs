@@ -13,3 +13,5 @@ mod cli_figures;
 mod errors_export;
 #[path = "files/figures_render.rs"]
 mod figures_render;
+#[path = "files/rel_round3.rs"]
+mod rel_round3;

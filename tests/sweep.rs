@@ -11,5 +11,7 @@ mod pty;
 mod cli;
 #[path = "sweep/map.rs"]
 mod map;
+#[path = "sweep/rel_round3.rs"]
+mod rel_round3;
 #[path = "sweep/resume.rs"]
 mod resume;

@@ -7,6 +7,8 @@
 #[path = "support/pty.rs"]
 mod pty;
 
+#[path = "terminal/rel_journal.rs"]
+mod rel_journal;
 #[path = "terminal/rel_signals.rs"]
 mod rel_signals;
 #[path = "terminal/rel_terminal.rs"]

@@ -16,8 +16,7 @@ use crate::sim::{ControllerKind, Lab, Scenario};
 pub fn read_session(file: &Path) -> Result<Journal, String> {
     use crate::files::journal::{Header, VERSION};
     let name = file.display();
-    let text = preset::read_text_limited(file, 64 << 20, "a journal")
-        .map_err(|e| format!("{name}: {e}"))?;
+    let text = journal::read_text(file).map_err(|e| format!("{name}: {e}"))?;
     let first = text.trim_start();
     if first.starts_with('{')
         && !first
@@ -43,7 +42,9 @@ pub fn read_session(file: &Path) -> Result<Journal, String> {
         let stem = Path::new(&preset)
             .file_stem()
             .map_or_else(|| preset.clone(), |x| x.to_string_lossy().into_owned());
+        journal::check_stem(&stem).map_err(|e| format!("{name}: preset {preset:?}: {e}"))?;
         return Ok(Journal {
+            cut: None,
             header: Header {
                 armlab_journal: VERSION,
                 armlab_version: env!("CARGO_PKG_VERSION").into(),
@@ -94,7 +95,11 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Re
     } else {
         Exit::Success
     };
-    Ok(emit(&text, status))
+    let status = emit(&text, status);
+    if let Some(line) = j.cut {
+        super::out::warn(&journal::cut_short(file, line, j.entries.len()));
+    }
+    Ok(status)
 }
 
 /// Replays `j`, every step written into `export` as it is taken: the lab at the end (or why

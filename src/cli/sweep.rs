@@ -17,10 +17,14 @@ use std::time::Instant;
 use super::args::{MergeArgs, SweepArgs, SweepCommand};
 use super::out::{Exit, Failed, emit};
 use super::run::default_jobs;
-use crate::files::export;
+use crate::files::{export, lock};
+use crate::preset::Bounded;
 use crate::signals::{self, STOPPING};
+use crate::sweep::check::Expect;
 use crate::sweep::engine::{Done, execute};
-use crate::sweep::rows::{Columns, csv_reader, csv_writer, for_each_row, scan_for_resume};
+use crate::sweep::rows::{
+    Columns, csv_reader, csv_writer, for_each_row, open_csv, scan_for_resume,
+};
 use crate::sweep::shard::Todo;
 use crate::sweep::summary::{Builder, Summary};
 use crate::sweep::{Plan, Shard, SpecArgs, SweepMeta, dir_of, meta_path, now_utc};
@@ -66,6 +70,12 @@ fn check_out(out: &Path, meta: &Path, allow: bool, flags: &str) -> Result<(), St
     for p in [out, meta] {
         match std::fs::symlink_metadata(p) {
             Ok(m) if m.is_dir() => return Err(format!("{}: is a folder", p.display())),
+            Ok(m) if !(m.is_file() || m.is_symlink()) => {
+                return Err(format!(
+                    "{}: not a regular file (a device, a FIFO or a socket); not replacing it",
+                    p.display()
+                ));
+            }
             Ok(_) if !allow => {
                 return Err(format!("{}: already exists ({flags})", p.display()));
             }
@@ -90,8 +100,9 @@ fn write_meta(out: &Path, meta: &SweepMeta) -> Result<(), String> {
 /// Reads a CSV back into its summary.
 fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String> {
     let columns = meta.layout().map_err(|e| e.to_string())?;
+    let mut expect = Expect::of_meta(meta).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut b = Builder::new(&columns, &meta.spec);
-    for_each_row(out, &columns, |row| {
+    for_each_row(out, &columns, &mut expect, |row| {
         b.add(&row);
         Ok(())
     })
@@ -161,6 +172,7 @@ fn sweep(a: &SweepArgs) -> Result<Exit, String> {
     meta.rows = done + ran.rows;
     meta.complete = meta.rows == all.len();
     meta.finished = Some(now_utc());
+    meta.pid = None;
     let meta_written = write_meta(out, &meta);
     drop(signals);
     if let Some(e) = ran.error {
@@ -242,10 +254,15 @@ fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
     export::remove_stale_parts(&dir_of(out));
     let columns: Columns = plan.columns();
     let mut meta = SweepMeta::new(&plan, shard, now_utc());
+    meta.pid = Some(std::process::id());
     let resuming = a.resume && out.exists();
     let (file, done) = if resuming {
-        resume(out, &columns, &all, &mut meta)?
+        resume(out, &plan, &all, &mut meta)?
     } else {
+        if a.force && std::fs::metadata(out).is_ok_and(|m| m.is_file()) {
+            // Not from under a sweep that is writing it.
+            drop(lock_existing(out)?);
+        }
         (create(out, a.force || a.resume, &columns)?, 0)
     };
     meta.rows = done;
@@ -266,14 +283,51 @@ fn ready(a: &SweepArgs, preset: &str, out: &Path) -> Result<Ready, String> {
     })
 }
 
-/// `--resume` of `out`: its sidecar checked against `meta` (which takes the first start), its
-/// complete rows counted; the file opened for appending, and how many runs of `all` it holds.
+/// The sweep CSV `out`, when there is one, opened for reading and writing and locked: through
+/// the one reading path's checks (a regular file, through links), refused when another sweep
+/// holds its lock (naming that sweep's pid, from the sidecar).
+fn lock_existing(out: &Path) -> Result<Option<File>, String> {
+    use std::os::unix::fs::OpenOptionsExt as _;
+    match std::fs::metadata(out) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        _ => {}
+    }
+    crate::preset::open_limited(out, u64::MAX, crate::preset::SWEEP_CSV)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
+        .open(out)
+        .map_err(io_err(out))?;
+    if lock::try_lock(&file).map_err(io_err(out))? {
+        return Ok(Some(file));
+    }
+    let holder = SweepMeta::read(&meta_path(out))
+        .ok()
+        .and_then(|m| m.pid)
+        .map_or_else(
+            || "its pid is not in the sidecar".to_string(),
+            |p| format!("pid {p}"),
+        );
+    Err(format!(
+        "{}: another armlab sweep ({holder}) is writing it; wait for it to finish, or stop it",
+        out.display()
+    ))
+}
+
+/// `--resume` of `out`: locked, its sidecar checked against `meta` (which takes the first
+/// start), its rows checked against `plan`'s runs `all` and counted; the file, positioned at its
+/// end, and how many runs of `all` it holds.
 fn resume(
     out: &Path,
-    columns: &Columns,
+    plan: &Plan,
     all: &Todo,
     meta: &mut SweepMeta,
 ) -> Result<(File, u64), String> {
+    let Some(mut file) = lock_existing(out)? else {
+        return Err(format!("--resume {}: no such file", out.display()));
+    };
     let old = SweepMeta::read(&meta_path(out)).map_err(|e| {
         format!("--resume: {e} (the sidecar is needed to resume; --force starts again)")
     })?;
@@ -283,31 +337,37 @@ fn resume(
             out.display()
         ));
     }
-    let done = scan_for_resume(out, columns, all).map_err(|e| e.to_string())?;
+    let mut expect = Expect::of_plan(plan, *all);
+    let done = scan_for_resume(&mut file, out, &plan.columns(), &mut expect)
+        .map_err(|e| format!("--resume: {e} (--force starts again)"))?;
     meta.started = old.started;
-    let file = std::fs::OpenOptions::new()
-        .append(true)
-        .open(out)
-        .map_err(io_err(out))?;
     Ok((file, done))
 }
 
-/// A new `out` (replacing one only when `replace`), its header written.
+/// The file name of `path`, for [`export::stage`].
+fn name_of(path: &Path) -> String {
+    path.file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// A new `out` (replacing one only when `replace`), its header written: through the one
+/// writing path ([`export::stage`]: a part file put in place, a link replaced rather than
+/// written through, the umask honoured), locked before it is in place, and returned open.
 fn create(out: &Path, replace: bool, columns: &Columns) -> Result<File, String> {
-    let mut o = std::fs::OpenOptions::new();
-    o.write(true);
-    if replace {
-        o.create(true).truncate(true);
-    } else {
-        o.create_new(true);
-    }
-    let f = o.open(out).map_err(io_err(out))?;
-    let mut w = csv_writer(&f);
+    let dir = dir_of(out);
+    let mut part = export::stage(&dir, &name_of(out), replace).map_err(|e| e.to_string())?;
+    let mut w = csv_writer(part.file());
     w.write_record(columns.header())
         .and_then(|()| w.flush().map_err(csv::Error::from))
         .map_err(|e| format!("{}: {e}", out.display()))?;
     drop(w);
-    Ok(f)
+    lock::try_lock(part.file()).map_err(io_err(out))?;
+    let mut placed = export::place_all(vec![part], replace, &dir).map_err(|e| e.to_string())?;
+    placed
+        .pop()
+        .map(|(_, f)| f)
+        .ok_or_else(|| format!("{}: not written", out.display()))
 }
 
 /// What the runs of a sweep left: the rows written, whether a signal stopped them, how many
@@ -371,20 +431,28 @@ fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: RowS
     }
 }
 
-/// One input of a merge: its reader and its next record.
+/// One input of a merge: its reader, the rows its sidecar's plan gives it, and its next
+/// record.
 struct Input {
     path: PathBuf,
-    reader: csv::Reader<std::io::BufReader<File>>,
+    reader: csv::Reader<std::io::BufReader<Bounded>>,
+    columns: Columns,
+    expect: Expect,
     next: Option<(u64, csv::StringRecord)>,
 }
 
 impl Input {
-    /// Opens `path`, checks its header is `header`, and reads its first row.
-    fn open(path: &Path, header: &[String]) -> Result<Input, String> {
-        let f = File::open(path).map_err(io_err(path))?;
+    /// Opens `path` (of sidecar `meta`, in `columns`), checks its header, and reads its first
+    /// row.
+    fn open(path: &Path, meta: &SweepMeta, columns: &Columns) -> Result<Input, String> {
+        let header = columns.header();
+        let expect = Expect::of_meta(meta).map_err(|e| format!("{}: {e}", path.display()))?;
+        let f = open_csv(path, columns, expect.len()).map_err(|e| e.to_string())?;
         let mut input = Input {
             path: path.to_path_buf(),
             reader: csv_reader(std::io::BufReader::new(f)),
+            columns: columns.clone(),
+            expect,
             next: None,
         };
         let mut h = csv::StringRecord::new();
@@ -409,14 +477,13 @@ impl Input {
             .read_record(&mut rec)
             .map_err(|e| format!("{}: {e}", self.path.display()))?
         {
-            let i = rec.get(0).and_then(|f| f.parse().ok()).ok_or_else(|| {
-                format!(
-                    "{}: line {}: no run index",
-                    self.path.display(),
-                    rec.position().map_or(0, |p| p.line())
-                )
-            })?;
-            Some((i, rec))
+            let line = rec.position().map_or(0, csv::Position::line);
+            let row = self
+                .columns
+                .parse(&rec)
+                .and_then(|row| self.expect.check(&row).map(|()| row))
+                .map_err(|e| format!("{}: line {line}: {e}", self.path.display()))?;
+            Some((row.index, rec))
         } else {
             None
         };
@@ -468,22 +535,21 @@ fn merge_files(
     }
     check_out(out, &out_meta, force, "use --force to replace it")?;
     let dir = dir_of(out);
-    export::remove_stale_parts(&dir);
-    let header = first.layout().map_err(|e| e.to_string())?.header();
+    let columns = first.layout().map_err(|e| e.to_string())?;
+    let header = columns.header();
     let mut ins = inputs
         .iter()
-        .map(|p| Input::open(p, &header))
+        .zip(&metas)
+        .map(|(p, m)| Input::open(p, m, &columns))
         .collect::<Result<Vec<_>, _>>()?;
     let stop = Arc::new(AtomicBool::new(false));
     let _signals = stop_on_signals(&stop);
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".armlab-{}-", std::process::id()))
-        .suffix(".part")
-        .tempfile_in(&dir)
-        .map_err(|e| format!("--out {}: cannot create a file there: {e}", out.display()))?;
+    // The CSV and its sidecar through the one writing path, put in place together or not at
+    // all: a failed merge leaves no output.
+    let mut csv_part = export::stage(&dir, &name_of(out), force).map_err(|e| e.to_string())?;
     let werr = |e: std::io::Error| format!("{}: cannot write: {e}", out.display());
     {
-        let mut w = csv_writer(std::io::BufWriter::new(tmp.as_file_mut()));
+        let mut w = csv_writer(std::io::BufWriter::new(csv_part.file()));
         w.write_record(&header)
             .map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
         if !interleave(&mut ins, first.runs, &mut w, out, &stop)? {
@@ -491,18 +557,14 @@ fn merge_files(
         }
         w.flush().map_err(werr)?;
     }
-    tmp.as_file().sync_all().map_err(werr)?;
     let meta = merged_meta(&metas);
-    let placed = if force {
-        tmp.persist(out).map(|_| ()).map_err(|e| e.error)
-    } else {
-        tmp.persist_noclobber(out).map(|_| ()).map_err(|e| e.error)
-    };
-    placed.map_err(werr)?;
-    if let Err(e) = write_meta(out, &meta) {
-        let _ = std::fs::remove_file(out);
-        return Err(e);
-    }
+    let mut meta_part =
+        export::stage(&dir, &name_of(&out_meta), force).map_err(|e| e.to_string())?;
+    meta_part
+        .file()
+        .write_all(&meta.to_json())
+        .map_err(|e| format!("{}: cannot write: {e}", out_meta.display()))?;
+    export::place_all(vec![csv_part, meta_part], force, &dir).map_err(|e| e.to_string())?;
     let summary = summarise(out, &meta, meta.runs)?;
     let _ = std::io::stderr().flush();
     Ok((Some(summary), meta.spec.preset.clone(), false))
@@ -570,6 +632,7 @@ fn merged_meta(metas: &[SweepMeta]) -> SweepMeta {
     let first = &metas[0];
     let mut meta = first.clone();
     meta.shard = None;
+    meta.pid = None;
     meta.rows = first.runs;
     meta.complete = true;
     meta.started = metas

@@ -28,6 +28,12 @@ pub enum ExportError {
     /// A file would be overwritten.
     #[error("{}: already exists (use --force to replace it)", .0.display())]
     Exists(PathBuf),
+    /// A target that is not a plain file name in its folder ([`plain_name`]).
+    #[error("{}: not a plain file name in its folder (no separators, `..` or control characters)", .0.display())]
+    BadName(PathBuf),
+    /// A target name taken by a device, a FIFO or a socket, which even --force does not replace.
+    #[error("{}: not a regular file (a device, a FIFO or a socket); not replacing it", .0.display())]
+    Special(PathBuf),
     /// A target name is taken by a folder, which even --force does not replace.
     #[error("{}: is a folder; not replacing it", .0.display())]
     TargetIsDir(PathBuf),
@@ -446,8 +452,30 @@ impl ExportPlan {
     }
 }
 
+/// Why `name` cannot be the name of a file armlab writes in its folder: empty, `.` or `..`,
+/// with a path separator (`/`, `\\`), or with a control character. A journal's stem, a preset's
+/// stem and every file name of an export go through here: nothing is written outside the
+/// folder chosen, and no name carries a terminal escape.
+pub fn plain_name(name: &std::ffi::OsStr) -> Result<(), &'static str> {
+    let Some(name) = name.to_str() else {
+        return Err("not UTF-8");
+    };
+    if name.is_empty() {
+        Err("empty")
+    } else if name == "." || name == ".." {
+        Err("`.` and `..` are folders")
+    } else if name.contains(['/', '\\']) {
+        Err("a path separator (/ or \\) in it")
+    } else if name.chars().any(char::is_control) {
+        Err("a control character in it")
+    } else {
+        Ok(())
+    }
+}
+
 /// Fails early when `dir` is missing or not a folder, or one of `paths` would be overwritten
-/// without `force` (or is a folder, which is never replaced).
+/// without `force` (or is a folder, a device, a FIFO or a socket, which are never replaced), or
+/// is not a plain file name in `dir` ([`plain_name`]).
 pub fn check_targets(dir: &Path, paths: &[PathBuf], force: bool) -> Result<(), ExportError> {
     match std::fs::metadata(dir) {
         Err(_) => return Err(ExportError::MissingDir(dir.to_path_buf())),
@@ -455,8 +483,14 @@ pub fn check_targets(dir: &Path, paths: &[PathBuf], force: bool) -> Result<(), E
         Ok(_) => {}
     }
     for p in paths {
+        if p.parent() != Some(dir) || !p.file_name().is_some_and(|n| plain_name(n).is_ok()) {
+            return Err(ExportError::BadName(p.clone()));
+        }
         match std::fs::symlink_metadata(p) {
             Ok(m) if m.is_dir() => return Err(ExportError::TargetIsDir(p.clone())),
+            Ok(m) if !(m.is_file() || m.is_symlink()) => {
+                return Err(ExportError::Special(p.clone()));
+            }
             Ok(_) if !force => return Err(ExportError::Exists(p.clone())),
             _ => {}
         }
@@ -752,6 +786,51 @@ pub fn write_files(
     commit(staged, force, dir)
 }
 
+/// A file written as a part file in its target's folder ([`stage`]), then put in place with
+/// the others of its set ([`place_all`]): what every file armlab writes goes through.
+pub struct Staged {
+    file: NamedTempFile,
+    path: PathBuf,
+}
+
+impl Staged {
+    /// The part file, to write into.
+    pub fn file(&mut self) -> &mut std::fs::File {
+        self.file.as_file_mut()
+    }
+
+    /// Where it goes.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// A part file in `dir` for the file `name` there, checked first as [`write_files`] checks
+/// its targets ([`check_targets`]).
+pub fn stage(dir: &Path, name: &str, force: bool) -> Result<Staged, ExportError> {
+    let path = dir.join(name);
+    check_targets(dir, std::slice::from_ref(&path), force)?;
+    remove_stale_parts(dir);
+    Ok(Staged {
+        file: part_file(dir)?,
+        path,
+    })
+}
+
+/// Puts `staged` in place, all or nothing ([`commit`]), and returns each placed file, still
+/// open (a sweep appends to its CSV after its header is in place).
+pub fn place_all(
+    staged: Vec<Staged>,
+    force: bool,
+    dir: &Path,
+) -> Result<Vec<(PathBuf, std::fs::File)>, ExportError> {
+    commit_open(
+        staged.into_iter().map(|s| (s.file, s.path)).collect(),
+        force,
+        dir,
+    )
+}
+
 /// Syncs every staged file, then moves each into place; a failure undoes what was placed and
 /// restores what `force` moved aside, so nothing partial stays and nothing is lost.
 fn commit(
@@ -759,6 +838,18 @@ fn commit(
     force: bool,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, ExportError> {
+    Ok(commit_open(staged, force, dir)?
+        .into_iter()
+        .map(|(p, _)| p)
+        .collect())
+}
+
+/// [`commit`], the placed files kept open.
+fn commit_open(
+    staged: Vec<(NamedTempFile, PathBuf)>,
+    force: bool,
+    dir: &Path,
+) -> Result<Vec<(PathBuf, std::fs::File)>, ExportError> {
     // Everything on disk before anything is put in place.
     for (file, path) in &staged {
         file.as_file()
@@ -768,18 +859,17 @@ fn commit(
                 source,
             })?;
     }
-    let paths: Vec<PathBuf> = staged.iter().map(|(_, p)| p.clone()).collect();
     // From here on, all files are placed or none: a signal waits for the renames.
     let _placing = lock(&PLACING);
     if ABANDONED.load(Ordering::SeqCst) {
         return Err(ExportError::Interrupted);
     }
-    let mut placed: Vec<(PathBuf, Option<TempPath>)> = Vec::new();
+    let mut placed: Vec<(PathBuf, Option<TempPath>, std::fs::File)> = Vec::new();
     for (file, path) in staged {
         match place(file, &path, force, dir) {
-            Ok(backup) => placed.push((path, backup)),
+            Ok((backup, f)) => placed.push((path, backup, f)),
             Err(e) => {
-                for (p, backup) in placed.into_iter().rev() {
+                for (p, backup, _) in placed.into_iter().rev() {
                     let _ = std::fs::remove_file(&p);
                     if let Some(b) = backup {
                         let _ = std::fs::rename(&b, &p);
@@ -790,8 +880,7 @@ fn commit(
         }
     }
     // Success: the replaced files' backups go (dropping a TempPath deletes it).
-    drop(placed);
-    Ok(paths)
+    Ok(placed.into_iter().map(|(p, _, f)| (p, f)).collect())
 }
 
 /// Moves `file` to `path` without ever replacing what is there: with `force`, an existing file is
@@ -802,7 +891,7 @@ fn place(
     path: &Path,
     force: bool,
     dir: &Path,
-) -> Result<Option<TempPath>, ExportError> {
+) -> Result<(Option<TempPath>, std::fs::File), ExportError> {
     let io = |source| ExportError::Io {
         path: path.to_path_buf(),
         source,
@@ -826,7 +915,7 @@ fn place(
         Err(_) => None,
     };
     match file.persist_noclobber(path) {
-        Ok(_) => Ok(backup),
+        Ok(f) => Ok((backup, f)),
         Err(e) => {
             if let Some(b) = &backup {
                 let _ = std::fs::rename(b, path);

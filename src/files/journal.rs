@@ -96,6 +96,38 @@ pub enum LineError {
         /// Why.
         source: OverrideError,
     },
+    /// A change of a key the workbench cannot change during a run (not tunable live: the
+    /// sample time, the FNN's size, the controllers, the fuzzy labels …), which it never
+    /// records.
+    #[error(
+        "{set}: {key} is not tunable during a run (the workbench never records it; only the \
+         keys schema.md marks \"tunable live\" change in a journal)"
+    )]
+    NotLive {
+        /// The change, `KEY=VALUE`.
+        set: String,
+        /// The key.
+        key: String,
+    },
+    /// A step count lower than the one before it, within one run.
+    #[error(
+        "k = {k} after k = {before}: steps only go forward (a reset or an open starts them \
+         again from 0)"
+    )]
+    Backwards {
+        /// The entry's step.
+        k: u64,
+        /// The step of the entry before it.
+        before: u64,
+    },
+    /// A stem that is no plain file name (exports and saved presets are named after it).
+    #[error("stem {stem:?}: {why} (the stem names the files an export writes in its folder)")]
+    Stem {
+        /// The stem.
+        stem: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
 }
 
 /// The first line of a journal.
@@ -156,6 +188,39 @@ pub struct Journal {
     pub header: Header,
     /// The events, in order.
     pub entries: Vec<Entry>,
+    /// The line left incomplete at the end (a full disk, a hard kill), when there is one: the
+    /// journal holds the events before it.
+    pub cut: Option<usize>,
+}
+
+/// The largest journal read (a journal holds its preset and one short line per change).
+pub const MAX_JOURNAL_BYTES: u64 = 64 << 20;
+
+/// What [`crate::preset::read_text_limited`] calls a journal in its messages.
+pub const JOURNAL: &str = "a journal";
+
+/// A journal's text, read through the one reading path (a regular file of at most
+/// [`MAX_JOURNAL_BYTES`], UTF-8).
+pub fn read_text(path: &std::path::Path) -> Result<String, crate::preset::ReadError> {
+    crate::preset::read_text_limited(path, MAX_JOURNAL_BYTES, JOURNAL)
+}
+
+/// The warning for journal `file` whose line `line` was cut short, `events` read before it.
+pub fn cut_short(file: &std::path::Path, line: usize, events: usize) -> String {
+    format!(
+        "{}: line {line} is incomplete (the journal was cut short: a full disk, or a process \
+         killed mid-write); replayed up to line {}, its {events} events before it",
+        file.display(),
+        line - 1
+    )
+}
+
+/// Why `stem` cannot name an export's files ([`crate::files::export::plain_name`]).
+pub fn check_stem(stem: &str) -> Result<(), LineError> {
+    crate::files::export::plain_name(std::ffi::OsStr::new(stem)).map_err(|why| LineError::Stem {
+        stem: stem.to_string(),
+        why,
+    })
 }
 
 /// The journal's header line.
@@ -182,31 +247,77 @@ impl Journal {
         if header.armlab_journal != VERSION {
             return Err(at(1)(LineError::Version(header.armlab_journal)));
         }
+        check_stem(&header.stem).map_err(at(1))?;
         let here = std::path::Path::new("");
         crate::preset::read_fuzzy(&mut header.preset, here)
             .map_err(|e| at(1)(LineError::PresetFile(e)))?;
         if let Some(p) = crate::preset::validate(&header.preset).into_iter().next() {
             return Err(at(1)(LineError::PresetInvalid(p)));
         }
+        // The last line, when the text does not end it: a write cut short.
+        let unended = (!text.ends_with('\n'))
+            .then(|| text.lines().count())
+            .filter(|&n| n > 1);
         let mut entries = Vec::new();
+        let mut k_before = 0;
         for (i, l) in lines {
             let line = at(i + 1);
-            let mut e: Entry = serde_json::from_str(l).map_err(|e| line(LineError::Entry(e)))?;
-            if let Event::Open(scn) = &mut e.event {
-                crate::preset::read_fuzzy(scn, here).map_err(|e| line(LineError::OpenedFile(e)))?;
-            }
-            if let Event::Set(s) = &e.event {
-                Override::parse(s).map_err(|e| {
-                    line(LineError::Set {
-                        set: s.clone(),
-                        source: e,
-                    })
-                })?;
-            }
+            let mut e: Entry = match serde_json::from_str(l) {
+                Ok(e) => e,
+                Err(e) if e.is_eof() && unended == Some(i + 1) => {
+                    return Ok(Journal {
+                        header,
+                        entries,
+                        cut: Some(i + 1),
+                    });
+                }
+                Err(e) => return Err(line(LineError::Entry(e))),
+            };
+            check_entry(&mut e, k_before).map_err(line)?;
+            k_before = match e.event {
+                Event::Reset(_) | Event::Open(_) => 0,
+                _ => e.k,
+            };
             entries.push(e);
         }
-        Ok(Journal { header, entries })
+        Ok(Journal {
+            header,
+            entries,
+            cut: None,
+        })
     }
+}
+
+/// What the workbench can apply of entry `e`, the entry before it at step `k_before`: its
+/// step not going back, a change of a key tunable live that parses, another preset's file read.
+fn check_entry(e: &mut Entry, k_before: u64) -> Result<(), LineError> {
+    if e.k < k_before {
+        return Err(LineError::Backwards {
+            k: e.k,
+            before: k_before,
+        });
+    }
+    match &mut e.event {
+        Event::Open(scn) => {
+            crate::preset::read_fuzzy(scn, std::path::Path::new(""))
+                .map_err(LineError::OpenedFile)?;
+        }
+        Event::Set(s) => {
+            let o = Override::parse(s).map_err(|e| LineError::Set {
+                set: s.clone(),
+                source: e,
+            })?;
+            if !o.key.param.live {
+                return Err(LineError::NotLive {
+                    set: s.clone(),
+                    key: o.key.path(),
+                });
+            }
+        }
+        Event::Export(stem) => check_stem(stem)?,
+        Event::Reset(_) | Event::End(_) => {}
+    }
+    Ok(())
 }
 
 /// Applies a parameter change to the lab from its next step, validated as `--set` is.
@@ -329,6 +440,7 @@ mod tests {
         let mut h = header();
         h.preset.sim.duration_s = 0.5;
         let j = Journal {
+            cut: None,
             header: h,
             entries: vec![
                 Entry::set(100, "plant.m2", "3"),

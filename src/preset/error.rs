@@ -12,6 +12,9 @@ use crate::schema::{OverrideError, ValueError};
 /// What [`super::read_text_limited`] calls a fuzzy controller file in its messages.
 pub(super) const FUZZY_FILE: &str = "a fuzzy controller file";
 
+/// What [`super::open_limited`] calls a sweep's CSV in its messages.
+pub const SWEEP_CSV: &str = "a sweep CSV";
+
 /// Why a preset cannot be loaded. Each names the preset as the user did, or the flag.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
@@ -130,6 +133,9 @@ pub enum FuzzyProblem {
         /// The file's digest now.
         now: String,
     },
+    /// A `fuzzy.file_digest` that is not of the form armlab writes.
+    #[error("fuzzy.file_digest: {0}")]
+    Digest(String),
     /// Its absolute path cannot be had.
     #[error("cannot make the path absolute: {0}")]
     Absolute(std::io::Error),
@@ -183,19 +189,20 @@ pub enum ReadError {
 
 /// How large a file of `what` typically is, for [`ReadError::TooLarge`].
 fn typical(what: &str) -> &'static str {
-    if what == FUZZY_FILE {
-        "the 7×7 controller is about 5 KB"
-    } else {
-        "a preset is about 3 KB"
+    match what {
+        FUZZY_FILE => "the 7×7 controller is about 5 KB",
+        "a preset" => "a preset is about 3 KB",
+        SWEEP_CSV => "a row takes at most 64 bytes a column, and the sweep has that many rows",
+        _ => "it holds a preset and a few lines more",
     }
 }
 
 /// What text a file of `what` holds, for [`ReadError::NotUtf8`].
 fn text_kind(what: &str) -> &'static str {
-    if what == FUZZY_FILE {
-        "fuzzylite and MATLAB files are text"
-    } else {
-        "presets are UTF-8 TOML"
+    match what {
+        FUZZY_FILE => "fuzzylite and MATLAB files are text",
+        "a preset" => "presets are UTF-8 TOML",
+        _ => "armlab writes it as UTF-8",
     }
 }
 

@@ -109,12 +109,29 @@ pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(),
 /// Applies `o` to `scn`, validated. `--set fuzzy.file=PATH` reads the file, relative to the
 /// current folder; `--set fuzzy.file=` (empty) goes back to the built-in table.
 pub fn apply_override(scn: &mut Scenario, o: &Override) -> Result<(), SetError> {
+    // The digest of the file read, when one was: a digest given after the file is held to it.
+    let read = scn.ctl.fuzzy.imported.as_ref().map(|i| i.file.clone());
+    let digest_read = read.as_ref().and(scn.ctl.fuzzy.file_digest.clone());
     o.apply(scn)?;
     if o.key.param.path == "fuzzy.file" {
         // Another file: what was read, and the digest recorded of the last one, go.
         scn.ctl.fuzzy.imported = None;
         scn.ctl.fuzzy.file_digest = None;
         read_fuzzy(scn, Path::new(""))?;
+    }
+    if o.key.param.path == "fuzzy.file_digest"
+        && let (Some(file), Some(now), Some(given)) =
+            (read, digest_read, scn.ctl.fuzzy.file_digest.clone())
+        && given != now
+        && text::digest_problem(&given).is_none()
+    {
+        return Err(SetError::Fuzzy(FuzzyError {
+            path: PathBuf::from(file),
+            problem: FuzzyProblem::Changed {
+                recorded: given,
+                now,
+            },
+        }));
     }
     match text::validate(scn).into_iter().next() {
         Some(p) => Err(SetError::Invalid(p)),
@@ -194,6 +211,15 @@ pub fn read_fuzzy(scn: &mut Scenario, folder: &Path) -> Result<(), FuzzyError> {
         path: path.clone(),
         problem,
     };
+    if let Some(problem) = scn
+        .ctl
+        .fuzzy
+        .file_digest
+        .as_deref()
+        .and_then(text::digest_problem)
+    {
+        return Err(fail(FuzzyProblem::Digest(problem)));
+    }
     let (system, digest) = read_system(&path).map_err(fail)?;
     match &scn.ctl.fuzzy.file_digest {
         // Recorded with the run (an export sidecar, a journal, a saved preset): the file must
@@ -260,10 +286,32 @@ pub fn read_text(path: &Path) -> Result<String, ReadError> {
 }
 
 /// [`read_text`] with another size limit, for another kind of file (`what`: journals and
-/// sidecars hold a preset and more).
+/// sidecars hold a preset and more). Read through [`open_limited`], then checked as UTF-8.
 pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, ReadError> {
-    // Only regular files (through symlinks): opening a FIFO waits for a writer forever, and a
-    // device (/dev/stdin, /dev/zero) is not a file of text to read whole.
+    let mut file = open_limited(path, limit, what)?;
+    let mut bytes = Vec::with_capacity(file.len.min(limit) as usize);
+    file.read_to_end(&mut bytes).map_err(|e| file.error(e))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(&bytes[..good]);
+        let at = Location::of(&before, before.len());
+        ReadError::NotUtf8 {
+            line: at.line,
+            column: at.column,
+            byte: good,
+            value: bytes[good],
+            what: what.to_string(),
+        }
+    })
+}
+
+/// The one way armlab opens a file it reads (presets, fuzzy controller files, journals, export
+/// and sweep sidecars, sweep CSVs): only a regular file (through symlinks), looked at before it
+/// is opened, since opening a FIFO waits for a writer forever and a device (`/dev/zero`) is no
+/// file of text; refused above `limit` bytes before a byte is read; and a reader that fails
+/// ([`Bounded::error`]: [`ReadError::TooLarge`]) if the file grows past `limit` while read.
+pub fn open_limited(path: &Path, limit: u64, what: &str) -> Result<Bounded, ReadError> {
     let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
         let ft = meta.file_type();
@@ -283,35 +331,87 @@ pub fn read_text_limited(path: &Path, limit: u64, what: &str) -> Result<String, 
             what: what.to_string(),
         });
     }
-    let file = std::fs::File::open(path)?;
-    let len = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let too_big = |len: u64| ReadError::TooLarge {
+    // O_NONBLOCK: should a FIFO take the file's place between the look and the open, the open
+    // does not wait for a writer (and the check below refuses it).
+    let file = {
+        use std::os::unix::fs::OpenOptionsExt as _;
+        std::fs::OpenOptions::new()
+            .read(true)
+            .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
+            .open(path)?
+    };
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(ReadError::NotAFile {
+            kind: "not a regular file",
+            what: what.to_string(),
+        });
+    }
+    let len = meta.len();
+    if len > limit {
+        return Err(ReadError::TooLarge {
+            len,
+            limit,
+            what: what.to_string(),
+        });
+    }
+    Ok(Bounded {
+        file,
         len,
+        read: 0,
         limit,
         what: what.to_string(),
-    };
-    if len > limit {
-        return Err(too_big(len));
-    }
-    let mut bytes = Vec::with_capacity(len.min(limit) as usize);
-    file.take(limit + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        // It grew while being read, or its size was not known (a pipe).
-        return Err(too_big(bytes.len() as u64));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        let good = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let before = String::from_utf8_lossy(&bytes[..good]);
-        let at = Location::of(&before, before.len());
-        ReadError::NotUtf8 {
-            line: at.line,
-            column: at.column,
-            byte: good,
-            value: bytes[good],
-            what: what.to_string(),
-        }
     })
+}
+
+/// A regular file opened by [`open_limited`]: reads fail once more than its limit came.
+#[derive(Debug)]
+pub struct Bounded {
+    file: std::fs::File,
+    /// Its size when opened.
+    pub len: u64,
+    read: u64,
+    limit: u64,
+    what: String,
+}
+
+/// What a [`Bounded`] read past its limit fails with (inside an `io::Error`).
+#[derive(Debug, thiserror::Error)]
+#[error("the file grew past its size limit while it was read")]
+struct Grew;
+
+impl Bounded {
+    /// The [`ReadError`] of a failed read: too large when it grew past the limit, else the
+    /// OS's words.
+    pub fn error(&self, e: std::io::Error) -> ReadError {
+        if e.get_ref().is_some_and(|i| i.is::<Grew>()) {
+            ReadError::TooLarge {
+                len: self.read,
+                limit: self.limit,
+                what: self.what.clone(),
+            }
+        } else {
+            ReadError::Io(e)
+        }
+    }
+}
+
+impl std::io::Read for Bounded {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let room = self.limit.saturating_sub(self.read);
+        // One byte more than the limit allows tells a file that grew from one that ended.
+        let want = buf.len().min(
+            usize::try_from(room)
+                .unwrap_or(usize::MAX)
+                .saturating_add(1),
+        );
+        let n = self.file.read(&mut buf[..want])?;
+        self.read += n as u64;
+        if self.read > self.limit {
+            return Err(std::io::Error::other(Grew));
+        }
+        Ok(n)
+    }
 }
 
 /// The built-in stem `arg` names, when it is a bare name (`case1-m2-3`, `case1-m2-3.toml`).

@@ -510,6 +510,13 @@ fn humanise(message: &str) -> String {
 /// a `fuzzy.file` whose system was not read (or is another file's).
 pub fn validate(s: &Scenario) -> Vec<Invalid> {
     let mut out = ranges(s);
+    if let Some(message) = s.ctl.fuzzy.file_digest.as_deref().and_then(digest_problem) {
+        out.push(Invalid {
+            key: "fuzzy.file_digest".into(),
+            message,
+            at: None,
+        });
+    }
     if let (Err(_), Some(file)) = (s.ctl.fuzzy.import(), &s.ctl.fuzzy.file) {
         out.push(Invalid {
             key: "fuzzy.file".into(),
@@ -520,6 +527,20 @@ pub fn validate(s: &Scenario) -> Vec<Invalid> {
         });
     }
     out
+}
+
+/// What is wrong with `text` as a `fuzzy.file_digest` ([`super::digest`]'s form: `fnv1a64:` and 16
+/// lowercase hex digits), when something is.
+pub fn digest_problem(text: &str) -> Option<String> {
+    let ok = text.strip_prefix("fnv1a64:").is_some_and(|h| {
+        h.len() == 16 && h.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'))
+    });
+    (!ok).then(|| {
+        format!(
+            "{text:?} is not a digest (allowed: fnv1a64: and 16 lowercase hex digits, as armlab \
+             writes it; leave it out to take the file as it is)"
+        )
+    })
 }
 
 /// The registry's range checks alone.

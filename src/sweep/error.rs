@@ -140,9 +140,13 @@ impl From<&str> for ArgError {
 /// What is wrong with a file of a sweep ([`SweepError::File`]).
 #[derive(Debug, thiserror::Error)]
 pub enum FileError {
-    /// It cannot be opened or read.
-    #[error("cannot read: {0}")]
-    Read(std::io::Error),
+    /// Not a regular file, too large, not UTF-8 ([`crate::preset::open_limited`]).
+    #[error(transparent)]
+    Open(#[from] crate::preset::ReadError),
+    /// Its rows are not the plan's (the sidecar's spec does not make one): why.
+    #[error("{0}")]
+    Plan(String),
+
     /// Reading, cutting or seeking it for `--resume` failed: the OS's words alone.
     #[error("{0}")]
     Io(std::io::Error),
@@ -204,17 +208,58 @@ pub enum RowError {
         /// Its text.
         text: String,
     },
-    /// For `--resume`: a row that is not the next run of the sweep (`due`: none when the
-    /// sweep's runs are all there already).
-    #[error(
-        "run {run} where run {} was due: not rows this sweep wrote in order (use --force to \
-         start again)",
-        .due.map_or_else(|| "none".to_string(), |d| d.to_string())
-    )]
-    OutOfOrder {
+    /// A run index past the sweep's last run.
+    #[error("run {run} is beyond the sweep's {runs} runs: a row of another sweep?")]
+    Beyond {
+        /// The row's run.
+        run: u64,
+        /// Runs in the sweep.
+        runs: u64,
+    },
+    /// A run of another shard than the file's.
+    #[error("run {run} is not a run of shard {shard}: a row of another shard?")]
+    NotOfShard {
+        /// The row's run.
+        run: u64,
+        /// The file's shard, `I/N`.
+        shard: String,
+    },
+    /// A run already given (or one before the run due).
+    #[error("run {run} again: a run is listed once, in order")]
+    Again {
+        /// The row's run.
+        run: u64,
+    },
+    /// A run after the one due: the rows between are missing.
+    #[error("run {run} where run {due} was due: the runs between are missing")]
+    Missing {
         /// The row's run.
         run: u64,
         /// The run due.
-        due: Option<u64>,
+        due: u64,
+    },
+    /// A seed this sweep does not give the run.
+    #[error("seed {got}, but run {run} of this sweep has seed {want}: a row of another sweep?")]
+    Seed {
+        /// The row's run.
+        run: u64,
+        /// The row's seed.
+        got: u64,
+        /// The seed the plan gives the run.
+        want: u64,
+    },
+    /// A varied value this sweep does not give the run.
+    #[error(
+        "{key} = {got}, but run {run} of this sweep has {key} = {want}: a row of another sweep?"
+    )]
+    Value {
+        /// The row's run.
+        run: u64,
+        /// The varied key.
+        key: String,
+        /// The row's value.
+        got: f64,
+        /// The value the plan gives the run.
+        want: f64,
     },
 }

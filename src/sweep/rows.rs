@@ -15,8 +15,9 @@ use std::fs::File;
 use std::io::{Read as _, Seek as _, SeekFrom};
 use std::path::Path;
 
+use super::check::Expect;
 use super::error::{FileError, RowError, SweepError};
-use super::shard::Todo;
+use crate::preset::{Bounded, SWEEP_CSV, open_limited};
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
 
 /// How one controller's run ended.
@@ -320,29 +321,51 @@ pub fn csv_reader<R: std::io::Read>(r: R) -> csv::Reader<R> {
     csv::ReaderBuilder::new().has_headers(false).from_reader(r)
 }
 
-/// Reads a sweep CSV whose header must be `columns`' and calls `f` on every row, in file
-/// order. Errors name the file and line.
+/// The most bytes a sweep CSV of `rows` rows in `columns` is read to: 64 bytes a field (a
+/// number takes at most 24, a divergence's cause about 50), its header included.
+pub fn csv_limit(columns: &Columns, rows: u64) -> u64 {
+    let per_row = 64 * (columns.header().len() as u64 + 1);
+    rows.saturating_add(1).saturating_mul(per_row)
+}
+
+/// Opens the sweep CSV at `path` to read it, through the one reading path
+/// ([`crate::preset::open_limited`]: a regular file, at most [`csv_limit`] bytes for `rows` rows).
+pub fn open_csv(path: &Path, columns: &Columns, rows: u64) -> Result<Bounded, SweepError> {
+    open_limited(path, csv_limit(columns, rows), SWEEP_CSV)
+        .map_err(|e| SweepError::file(path, FileError::Open(e)))
+}
+
+/// Reads a sweep CSV whose header must be `columns`' and whose rows must be those `expect`
+/// awaits ([`Expect`]), and calls `f` on every row, in file order. Errors name the file and
+/// line.
 pub fn for_each_row(
     path: &Path,
     columns: &Columns,
-    f: impl FnMut(Row) -> Result<(), RowError>,
+    expect: &mut Expect,
+    mut f: impl FnMut(Row) -> Result<(), RowError>,
 ) -> Result<(), SweepError> {
-    let file = File::open(path).map_err(|e| SweepError::file(path, FileError::Read(e)))?;
+    let file = open_csv(path, columns, expect.len())?;
     for_each_record(
         &path.display().to_string(),
         std::io::BufReader::new(file),
         columns,
-        f,
+        |row| {
+            expect.check(&row)?;
+            f(row)
+        },
     )
+    .map(|_| ())
 }
 
-/// [`for_each_row`] over any reader; `name` names it in errors.
+/// [`for_each_row`] over any reader, without a plan to hold the rows to; `name` names it in
+/// errors. Returns the byte offset just past the last record (its line end included; blank
+/// lines after it not).
 pub fn for_each_record<R: std::io::Read>(
     name: &str,
     reader: R,
     columns: &Columns,
     mut f: impl FnMut(Row) -> Result<(), RowError>,
-) -> Result<(), SweepError> {
+) -> Result<u64, SweepError> {
     let mut rd = csv_reader(reader);
     let mut rec = csv::StringRecord::new();
     let at = |line: u64, problem: RowError| SweepError::Line {
@@ -351,39 +374,53 @@ pub fn for_each_record<R: std::io::Read>(
         problem,
     };
     let mut line = 0;
+    let mut end = 0;
     let header = columns.header();
     while rd
         .read_record(&mut rec)
         .map_err(|e| at(line + 1, RowError::Csv(e)))?
     {
-        line += 1;
-        if line == 1 {
+        line = rec.position().map_or(line + 1, csv::Position::line);
+        end = rd.position().byte();
+        if rec.position().is_some_and(|p| p.record() == 0) {
             if rec.iter().ne(header.iter().map(String::as_str)) {
-                return Err(at(1, RowError::OtherHeader));
+                return Err(at(line, RowError::OtherHeader));
             }
             continue;
         }
         let row = columns.parse(&rec).map_err(|e| at(line, e))?;
         f(row).map_err(|e| at(line, e))?;
     }
-    if line == 0 {
+    if end == 0 {
         return Err(SweepError::file(name, FileError::Empty));
     }
-    Ok(())
+    Ok(end)
 }
 
-/// Prepares a sweep CSV for `--resume`: cuts a last line left incomplete (a killed process),
-/// checks the header and that the rows are the first runs of `todo` in order, and returns how
-/// many there are. The next run to do is `todo.index(count)`.
-pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u64, SweepError> {
+/// Prepares the sweep CSV `file` (at `path`, open for reading and writing, locked) for
+/// `--resume`: checks the header and that the rows are the first runs `expect` awaits, then cuts
+/// a last line left incomplete (a killed process) and blank lines after the last row, and
+/// returns how many rows there are. Nothing is cut when a check fails.
+pub fn scan_for_resume(
+    file: &mut File,
+    path: &Path,
+    columns: &Columns,
+    expect: &mut Expect,
+) -> Result<u64, SweepError> {
     let io = |e: std::io::Error| SweepError::file(path, FileError::Io(e));
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(path)
-        .map_err(io)?;
-    // The end of the last complete line.
     let len = file.metadata().map_err(io)?.len();
+    let limit = csv_limit(columns, expect.len());
+    if len > limit {
+        return Err(SweepError::file(
+            path,
+            FileError::Open(crate::preset::ReadError::TooLarge {
+                len,
+                limit,
+                what: SWEEP_CSV.into(),
+            }),
+        ));
+    }
+    // The end of the last complete line.
     let mut end = len;
     let mut buf = [0u8; 4096];
     while end > 0 {
@@ -397,26 +434,18 @@ pub fn scan_for_resume(path: &Path, columns: &Columns, todo: &Todo) -> Result<u6
         }
         end = start;
     }
-    if end < len {
-        file.set_len(end).map_err(io)?;
-    }
-    drop(file);
     if end == 0 {
         return Err(SweepError::file(path, FileError::NoHeader));
     }
-    let mut n = 0u64;
-    for_each_row(path, columns, |row| {
-        let want = todo.index(n);
-        if n >= todo.len() || row.index != want {
-            return Err(RowError::OutOfOrder {
-                run: row.index,
-                due: (n < todo.len()).then_some(want),
-            });
-        }
-        n += 1;
-        Ok(())
-    })?;
-    Ok(n)
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
+    let name = path.display().to_string();
+    let reader = std::io::BufReader::new((&*file).take(end));
+    let keep = for_each_record(&name, reader, columns, |row| expect.check(&row))?;
+    if keep < len {
+        file.set_len(keep).map_err(io)?;
+    }
+    file.seek(SeekFrom::End(0)).map_err(io)?;
+    Ok(expect.seen())
 }
 
 #[cfg(test)]

@@ -126,6 +126,30 @@ impl Spec {
         (idx, index % s)
     }
 
+    /// Run `index` of this spec, with `nominal` the base values of its `--dist` keys: its seed
+    /// and values ([`Plan::point`]).
+    pub fn point(&self, nominal: &[f64], index: u64) -> Point {
+        let seed = run_seed(self.seed, index);
+        let (idx, _) = self.grid_of(index);
+        let mut values: Vec<f64> = self
+            .vary
+            .iter()
+            .zip(&idx)
+            .map(|(v, &i)| v.values.get(i).copied().unwrap_or(f64::NAN))
+            .collect();
+        if !self.dist.is_empty() {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            for (d, &nom) in self.dist.iter().zip(nominal) {
+                values.push(draw(d.law, nom, &mut rng));
+            }
+        }
+        Point {
+            index,
+            seed,
+            values,
+        }
+    }
+
     /// The first difference between `self` (a sidecar's) and `other` (the command line's), naming
     /// the flag; `None` when both describe the same runs.
     pub fn differs(&self, other: &Spec) -> Option<String> {
@@ -551,26 +575,12 @@ impl Plan {
 
     /// Run `index`: its seed and values.
     pub fn point(&self, index: u64) -> Point {
-        let seed = run_seed(self.spec.seed, index);
-        let (idx, _) = self.grid_of(index);
-        let mut values: Vec<f64> = self
-            .spec
-            .vary
-            .iter()
-            .zip(&idx)
-            .map(|(v, &i)| v.values[i])
-            .collect();
-        if !self.spec.dist.is_empty() {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            for (d, &nom) in self.spec.dist.iter().zip(&self.nominal) {
-                values.push(draw(d.law, nom, &mut rng));
-            }
-        }
-        Point {
-            index,
-            seed,
-            values,
-        }
+        self.spec.point(&self.nominal, index)
+    }
+
+    /// The base values of the `--dist` keys (the nominal of `pct`), in `--dist` order.
+    pub fn nominal(&self) -> &[f64] {
+        &self.nominal
     }
 
     /// The scenario of `point` (not validated: [`Plan::check`] does that).

@@ -3,8 +3,10 @@
 
 use std::path::Path;
 
+use super::check::Expect;
 use super::error::{FileError, SweepError};
-use super::rows::{Columns, Row, for_each_record};
+use super::rows::{Columns, Row, for_each_record, open_csv};
+use super::shard::Todo;
 use super::{SweepMeta, meta_path};
 
 /// One cell of a robustness map (or one run of a distribution), as the workbench's map and the
@@ -36,15 +38,18 @@ impl SweepTable {
     /// Reads `csv` and the sidecar beside it (`FILE.meta.json`). Errors name the file.
     pub fn load(csv: &Path) -> Result<SweepTable, SweepError> {
         let meta = SweepMeta::read(&meta_path(csv))?;
-        let file =
-            std::fs::File::open(csv).map_err(|e| SweepError::file(csv, FileError::Read(e)))?;
+        let columns = meta
+            .layout()
+            .map_err(|e| SweepError::file(csv, FileError::Columns(e)))?;
+        let file = open_csv(csv, &columns, Todo::of(meta.runs, meta.shard).len())?;
         let name = csv
             .file_name()
             .map_or_else(|| csv.display().to_string(), |n| n.to_string_lossy().into());
         SweepTable::from_reader(&name, meta, std::io::BufReader::new(file))
     }
 
-    /// A table from a sidecar and the CSV's text (`name` names it in the title and errors).
+    /// A table from a sidecar and the CSV's text (`name` names it in the title and errors),
+    /// its rows held to the sidecar's plan ([`Expect`]).
     pub fn from_reader(
         name: &str,
         meta: SweepMeta,
@@ -53,8 +58,11 @@ impl SweepTable {
         let columns = meta
             .layout()
             .map_err(|e| SweepError::file(name, FileError::Columns(e)))?;
+        let mut expect =
+            Expect::of_meta(&meta).map_err(|e| SweepError::file(name, FileError::Plan(e)))?;
         let mut rows = Vec::new();
         for_each_record(name, csv, &columns, |r| {
+            expect.check(&r)?;
             rows.push(r);
             Ok(())
         })?;

@@ -132,10 +132,9 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
         ..Config::default()
     };
     let mut app = open_app(preset, args, config)?;
-    let mut journal = None;
     if let Some(file) = &args.record {
         match open_journal(file, &app) {
-            Ok(w) => journal = Some((file.clone(), w)),
+            Ok(w) => super::record::start(file, w),
             Err(e) => return Err(format!("--record {}: {e}", file.display())),
         }
     }
@@ -158,14 +157,20 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
     };
     let result = entered
         .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
-        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
+        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps));
     match result {
         Ok(()) => {
             // Quitting during an export abandons it: no part file outlives the process.
             crate::files::export::abandon();
-            let _screen = term::screen();
-            term::leave();
-            Ok(())
+            {
+                let _screen = term::screen();
+                term::leave();
+            }
+            // The journal asked for is not whole: status 2, said after the terminal is back.
+            match super::record::close() {
+                Some(e) => Err(format!("{e} (the journal holds the session up to there)")),
+                None => Ok(()),
+            }
         }
         // A terminal that fails to take a frame or give an event is, in practice, gone.
         Err(_) => term::shutdown(term::EXIT_TERMINAL_LOST),
@@ -188,13 +193,24 @@ fn open_app(preset: Option<&str>, args: &Options, config: Config) -> Result<App,
                 "--replay plays the recorded preset: give no PRESET and no --set".to_string(),
             );
         }
-        let j = std::fs::read_to_string(file)
+        use crate::files::journal;
+        let j = journal::read_text(file)
             .map_err(|e| e.to_string())
-            .and_then(|t| crate::files::journal::Journal::parse(&t).map_err(|e| e.to_string()))
+            .and_then(|t| journal::Journal::parse(&t).map_err(|e| e.to_string()))
             .map_err(|e| format!("--replay {}: {e}", file.display()))?;
         let h = &j.header;
         let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
+        let cut = j
+            .cut
+            .map(|line| journal::cut_short(file, line, j.entries.len()));
         app.play(j.entries);
+        if let Some(text) = cut {
+            // On standard error (seen after the workbench leaves), and in its status line.
+            use std::io::Write as _;
+            let line = format!("warning: {}\n", crate::fmt::printable_lines(&text));
+            let _ = io::stderr().write_all(line.as_bytes());
+            update(&mut app, Action::Notice { text, error: true });
+        }
         Ok(app)
     } else {
         let loaded = load(preset, &args.set)?;
@@ -251,11 +267,10 @@ fn open_journal(file: &std::path::Path, app: &App) -> Result<io::BufWriter<std::
     Ok(w)
 }
 
-/// What the event loop holds for the effects: the channel results come back on, and the
-/// session journal (`--record`), if one is open.
+/// What the event loop holds for the effects: the channel results come back on (the session
+/// journal, `--record`, is [`super::record`]'s).
 pub struct Edge {
     done: mpsc::Sender<Action>,
-    journal: Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
 }
 
 /// Applies an action; effects go to a worker thread (exports), to the journal, or are carried
@@ -272,20 +287,15 @@ fn dispatch(app: &mut App, action: Action, edge: &mut Edge) {
                     });
                 }
                 Effect::Record(line) => {
-                    if let Some((path, w)) = &mut edge.journal {
-                        use std::io::Write as _;
-                        if let Err(e) = writeln!(w, "{line}").and_then(|()| w.flush()) {
-                            queue.push(Action::Notice {
-                                text: format!("journal {}: cannot write: {e}", path.display()),
-                                error: true,
-                            });
-                        }
+                    if let Err(text) = super::record::write(&line) {
+                        queue.push(Action::Notice { text, error: true });
                     }
                 }
                 other => queue.extend(perform(other)),
             }
         }
     }
+    super::record::note_steps(app.lab().steps_taken());
 }
 
 fn handle(app: &mut App, ev: &Event, edge: &mut Edge) {
@@ -324,16 +334,12 @@ pub fn run(
     app: &mut App,
     theme: &Theme,
     fps: u32,
-    journal: &mut Option<(std::path::PathBuf, io::BufWriter<std::fs::File>)>,
 ) -> io::Result<()> {
     let frame = Duration::from_secs_f64(1.0 / f64::from(fps.max(1)));
     let mut cache = Cache::default();
     let mut last_tick = Instant::now();
     let (done_tx, done_rx) = mpsc::channel::<Action>();
-    let mut edge = Edge {
-        done: done_tx,
-        journal: journal.take(),
-    };
+    let mut edge = Edge { done: done_tx };
     // Steps one tick may take: adapted to this machine so that a tick costs about half a frame.
     let mut max_steps: u64 = 20_000;
     loop {

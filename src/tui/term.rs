@@ -131,6 +131,8 @@ pub fn leave() {
 /// removed). Safe from any thread.
 pub fn shutdown(code: i32) -> ! {
     crate::files::export::abandon();
+    // A journal (`--record`) ends where the session did.
+    super::record::end_now();
     // Wait for a frame being drawn; if it cannot finish (the terminal stopped reading), restore
     // anyway.
     let _screen = screen_within(Duration::from_secs(1));
