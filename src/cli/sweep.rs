@@ -102,7 +102,8 @@ fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String>
     let columns = meta.layout().map_err(|e| e.to_string())?;
     let mut expect = Expect::of_meta(meta).map_err(|e| format!("{}: {e}", out.display()))?;
     let mut b = Builder::new(&columns, &meta.spec);
-    for_each_row(out, &columns, &mut expect, |row| {
+    for_each_row(out, &columns, expect.len(), |row| {
+        expect.check(&row)?;
         b.add(&row);
         Ok(())
     })
@@ -338,8 +339,10 @@ fn resume(
         ));
     }
     let mut expect = Expect::of_plan(plan, *all);
-    let done = scan_for_resume(&mut file, out, &plan.columns(), &mut expect)
-        .map_err(|e| format!("--resume: {e} (--force starts again)"))?;
+    let done = scan_for_resume(&mut file, out, &plan.columns(), all.len(), |r| {
+        expect.check(r)
+    })
+    .map_err(|e| format!("--resume: {e} (--force starts again)"))?;
     meta.started = old.started;
     Ok((file, done))
 }

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use tempfile::{NamedTempFile, TempPath};
 
 use crate::files::journal::Entry;
+pub use crate::files::name::plain_name;
 use crate::report::Report;
 use crate::sim::Scenario;
 use crate::sim::controller::SignalDef;
@@ -452,27 +453,6 @@ impl ExportPlan {
     }
 }
 
-/// Why `name` cannot be the name of a file armlab writes in its folder: empty, `.` or `..`,
-/// with a path separator (`/`, `\\`), or with a control character. A journal's stem, a preset's
-/// stem and every file name of an export go through here: nothing is written outside the
-/// folder chosen, and no name carries a terminal escape.
-pub fn plain_name(name: &std::ffi::OsStr) -> Result<(), &'static str> {
-    let Some(name) = name.to_str() else {
-        return Err("not UTF-8");
-    };
-    if name.is_empty() {
-        Err("empty")
-    } else if name == "." || name == ".." {
-        Err("`.` and `..` are folders")
-    } else if name.contains(['/', '\\']) {
-        Err("a path separator (/ or \\) in it")
-    } else if name.chars().any(char::is_control) {
-        Err("a control character in it")
-    } else {
-        Ok(())
-    }
-}
-
 /// Fails early when `dir` is missing or not a folder, or one of `paths` would be overwritten
 /// without `force` (or is a folder, a device, a FIFO or a socket, which are never replaced), or
 /// is not a plain file name in `dir` ([`plain_name`]).
@@ -483,7 +463,7 @@ pub fn check_targets(dir: &Path, paths: &[PathBuf], force: bool) -> Result<(), E
         Ok(_) => {}
     }
     for p in paths {
-        if p.parent() != Some(dir) || !p.file_name().is_some_and(|n| plain_name(n).is_ok()) {
+        if p.parent() != Some(dir) || p.file_name().is_none_or(|n| plain_name(n).is_err()) {
             return Err(ExportError::BadName(p.clone()));
         }
         match std::fs::symlink_metadata(p) {

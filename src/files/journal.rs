@@ -215,9 +215,9 @@ pub fn cut_short(file: &std::path::Path, line: usize, events: usize) -> String {
     )
 }
 
-/// Why `stem` cannot name an export's files ([`crate::files::export::plain_name`]).
+/// Why `stem` cannot name an export's files ([`crate::files::name::plain_name`]).
 pub fn check_stem(stem: &str) -> Result<(), LineError> {
-    crate::files::export::plain_name(std::ffi::OsStr::new(stem)).map_err(|why| LineError::Stem {
+    crate::files::name::plain_name(std::ffi::OsStr::new(stem)).map_err(|why| LineError::Stem {
         stem: stem.to_string(),
         why,
     })

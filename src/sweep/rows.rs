@@ -15,7 +15,6 @@ use std::fs::File;
 use std::io::{Read as _, Seek as _, SeekFrom};
 use std::path::Path;
 
-use super::check::Expect;
 use super::error::{FileError, RowError, SweepError};
 use crate::preset::{Bounded, SWEEP_CSV, open_limited};
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus};
@@ -335,24 +334,21 @@ pub fn open_csv(path: &Path, columns: &Columns, rows: u64) -> Result<Bounded, Sw
         .map_err(|e| SweepError::file(path, FileError::Open(e)))
 }
 
-/// Reads a sweep CSV whose header must be `columns`' and whose rows must be those `expect`
-/// awaits ([`Expect`]), and calls `f` on every row, in file order. Errors name the file and
-/// line.
+/// Reads a sweep CSV of at most `rows` rows whose header must be `columns`', and calls `f`
+/// on every row, in file order (which holds them to the plan: [`super::check::Expect`]).
+/// Errors name the file and line.
 pub fn for_each_row(
     path: &Path,
     columns: &Columns,
-    expect: &mut Expect,
-    mut f: impl FnMut(Row) -> Result<(), RowError>,
+    rows: u64,
+    f: impl FnMut(Row) -> Result<(), RowError>,
 ) -> Result<(), SweepError> {
-    let file = open_csv(path, columns, expect.len())?;
+    let file = open_csv(path, columns, rows)?;
     for_each_record(
         &path.display().to_string(),
         std::io::BufReader::new(file),
         columns,
-        |row| {
-            expect.check(&row)?;
-            f(row)
-        },
+        f,
     )
     .map(|_| ())
 }
@@ -397,19 +393,21 @@ pub fn for_each_record<R: std::io::Read>(
     Ok(end)
 }
 
-/// Prepares the sweep CSV `file` (at `path`, open for reading and writing, locked) for
-/// `--resume`: checks the header and that the rows are the first runs `expect` awaits, then cuts
-/// a last line left incomplete (a killed process) and blank lines after the last row, and
-/// returns how many rows there are. Nothing is cut when a check fails.
+/// Prepares the sweep CSV `file` (at `path`, open for reading and writing, locked, of at most
+/// `rows` rows) for `--resume`: checks the header and each row with `check` (the first runs of
+/// the plan: [`super::check::Expect`]), then cuts a last line left incomplete (a killed process)
+/// and blank lines after the last row, and returns how many rows there are. Nothing is cut
+/// when a check fails.
 pub fn scan_for_resume(
     file: &mut File,
     path: &Path,
     columns: &Columns,
-    expect: &mut Expect,
+    rows: u64,
+    mut check: impl FnMut(&Row) -> Result<(), RowError>,
 ) -> Result<u64, SweepError> {
     let io = |e: std::io::Error| SweepError::file(path, FileError::Io(e));
     let len = file.metadata().map_err(io)?.len();
-    let limit = csv_limit(columns, expect.len());
+    let limit = csv_limit(columns, rows);
     if len > limit {
         return Err(SweepError::file(
             path,
@@ -440,12 +438,17 @@ pub fn scan_for_resume(
     file.seek(SeekFrom::Start(0)).map_err(io)?;
     let name = path.display().to_string();
     let reader = std::io::BufReader::new((&*file).take(end));
-    let keep = for_each_record(&name, reader, columns, |row| expect.check(&row))?;
+    let mut n = 0;
+    let keep = for_each_record(&name, reader, columns, |row| {
+        check(&row)?;
+        n += 1;
+        Ok(())
+    })?;
     if keep < len {
         file.set_len(keep).map_err(io)?;
     }
     file.seek(SeekFrom::End(0)).map_err(io)?;
-    Ok(expect.seen())
+    Ok(n)
 }
 
 #[cfg(test)]

@@ -350,7 +350,7 @@ fn a_fuzzy_file_digest_is_checked_in_any_order_and_in_its_form() {
     let o = armlab(d, &["fis", "nominal", "--out", "."]);
     assert!(o.status.success(), "{}", stderr(&o));
     let fis = "nominal-fuzzy.fis";
-    let digest = armlab::preset::digest(&std::fs::read(d.join(&fis)).unwrap());
+    let digest = armlab::preset::digest(&std::fs::read(d.join(fis)).unwrap());
     let file = format!("fuzzy.file={fis}");
     let run = |digest: &str| {
         armlab(

@@ -198,7 +198,7 @@ fn rows_not_of_the_plan_are_refused_by_resume_merge_and_figures() {
     let d = dir.path();
     let lines = whole(d);
     std::fs::create_dir(d.join("figs")).unwrap();
-    let mut field = |n: usize, col: usize, v: &str| {
+    let field = |n: usize, col: usize, v: &str| {
         let mut l = lines.clone();
         let mut f: Vec<String> = l[n].split(',').map(String::from).collect();
         f[col] = v.into();
