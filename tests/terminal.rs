@@ -9,6 +9,8 @@ mod pty;
 
 #[path = "terminal/rel3_tstp.rs"]
 mod rel3_tstp;
+#[path = "terminal/rel_journal.rs"]
+mod rel_journal;
 #[path = "terminal/rel_signals.rs"]
 mod rel_signals;
 #[path = "terminal/rel_terminal.rs"]
