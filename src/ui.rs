@@ -16,11 +16,14 @@
 //! ```
 //!
 //! The compact layout (≥ 60×20): header, [banner], one tab per panel, a three-line summary of
-//! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
+//! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice. From
+//! 160 columns the tuning list is a column of the body's height. [`layout::areas`] computes
+//! every rectangle from the terminal's size; the functions here hand each to its panel.
 
 pub mod ansi;
 pub mod fit;
 pub mod heatmap;
+pub mod layout;
 pub mod map;
 pub mod measures;
 pub mod overlay;
@@ -198,29 +201,19 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
         return;
     }
     let view = View::new(app, theme);
-    let banner = u16::from(app.any_diverged());
-    let [header, banner_area, body, status, footer] = Layout::vertical([
-        Constraint::Length(1),
-        Constraint::Length(banner),
-        Constraint::Min(0),
-        Constraint::Length(1),
-        Constraint::Length(1),
-    ])
-    .areas(area);
-    text::header(&view, header, buf);
-    if banner > 0 {
-        text::banner(&view, banner_area, buf);
+    let a = layout::areas(area, shape(&view));
+    text::header(&view, a.header, buf);
+    if a.banner.height > 0 {
+        text::banner(&view, a.banner, buf);
     }
-    if app.view.zoomed {
+    match a.body {
         // The focused panel alone, on the whole body.
-        panel(&view, app.view.focus, cache, body, buf);
-    } else if area.width >= FULL_SIZE.0 && area.height >= FULL_SIZE.1 {
-        full(&view, cache, body, buf);
-    } else {
-        compact(&view, cache, body, buf);
+        layout::Body::Zoomed(body) => panel(&view, app.view.focus, cache, body, buf),
+        layout::Body::Full(f) => full(&view, cache, &f, buf),
+        layout::Body::Compact(c) => compact(&view, cache, &c, buf),
     }
-    text::status(&view, status, buf);
-    text::footer(&view, footer, buf);
+    text::status(&view, a.status, buf);
+    text::footer(&view, a.footer, buf);
     match &app.view.overlay {
         Overlay::None => {}
         Overlay::Help { scroll } => {
@@ -245,15 +238,21 @@ pub fn render(app: &App, theme: &Theme, cache: &mut Cache, area: Rect, buf: &mut
     }
 }
 
-fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
-    // The measures table: a header, two rows per controller and a note, inside a border.
-    let n = view.app.lab().kinds().count() as u16;
-    let bottom_h = (2 * n + 4).max(9);
-    let [top, bottom] =
-        Layout::vertical([Constraint::Min(0), Constraint::Length(bottom_h)]).areas(body);
-    let [left, right] =
-        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
-    errors_column(view, cache, left, buf);
+/// What the layout depends on in this frame.
+fn shape(view: &View) -> layout::LayoutShape {
+    let app = view.app;
+    layout::LayoutShape {
+        controllers: app.lab().kinds().count(),
+        shown: view.shown.len(),
+        own: app.view.error_view == crate::app::ErrorView::Own,
+        banner: app.any_diverged(),
+        zoomed: app.view.zoomed,
+    }
+}
+
+fn full(view: &View, cache: &mut Cache, f: &layout::Full, buf: &mut Buffer) {
+    errors_column(view, cache, f.errors, buf);
+    let right = f.right;
     let panels = view.app.panels();
     // The rule surface and the rule base share a place: the rules while they have focus
     // (Tab moves on to the FNN, which brings the surface back).
@@ -281,30 +280,26 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         // No fuzzy controller runs: the torques get the room.
         _ => plots::torque_chart(view, &mut cache.plots, false, right, buf),
     }
-    let [metrics, tuning] =
-        Layout::horizontal([Constraint::Min(0), Constraint::Length(40)]).areas(bottom);
-    panel(view, Panel::Metrics, cache, metrics, buf);
-    panel(view, Panel::Tuning, cache, tuning, buf);
+    panel(view, Panel::Metrics, cache, f.metrics, buf);
+    panel(view, Panel::Tuning, cache, f.tuning, buf);
 }
 
-fn errors_column(view: &View, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
-    // The errors get the room (each controller a strip of its own); the torque a little less.
-    let [j1, j2, tau] = Layout::vertical([
-        Constraint::Ratio(3, 8),
-        Constraint::Ratio(3, 8),
-        Constraint::Ratio(2, 8),
-    ])
-    .areas(area);
+fn errors_column(view: &View, cache: &mut Cache, areas: layout::ErrorAreas, buf: &mut Buffer) {
     let focused = view.app.view.focus == Panel::Errors;
+    let [j1, j2] = areas.joints;
     plots::error_chart(view, &mut cache.plots, 0, focused, j1, buf);
     plots::error_chart(view, &mut cache.plots, 1, focused, j2, buf);
-    plots::torque_chart(view, &mut cache.plots, focused, tau, buf);
+    plots::torque_chart(view, &mut cache.plots, focused, areas.torque, buf);
 }
 
 fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
     let focused = view.app.view.focus == which;
     match which {
-        Panel::Errors => errors_column(view, cache, area, buf),
+        Panel::Errors => {
+            let own = view.app.view.error_view == crate::app::ErrorView::Own;
+            let areas = layout::error_areas(area, view.shown.len(), own);
+            errors_column(view, cache, areas, buf)
+        }
         Panel::Surface => heatmap::surface_panel(view, &mut cache.surface, focused, area, buf),
         Panel::Rules => rules::rules_panel(view, focused, area, buf),
         Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
@@ -313,13 +308,7 @@ fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buf
     }
 }
 
-fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
-    let [tabs, summary, rest] = Layout::vertical([
-        Constraint::Length(1),
-        Constraint::Length(3),
-        Constraint::Min(0),
-    ])
-    .areas(body);
+fn compact(view: &View, cache: &mut Cache, c: &layout::Compact, buf: &mut Buffer) {
     let t = view.theme;
     let panels = view.app.panels();
     let titles = panels.iter().map(|p| p.title());
@@ -331,9 +320,9 @@ fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         .select(sel)
         .highlight_style(t.selected().patch(t.strong()))
         .divider("│")
-        .render(tabs, buf);
-    text::summary(view, summary, buf);
-    panel(view, view.app.view.focus, cache, rest, buf);
+        .render(c.tabs, buf);
+    text::summary(view, c.summary, buf);
+    panel(view, view.app.view.focus, cache, c.panel, buf);
 }
 
 /// A bordered block; the focused one is marked by style and a `▶` before its title.

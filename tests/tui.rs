@@ -8,6 +8,8 @@ mod frames;
 
 #[path = "tui/frame_bytes.rs"]
 mod frame_bytes;
+#[path = "tui/layout.rs"]
+mod layout;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/rel_app.rs"]

@@ -131,8 +131,15 @@ impl App {
                 self.quit = true;
                 out
             }
-            Leave::Open(source) => vec![Effect::LoadPreset(source)],
-            Leave::OpenPoint { preset, set } => vec![Effect::LoadPoint { preset, set }],
+            Leave::Open(source) => {
+                self.view.from_map = false;
+                vec![Effect::LoadPreset(source)]
+            }
+            Leave::OpenPoint { preset, set } => {
+                // Esc in the point's run goes back to the map.
+                self.view.from_map = true;
+                vec![Effect::LoadPoint { preset, set }]
+            }
         }
     }
 

@@ -417,7 +417,7 @@ pub const KEYMAP: &[Binding] = &[
         &[ch('l')],
         Action::MapScale,
         "map: log / linear colour scale",
-        &[(Mode::Map, "log/linear")],
+        &[(Mode::Map, "scale")],
     ),
     bind(
         &[code(KeyCode::Enter)],
@@ -430,7 +430,7 @@ pub const KEYMAP: &[Binding] = &[
     .hints(&[
         (Mode::Picker, "open"),
         (Mode::Input, "set"),
-        (Mode::Map, "open the point"),
+        (Mode::Map, "open"),
     ]),
     over(
         &[Mode::Controllers],
@@ -464,7 +464,7 @@ pub const KEYMAP: &[Binding] = &[
     bind(
         &[code(KeyCode::Esc)],
         Action::Back,
-        "close the overlay, else quit",
+        "close the overlay; a map cell's run: the map; else quit",
         None,
         ALL,
     )

@@ -5,6 +5,7 @@
 use crate::sim::ControllerKind;
 use crate::sim::metrics::Measure;
 use crate::sweep::rows::{Row, RowOutcome};
+use crate::sweep::summary::CLAIM_FACTOR;
 use crate::sweep::table::{MapCell, SweepTable};
 
 /// What a cell shows: one of the paper's measures, or the steps with the torque clamped.
@@ -263,6 +264,18 @@ impl MapState {
             set: table.columns.set_args(spec.base_set(), &row.values),
             run: row.index,
         })
+    }
+
+    /// True when the cells show the ratio of msse, computed torque's over fuzzy + FNN's: the
+    /// ratio the paper's claim is about (and the one the figures' map outlines).
+    pub fn shows_claim(&self) -> bool {
+        self.shown == Shown::Ratio && self.measure == MapMeasure::Paper(Measure::Msse)
+    }
+
+    /// True when `cell`, a cell of the msse ratio, is below [`CLAIM_FACTOR`]: the paper's claim
+    /// of a tenfold lead fails there, and the map outlines it as the figures do.
+    pub fn below_claim(&self, cell: MapCell) -> bool {
+        self.shows_claim() && matches!(cell, MapCell::Value(v) if v < CLAIM_FACTOR)
     }
 
     /// What the cells show, in words: `fuzzy + FNN · msse joint 1 (rad)`.

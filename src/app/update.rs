@@ -55,6 +55,12 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
 fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
     let tuning = app.view.focus == Panel::Tuning;
     match action {
+        // A run opened from a map cell: Esc goes back to the map (once; Esc there closes it).
+        Action::Back if app.back_to_map() => {
+            app.view.from_map = false;
+            app.view.overlay = Overlay::Map;
+            Vec::new()
+        }
         Action::Quit | Action::Back | Action::Interrupt => app.leave_or_ask(Leave::Quit),
         Action::TogglePause | Action::Step { .. } | Action::Faster | Action::Slower => {
             clock(app, &action);
@@ -279,7 +285,11 @@ fn map(app: &mut App, action: Action) -> Vec<Effect> {
                 });
             }
         }
-        Action::Back | Action::Quit => app.view.overlay = Overlay::None,
+        Action::Back | Action::Quit => {
+            // Closed once: Esc in the run under it quits again.
+            app.view.from_map = false;
+            app.view.overlay = Overlay::None;
+        }
         Action::Interrupt => return app.leave_or_ask(Leave::Quit),
         _ => {}
     }

@@ -234,6 +234,8 @@ pub struct ViewState {
     pub(super) after_save: Option<Leave>,
     /// The sweep given with `tui --sweep`, and where its map stands.
     pub(super) sweep: Option<Box<(SweepTable, MapState)>>,
+    /// The run shown was opened from a map cell (`Enter`): `Esc` goes back to the map.
+    pub(super) from_map: bool,
 }
 
 impl Default for ViewState {
@@ -253,13 +255,14 @@ impl Default for ViewState {
             hidden: ByController::new(),
             after_save: None,
             sweep: None,
+            from_map: false,
         }
     }
 }
 
 impl ViewState {
     /// The view of another session: a fresh one that keeps the focus (when `panels` has it),
-    /// the joint, the error view and the sweep.
+    /// the joint, the error view, the sweep and whether the run came from its map.
     pub(super) fn reopened(&mut self, panels: &[Panel]) -> ViewState {
         ViewState {
             focus: if panels.contains(&self.focus) {
@@ -270,6 +273,7 @@ impl ViewState {
             joint: self.joint,
             error_view: self.error_view,
             sweep: self.sweep.take(),
+            from_map: self.from_map,
             ..ViewState::default()
         }
     }

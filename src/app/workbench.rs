@@ -105,6 +105,12 @@ impl App {
         self.view.sweep.as_deref()
     }
 
+    /// True when the run shown was opened from a cell of the sweep's map (`Enter`) and no
+    /// overlay is open: `Esc` goes back to the map, its cursor where it was.
+    pub fn back_to_map(&self) -> bool {
+        self.view.from_map && self.view.sweep.is_some() && self.view.overlay == Overlay::None
+    }
+
     /// Events of a replay still to come.
     pub fn replay_pending(&self) -> usize {
         self.session.replay_pending()

@@ -28,7 +28,7 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::Style;
+use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Widget};
 use unicode_width::UnicodeWidthStr;
@@ -38,6 +38,7 @@ use crate::app::map::{MapState, Shown};
 use crate::schema::Key;
 use crate::sweep::rows::Row;
 use crate::sweep::spec::Vary;
+use crate::sweep::summary::CLAIM_FACTOR;
 use crate::sweep::table::{MapCell, SweepTable};
 
 /// The colour scale of a set of values: where a value falls, 0 … 1.
@@ -121,6 +122,11 @@ pub fn render(table: &SweepTable, state: &MapState, theme: &Theme, area: Rect, b
     if table.is_grid() && per > 1 {
         what.push_str(&format!(" · each cell the worst of {per} runs",));
     }
+    if table.is_grid() && state.shows_claim() {
+        what.push_str(&format!(
+            " · ┌┐ outlined: below {CLAIM_FACTOR}×, the paper's claim fails"
+        ));
+    }
     if table.rows.len() as u64 != table.meta.runs {
         what.push_str(&format!(
             " · {} of {} runs",
@@ -189,15 +195,17 @@ struct GridLayout {
     top: u16,
     /// The plot's width.
     width: u16,
-    /// Width and height of one cell.
+    /// The least width of a cell (the x labels are spaced by it).
     cw: u16,
-    ch: u16,
     /// The first column and row shown (grid indices).
     ox: usize,
     oy: usize,
     /// How many columns and rows are shown.
     shown_x: usize,
     shown_y: usize,
+    /// The columns and rows the shown cells take.
+    span_w: u16,
+    span_h: u16,
 }
 
 impl GridLayout {
@@ -210,8 +218,9 @@ impl GridLayout {
         if plot_h == 0 || plot_w == 0 {
             return None;
         }
-        let cw = (plot_w as usize / nx).clamp(1, 8) as u16;
-        let ch = (plot_h as usize / ny).clamp(1, 3) as u16;
+        // The cells share the panel: as wide and tall as it allows.
+        let cw = (plot_w as usize / nx).max(1) as u16;
+        let ch = (plot_h as usize / ny).max(1) as u16;
         let vis_x = (plot_w / cw) as usize;
         let vis_y = (plot_h / ch) as usize;
         // Scroll so the cursor is in view.
@@ -222,22 +231,47 @@ impl GridLayout {
                 cur.saturating_sub(vis / 2).min(n - vis)
             }
         };
+        let (shown_x, shown_y) = (vis_x.min(nx), vis_y.min(ny));
         Some(GridLayout {
             x: inner.x + lw,
             top: inner.y + 3,
             width: plot_w,
             cw,
-            ch,
             ox: off(cursor.0, vis_x, nx),
             oy: off(cursor.1, vis_y, ny),
-            shown_x: vis_x.min(nx),
-            shown_y: vis_y.min(ny),
+            shown_x,
+            shown_y,
+            span_w: Self::span(plot_w, shown_x, nx, cw),
+            span_h: Self::span(plot_h, shown_y, ny, ch),
         })
+    }
+
+    /// The columns (rows) the shown cells take on an axis of `n` cells: the whole plot when
+    /// every cell is shown (each cell `c` or one more, so the remainder is shared), else `c`
+    /// each.
+    fn span(plot: u16, shown: usize, n: usize, c: u16) -> u16 {
+        if shown == n { plot } else { shown as u16 * c }
+    }
+
+    /// The left edge and width of the shown column `cx`.
+    fn col(&self, cx: usize) -> (u16, u16) {
+        let (n, span) = (self.shown_x as u32, u32::from(self.span_w));
+        let at = |i: u32| (i * span / n.max(1)) as u16;
+        let x0 = at(cx as u32);
+        (self.x + x0, at(cx as u32 + 1) - x0)
+    }
+
+    /// The top edge and height of the shown row `ry` (0 at the top).
+    fn row(&self, ry: usize) -> (u16, u16) {
+        let (n, span) = (self.shown_y as u32, u32::from(self.span_h));
+        let at = |i: u32| (i * span / n.max(1)) as u16;
+        let y0 = at(ry as u32);
+        (self.top + y0, at(ry as u32 + 1) - y0)
     }
 
     /// The row under the plot: the x labels'.
     fn bottom(&self) -> u16 {
-        self.top + self.shown_y as u16 * self.ch
+        self.top + self.span_h
     }
 }
 
@@ -281,18 +315,24 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
     }
     for ry in 0..g.shown_y {
         let gy = g.oy + g.shown_y - 1 - ry; // top row: the largest y index shown
-        let y0 = g.top + ry as u16 * g.ch;
+        let (y0, ch) = g.row(ry);
         let label = format!(
             "{:>w$}",
             ylabels.get(gy).map_or("", String::as_str),
             w = (lw - 1) as usize
         );
-        buf.set_string(inner.x, y0 + g.ch / 2, &label, t.faint());
+        buf.set_string(inner.x, y0 + ch / 2, &label, t.faint());
         for cx in 0..g.shown_x {
             let gx = g.ox + cx;
-            let look = cell_look(t, cells[gx][gy].0, scale);
-            let at = (g.x + cx as u16 * g.cw, y0);
-            draw_cell(t, look, (gx, gy) == state.cursor, at, (g.cw, g.ch), buf);
+            let cell = cells[gx][gy].0;
+            let c = GridCell {
+                look: cell_look(t, cell, scale),
+                text: cell_text(t, cell, scale),
+                cursor: (gx, gy) == state.cursor,
+                outline: state.below_claim(cell),
+            };
+            let (x0, cw) = g.col(cx);
+            draw_cell(t, &c, (x0, y0), (cw, ch), buf);
         }
     }
     x_axis(t, xa, &g, inner, buf);
@@ -304,7 +344,17 @@ fn render_grid(table: &SweepTable, state: &MapState, t: &Theme, inner: Rect, buf
         .unwrap_or((MapCell::Missing, None));
     let where_ = cursor_at(state, xa, ya, (nx, ny));
     let (x, y, w) = (inner.x, g.bottom() + 2, inner.width);
-    readout(&where_, cell, row, unit, t, x, y, w, buf);
+    readout(
+        &where_,
+        (cell, state.below_claim(cell)),
+        row,
+        unit,
+        t,
+        x,
+        y,
+        w,
+        buf,
+    );
 }
 
 /// The x axis under the grid: the first key's values, as many as fit without overlapping,
@@ -315,7 +365,10 @@ fn x_axis(t: &Theme, xa: &Vary, g: &GridLayout, inner: Rect, buf: &mut Buffer) {
     let widest = xlabels.iter().map(|s| s.width()).max().unwrap_or(1) as u16;
     let every = (widest + 1).div_ceil(g.cw).max(1) as usize;
     for cx in (0..g.shown_x).filter(|c| (g.ox + c).is_multiple_of(every)) {
-        let x0 = g.x + cx as u16 * g.cw;
+        // Under the middle of its cell when the cell holds it, else from the cell's left.
+        let lw = xlabels[g.ox + cx].width() as u16;
+        let (x0, cw) = g.col(cx);
+        let x0 = x0 + (cw.saturating_sub(1)).saturating_sub(lw) / 2;
         let room = inner.right().saturating_sub(x0) as usize;
         buf.set_stringn(x0, xl, &xlabels[g.ox + cx], room, t.faint());
     }
@@ -345,42 +398,96 @@ fn cursor_at(state: &MapState, xa: &Vary, ya: Option<&Vary>, (nx, ny): (usize, u
     where_
 }
 
+/// One cell of the grid as drawn: its glyph and style, its value as text, whether the cursor
+/// is on it, whether it is outlined (below the paper's claim).
+struct GridCell {
+    look: (char, Style),
+    text: Option<(String, Style)>,
+    cursor: bool,
+    outline: bool,
+}
+
+/// The value of `cell` as its text shows it (the shortest readable form) and a style that reads
+/// on its colour; none for a diverged or missing cell (their glyph says it).
+fn cell_text(t: &Theme, cell: MapCell, scale: Option<Scale>) -> Option<(String, Style)> {
+    let MapCell::Value(v) = cell else {
+        return None;
+    };
+    let style = match (t.mode.smooth(), scale) {
+        (true, Some(s)) => t.over_heat(2.0 * s.at(v) - 1.0),
+        _ => Style::new().add_modifier(Modifier::BOLD),
+    };
+    Some((crate::fmt::short(v), style))
+}
+
 /// One cell of the grid, `cw × ch` at `(x0, y0)`, in its glyph and style: a gap at its right
-/// when cells are wide enough; the cursor's bracketed (`[▆]`) when wide, else highlighted.
+/// when cells are wide enough; the cursor's bracketed (`[▆]`) when wide, else highlighted; its
+/// value in its middle row between the brackets' places when it fits whole (else none, never a
+/// cut number); outlined (`┌─┐`) when below the claim and tall enough, else marked `!`.
 fn draw_cell(
     t: &Theme,
-    (glyph, style): (char, Style),
-    cursor: bool,
+    c: &GridCell,
     (x0, y0): (u16, u16),
     (cw, ch): (u16, u16),
     buf: &mut Buffer,
 ) {
+    let (glyph, style) = c.look;
+    let mid = ch / 2;
+    // The cell's own columns: all but the gap.
+    let inner_w = if cw >= 3 { cw - 1 } else { cw };
+    let boxed = c.outline && cw >= 4 && ch >= 3;
     for dy in 0..ch {
         for dx in 0..cw {
-            let mut glyph = glyph;
-            let mut style = style;
-            // A gap between cells, when they are wide enough.
-            if cw >= 3 && dx == cw - 1 {
-                glyph = ' ';
-                style = Style::new();
+            let (mut g, mut st) = (glyph, style);
+            let edge_x = dx == 0 || dx == inner_w - 1;
+            if dx >= inner_w {
+                (g, st) = (' ', Style::new());
+            } else if boxed && (dy == 0 || dy == ch - 1 || edge_x) {
+                g = match (dy == 0, dy == ch - 1, dx == 0, dx == inner_w - 1) {
+                    (true, _, true, _) => '┌',
+                    (true, _, _, true) => '┐',
+                    (_, true, true, _) => '└',
+                    (_, true, _, true) => '┘',
+                    (true, ..) | (_, true, ..) => '─',
+                    _ => '│',
+                };
+                st = t.alarm();
+            } else if c.outline && !boxed && dx == 0 && dy == mid {
+                (g, st) = ('!', t.alarm());
             }
-            if cursor && cw >= 3 && dy == ch / 2 && (dx == 0 || dx == cw - 2) {
-                glyph = if dx == 0 { '[' } else { ']' };
-                style = t.over_heat(0.0);
-            } else if cursor && cw < 3 {
-                style = t.over_heat(0.0);
+            if c.cursor && cw >= 3 && dy == mid && edge_x && dx < inner_w {
+                g = if dx == 0 { '[' } else { ']' };
+                st = t.over_heat(0.0);
+            } else if c.cursor && cw < 3 {
+                st = t.over_heat(0.0);
             }
-            buf[(x0 + dx, y0 + dy)].set_char(glyph).set_style(style);
+            buf[(x0 + dx, y0 + dy)].set_char(g).set_style(st);
+        }
+    }
+    // The value between the brackets' places, centred, when it fits whole.
+    if let Some((text, st)) = &c.text {
+        let room = inner_w.saturating_sub(2);
+        // A space either side when there is room, so the number stands off the glyphs.
+        let padded = format!(" {text} ");
+        let text = if padded.width() as u16 <= room {
+            &padded
+        } else {
+            text
+        };
+        let w = text.width() as u16;
+        if cw >= 4 && w <= room {
+            let x = x0 + 1 + (room - w) / 2;
+            buf.set_string(x, y0 + mid, text, *st);
         }
     }
 }
 
-/// The readout line at `(x, y)`: where the cell is, its value (or why it has none) and the run
-/// Enter opens.
+/// The readout line at `(x, y)`: where the cell is, its value (or why it has none; `below`:
+/// under the paper's claim) and the run Enter opens.
 #[allow(clippy::too_many_arguments)]
 fn readout(
     where_: &str,
-    cell: MapCell,
+    (cell, below): (MapCell, bool),
     row: Option<&Row>,
     unit: &str,
     t: &Theme,
@@ -395,6 +502,9 @@ fn readout(
         MapCell::Missing => "no run".into(),
     };
     let mut s = format!("{where_}: {value}");
+    if below {
+        s.push_str(&format!(" (below {CLAIM_FACTOR}×)"));
+    }
     if let Some(r) = row {
         s.push_str(&format!(" (run {}) · Enter opens it", r.index));
     }
@@ -483,6 +593,7 @@ fn render_distribution(
         vals.join(", ")
     );
     let (x, y, w) = (inner.x, xl + 2, inner.width);
+    let cell = (cell, state.below_claim(cell));
     readout(&where_, cell, Some(row), unit, t, x, y, w, buf);
 }
 

@@ -46,8 +46,10 @@ struct Choice {
     long_heads: bool,
 }
 
-/// The layouts tried, widest first; the last is taken when none fits.
-const CHOICES: [Choice; 7] = {
+/// The layouts tried, widest first; the last is taken when none fits. The units go last: the
+/// values are in the paper's scaled units (msse in 1e-4 rad), which a heading without its unit
+/// would leave unsaid, so every layout with them comes before the first without.
+const CHOICES: [Choice; 9] = {
     const fn c(paper: Paper, long_names: bool, long_heads: bool) -> Choice {
         Choice {
             paper,
@@ -58,10 +60,12 @@ const CHOICES: [Choice; 7] = {
     [
         c(Paper::Inline, true, true),
         c(Paper::Inline, false, true),
-        c(Paper::Inline, false, false),
         c(Paper::Below, true, true),
-        c(Paper::Below, false, false),
+        c(Paper::Below, false, true),
         c(Paper::Hidden, true, true),
+        c(Paper::Hidden, false, true),
+        c(Paper::Inline, false, false),
+        c(Paper::Below, false, false),
         c(Paper::Hidden, false, false),
     ]
 };
@@ -188,7 +192,7 @@ fn choose(rows: &[PanelRow], kinds: &[ControllerKind], w: usize, h: usize) -> Co
             let per_row = if s.choice.paper == Paper::Below { 2 } else { 1 };
             s.width() + mark <= w && rows.len() * per_row + 2 <= h
         })
-        .unwrap_or_else(|| ColumnWidths::of(CHOICES[6], rows, kinds))
+        .unwrap_or_else(|| ColumnWidths::of(CHOICES[CHOICES.len() - 1], rows, kinds))
 }
 
 /// A line of the table under its header: armlab's row of a joint, or the paper's under it.

@@ -402,8 +402,8 @@ pub fn status(view: &View, area: Rect, buf: &mut Buffer) {
     Paragraph::new(line).render(area, buf);
 }
 
-/// The footer: the focused panel's keys first, then the global ones, as many as fit; help and
-/// quit always.
+/// The footer: the focused panel's keys first, then the global ones, as many as fit; Tab, help
+/// and quit always (and `Esc map` in a run opened from the sweep's map).
 pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
     let t = view.theme;
     if view.app.view.overlay == crate::app::Overlay::Map {
@@ -434,12 +434,25 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
         (format!("{}{glue}", key_label(&b.keys[0])), l)
     };
     let width = |(k, l): &(String, &str)| k.width() + l.width() + 2;
-    let fixed: Vec<(String, &str)> = KEYMAP
+    let mut fixed: Vec<(String, &str)> = KEYMAP
         .iter()
         .filter(|b| b.footer.is_some() && always(b))
         .map(label)
         .collect();
-    let mut budget = (area.width as usize).saturating_sub(fixed.iter().map(width).sum::<usize>());
+    if view.app.back_to_map() {
+        fixed.insert(0, ("Esc ".to_string(), "map"));
+    }
+    // Tab is the only way between the compact layout's tabs: its room is kept in every layout,
+    // where it stands among the others.
+    let tab = |b: &crate::app::keymap::Binding| b.action == crate::app::Action::FocusNext;
+    let reserved: usize = KEYMAP
+        .iter()
+        .filter(|b| tab(b))
+        .map(|b| width(&label(b)))
+        .sum();
+    let mut budget = (area.width as usize)
+        .saturating_sub(fixed.iter().map(width).sum::<usize>())
+        .saturating_sub(reserved);
     let mut chosen: Vec<(usize, (String, &str))> = Vec::new();
     let mine = KEYMAP
         .iter()
@@ -451,7 +464,9 @@ pub fn footer(view: &View, area: Rect, buf: &mut Buffer) {
         .filter(|(_, b)| b.footer.is_some() && b.panels.is_empty() && !always(b));
     for (i, b) in mine.chain(global) {
         let e = label(b);
-        if width(&e) <= budget {
+        if tab(b) {
+            chosen.push((i, e));
+        } else if width(&e) <= budget {
             budget -= width(&e);
             chosen.push((i, e));
         }
