@@ -768,11 +768,12 @@ mod tests {
             hint(Mode::Leave, " · "),
             "s save as preset · d discard · c cancel (Esc) · Ctrl-C quit"
         );
+        // Shortened (issue 20) so that the whole line, Esc with it, fits 80 columns.
         assert_eq!(
             hint(Mode::Map, "  "),
-            "←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  \
-             Esc close"
+            "←↑↓→ move  m measure  j joint  c controller  l scale  Enter open  Esc close"
         );
+        assert!(format!(" {}", hint(Mode::Map, "  ")).chars().count() <= 80);
         assert_eq!(key_for(Mode::Help, &Action::Back).as_deref(), Some("Esc"));
         assert_eq!(
             key_for(Mode::Help, &Action::ToggleHelp).as_deref(),

@@ -123,9 +123,7 @@ pub fn render(table: &SweepTable, state: &MapState, theme: &Theme, area: Rect, b
         what.push_str(&format!(" · each cell the worst of {per} runs",));
     }
     if table.is_grid() && state.shows_claim() {
-        what.push_str(&format!(
-            " · ┌┐ outlined: below {CLAIM_FACTOR}×, the paper's claim fails"
-        ));
+        what.push_str(&format!(" · ┌┐ the paper's {CLAIM_FACTOR}× claim fails"));
     }
     if table.rows.len() as u64 != table.meta.runs {
         what.push_str(&format!(

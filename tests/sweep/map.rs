@@ -191,11 +191,14 @@ fn red_minus_blue(c: Option<Color>) -> i32 {
 fn colours_grow_along_x_and_y_not_transposed() {
     let t = grid();
     let s = MapState::new(&t);
+    // 78 columns: the 9 cells share the 72 columns right of the y labels evenly (the map spreads
+    // a remainder over its cells, which would shift the columns sampled below by one here and
+    // there).
     let term = draw(
         &t,
         &s,
         &Theme::new(ColorMode::TrueColor, Marker::Braille),
-        80,
+        78,
         24,
     );
     let buf = term.backend().buffer().clone();

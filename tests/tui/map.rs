@@ -259,7 +259,7 @@ fn a_3x3_map_fills_its_panel_with_its_values() {
         .count();
     let outlines: usize = grid_rows(&t).iter().map(|r| r.matches('┌').count()).sum();
     assert_eq!(outlines, below, "{below} below 10×:\n{t}");
-    assert!(t.contains("below 10×, the paper's claim fails"), "{t}");
+    assert!(t.contains("┌┐ the paper's 10× claim fails"), "{t}");
 }
 
 #[test]
