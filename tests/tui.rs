@@ -10,6 +10,8 @@ mod frames;
 mod frame_bytes;
 #[path = "tui/input_line.rs"]
 mod input_line;
+#[path = "tui/layout.rs"]
+mod layout;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/nudge_text.rs"]

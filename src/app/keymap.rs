@@ -418,7 +418,7 @@ pub const KEYMAP: &[Binding] = &[
         &[ch('l')],
         Action::MapScale,
         "map: log / linear colour scale",
-        &[(Mode::Map, "log/linear")],
+        &[(Mode::Map, "scale")],
     ),
     bind(
         &[code(KeyCode::Enter)],
@@ -431,7 +431,7 @@ pub const KEYMAP: &[Binding] = &[
     .hints(&[
         (Mode::Picker, "open"),
         (Mode::Input, "set"),
-        (Mode::Map, "open the point"),
+        (Mode::Map, "open"),
     ]),
     over(
         &[Mode::Controllers],
@@ -507,7 +507,7 @@ pub const KEYMAP: &[Binding] = &[
     bind(
         &[code(KeyCode::Esc)],
         Action::Back,
-        "close the overlay, else quit",
+        "close the overlay; a map cell's run: the map; else quit",
         None,
         ALL,
     )
@@ -814,11 +814,12 @@ mod tests {
             hint(Mode::Leave, " · "),
             "s save as preset · d discard · c cancel (Esc) · Ctrl-C quit"
         );
+        // Shortened (issue 20) so that the whole line, Esc with it, fits 80 columns.
         assert_eq!(
             hint(Mode::Map, "  "),
-            "←↑↓→ move  m measure  j joint  c controller  l log/linear  Enter open the point  \
-             Esc close"
+            "←↑↓→ move  m measure  j joint  c controller  l scale  Enter open  Esc close"
         );
+        assert!(format!(" {}", hint(Mode::Map, "  ")).chars().count() <= 80);
         assert_eq!(key_for(Mode::Help, &Action::Back).as_deref(), Some("Esc"));
         assert_eq!(
             key_for(Mode::Help, &Action::ToggleHelp).as_deref(),

@@ -25,6 +25,7 @@ fn journal() -> Journal {
                 event: Event::End(true),
             },
         ],
+        cut: None,
     }
 }
 
