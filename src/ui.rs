@@ -61,9 +61,6 @@ pub struct View<'a> {
     pub shown: Vec<ControllerKind>,
     /// The plot window [t0, t1] (s).
     pub window: (f64, f64),
-    /// The plant and disturbance keys tuned away from the preset ([`App::plant_changes`]):
-    /// when any is, the paper's values are not this run's.
-    pub plant: Vec<String>,
 }
 
 impl<'a> View<'a> {
@@ -80,7 +77,6 @@ impl<'a> View<'a> {
             }),
             shown: app.shown(),
             window: app.window(),
-            plant: app.plant_changes(),
         }
     }
 

@@ -26,20 +26,24 @@ impl App {
             self.stem().to_string()
         };
         let dir = self.config.export_dir.clone();
-        let job = self.session_mut().start_export(dir, stem.clone());
+        let job = self.session_mut().start_export(dir, stem);
         self.say("exporting…", false);
-        let mut out = self.record_effect(Event::Export(stem));
-        out.push(Effect::Export(Box::new(job)));
-        out
+        vec![Effect::Export(Box::new(job))]
     }
 
-    /// An export finished: which files hold what, or why it failed.
-    pub(super) fn export_done(&mut self, result: Result<Vec<PathBuf>, String>) {
+    /// An export finished: which files hold what, or why it failed. The journal records the
+    /// stem of the files actually written (`case1-m2-3-tuned-2` when `-tuned` was taken), once
+    /// they are in place.
+    pub(super) fn export_done(&mut self, result: Result<Vec<PathBuf>, String>) -> Vec<Effect> {
         let Some(job) = self.session_mut().finish_export() else {
-            return;
+            return Vec::new();
         };
+        let mut out = Vec::new();
         match result {
             Ok(paths) => {
+                if let Some(stem) = written_stem(&paths) {
+                    out = self.record_effect(Event::Export(stem));
+                }
                 let (n, total) = job.steps;
                 let t = n.saturating_sub(1) as f64 * self.lab().scenario().sim.dt_s;
                 let shown = paths
@@ -68,16 +72,23 @@ impl App {
             }
             Err(e) => self.say(format!("export failed: {e}"), true),
         }
+        out
     }
 
-    /// Saves the current parameters as `<stem>-tuned` in the preset folder.
+    /// The stem `w` saves under: the preset's, `-tuned` once (`case1-m2-3-tuned`; the edge
+    /// takes `-tuned-2`, … when it is taken).
+    pub fn save_stem(&self) -> String {
+        format!("{}-tuned", self.stem().trim_end_matches("-tuned"))
+    }
+
+    /// Saves the current parameters as [`App::save_stem`] in the preset folder.
     pub(super) fn save(&mut self) -> Vec<Effect> {
         let Some(dir) = self.config.preset_dir.clone() else {
             self.view.after_save = None;
             self.say("save: this session has no preset folder", true);
             return Vec::new();
         };
-        let stem = format!("{}-tuned", self.stem().trim_end_matches("-tuned"));
+        let stem = self.save_stem();
         self.say("saving…", false);
         vec![Effect::SavePreset {
             dir,
@@ -196,4 +207,12 @@ impl App {
             self.say("at least one controller stays shown", false);
         }
     }
+}
+
+/// The stem an export's files were written under: its sidecar's name without `.meta.json`.
+fn written_stem(paths: &[PathBuf]) -> Option<String> {
+    paths.iter().find_map(|p| {
+        let name = p.file_name()?.to_str()?;
+        name.strip_suffix(".meta.json").map(str::to_string)
+    })
 }

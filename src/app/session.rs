@@ -11,6 +11,7 @@ use super::action::ExportJob;
 use super::history::{PeriodLog, PlotSample, PlotTrace};
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
+use crate::preset::Case;
 use crate::report::Report;
 use crate::schema::Key;
 use crate::sim::fnn::Fnn;
@@ -162,6 +163,11 @@ impl Exporting {
 pub struct Session {
     lab: Lab,
     preset: Scenario,
+    /// The preset as read, before `--set` or a sweep cell's values: what [`Session::case`]
+    /// is taken against.
+    origin: Scenario,
+    /// What the lab's scenario is against `origin`, kept up to date with every change.
+    case: Case,
     stem: String,
     source: String,
     fnn_initial: Option<Fnn>,
@@ -187,9 +193,14 @@ impl Session {
     /// A running session at t = 0 on `scenario`. What the header shows of the preset (its name,
     /// stem and source) is kept with control characters escaped: a preset cannot write escape
     /// codes to the terminal.
-    pub fn new(scenario: Scenario, stem: &str, source: &str) -> Self {
+    /// `origin` is the preset as read when `scenario` was changed from it (`None`: it is
+    /// `scenario`); the scenario's `[paper]` is made its own case's.
+    pub fn new(scenario: Scenario, origin: Option<Scenario>, stem: &str, source: &str) -> Self {
         let mut scenario = scenario;
         scenario.name = crate::fmt::printable(&scenario.name).into_owned();
+        let origin = origin.unwrap_or_else(|| scenario.clone());
+        crate::preset::case::settle(&mut scenario, &origin);
+        let case = Case::of(&scenario, &origin);
         let dt = scenario.sim.dt_s;
         // Saturates for absurdly small dt; the trace's size is what matters and is bounded.
         let every = (SAMPLE_EVERY_S / dt).round();
@@ -211,6 +222,8 @@ impl Session {
             lab,
             initial: scenario.clone(),
             preset: scenario,
+            origin,
+            case,
             stem: crate::fmt::printable(stem).into_owned(),
             source: crate::fmt::printable(source).into_owned(),
             history: PlotTrace::new(sample_every, TRACE_CAP),
@@ -385,7 +398,8 @@ impl Session {
     /// Applies a `KEY=VALUE` change through the journal's own path (so a replay computes the
     /// same), notes it among this run's changes, and keeps the tuned mark right.
     pub(super) fn apply_set(&mut self, set: &str) -> Result<(), String> {
-        journal::apply_set(&mut self.lab, set).map_err(|e| e.to_string())?;
+        journal::apply_set(&mut self.lab, set, &self.origin).map_err(|e| e.to_string())?;
+        self.case = Case::of(self.lab.scenario(), &self.origin);
         self.changes.push(journal::Entry {
             k: self.lab.steps_taken(),
             event: Event::Set(set.to_string()),
@@ -450,33 +464,17 @@ impl Session {
         self.saved = Some(self.lab.scenario().clone());
     }
 
-    /// The plant and disturbance keys whose values differ from the preset's, as
-    /// `m2 = 6 kg`: when any does, the paper's numbers are not this run's case.
-    pub fn plant_changes(&self) -> Vec<String> {
-        let now = self.lab.scenario();
-        if now.plant == self.preset.plant && now.disturbance == self.preset.disturbance {
-            return Vec::new();
-        }
-        crate::schema::all()
-            .iter()
-            .filter(|p| p.path.starts_with("plant.") || p.path.starts_with("disturbance."))
-            .filter_map(|p| {
-                let (now, was) = (p.get(now), p.get(&self.preset));
-                (now != was).then(|| {
-                    format!("{} = {now} {}", p.leaf(), p.unit)
-                        .trim_end()
-                        .to_string()
-                })
-            })
-            .collect()
+    /// What the run's values are against the preset as read: the keys that differ, and the
+    /// paper's numbers of this case ([`Case::of`]).
+    pub fn case(&self) -> &Case {
+        &self.case
     }
 
     /// The preset file `w` writes: the current parameters in the preset schema, with comments
     /// naming the origin, armlab's `version` and every changed key (old → new). The paper's
-    /// numbers go when the plant or the disturbance differ from the origin's case.
+    /// numbers are those of the current values' case ([`Case`]), none when it has none.
     pub fn preset_text(&self, version: &str) -> String {
         let mut scn = self.lab.scenario().clone();
-        let plant = self.plant_changes();
         let mut head = vec![
             "# armlab preset, saved from the workbench".to_string(),
             format!(
@@ -498,12 +496,17 @@ impl Session {
             head.push("# changed:".into());
             head.extend(changed);
         }
-        if !plant.is_empty() && scn.paper.is_some() {
-            head.push(format!(
-                "# the origin's [paper] numbers are left out: they are of its own case, not of {}",
-                plant.join(", ")
-            ));
-            scn.paper = None;
+        if self.origin.paper.is_some() && scn.paper != self.origin.paper {
+            head.push(match &scn.paper {
+                None => format!(
+                    "# the origin's [paper] numbers are left out: they are of its own case, not of {}",
+                    self.case.summary()
+                ),
+                Some(p) => format!(
+                    "# [paper] is this case's (Table {}), the rows of the controllers whose keys are the paper's",
+                    p.table.map_or("-".into(), |t| t.to_string())
+                ),
+            });
         }
         scn.name = format!("{} (tuned)", scn.name.trim_end_matches(" (tuned)"));
         let body = toml::to_string(&scn).unwrap_or_else(|e| format!("# cannot write: {e}\n"));
@@ -523,7 +526,7 @@ impl Session {
             dir,
             stem,
             log: self.log.clone(),
-            report: Report::new(&self.source, &self.lab),
+            report: Report::new(&self.source, &self.lab).with_changes(self.case.changes.clone()),
             changes: self.changes.clone(),
             initial: self.initial.clone(),
             progress,

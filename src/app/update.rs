@@ -16,10 +16,7 @@ use crate::files::journal::Event;
 pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
     // Results of effects first: they arrive whatever is open.
     match action {
-        Action::ExportDone(r) => {
-            app.export_done(r);
-            Vec::new()
-        }
+        Action::ExportDone(r) => app.export_done(r),
         Action::PresetsListed(entries) => {
             app.open_picker(entries);
             Vec::new()

@@ -57,14 +57,31 @@ pub struct App {
 }
 
 impl App {
-    /// A running workbench at t = 0 on `scenario`.
+    /// A running workbench at t = 0 on `scenario`, taken as its own preset.
     pub fn new(scenario: Scenario, stem: &str, source: &str, config: Config) -> Self {
+        App::with_origin(scenario, None, stem, source, config)
+    }
+
+    /// A running workbench at t = 0 on `scenario`, changed from the preset `origin` (as read,
+    /// before `--set` or a sweep cell's values; `None`: `scenario` is the preset).
+    pub fn with_origin(
+        scenario: Scenario,
+        origin: Option<Scenario>,
+        stem: &str,
+        source: &str,
+        config: Config,
+    ) -> Self {
         App {
             config,
-            session: Session::new(scenario, stem, source),
+            session: Session::new(scenario, origin, stem, source),
             view: ViewState::default(),
             quit: false,
         }
+    }
+
+    /// A running workbench at t = 0 on a loaded preset, its overrides against its origin.
+    pub fn open(l: Loaded, config: Config) -> Self {
+        App::with_origin(l.scenario, l.origin, &l.stem, &l.source, config)
     }
 
     /// Queues a recorded session's events to be applied at their steps as the run goes on
@@ -245,9 +262,9 @@ impl App {
         self.session.unsaved()
     }
 
-    /// See [`Session::plant_changes`].
-    pub fn plant_changes(&self) -> Vec<String> {
-        self.session.plant_changes()
+    /// See [`Session::case`].
+    pub fn case(&self) -> &crate::preset::Case {
+        self.session.case()
     }
 
     /// The preset file `w` writes (see [`Session::preset_text`]).
@@ -295,6 +312,7 @@ impl App {
                     stem: self.stem().to_string(),
                     scenario: *scn,
                     path: None,
+                    origin: None,
                 });
                 self.session.put_replay(replay);
             }
@@ -334,7 +352,7 @@ impl App {
     /// A new session on `l`, keeping the clock's settings, an export under way, and the
     /// view's choices (see [`ViewState::reopened`]).
     pub(super) fn load(&mut self, l: Loaded) {
-        let mut session = Session::new(l.scenario, &l.stem, &l.source);
+        let mut session = Session::new(l.scenario, l.origin, &l.stem, &l.source);
         session.carry_over(&mut self.session);
         self.session = session;
         self.view = self.view.reopened(&self.panels());

@@ -95,12 +95,7 @@ pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String
     } = view;
     use crate::app::{App, Config};
     use crate::ui::{self, Cache, ColorMode, Theme};
-    let mut app = App::new(
-        loaded.scenario.clone(),
-        &loaded.stem,
-        &loaded.source,
-        Config::default(),
-    );
+    let mut app = App::open(loaded.clone(), Config::default());
     let n = (at / loaded.scenario.sim.dt_s).round() as u64;
     app.set_paused(true);
     app.view.focus = focus.panel();

@@ -40,9 +40,7 @@ pub fn read_session(file: &Path) -> Result<Journal, String> {
             event: Event::End(true),
         });
         let preset = s.report.preset;
-        let stem = Path::new(&preset)
-            .file_stem()
-            .map_or_else(|| preset.clone(), |x| x.to_string_lossy().into_owned());
+        let stem = preset::stem_of(&preset);
         return Ok(Journal {
             header: Header {
                 armlab_journal: VERSION,
@@ -67,7 +65,8 @@ pub fn replay(file: &Path, json: bool, export: Option<&Path>, force: bool) -> Re
     }
     let (lab, sink) = streamed(&j, export, force)?;
     let lab = lab.map_err(|m| format!("{}: {m}", file.display()))?;
-    let rep = Report::new(&j.header.source, &lab);
+    let changed = preset::Case::of(lab.scenario(), j.last_origin()).changes;
+    let rep = Report::new(&j.header.source, &lab).with_changes(changed);
     let mut out = String::new();
     if let Some(sink) = sink {
         // The run's values at its last t = 0 and its changes since, for the sidecar.

@@ -27,7 +27,8 @@ pub fn run(a: &RunArgs) -> Result<Exit, Failed> {
     } else {
         // Nothing kept per step: the controllers may run apart, on the cores there are.
         let jobs = a.jobs.map_or_else(default_jobs, usize::from);
-        (run_report(preset, &loaded.scenario, a.json, jobs), None)
+        let rep = run_report(preset, &loaded.scenario, a.json, jobs);
+        (rep.with_changes(loaded.case().changes), None)
     };
     let mut out = String::new();
     if a.json {
@@ -96,7 +97,7 @@ fn exported(
         return Err(e.into());
     }
     // The sidecar is the run's, whatever is printed: without the rule counts.
-    let rep = Report::new(preset, &lab);
+    let rep = Report::new(preset, &lab).with_changes(loaded.case().changes);
     let paths = sink.finish(&rep)?;
     match counter {
         Some(c) => Ok((rep.with_rules(c.report()), paths)),

@@ -7,7 +7,6 @@ use crate::sim::controller::fuzzy_fnn::FuzzyFnn;
 use crate::sim::fnn::Fnn;
 use crate::sim::lab::{LabStep, StepRecord};
 use crate::sim::metrics::PeriodRms;
-use crate::sim::trajectory::Trajectory;
 use crate::sim::{ControllerKind, Lab, RunStatus, Scenario};
 
 /// Min–max decimation of a stream of samples: the samples are cut into buckets of a fixed number
@@ -257,28 +256,15 @@ impl ControllerCollect {
     }
 }
 
-/// Which of the paper's cases a scenario reproduces: the paper's arm, trajectory, start and
-/// torque limit, with m1 = 0.4 kg and either no disturbance and m2 ∈ {2, 3, 5, 7} kg (case 1) or
-/// m2 = 3 kg and b ∈ {50, 100, 150} (case 2).
+/// Which of the paper's cases a scenario reproduces: the built-in preset whose case it is
+/// ([`crate::preset::Case::builtin`], every key of the run and of the paper's two controllers
+/// equal), case 1 for the payload presets (Figs. 5–8), case 2 for the disturbance ones
+/// (Figs. 9–12).
 fn paper_case(scn: &Scenario) -> Option<PaperCase> {
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
-    let p = &scn.plant;
-    let paper_arm = close(p.m1, 0.4)
-        && close(p.r1, 1.0)
-        && close(p.r2, 0.8)
-        && close(p.j1, 5.0)
-        && close(p.j2, 5.0)
-        && close(p.tau_max, 300.0)
-        && scn.trajectory == Trajectory::PAPER
-        && scn.initial.q_rad == [0.2, 0.2]
-        && scn.initial.dq_rad_s == [0.0, 0.0];
-    if !paper_arm {
-        return None;
-    }
-    let b = scn.disturbance.b;
-    if close(b, 0.0) && [2.0, 3.0, 5.0, 7.0].iter().any(|&m| close(p.m2, m)) {
+    let stem = crate::preset::Case::of(scn, scn).builtin?;
+    if stem.starts_with("case1-") {
         Some(PaperCase::Payload)
-    } else if close(p.m2, 3.0) && [50.0, 100.0, 150.0].iter().any(|&v| close(b, v)) {
+    } else if stem.starts_with("case2-") {
         Some(PaperCase::Disturbance)
     } else {
         None

@@ -131,7 +131,8 @@ pub enum Event {
     Set(String),
     /// Back to t = 0 with the current parameters.
     Reset(bool),
-    /// An export of the steps so far, under this stem.
+    /// An export of the steps so far, under this stem: the files actually written, recorded
+    /// once they are in place (informational; a replay does not export).
     Export(String),
     /// Another preset opened.
     Open(Box<Scenario>),
@@ -169,6 +170,26 @@ pub fn entry_line(e: &Entry) -> String {
 }
 
 impl Journal {
+    /// The preset the recorded run's values are taken against ([`crate::preset::Case`]): the
+    /// built-in one its source names, else the recorded preset itself (a file's values before
+    /// `--set` are not recorded).
+    pub fn origin(&self) -> &Scenario {
+        crate::preset::case::builtin_named(&self.header.source).unwrap_or(&self.header.preset)
+    }
+
+    /// The preset the run's values at its end are taken against: the last preset opened, else
+    /// [`Journal::origin`].
+    pub fn last_origin(&self) -> &Scenario {
+        self.entries
+            .iter()
+            .rev()
+            .find_map(|e| match &e.event {
+                Event::Open(scn) => Some(&**scn),
+                _ => None,
+            })
+            .unwrap_or_else(|| self.origin())
+    }
+
     /// Parses journal text; the error names the line.
     pub fn parse(text: &str) -> Result<Journal, JournalError> {
         let at = |line: usize| move |problem| JournalError::Line { line, problem };
@@ -210,7 +231,7 @@ impl Journal {
 }
 
 /// Applies a parameter change to the lab from its next step, validated as `--set` is.
-pub fn apply_set(lab: &mut Lab, set: &str) -> Result<(), JournalError> {
+pub fn apply_set(lab: &mut Lab, set: &str, origin: &Scenario) -> Result<(), JournalError> {
     let fail = |source| JournalError::Set {
         set: set.to_string(),
         source,
@@ -221,6 +242,7 @@ pub fn apply_set(lab: &mut Lab, set: &str) -> Result<(), JournalError> {
     if let Some(p) = crate::preset::validate(&s).into_iter().next() {
         return Err(fail(SetError::Invalid(p)));
     }
+    crate::preset::case::settle(&mut s, origin);
     lab.retune(&s);
     Ok(())
 }
@@ -237,7 +259,10 @@ pub enum Replayed<'a> {
 /// Replays `j` headless: the base preset, each event at its step, to the `end` event (or the end
 /// of the run without one). Returns the lab as it stands at the end.
 pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab, JournalError> {
-    let mut lab = Lab::new(j.header.preset.clone());
+    let mut origin = j.origin().clone();
+    let mut first = j.header.preset.clone();
+    crate::preset::case::settle(&mut first, &origin);
+    let mut lab = Lab::new(first);
     let run_to = |lab: &mut Lab, k: u64, on: &mut dyn FnMut(&Lab, Replayed<'_>)| {
         while lab.steps_taken() < k {
             if lab.step().is_none() {
@@ -250,7 +275,7 @@ pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab
     for e in &j.entries {
         run_to(&mut lab, e.k, &mut on);
         match &e.event {
-            Event::Set(s) => apply_set(&mut lab, s)?,
+            Event::Set(s) => apply_set(&mut lab, s, &origin)?,
             Event::Reset(_) => {
                 lab.reset();
                 on(&lab, Replayed::Restart);
@@ -259,6 +284,7 @@ pub fn replay(j: &Journal, mut on: impl FnMut(&Lab, Replayed<'_>)) -> Result<Lab
                 if let Some(invalid) = crate::preset::validate(scn).into_iter().next() {
                     return Err(JournalError::Open { k: e.k, invalid });
                 }
+                origin = (**scn).clone();
                 lab = Lab::new((**scn).clone());
                 on(&lab, Replayed::Restart);
             }

@@ -31,6 +31,21 @@ pub struct Loaded {
     pub scenario: Scenario,
     /// The file it came from; `None` for a built-in.
     pub path: Option<PathBuf>,
+    /// The preset as read, before `--set` (or a sweep cell's values): what the scenario's
+    /// [`Case`](super::Case) is taken against; `None` when nothing was overridden.
+    pub origin: Option<Scenario>,
+}
+
+impl Loaded {
+    /// The preset as read, before any override.
+    pub fn origin(&self) -> &Scenario {
+        self.origin.as_ref().unwrap_or(&self.scenario)
+    }
+
+    /// What the scenario is against the preset as read ([`Case::of`](super::Case::of)).
+    pub fn case(&self) -> super::Case {
+        super::Case::of(&self.scenario, self.origin())
+    }
 }
 
 /// Where a preset comes from.
@@ -50,6 +65,15 @@ impl Source {
             Source::File(p) => p.display().to_string(),
         }
     }
+}
+
+/// The stem export names take from how a preset was named ([`Source::label`], or a path as
+/// given): `case1-m2-3` from `case1-m2-3 (built-in)`, `mine` from `presets/mine.toml`.
+pub fn stem_of(label: &str) -> String {
+    let name = label.strip_suffix(" (built-in)").unwrap_or(label);
+    Path::new(name)
+        .file_stem()
+        .map_or_else(|| name.to_string(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Reads and validates a preset given as a path or a built-in stem (a file wins over a
@@ -78,8 +102,21 @@ pub fn load(arg: &str) -> Result<Loaded, LoadError> {
 /// `--set plant.m2=abc: expected a number`.
 pub fn load_with(arg: &str, overrides: &[Override]) -> Result<Loaded, LoadError> {
     let mut l = load(arg)?;
-    apply_overrides(&mut l.scenario, overrides)?;
+    override_loaded(&mut l, overrides)?;
     Ok(l)
+}
+
+/// Applies `overrides` to `l`'s scenario ([`apply_overrides`]), keeping the preset as read as
+/// its origin.
+pub fn override_loaded(l: &mut Loaded, overrides: &[Override]) -> Result<(), LoadError> {
+    if overrides.is_empty() {
+        return Ok(());
+    }
+    let origin = l.origin.take().unwrap_or_else(|| l.scenario.clone());
+    apply_overrides(&mut l.scenario, overrides)?;
+    super::case::settle(&mut l.scenario, &origin);
+    l.origin = Some(origin);
+    Ok(())
 }
 
 /// Parses `--set` arguments; the error names the flag: `--set plant.m2=abc: expected a number`.
@@ -95,14 +132,20 @@ pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, LoadError> {
 }
 
 /// Applies `overrides` to `scn` in order, each validated ([`apply_override`]); a bad one is
-/// named by its flag.
+/// named by its flag. The scenario's `[paper]` then holds the numbers of its new case
+/// ([`case::settle`](super::case::settle), against `scn` as it was).
 pub fn apply_overrides(scn: &mut Scenario, overrides: &[Override]) -> Result<(), LoadError> {
+    if overrides.is_empty() {
+        return Ok(());
+    }
+    let origin = scn.clone();
     for o in overrides {
         apply_override(scn, o).map_err(|e| LoadError::Set {
             arg: o.text.clone(),
             source: e,
         })?;
     }
+    super::case::settle(scn, &origin);
     Ok(())
 }
 
@@ -144,6 +187,7 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, LoadError> {
                 stem: stem.to_string(),
                 scenario,
                 path: None,
+                origin: None,
             })
         }
         Source::File(path) => {
@@ -169,6 +213,7 @@ pub fn load_source(source: &Source, arg: &str) -> Result<Loaded, LoadError> {
                 stem,
                 scenario,
                 path: Some(path.clone()),
+                origin: None,
             })
         }
     }

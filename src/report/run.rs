@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::preset::Change;
 use crate::sim::metrics::JointMeasures;
 use crate::sim::scenario::PaperRow;
 use crate::sim::{ByController, ControllerKind, Lab, RunStatus, Scenario};
@@ -70,6 +71,10 @@ pub struct Report {
     pub params: Scenario,
     /// The measures per controller, in display order.
     pub controllers: ByController<ControllerReport>,
+    /// The keys whose values differ from the preset's case ([`crate::preset::Case`]): when any
+    /// does, a controller's `paper` is its new case's row or null. Absent when none does.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub changed: Vec<Change>,
 }
 
 impl Report {
@@ -79,7 +84,14 @@ impl Report {
             preset: preset.to_string(),
             params: lab.scenario().clone(),
             controllers: ByController::from_kinds(lab.kinds(), |k| controller_report(lab, k)),
+            changed: Vec::new(),
         }
+    }
+
+    /// The report, with the keys that differ from the preset's case.
+    pub fn with_changes(mut self, changed: Vec<Change>) -> Self {
+        self.changed = changed;
+        self
     }
 
     /// One report of `params` from reports of its controllers run apart (each part's
@@ -97,6 +109,7 @@ impl Report {
             preset: preset.to_string(),
             params: params.clone(),
             controllers,
+            changed: Vec::new(),
         }
     }
 
@@ -193,7 +206,8 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
     }
 }
 
-/// The paper's row of one controller in `scn`, if the preset has one.
+/// The paper's row of one controller in `scn`, if its case has one (a scenario's `[paper]` is
+/// its own case's: [`crate::preset::case::settle`]).
 pub fn paper_row(scn: &Scenario, kind: ControllerKind) -> Option<PaperRow> {
     scn.paper.as_ref()?.rows.get(kind).copied()
 }

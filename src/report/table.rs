@@ -166,16 +166,17 @@ impl MeasureTable {
         MeasureTable { controllers }
     }
 
-    /// The measures of `lab` so far: with the paper's values when `paper` is set (the run is
-    /// the preset's case), and each joint settling as `settling` says.
-    pub fn live(lab: &Lab, paper: bool, settling: impl Fn(ControllerKind, usize) -> bool) -> Self {
+    /// The measures of `lab` so far, with the paper's values of its case (a lab's `[paper]` is
+    /// its own case's: [`crate::preset::case::settle`]), and each joint settling as `settling`
+    /// says.
+    pub fn live(lab: &Lab, settling: impl Fn(ControllerKind, usize) -> bool) -> Self {
         let scn = lab.scenario();
         let controllers = lab
             .kinds()
             .map(|kind| {
                 let m = lab.measures(kind);
                 let clamped = lab.clamped_steps(kind);
-                let row = paper.then(|| super::paper_row(scn, kind)).flatten();
+                let row = super::paper_row(scn, kind);
                 let outcome = match lab.status(kind) {
                     RunStatus::Diverged { t_s, cause } => Outcome::Diverged { t_s, cause },
                     RunStatus::Ok => Outcome::Ok,
@@ -245,6 +246,9 @@ pub fn run_table(r: &Report) -> String {
         fmt::num(r.params.plant.m2),
         fmt::num(r.params.disturbance.b)
     );
+    if !r.changed.is_empty() {
+        s.push_str(&changed_line(r));
+    }
     if let Some(file) = &r.params.ctl.fuzzy.file {
         // Numbers from an imported rule base must say so where they are quoted.
         let _ = writeln!(
@@ -290,6 +294,35 @@ pub fn run_table(r: &Report) -> String {
         let _ = writeln!(s, "paper: {}", p.source);
     }
     s
+}
+
+/// `✎ changed from the preset: plant.m2 6 (preset 3) · no paper values for this case`, or
+/// `· paper: Table 3 is this case` (`, computed torque's row only` when the others' keys
+/// differ).
+fn changed_line(r: &Report) -> String {
+    let parts: Vec<String> = r.changed.iter().map(ToString::to_string).collect();
+    let paper = r.params.paper.as_ref().filter(|p| !p.rows.is_empty());
+    let tail = match paper {
+        None => "no paper values for this case".to_string(),
+        Some(p) => {
+            let table = p.table.map_or("the paper".into(), |t| format!("Table {t}"));
+            let rows: Vec<&str> = r
+                .controllers
+                .iter()
+                .filter(|(_, c)| c.paper.is_some())
+                .map(|(k, _)| k.label())
+                .collect();
+            let hidden = ControllerKind::PAPER
+                .iter()
+                .any(|&k| r.controllers.get(k).is_some_and(|c| c.paper.is_none()));
+            if hidden {
+                format!("paper: {table} is this case for {} only", rows.join(", "))
+            } else {
+                format!("paper: {table} is this case")
+            }
+        }
+    };
+    format!("✎ changed from the preset: {} · {tail}\n", parts.join(", "))
 }
 
 // ---------------------------------------------------------------------------------------------

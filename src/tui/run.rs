@@ -57,7 +57,7 @@ pub fn load(preset: Option<&str>, set: &[String]) -> Result<Loaded, String> {
         Some(p) => preset::load_with(p, &overrides),
         None => {
             let mut l = preset::default_preset();
-            preset::apply_overrides(&mut l.scenario, &overrides)?;
+            preset::override_loaded(&mut l, &overrides)?;
             Ok(l)
         }
     });
@@ -193,17 +193,12 @@ fn open_app(preset: Option<&str>, args: &Options, config: Config) -> Result<App,
             .and_then(|t| crate::files::journal::Journal::parse(&t).map_err(|e| e.to_string()))
             .map_err(|e| format!("--replay {}: {e}", file.display()))?;
         let h = &j.header;
-        let mut app = App::new(h.preset.clone(), &h.stem, &h.source, config);
+        let origin = j.origin().clone();
+        let mut app = App::with_origin(h.preset.clone(), Some(origin), &h.stem, &h.source, config);
         app.play(j.entries);
         Ok(app)
     } else {
-        let loaded = load(preset, &args.set)?;
-        Ok(App::new(
-            loaded.scenario,
-            &loaded.stem,
-            &loaded.source,
-            config,
-        ))
+        Ok(App::open(load(preset, &args.set)?, config))
     }
 }
 
@@ -217,10 +212,9 @@ fn sweep_app(file: &std::path::Path, config: Config) -> Result<App, String> {
         serde_json::from_value(table.meta.base.clone()).map_err(|e| base_err(&e))?;
     preset::read_fuzzy(&mut base, std::path::Path::new("")).map_err(|e| base_err(&e))?;
     let name = table.meta.spec.preset.clone();
-    let stem = std::path::Path::new(&name)
-        .file_stem()
-        .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
-    let mut app = App::new(base, &stem, &name, config);
+    let stem = preset::stem_of(&name);
+    let origin = preset::case::builtin_named(&name).cloned();
+    let mut app = App::with_origin(base, origin, &stem, &name, config);
     app.set_paused(true);
     app.set_sweep(table);
     Ok(app)

@@ -1,10 +1,11 @@
 //! The measures panel: the measures so far beside the paper's, in the paper's units, drawn as a
 //! ratatui [`Table`] of the live [`MeasureTable`]. The columns size to their contents; when the
 //! paper's values do not fit beside armlab's, they get a row of their own (or, short of rows,
-//! are left out and the note says so); controller names shorten when narrow. When the plant or
-//! the disturbance were tuned away from the preset's case, the paper's values are hidden and
-//! the note names the case they were for. The layout is worked out as data ([`Picture`]), then
-//! drawn.
+//! are left out and the note says so); controller names shorten when narrow. The paper's
+//! values are those of the run's own case ([`crate::preset::Case`]): when a key that counts was
+//! changed from the preset (`--set`, tuning, a sweep cell), a controller's values are hidden
+//! unless the case is still the paper's for it, and the note names the keys. The layout is
+//! worked out as data ([`Picture`]), then drawn.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Rect};
@@ -244,35 +245,43 @@ fn picture<'r>(view: &View, rows: &'r [PanelRow], w: usize, h: usize) -> Picture
     }
 }
 
-/// What the notes under the table say: settling, and whose values the brackets hold.
+/// What the notes under the table say: settling, and whose values the brackets hold (the
+/// paper's rows of this run's own case, [`crate::preset::Case`]).
 fn notes(view: &View, rows: &[PanelRow], paper: Paper) -> Vec<String> {
-    let scn = view.app.lab().scenario();
-    let plant = &view.plant;
+    let lab = view.app.lab();
+    let scn = lab.scenario();
+    let case = view.app.case();
     let mut notes = Vec::new();
     if rows.iter().any(|r| r.live[0] == "…" || r.live[3] == "…") {
         notes.push("… settling: msse, ts wait for a steady window".to_string());
     }
     let table = |t: Option<u32>| t.map(|n| n.to_string()).unwrap_or("-".into());
-    if !plant.is_empty() {
-        if let Some(p) = &scn.paper {
-            notes.push(format!(
-                "paper hidden: Table {} is the preset's case, not {}",
-                table(p.table),
-                plant.join(", ")
-            ));
-        }
-    } else if let Some(p) = scn
+    if let Some(p) = scn
         .paper
         .as_ref()
         .filter(|_| rows.iter().any(PanelRow::has_paper))
     {
-        notes.push(match paper {
+        let mut note = match paper {
             Paper::Hidden => format!(
                 "paper: Table {} (its values need a wider panel)",
                 table(p.table)
             ),
             _ => format!("paper: Table {} in ( )", table(p.table)),
-        });
+        };
+        let without: Vec<&str> = ControllerKind::PAPER
+            .iter()
+            .filter(|&&k| lab.has(k) && p.rows.get(k).is_none())
+            .map(|k| k.short())
+            .collect();
+        if !without.is_empty() {
+            note.push_str(&format!(", none for {} (keys changed)", without.join(", ")));
+        }
+        notes.push(note);
+    } else if !case.unchanged() {
+        notes.push(format!(
+            "paper hidden: {} is not the paper's case",
+            case.summary()
+        ));
     } else {
         notes.push("no paper values for this preset".into());
     }
@@ -292,8 +301,7 @@ pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
     if inner.height == 0 || inner.width == 0 {
         return;
     }
-    let paper = view.plant.is_empty();
-    let table = MeasureTable::live(view.app.lab(), paper, |k, j| view.is_settling(k, j));
+    let table = MeasureTable::live(view.app.lab(), |k, j| view.is_settling(k, j));
     let rows = panel_rows(&table);
     let (w, h) = (usize::from(inner.width), usize::from(inner.height));
     let pic = picture(view, &rows, w, h);

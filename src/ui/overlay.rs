@@ -450,9 +450,17 @@ pub fn leave(view: &View, then: &crate::app::Leave, area: Rect, buf: &mut Buffer
             t.faint(),
         )));
     }
-    lines.push(Line::from(Span::styled(
-        "s writes presets/<stem>-tuned.toml, then goes on",
-        t.faint(),
-    )));
+    let save = match &app.config.preset_dir {
+        Some(dir) => format!(
+            "s writes {}, then goes on",
+            crate::fmt::printable(
+                &dir.join(format!("{}.toml", app.save_stem()))
+                    .display()
+                    .to_string()
+            )
+        ),
+        None => "s cannot save here: this session has no preset folder".to_string(),
+    };
+    lines.push(Line::from(Span::styled(save, t.faint())));
     ratatui::widgets::Paragraph::new(lines).render(inner, buf);
 }

@@ -122,7 +122,8 @@ fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
 }
 
 /// The header's marks, each after a separator: the controllers that diverged, the FNN off,
-/// a replay under way, and a plant changed or the tuning changed.
+/// a replay under way, and the keys that differ from the preset's case (`✎ plant.m2 6 (preset
+/// 3)`), or `✎ tuned` when the run used tuned values that are the preset's again.
 fn header_tail(view: &View) -> Vec<Span<'static>> {
     let t = view.theme;
     let app = view.app;
@@ -145,11 +146,11 @@ fn header_tail(view: &View) -> Vec<Span<'static>> {
         tail.push(sep(t));
         tail.push(Span::styled("▶ replay", t.marker_style()));
     }
-    let plant = &view.plant;
-    if !plant.is_empty() {
+    let case = app.case();
+    if !case.unchanged() {
         tail.push(sep(t));
         tail.push(Span::styled(
-            format!("✎ plant {}", plant.join(", ")),
+            format!("✎ {}", case.summary()),
             t.marker_style(),
         ));
     } else if app.tuned() {

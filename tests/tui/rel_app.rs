@@ -120,6 +120,7 @@ fn an_export_in_flight_stays_the_one_under_way_when_another_preset_opens() {
         stem: "nominal".into(),
         scenario: armlab::preset::parse(armlab::preset::builtin("nominal").unwrap()).unwrap(),
         path: None,
+        origin: None,
     };
     update(&mut a, Action::PresetLoaded(Box::new(Ok(l))));
     assert_eq!(a.stem(), "nominal");

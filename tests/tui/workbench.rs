@@ -430,9 +430,9 @@ fn a_tuned_plant_hides_the_papers_case_and_says_so() {
     assert_eq!(a.lab().scenario().plant.m2, 6.0);
     assert_eq!(a.view.overlay, Overlay::None);
     let t = text(&render(&a, &colour(), 120, 40));
-    assert!(t.contains("✎ plant m2 = 6 kg"), "{t}");
+    assert!(t.contains("✎ plant.m2 6 (preset 3)"), "{t}");
     assert!(
-        t.contains("paper hidden: Table 2 is the preset's case, not m2 = 6 kg"),
+        t.contains("paper hidden: plant.m2 6 (preset 3) is not the paper's case"),
         "{t}"
     );
     assert!(
