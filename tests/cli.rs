@@ -7,6 +7,8 @@ mod pty;
 
 #[path = "cli/frame_now.rs"]
 mod frame_now;
+#[path = "cli/labels.rs"]
+mod labels;
 #[path = "cli/output.rs"]
 mod output;
 #[path = "cli/presets.rs"]

@@ -8,6 +8,8 @@ mod frames;
 
 #[path = "tui/frame_bytes.rs"]
 mod frame_bytes;
+#[path = "tui/labels.rs"]
+mod labels;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/rel_app.rs"]

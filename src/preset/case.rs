@@ -29,7 +29,7 @@ use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 
-use crate::schema::Param;
+use crate::schema::{Param, Value};
 use crate::sim::scenario::PaperRef;
 use crate::sim::{ControllerKind, Scenario};
 
@@ -48,7 +48,7 @@ const RUN_TABLES: [&str; 6] = [
 pub struct Change {
     /// The key's path (`plant.m2`).
     pub key: String,
-    /// Its value now, as the registry prints it (`6`, `[2, 1]`).
+    /// Its value now, as typed values print (`6`, `[2, 1]`, `1e150`).
     pub value: String,
     /// Its value in the preset.
     pub preset: String,
@@ -70,7 +70,9 @@ pub struct Case {
     /// paper's; `None` when no row holds.
     pub paper: Option<PaperRef>,
     /// The built-in preset whose case this is (every run key and both paper controllers'
-    /// keys equal), if any.
+    /// keys equal), if any, whatever the run's length: the paper's figures of a case show its
+    /// traces, and a shorter run is their beginning (its numbers, which depend on the length,
+    /// are [`Case::paper`]'s question).
     pub builtin: Option<&'static str>,
 }
 
@@ -82,7 +84,10 @@ impl Case {
         let builtin = builtins
             .iter()
             .find(|(_, b)| {
-                same_run(now, b) && ControllerKind::PAPER.iter().all(|&k| same_for(now, b, k))
+                let mut any_length = now.clone();
+                any_length.sim.duration_s = b.sim.duration_s;
+                same_run(&any_length, b)
+                    && ControllerKind::PAPER.iter().all(|&k| same_for(now, b, k))
             })
             .map(|(stem, _)| *stem);
         let candidates = std::iter::once(preset).chain(builtins.iter().map(|(_, b)| b));
@@ -200,11 +205,20 @@ fn changes(now: &Scenario, preset: &Scenario) -> Vec<Change> {
             let (v, was) = (p.get(now), p.get(preset));
             (v != was).then(|| Change {
                 key: p.path.clone(),
-                value: v.to_string(),
-                preset: was.to_string(),
+                value: short(&v),
+                preset: short(&was),
             })
         })
         .collect()
+}
+
+/// A value as a change names it: numbers in their short form (`1e150`, not 151 digits).
+fn short(v: &Value) -> String {
+    match v {
+        Value::Number(x) => crate::fmt::num(*x),
+        Value::Pair([a, b]) => format!("[{}, {}]", crate::fmt::num(*a), crate::fmt::num(*b)),
+        v => v.to_string(),
+    }
 }
 
 #[cfg(test)]

@@ -290,7 +290,13 @@ pub fn run_table(r: &Report) -> String {
             Outcome::Ok => {}
         }
     }
-    if let Some(p) = &r.params.paper {
+    let any_row = r.controllers.iter().any(|(_, c)| c.paper.is_some());
+    if let Some(p) = r
+        .params
+        .paper
+        .as_ref()
+        .filter(|p| any_row || p.rows.is_empty())
+    {
         let _ = writeln!(s, "paper: {}", p.source);
     }
     s
@@ -301,7 +307,9 @@ pub fn run_table(r: &Report) -> String {
 /// differ).
 fn changed_line(r: &Report) -> String {
     let parts: Vec<String> = r.changed.iter().map(ToString::to_string).collect();
-    let paper = r.params.paper.as_ref().filter(|p| !p.rows.is_empty());
+    // Only the rows of controllers this run has count.
+    let any_row = r.controllers.iter().any(|(_, c)| c.paper.is_some());
+    let paper = r.params.paper.as_ref().filter(|_| any_row);
     let tail = match paper {
         None => "no paper values for this case".to_string(),
         Some(p) => {
@@ -322,7 +330,16 @@ fn changed_line(r: &Report) -> String {
             }
         }
     };
-    format!("✎ changed from the preset: {} · {tail}\n", parts.join(", "))
+    let line = format!("✎ changed from the preset: {} · {tail}\n", parts.join(", "));
+    if line.chars().count() <= 120 {
+        return line;
+    }
+    // Too many or too long to read on one line: one key a line.
+    let mut s = format!("✎ changed from the preset · {tail}:\n");
+    for p in parts {
+        let _ = writeln!(s, "    {p}");
+    }
+    s
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -50,7 +50,8 @@ fn fmt_speed(s: f64) -> String {
 /// ([`header_tail`]). Dropped first when narrow: the version, then the stem, then the step
 /// count's total.
 pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
-    let tail = header_tail(view);
+    let least: usize = header_head(view, [false; 3]).iter().map(Span::width).sum();
+    let tail = header_tail(view, (area.width as usize).saturating_sub(least));
     let tail_w: usize = tail.iter().map(Span::width).sum();
     let w = (area.width as usize).saturating_sub(tail_w);
     let mut shown = [true, true, true];
@@ -121,10 +122,31 @@ fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
     spans
 }
 
+/// The `✎` mark of the keys that differ from the preset's case, the longest form that fits in
+/// `room` columns: `plant.m2 9 (preset 3), disturbance.b 150 (preset 0)`, else
+/// `plant.m2 9, disturbance.b 150`, else `plant.m2, disturbance.b`, else `2 keys changed`,
+/// else `✎` alone; none when not even that fits (the measures' note still names the keys).
+fn changed_mark(case: &crate::preset::Case, room: usize) -> Option<String> {
+    let join = |f: &dyn Fn(&crate::preset::Change) -> String| {
+        let parts: Vec<String> = case.changes.iter().map(f).collect();
+        format!("✎ {}", parts.join(", "))
+    };
+    let n = case.changes.len();
+    let forms = [
+        format!("✎ {}", case.summary()),
+        join(&|c| format!("{} {}", c.key, c.value)),
+        join(&|c| c.key.clone()),
+        format!("✎ {n} key{} changed", if n == 1 { "" } else { "s" }),
+        "✎".to_string(),
+    ];
+    forms.into_iter().find(|f| f.width() <= room)
+}
+
 /// The header's marks, each after a separator: the controllers that diverged, the FNN off,
 /// a replay under way, and the keys that differ from the preset's case (`✎ plant.m2 6 (preset
-/// 3)`), or `✎ tuned` when the run used tuned values that are the preset's again.
-fn header_tail(view: &View) -> Vec<Span<'static>> {
+/// 3)`, [`changed_mark`] in `room` columns), or `✎ tuned` when the run used tuned values that
+/// are the preset's again.
+fn header_tail(view: &View, room: usize) -> Vec<Span<'static>> {
     let t = view.theme;
     let app = view.app;
     let lab = app.lab();
@@ -148,11 +170,11 @@ fn header_tail(view: &View) -> Vec<Span<'static>> {
     }
     let case = app.case();
     if !case.unchanged() {
-        tail.push(sep(t));
-        tail.push(Span::styled(
-            format!("✎ {}", case.summary()),
-            t.marker_style(),
-        ));
+        let used: usize = tail.iter().map(Span::width).sum::<usize>() + sep(t).width();
+        if let Some(mark) = changed_mark(case, room.saturating_sub(used)) {
+            tail.push(sep(t));
+            tail.push(Span::styled(mark, t.marker_style()));
+        }
     } else if app.tuned() {
         tail.push(sep(t));
         tail.push(Span::styled("✎ tuned", t.marker_style()));

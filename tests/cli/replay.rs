@@ -49,7 +49,9 @@ fn a_recorded_session_replays_bit_for_bit() {
         version: "test",
         recording: true,
     };
-    let mut app = App::new(scn, "case1-m2-3", "case1-m2-3", config);
+    // As `tui case1-m2-3 --set sim.duration_s=12 --record` opens it: against the built-in.
+    let origin = armlab::preset::case::builtin_named("case1-m2-3").cloned();
+    let mut app = App::with_origin(scn, origin, "case1-m2-3", "case1-m2-3", config);
     let header = Header {
         armlab_journal: journal::VERSION,
         armlab_version: "test".into(),

@@ -286,7 +286,15 @@ fn set_reads_the_file_relative_to_the_current_folder() {
         Some(dir.path()),
     );
     let without = run_json(&["case1-m2-3"], None);
-    assert_eq!(with["controllers"], without["controllers"]);
+    // The same run; an imported rule base is not the paper's controller, so fuzzy + FNN's
+    // paper row goes (computed torque's stays) and the report names the key.
+    let (mut with_c, mut without_c) = (with["controllers"].clone(), without["controllers"].clone());
+    assert!(with_c["fuzzy_fnn"]["paper"].is_null());
+    assert!(!without_c["fuzzy_fnn"]["paper"].is_null());
+    with_c["fuzzy_fnn"]["paper"] = serde_json::Value::Null;
+    without_c["fuzzy_fnn"]["paper"] = serde_json::Value::Null;
+    assert_eq!(with_c, without_c);
+    assert_eq!(with["changed"][0]["key"], "fuzzy.file");
     let named = with["params"]["fuzzy"]["file"].as_str().unwrap();
     let want = dir
         .path()
