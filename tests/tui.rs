@@ -12,6 +12,8 @@ mod frame_bytes;
 mod input_line;
 #[path = "tui/layout.rs"]
 mod layout;
+#[path = "tui/labels.rs"]
+mod labels;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/nudge_text.rs"]

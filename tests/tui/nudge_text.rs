@@ -91,7 +91,7 @@ proptest! {
         for l in &lines {
             let e: journal::Entry = serde_json::from_str(l).expect("a journal line");
             if let journal::Event::Set(s) = e.event {
-                journal::apply_set(&mut lab, &s).expect("a recorded change applies");
+                journal::apply_set(&mut lab, &s, a.preset()).expect("a recorded change applies");
             }
         }
         if let Err(e) = same_values(lab.scenario(), &now, false) {
@@ -162,5 +162,5 @@ fn a_plant_nudge_reads_7_7_in_the_header() {
         },
     );
     assert_eq!(a.lab().scenario().plant.m2, 7.7);
-    assert_eq!(a.plant_changes(), vec!["m2 = 7.7 kg".to_string()]);
+    assert_eq!(a.case().summary(), "plant.m2 7.7 (preset 7)");
 }
