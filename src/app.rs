@@ -13,7 +13,7 @@
 //!
 //! Files: `action` (actions, effects), `session`, `view`, `workbench` (`App`), `update`,
 //! `keymap`, `tune` and `effects` (what `update` does to tune and to deal with files),
-//! `history` (plot history), `map` (the robustness map's state).
+//! `history` (plot history), `trail` (the arm's recent angles), `map` (the robustness map's state).
 
 mod action;
 mod effects;
@@ -21,6 +21,7 @@ pub mod history;
 pub mod keymap;
 pub mod map;
 mod session;
+pub mod trail;
 mod tune;
 mod update;
 mod view;

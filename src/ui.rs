@@ -15,10 +15,13 @@
 //! │ footer: main keys                                                                      │
 //! ```
 //!
-//! The compact layout (≥ 60×20): header, [banner], one tab per panel, a three-line summary of
-//! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
+//! From 160 columns on, the arm panel takes a column on the right of the plots (below that,
+//! the fuzzy column while it has focus). The compact layout (≥ 60×20): header, [banner], one
+//! tab per panel, a three-line summary of every panel's key numbers, the focused panel,
+//! status, footer. Below 60×20: a notice.
 
 pub mod ansi;
+pub mod arm;
 pub mod fit;
 pub mod heatmap;
 pub mod map;
@@ -251,6 +254,10 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
     let bottom_h = (2 * n + 4).max(9);
     let [top, bottom] =
         Layout::vertical([Constraint::Min(0), Constraint::Length(bottom_h)]).areas(body);
+    let (top, arm_column) = arm::column(top);
+    if let Some(a) = arm_column {
+        panel(view, Panel::Arm, cache, a, buf);
+    }
     let [left, right] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
     errors_column(view, cache, left, buf);
@@ -266,6 +273,10 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         panels.contains(&Panel::Surface),
         panels.contains(&Panel::Fnn),
     ) {
+        // The arm, with no column of its own, takes the fuzzy column while it has focus.
+        _ if view.app.view.focus == Panel::Arm && arm_column.is_none() => {
+            panel(view, Panel::Arm, cache, right, buf)
+        }
         // The rule base needs the rows of both: it takes the column while it has focus.
         (true, true) if fuzzy == Panel::Rules && right.width < 100 => {
             panel(view, fuzzy, cache, right, buf)
@@ -310,6 +321,7 @@ fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buf
         Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
         Panel::Metrics => measures::metrics(view, focused, area, buf),
         Panel::Tuning => text::tuning(view, focused, area, buf),
+        Panel::Arm => arm::arm_panel(view, focused, area, buf),
     }
 }
 
@@ -327,7 +339,15 @@ fn compact(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
         .iter()
         .position(|&p| p == view.app.view.focus)
         .unwrap_or(0);
+    // Padded titles while they fit; at the narrowest sizes, closer together so every tab shows.
+    let padded: usize = panels.iter().map(|p| p.title().len() + 3).sum();
+    let pad = if padded <= usize::from(tabs.width) + 1 {
+        " "
+    } else {
+        ""
+    };
     Tabs::new(titles)
+        .padding(pad, pad)
         .select(sel)
         .highlight_style(t.selected().patch(t.strong()))
         .divider("│")

@@ -6,6 +6,8 @@
 #[path = "support/frames.rs"]
 mod frames;
 
+#[path = "tui/arm.rs"]
+mod arm;
 #[path = "tui/frame_bytes.rs"]
 mod frame_bytes;
 #[path = "tui/map.rs"]

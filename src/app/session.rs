@@ -9,6 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::action::ExportJob;
 use super::history::{PeriodLog, PlotSample, PlotTrace};
+use super::trail::ArmTrail;
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
 use crate::report::Report;
@@ -167,6 +168,7 @@ pub struct Session {
     fnn_initial: Option<Fnn>,
     history: PlotTrace,
     periods: PeriodLog,
+    trail: ArmTrail,
     log: StepLog,
     /// This run's parameter changes since t = 0, and its values at t = 0.
     changes: Vec<journal::Entry>,
@@ -203,6 +205,7 @@ impl Session {
         let period = scenario.trajectory.period_s();
         let periods = PeriodLog::new(period, 64, kinds.iter().copied());
         let signals = lab.signal_defs();
+        let trail = ArmTrail::new(kinds.iter().copied(), sample_every, dt);
         Session {
             log: StepLog::new(dt, MAX_RECORDS, signals),
             fnn_initial: lab
@@ -215,6 +218,7 @@ impl Session {
             source: crate::fmt::printable(source).into_owned(),
             history: PlotTrace::new(sample_every, TRACE_CAP),
             periods,
+            trail,
             changes: Vec::new(),
             saved: None,
             tuned_since_reset: false,
@@ -269,6 +273,11 @@ impl Session {
     /// RMS error per trajectory period.
     pub fn periods(&self) -> &PeriodLog {
         &self.periods
+    }
+
+    /// Each controller's joint angles over the last [`TRAIL_S`](super::trail::TRAIL_S) s.
+    pub fn trail(&self) -> &ArmTrail {
+        &self.trail
     }
 
     /// Every step so far, as an export writes it (at most [`MAX_RECORDS`]).
@@ -366,6 +375,7 @@ impl Session {
             return false;
         };
         record(&mut self.log, &mut self.history, &mut self.periods, step);
+        self.trail.offer(step);
         true
     }
 
@@ -375,6 +385,7 @@ impl Session {
         self.lab.reset();
         self.history.clear();
         self.periods.clear();
+        self.trail.clear();
         self.log.clear();
         self.clock.step_debt = 0.0;
         self.changes.clear();

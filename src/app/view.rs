@@ -28,17 +28,20 @@ pub enum Panel {
     Metrics,
     /// Live parameter tuning.
     Tuning,
+    /// The arm itself: every controller's links, the desired pose, the tip's trail.
+    Arm,
 }
 
 impl Panel {
     /// Every panel, in focus order.
-    pub const ALL: [Panel; 6] = [
+    pub const ALL: [Panel; 7] = [
         Panel::Errors,
         Panel::Surface,
         Panel::Rules,
         Panel::Fnn,
         Panel::Metrics,
         Panel::Tuning,
+        Panel::Arm,
     ];
 
     /// Title.
@@ -50,6 +53,7 @@ impl Panel {
             Panel::Fnn => "FNN",
             Panel::Metrics => "Metrics",
             Panel::Tuning => "Tuning",
+            Panel::Arm => "Arm",
         }
     }
 }

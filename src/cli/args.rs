@@ -341,6 +341,8 @@ pub enum PanelArg {
     Metrics,
     /// Live tuning.
     Tuning,
+    /// The arm: links, desired pose, trail.
+    Arm,
 }
 
 impl PanelArg {
@@ -354,6 +356,7 @@ impl PanelArg {
             PanelArg::Fnn => Panel::Fnn,
             PanelArg::Metrics => Panel::Metrics,
             PanelArg::Tuning => Panel::Tuning,
+            PanelArg::Arm => Panel::Arm,
         }
     }
 }

@@ -134,6 +134,16 @@ impl PlantParams {
                 + self.m2 * self.r2 * libm::sin(q[0] + q[1]))
     }
 
+    /// Where the point masses are (m), shoulder at the origin, x along q1 = 0, y up: the elbow
+    /// `r1 (cos q1, sin q1)` and the tip `elbow + r2 (cos(q1 + q2), sin(q1 + q2))`, the
+    /// geometry M, C and g are derived from (the potential energy is g0 (m1 y_elbow + m2 y_tip)).
+    pub fn joint_positions(&self, q: [f64; 2]) -> [[f64; 2]; 2] {
+        let (s1, c1) = (libm::sin(q[0]), libm::cos(q[0]));
+        let (s12, c12) = (libm::sin(q[0] + q[1]), libm::cos(q[0] + q[1]));
+        let elbow = [self.r1 * c1, self.r1 * s1];
+        [elbow, [elbow[0] + self.r2 * c12, elbow[1] + self.r2 * s12]]
+    }
+
     /// Joint accelerations q̈ = M⁻¹ (τ − C q̇ − g − D) for a given load torque `load` (= D), from
     /// the trigonometry of q: the same formulas as [`Self::mass_matrix_at`],
     /// [`Self::coriolis_at`] and [`Self::gravity_at`] in one pass (the integrator calls this four
@@ -321,6 +331,31 @@ mod tests {
         assert!((m[(0, 0)] - 10.36).abs() < 1e-12);
         assert!((m[(0, 1)] - (0.96 + 1.2)).abs() < 1e-12);
         assert!((m[(1, 1)] - 5.96).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_drawn_arm_is_the_modelled_one() {
+        // The potential energy the dynamics use is that of point masses at these positions,
+        // and the links keep their lengths r1, r2 at any angle.
+        let p = PlantParams {
+            m1: 0.4,
+            m2: 3.0,
+            r1: 1.3,
+            r2: 0.45,
+            ..PlantParams::NOMINAL
+        };
+        for q in [[0.0, 0.0], [0.7, -1.3], [-2.9, 3.1], [12.0, -40.0]] {
+            let [e, t] = p.joint_positions(q);
+            let pe = p.g * (p.m1 * e[1] + p.m2 * t[1]);
+            assert!(
+                (pe - p.potential_energy(&Vector2::from(q))).abs() < 1e-12,
+                "{q:?}"
+            );
+            assert!((e[0].hypot(e[1]) - p.r1).abs() < 1e-12);
+            assert!(((t[0] - e[0]).hypot(t[1] - e[1]) - p.r2).abs() < 1e-12);
+        }
+        let [e, t] = p.joint_positions([0.0, 0.0]);
+        assert_eq!((e, t), ([1.3, 0.0], [1.75, 0.0]), "q = 0 lies along +x");
     }
 
     #[test]

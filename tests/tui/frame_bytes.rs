@@ -33,3 +33,44 @@ fn the_byte_count_is_deterministic() {
     let b = frames::steady_bytes(ColorMode::TrueColor, 120, 40, 30);
     assert_eq!(a, b);
 }
+
+/// Bytes of `n` steady frames with the arm in focus (its tab at 80×24, the fuzzy column at
+/// 120×40): (mean, worst).
+fn arm_bytes(mode: ColorMode, w: u16, h: u16, n: usize) -> (f64, usize) {
+    let mut rig = frames::Rig::new(mode, w, h, 12.0);
+    rig.app.view.focus = armlab::app::Panel::Arm;
+    rig.frame();
+    let (mut total, mut worst) = (0, 0);
+    for _ in 0..n {
+        let b = rig.frame();
+        total += b;
+        worst = worst.max(b);
+    }
+    (total as f64 / n as f64, worst)
+}
+
+#[test]
+fn a_steady_frame_of_the_arm_writes_at_most_6_kb() {
+    for (w, h) in [(120, 40), (80, 24)] {
+        for mode in [
+            ColorMode::TrueColor,
+            ColorMode::Indexed256,
+            ColorMode::Ansi16,
+            ColorMode::Mono,
+        ] {
+            let (mean, worst) = arm_bytes(mode, w, h, 90);
+            println!(
+                "arm {w}x{h} {mode:?}: {mean:.0} B/frame mean, {worst} B worst over 90 frames"
+            );
+            assert!(
+                worst <= LIMIT,
+                "arm {w}x{h} {mode:?}: a frame wrote {worst} B"
+            );
+            assert!(mean > 0.0, "the arm moves: frames are not empty");
+        }
+    }
+    assert_eq!(
+        arm_bytes(ColorMode::TrueColor, 80, 24, 30),
+        arm_bytes(ColorMode::TrueColor, 80, 24, 30)
+    );
+}

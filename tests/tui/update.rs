@@ -185,7 +185,7 @@ fn focus_cycles_through_every_panel() {
     update(&mut a, Action::FocusNext);
     assert_eq!(a.view.focus, Panel::Errors);
     update(&mut a, Action::FocusPrev);
-    assert_eq!(a.view.focus, Panel::Tuning);
+    assert_eq!(a.view.focus, Panel::Arm);
     update(&mut a, Action::FocusNext);
     update(&mut a, Action::FocusTuning);
     assert_eq!(a.view.focus, Panel::Tuning);
@@ -667,7 +667,10 @@ fn app_with(kinds: &[armlab::sim::ControllerKind]) -> App {
 fn panels_and_tunables_follow_the_controllers_that_run() {
     use armlab::sim::ControllerKind::{Fuzzy, Pid};
     let a = app_with(&[CT, Pid]);
-    assert_eq!(a.panels(), [Panel::Errors, Panel::Metrics, Panel::Tuning]);
+    assert_eq!(
+        a.panels(),
+        [Panel::Errors, Panel::Metrics, Panel::Tuning, Panel::Arm]
+    );
     let keys: Vec<String> = a.tunables().iter().map(|k| k.path()).collect();
     assert!(
         keys.iter()
@@ -683,7 +686,8 @@ fn panels_and_tunables_follow_the_controllers_that_run() {
             Panel::Surface,
             Panel::Rules,
             Panel::Metrics,
-            Panel::Tuning
+            Panel::Tuning,
+            Panel::Arm
         ]
     );
     for _ in 0..5 {
