@@ -59,6 +59,29 @@ fn benches(c: &mut Criterion) {
         })
     });
 
+    // The arm in focus: at 120×40 it takes the fuzzy column; at 200×50 it has its own beside
+    // the plots and the fuzzy panels.
+    app.view.focus = armlab::app::Panel::Arm;
+    c.bench_function("frame_render_120x40_arm_panel", |b| {
+        b.iter(|| {
+            term.draw(|f| {
+                let a = f.area();
+                ui::render(black_box(&app), &theme, &mut cache, a, f.buffer_mut());
+            })
+            .unwrap();
+        })
+    });
+    let mut wide = Terminal::new(TestBackend::new(200, 50)).unwrap();
+    c.bench_function("frame_render_200x50_arm_column", |b| {
+        b.iter(|| {
+            wide.draw(|f| {
+                let a = f.area();
+                ui::render(black_box(&app), &theme, &mut cache, a, f.buffer_mut());
+            })
+            .unwrap();
+        })
+    });
+
     for (w, h) in [(120u16, 40u16), (80, 24)] {
         let mut rig = frames::Rig::new(ColorMode::TrueColor, w, h, 12.0);
         c.bench_function(&format!("frame_tick_render_write_{w}x{h}_crossterm"), |b| {

@@ -5,6 +5,8 @@
 #[path = "support/pty.rs"]
 mod pty;
 
+#[path = "cli/frame_arm.rs"]
+mod frame_arm;
 #[path = "cli/frame_now.rs"]
 mod frame_now;
 #[path = "cli/output.rs"]

@@ -224,10 +224,13 @@ fn draw(view: &View, plant: &PlantParams, poses: &[Pose], frame: Frame, buf: &mu
         let [elbow, tip] = plant.joint_positions(p.q);
         let (glyph, style) = (shape_glyph(p.kind), t.series(p.kind));
         mark(tip, glyph, style, buf);
+        mark(elbow, glyph, style, buf);
+    }
+    // The clamp marks over every glyph: at the elbow for joint 2, on link 1 for joint 1.
+    for p in poses.iter().filter(|p| p.drawable()) {
+        let [elbow, _] = plant.joint_positions(p.q);
         if p.clamped[1] {
             mark(elbow, '✂', t.alarm(), buf);
-        } else {
-            mark(elbow, glyph, style, buf);
         }
         if p.clamped[0] {
             mark([0.45 * elbow[0], 0.45 * elbow[1]], '✂', t.alarm(), buf);

@@ -171,10 +171,10 @@ fn a_clamped_joint_is_marked_and_an_unclamped_one_is_not() {
         let now = app.lab().last_step().unwrap().get(CT).unwrap().clamped;
         let (m, f) = marks(&app);
         if now.iter().any(|c| *c) {
-            // One mark per clamped joint (the elbow for joint 2, on link 1 for joint 1), and
-            // the key says which.
+            // One mark per clamped joint (the elbow for joint 2, on link 1 for joint 1), over
+            // any other controller's glyph there, and the key says which.
             let n = now.iter().filter(|c| **c).count();
-            assert!(!m.is_empty() && m.len() <= n, "{now:?} {m:?}\n{f}");
+            assert_eq!(m.len(), n, "{now:?} {m:?}\n{f}");
             for (j, c) in now.iter().enumerate() {
                 assert_eq!(f.contains(&format!("✂j{}", j + 1)), *c, "{now:?}\n{f}");
             }
