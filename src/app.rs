@@ -13,7 +13,7 @@
 //!
 //! Files: `action` (actions, effects), `session`, `view`, `workbench` (`App`), `update`,
 //! `keymap`, `tune` and `effects` (what `update` does to tune and to deal with files),
-//! `history` (plot history), `map` (the robustness map's state).
+//! `history` (plot history), `trail` (the arm's recent angles), `map` (the robustness map's state).
 
 mod action;
 pub mod editor;
@@ -23,6 +23,7 @@ pub mod keymap;
 pub mod map;
 mod session;
 pub mod settle;
+pub mod trail;
 mod tune;
 mod update;
 mod view;

@@ -17,10 +17,13 @@
 //!
 //! The compact layout (≥ 60×20): header, [banner], one tab per panel, a three-line summary of
 //! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice. From
-//! 160 columns the tuning list is a column of the body's height. [`layout::areas`] computes
-//! every rectangle from the terminal's size; the functions here hand each to its panel.
+//! 160 columns the tuning list is a column of the body's height, and where the plots' row is
+//! still 160 wide the arm takes a column on its right (below that, the fuzzy column while it
+//! has focus). [`layout::areas`] computes every rectangle from the terminal's size; the
+//! functions here hand each to its panel.
 
 pub mod ansi;
+pub mod arm;
 pub mod fit;
 pub mod heatmap;
 pub mod layout;
@@ -227,6 +230,10 @@ fn shape(view: &View) -> layout::LayoutShape {
 fn full(view: &View, cache: &mut Cache, f: &layout::Full, buf: &mut Buffer) {
     errors_column(view, cache, f.errors, buf);
     let right = f.right;
+    let arm_column = f.arm;
+    if let Some(a) = arm_column {
+        panel(view, Panel::Arm, cache, a, buf);
+    }
     let panels = view.app.panels();
     // The rule surface and the rule base share a place: the rules while they have focus
     // (Tab moves on to the FNN, which brings the surface back).
@@ -239,6 +246,10 @@ fn full(view: &View, cache: &mut Cache, f: &layout::Full, buf: &mut Buffer) {
         panels.contains(&Panel::Surface),
         panels.contains(&Panel::Fnn),
     ) {
+        // The arm, with no column of its own, takes the fuzzy column while it has focus.
+        _ if view.app.view.focus == Panel::Arm && arm_column.is_none() => {
+            panel(view, Panel::Arm, cache, right, buf)
+        }
         // The rule base needs the rows of both: it takes the column while it has focus.
         (true, true) if fuzzy == Panel::Rules && right.width < 100 => {
             panel(view, fuzzy, cache, right, buf)
@@ -279,6 +290,7 @@ fn panel(view: &View, which: Panel, cache: &mut Cache, area: Rect, buf: &mut Buf
         Panel::Fnn => plots::fnn_panel(view, &mut cache.plots, focused, area, buf),
         Panel::Metrics => measures::metrics(view, focused, area, buf),
         Panel::Tuning => text::tuning(view, focused, area, buf),
+        Panel::Arm => arm::arm_panel(view, focused, area, buf),
     }
 }
 
@@ -290,7 +302,15 @@ fn compact(view: &View, cache: &mut Cache, c: &layout::Compact, buf: &mut Buffer
         .iter()
         .position(|&p| p == view.app.view.focus)
         .unwrap_or(0);
+    // Padded titles while they fit; at the narrowest sizes, closer together so every tab shows.
+    let padded: usize = panels.iter().map(|p| p.title().len() + 3).sum();
+    let pad = if padded <= usize::from(c.tabs.width) + 1 {
+        " "
+    } else {
+        ""
+    };
     Tabs::new(titles)
+        .padding(pad, pad)
         .select(sel)
         .highlight_style(t.selected().patch(t.strong()))
         .divider("│")

@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use super::action::ExportJob;
 use super::history::{PeriodLog, PlotSample, PlotTrace};
 use super::settle::SettleGate;
+use super::trail::ArmTrail;
 use crate::files::export::StepLog;
 use crate::files::journal::{self, Event};
 use crate::preset::Case;
@@ -174,6 +175,7 @@ pub struct Session {
     fnn_initial: Option<Fnn>,
     history: PlotTrace,
     periods: PeriodLog,
+    trail: ArmTrail,
     log: StepLog,
     /// Which joints' msse and ts the live measures show yet.
     settle: SettleGate,
@@ -217,6 +219,7 @@ impl Session {
         let period = scenario.trajectory.period_s();
         let periods = PeriodLog::new(period, 64, kinds.iter().copied());
         let signals = lab.signal_defs();
+        let trail = ArmTrail::new(kinds.iter().copied(), sample_every, dt);
         Session {
             log: StepLog::new(dt, MAX_RECORDS, signals),
             settle: SettleGate::new(&lab),
@@ -232,6 +235,7 @@ impl Session {
             source: crate::fmt::printable(source).into_owned(),
             history: PlotTrace::new(sample_every, TRACE_CAP),
             periods,
+            trail,
             changes: Vec::new(),
             saved: None,
             tuned_since_reset: false,
@@ -286,6 +290,11 @@ impl Session {
     /// RMS error per trajectory period.
     pub fn periods(&self) -> &PeriodLog {
         &self.periods
+    }
+
+    /// Each controller's joint angles over the last [`TRAIL_S`](super::trail::TRAIL_S) s.
+    pub fn trail(&self) -> &ArmTrail {
+        &self.trail
     }
 
     /// Every step so far, as an export writes it (at most [`MAX_RECORDS`]).
@@ -383,6 +392,7 @@ impl Session {
             return false;
         };
         record(&mut self.log, &mut self.history, &mut self.periods, step);
+        self.trail.offer(step);
         self.settle.after_step(&self.lab);
         true
     }
@@ -398,6 +408,7 @@ impl Session {
         self.lab.reset();
         self.history.clear();
         self.periods.clear();
+        self.trail.clear();
         self.log.clear();
         self.settle.clear();
         self.clock.step_debt = 0.0;

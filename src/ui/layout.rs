@@ -76,6 +76,8 @@ pub struct Full {
     pub errors: ErrorAreas,
     /// The right column: the rule surface (or the rules) over the FNN, or the torques.
     pub right: Rect,
+    /// The arm's own column, right of the plots, when the plots' row is wide enough.
+    pub arm: Option<Rect>,
     /// The measures table.
     pub metrics: Rect,
     /// The tuning list.
@@ -158,14 +160,32 @@ fn full(body: Rect, shape: LayoutShape) -> Full {
             Layout::horizontal([Constraint::Min(0), Constraint::Length(TUNING_W)]).areas(bottom);
         (top, metrics, tuning)
     };
+    let (top, arm) = arm_column(top);
     let [left, right] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(top);
     Full {
         errors: error_areas(left, shape.shown, shape.own),
         right,
+        arm,
         metrics,
         tuning,
     }
+}
+
+/// The plots' row gives the arm a column of its own from this width on.
+pub const ARM_COLUMN_FROM: u16 = 160;
+/// Columns the plots keep beside the arm's column.
+const PLOTS_KEEP: u16 = 120;
+
+/// Splits the full layout's top row: the arm's column on the right when the row is at least
+/// [`ARM_COLUMN_FROM`] wide (about square, the plots keeping [`PLOTS_KEEP`] columns), else none.
+fn arm_column(top: Rect) -> (Rect, Option<Rect>) {
+    if top.width < ARM_COLUMN_FROM {
+        return (top, None);
+    }
+    let w = (top.width - PLOTS_KEEP).min(top.height.saturating_mul(2));
+    let [rest, arm] = Layout::horizontal([Constraint::Min(0), Constraint::Length(w)]).areas(top);
+    (rest, Some(arm))
 }
 
 /// The rows of an error chart that hold `shown` controllers on their own scales: two a
