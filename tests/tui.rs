@@ -12,10 +12,10 @@ mod arm;
 mod frame_bytes;
 #[path = "tui/input_line.rs"]
 mod input_line;
-#[path = "tui/layout.rs"]
-mod layout;
 #[path = "tui/labels.rs"]
 mod labels;
+#[path = "tui/layout.rs"]
+mod layout;
 #[path = "tui/map.rs"]
 mod map;
 #[path = "tui/nudge_text.rs"]

@@ -163,7 +163,7 @@ fn same_run(a: &Scenario, b: &Scenario) -> bool {
         || crate::schema::all()
             .iter()
             .filter(|p| p.controllers.is_empty() && counts(p))
-            .all(|p| p.get(a) == p.get(b))
+            .all(|p| same_value(&p.get(a), &p.get(b)))
 }
 
 /// True when every key of `kind`'s (its table and the tables it reads) is equal in `a` and `b`.
@@ -172,7 +172,7 @@ fn same_for(a: &Scenario, b: &Scenario, kind: ControllerKind) -> bool {
         || crate::schema::all()
             .iter()
             .filter(|p| p.controllers.contains(&kind))
-            .all(|p| p.get(a) == p.get(b))
+            .all(|p| same_value(&p.get(a), &p.get(b)))
 }
 
 /// `c`'s paper numbers as far as they hold for `now` (whose run keys are `c`'s): the rows of
@@ -203,13 +203,18 @@ fn changes(now: &Scenario, preset: &Scenario) -> Vec<Change> {
         .filter(|p| counts(p) && p.path != "fuzzy.file_digest")
         .filter_map(|p| {
             let (v, was) = (p.get(now), p.get(preset));
-            (v != was).then(|| Change {
+            (!same_value(&v, &was)).then(|| Change {
                 key: p.path.clone(),
                 value: short(&v),
                 preset: short(&was),
             })
         })
         .collect()
+}
+
+/// Equal values, a NaN equal to a NaN (a preset may hold one: the run it gives is the same).
+fn same_value(a: &Value, b: &Value) -> bool {
+    a == b || a.to_string() == b.to_string()
 }
 
 /// A value as a change names it: numbers in their short form (`1e150`, not 151 digits).

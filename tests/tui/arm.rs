@@ -265,15 +265,16 @@ fn the_long_link_fills_the_view_and_the_short_one_is_a_point() {
 }
 
 #[test]
-fn the_arm_has_a_column_of_its_own_from_160_columns_on() {
+fn the_arm_has_a_column_of_its_own_from_200_columns_on() {
     let mut app = case(&[FF, CT]);
     app.view.focus = Panel::Errors;
     run_to(&mut app, 1.0);
     for (w, h, has) in [
         (120, 40, false),
-        (159, 45, false),
-        (160, 45, true),
+        (160, 45, false),
+        (199, 45, false),
         (200, 50, true),
+        (240, 60, true),
     ] {
         let f = text(&render(&app, &colour(), w, h));
         assert_eq!(f.contains("Arm · r1"), has, "{w}x{h}:\n{f}");
