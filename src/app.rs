@@ -13,13 +13,16 @@
 //!
 //! Files: `action` (actions, effects), `session`, `view`, `workbench` (`App`), `update`,
 //! `keymap`, `tune` and `effects` (what `update` does to tune and to deal with files),
-//! `history` (plot history), `map` (the robustness map's state).
+//! `history` (plot history), `map` (the robustness map's state), `reference` (a pinned run to
+//! compare against), `cursor` (the plots' time cursor).
 
 mod action;
+mod cursor;
 mod effects;
 pub mod history;
 pub mod keymap;
 pub mod map;
+pub mod reference;
 mod session;
 mod tune;
 mod update;
@@ -27,6 +30,7 @@ mod view;
 mod workbench;
 
 pub use action::{Action, Effect, ExportJob};
+pub use cursor::{CursorAt, CursorStep, CursorValues};
 pub use session::{
     Clock, DEFAULT_SPEED, Exporting, MAX_RECORDS, MAX_STEPS_PER_TICK, SAMPLE_EVERY_S, SPEEDS,
     Session, TRACE_CAP,

@@ -26,7 +26,7 @@ pub mod sweep;
 pub use args::{
     Cli, ColorArg, Command, FrameView, MarkerArg, PanelArg, RunArgs, SweepArgs, TuiArgs,
 };
-pub use frame::{parse_size, render_frame};
+pub use frame::{parse_size, render_frame, render_frame_with};
 pub use load::{load, parse_overrides};
 pub use out::{Exit, Failed, diag, stdout_closed, tip, warn};
 pub use paper::paper_reports;

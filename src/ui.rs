@@ -19,12 +19,14 @@
 //! every panel's key numbers, the focused panel, status, footer. Below 60×20: a notice.
 
 pub mod ansi;
+pub mod cursor;
 pub mod fit;
 pub mod heatmap;
 pub mod map;
 pub mod measures;
 pub mod overlay;
 pub mod plots;
+pub mod reference;
 pub mod rules;
 pub mod text;
 pub mod theme;
@@ -288,7 +290,9 @@ fn full(view: &View, cache: &mut Cache, body: Rect, buf: &mut Buffer) {
 }
 
 fn errors_column(view: &View, cache: &mut Cache, area: Rect, buf: &mut Buffer) {
-    // The errors get the room (each controller a strip of its own); the torque a little less.
+    // The errors get the room (each controller a strip of its own); the torque a little less;
+    // the time cursor's readout, when it is on, the rows under them.
+    let area = cursor::reserve(view, area, buf);
     let [j1, j2, tau] = Layout::vertical([
         Constraint::Ratio(3, 8),
         Constraint::Ratio(3, 8),

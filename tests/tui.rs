@@ -10,6 +10,8 @@ mod frames;
 mod frame_bytes;
 #[path = "tui/map.rs"]
 mod map;
+#[path = "tui/reference.rs"]
+mod reference;
 #[path = "tui/rel_app.rs"]
 mod rel_app;
 #[path = "tui/robust.rs"]

@@ -100,6 +100,23 @@ pub enum Action {
     MapShown,
     /// Map: log ↔ linear colour scale.
     MapScale,
+    /// Pin a reference run to compare against: the run so far, or (`preset`) the preset's
+    /// untouched run, from t = 0 to its end.
+    PinReference {
+        /// The preset's untouched run rather than this one.
+        preset: bool,
+    },
+    /// Clear the reference run.
+    ClearReference,
+    /// The plots' time cursor on or off.
+    ToggleCursor,
+    /// Move the time cursor (`←` `→` move it by a sample while it is on).
+    CursorMove {
+        /// How far.
+        by: CursorStep,
+        /// Forward in time rather than back.
+        forward: bool,
+    },
     /// Unsaved-tuning dialog: save the parameters as a preset, then go on.
     SaveAndLeave,
     /// Unsaved-tuning dialog: go on without saving.
@@ -132,6 +149,17 @@ pub enum Action {
         /// True for a failure.
         error: bool,
     },
+}
+
+/// How far one cursor key moves it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CursorStep {
+    /// One simulation step (dt).
+    Step,
+    /// To the next plotted sample (the history's spacing, 10 ms until a long run halves it).
+    Sample,
+    /// One second of simulated time.
+    Second,
 }
 
 /// What `update` asks the edge to do.

@@ -6,6 +6,7 @@
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::action::Action;
+use super::action::CursorStep;
 use super::view::{Mode, Panel};
 
 /// One key (with Ctrl when `ctrl`; Shift is implied by the character itself, e.g. `>`), or
@@ -21,6 +22,8 @@ pub enum KeyChord {
     },
     /// Any character typed without Ctrl: the binding's [`Action::TextKey`] carries it.
     AnyChar,
+    /// A named key (an arrow) with Shift held. Elsewhere Shift with a named key is that key.
+    Shifted(KeyCode),
 }
 
 const fn ch(c: char) -> KeyChord {
@@ -39,6 +42,10 @@ const fn ctrl(c: char) -> KeyChord {
         code: KeyCode::Char(c),
         ctrl: true,
     }
+}
+
+const fn ctrl_code(code: KeyCode) -> KeyChord {
+    KeyChord::Key { code, ctrl: true }
 }
 
 /// A group of keys doing one thing in the modes it lists.
@@ -82,6 +89,13 @@ impl Binding {
             (KeyChord::AnyChar, KeyCode::Char(typed)) if !ctrl => Some(Action::TextKey(typed)),
             _ => None,
         })
+    }
+
+    /// The action of named key `code` with Shift, if one of the keys is it.
+    fn resolve_shifted(&self, code: KeyCode) -> Option<Action> {
+        self.keys
+            .contains(&KeyChord::Shifted(code))
+            .then(|| self.action.clone())
     }
 
     /// The same keys in `modes` instead of the workbench alone.
@@ -244,14 +258,14 @@ pub const KEYMAP: &[Binding] = &[
     bind(
         &[code(KeyCode::Left), ch('h')],
         Action::Left,
-        "tuning: −10 %; plots (paused): back in time",
+        "tuning: −10 %; cursor: a sample back; plots (paused): back",
         Some("back"),
         ARROWS,
     ),
     bind(
         &[code(KeyCode::Right), ch('l')],
         Action::Right,
-        "tuning: +10 %; plots (paused): forward",
+        "tuning: +10 %; cursor: a sample on; plots (paused): forward",
         Some("fwd"),
         ARROWS,
     ),
@@ -361,6 +375,75 @@ pub const KEYMAP: &[Binding] = &[
         ALL,
     )
     .modes(&[Mode::Main, Mode::Picker]),
+    // A reference run to compare against, and the plots' time cursor.
+    bind(
+        &[ch('b')],
+        Action::PinReference { preset: false },
+        "reference: pin this run (dim behind, ref and Δ %)",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('B')],
+        Action::PinReference { preset: true },
+        "reference: pin the preset's untouched run",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('n')],
+        Action::ClearReference,
+        "reference: clear it",
+        None,
+        ALL,
+    ),
+    bind(
+        &[ch('m')],
+        Action::ToggleCursor,
+        "plots: time cursor on / off, values read out",
+        None,
+        PLOTS,
+    ),
+    bind(
+        &[KeyChord::Shifted(KeyCode::Left)],
+        Action::CursorMove {
+            by: CursorStep::Second,
+            forward: false,
+        },
+        "cursor: a second back",
+        None,
+        PLOTS,
+    ),
+    bind(
+        &[KeyChord::Shifted(KeyCode::Right)],
+        Action::CursorMove {
+            by: CursorStep::Second,
+            forward: true,
+        },
+        "cursor: a second forward",
+        None,
+        PLOTS,
+    ),
+    bind(
+        &[ctrl_code(KeyCode::Left)],
+        Action::CursorMove {
+            by: CursorStep::Step,
+            forward: false,
+        },
+        "cursor: one step (dt) back",
+        None,
+        PLOTS,
+    ),
+    bind(
+        &[ctrl_code(KeyCode::Right)],
+        Action::CursorMove {
+            by: CursorStep::Step,
+            forward: true,
+        },
+        "cursor: one step (dt) forward",
+        None,
+        PLOTS,
+    ),
     // The robustness map: arrows move (no h j k l: j and l are map keys), letters choose what
     // the cells show.
     over(
@@ -464,7 +547,7 @@ pub const KEYMAP: &[Binding] = &[
     bind(
         &[code(KeyCode::Esc)],
         Action::Back,
-        "close the overlay, else quit",
+        "close the overlay (or the cursor), else quit",
         None,
         ALL,
     )
@@ -555,6 +638,15 @@ pub fn action_for(mode: Mode, ev: &KeyEvent) -> Option<Action> {
         return None;
     }
     let ctrl = ev.modifiers.contains(KeyModifiers::CONTROL);
+    let named = !matches!(ev.code, KeyCode::Char(_));
+    if named
+        && !ctrl
+        && ev.modifiers.contains(KeyModifiers::SHIFT)
+        && !typed_as_is(mode)
+        && let Some(a) = bindings(mode).find_map(|b| b.resolve_shifted(ev.code))
+    {
+        return Some(a);
+    }
     let (code, ctrl) = match ev.code {
         KeyCode::Char(c) if ctrl && !typed_as_is(mode) => {
             (KeyCode::Char(c.to_ascii_lowercase()), true)
@@ -568,8 +660,10 @@ pub fn action_for(mode: Mode, ev: &KeyEvent) -> Option<Action> {
 
 /// How a key is written in help and footer.
 pub fn key_label(k: &KeyChord) -> String {
-    let KeyChord::Key { code, ctrl } = *k else {
-        return "typing".into();
+    let (code, ctrl) = match *k {
+        KeyChord::Key { code, ctrl } => (code, ctrl),
+        KeyChord::Shifted(code) => return format!("Shift-{}", key_label(&self::code(code))),
+        KeyChord::AnyChar => return "typing".into(),
     };
     let base = match code {
         KeyCode::Char(' ') => "Space".to_string(),
@@ -647,6 +741,41 @@ mod tests {
         assert_eq!(main(KeyCode::Char('k'), none), Some(Action::Up));
         assert_eq!(main(KeyCode::Down, none), Some(Action::Down));
         assert_eq!(main(KeyCode::Char('j'), none), Some(Action::Down));
+    }
+
+    #[test]
+    fn shift_and_ctrl_arrows_move_the_cursor_only_where_bound() {
+        let second = |forward| Action::CursorMove {
+            by: CursorStep::Second,
+            forward,
+        };
+        let step = |forward| Action::CursorMove {
+            by: CursorStep::Step,
+            forward,
+        };
+        assert_eq!(
+            main(KeyCode::Left, KeyModifiers::SHIFT),
+            Some(second(false))
+        );
+        assert_eq!(
+            main(KeyCode::Right, KeyModifiers::SHIFT),
+            Some(second(true))
+        );
+        assert_eq!(
+            main(KeyCode::Left, KeyModifiers::CONTROL),
+            Some(step(false))
+        );
+        assert_eq!(
+            main(KeyCode::Right, KeyModifiers::CONTROL),
+            Some(step(true))
+        );
+        assert_eq!(key_label(&KeyChord::Shifted(KeyCode::Left)), "Shift-←");
+        assert_eq!(key_label(&ctrl_code(KeyCode::Right)), "Ctrl-→");
+        // Shift with another named key is that key, as before; in the map, Shift-← is ←.
+        assert_eq!(main(KeyCode::Up, KeyModifiers::SHIFT), Some(Action::Up));
+        let ev = key(KeyCode::Left, KeyModifiers::SHIFT);
+        assert_eq!(action_for(Mode::Map, &ev), Some(Action::Left));
+        assert_eq!(action_for(Mode::Help, &ev), None);
     }
 
     #[test]
@@ -804,6 +933,10 @@ mod tests {
                 );
             }
         }
-        assert_eq!(help.len(), 34, "the workbench's rows as before");
+        assert_eq!(
+            help.len(),
+            42,
+            "the workbench's rows: 34, then 8 of the reference and cursor"
+        );
     }
 }

@@ -191,13 +191,7 @@ impl Session {
         let mut scenario = scenario;
         scenario.name = crate::fmt::printable(&scenario.name).into_owned();
         let dt = scenario.sim.dt_s;
-        // Saturates for absurdly small dt; the trace's size is what matters and is bounded.
-        let every = (SAMPLE_EVERY_S / dt).round();
-        let sample_every = if every.is_finite() && every >= 1.0 {
-            (every as u64).min(1 << 40)
-        } else {
-            1
-        };
+        let sample_every = sample_every(dt);
         let lab = Lab::new(scenario.clone());
         let kinds: Vec<ControllerKind> = lab.kinds().collect();
         let period = scenario.trajectory.period_s();
@@ -533,6 +527,18 @@ impl Session {
     /// The export under way, now finished.
     pub(super) fn finish_export(&mut self) -> Option<Exporting> {
         self.exporting.take()
+    }
+}
+
+/// Steps between plotted samples at step `dt` (s): [`SAMPLE_EVERY_S`] of simulated time, at
+/// least one step. Saturates for absurdly small dt; the trace's size is what matters and is
+/// bounded.
+pub(super) fn sample_every(dt: f64) -> u64 {
+    let every = (SAMPLE_EVERY_S / dt).round();
+    if every.is_finite() && every >= 1.0 {
+        (every as u64).min(1 << 40)
+    } else {
+        1
     }
 }
 

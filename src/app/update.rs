@@ -4,6 +4,7 @@
 //! sweep map, leave dialog). Each acts only on the actions its [`keymap`](super::keymap) rows
 //! bind.
 
+use super::action::CursorStep;
 use super::action::{Action, Effect};
 use super::keymap;
 use super::session::MAX_STEPS_PER_TICK;
@@ -54,7 +55,12 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
 /// No overlay open: the panels, the clock, tuning, files.
 fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
     let tuning = app.view.focus == Panel::Tuning;
+    let cursor = app.view.cursor.is_some();
     match action {
+        Action::Back if cursor => {
+            app.toggle_cursor();
+            Vec::new()
+        }
         Action::Quit | Action::Back | Action::Interrupt => app.leave_or_ask(Leave::Quit),
         Action::TogglePause | Action::Step { .. } | Action::Faster | Action::Slower => {
             clock(app, &action);
@@ -87,6 +93,11 @@ fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
             app.say("tuning: press t (or Tab to the tuning panel) first", false);
             Vec::new()
         }
+        Action::PinReference { .. }
+        | Action::ClearReference
+        | Action::ToggleCursor
+        | Action::CursorMove { .. } => compare(app, action),
+        Action::Left | Action::Right if cursor => compare(app, action),
         Action::Pasted { chars } => {
             app.say(
                 format!("paste ignored ({chars} characters): the workbench takes keys only"),
@@ -144,6 +155,30 @@ fn tune(app: &mut App, action: Action) -> Vec<Effect> {
         }
         _ => Vec::new(),
     }
+}
+
+/// The workbench's reference and cursor keys. Without a cursor, Shift-← and Shift-→ are ←
+/// and → as they always were.
+fn compare(app: &mut App, action: Action) -> Vec<Effect> {
+    match action {
+        Action::PinReference { preset } => app.pin(preset),
+        Action::ClearReference => app.clear_reference(),
+        Action::ToggleCursor => app.toggle_cursor(),
+        Action::Left | Action::Right => {
+            app.move_cursor(CursorStep::Sample, action == Action::Right)
+        }
+        Action::CursorMove { by, forward } if app.view.cursor.is_some() => {
+            app.move_cursor(by, forward)
+        }
+        Action::CursorMove {
+            by: CursorStep::Second,
+            forward,
+        } => {
+            return workbench(app, if forward { Action::Right } else { Action::Left });
+        }
+        _ => {}
+    }
+    Vec::new()
 }
 
 /// The workbench's keys that change only what is shown.

@@ -228,6 +228,8 @@ pub struct ViewState {
     pub overlay: Overlay,
     /// The status line.
     pub status: Option<StatusLine>,
+    /// The time cursor on the plots, as a step index k (t = k·dt), when one is on (`m`).
+    pub cursor: Option<u64>,
     /// The controllers the plots leave out.
     pub(super) hidden: ByController<()>,
     /// What to do once the pending save has succeeded (the leave dialog's "save").
@@ -250,6 +252,7 @@ impl Default for ViewState {
             tune_sel: 0,
             overlay: Overlay::None,
             status: None,
+            cursor: None,
             hidden: ByController::new(),
             after_save: None,
             sweep: None,

@@ -54,6 +54,9 @@ pub struct App {
     pub view: ViewState,
     /// Set when the workbench should end.
     pub quit: bool,
+    /// The reference run pinned to compare against (see [`App::reference`]): it outlives
+    /// resets, tuning and other presets.
+    pub(super) reference: Option<Box<super::reference::ReferenceRun>>,
 }
 
 impl App {
@@ -64,6 +67,7 @@ impl App {
             session: Session::new(scenario, stem, source),
             view: ViewState::default(),
             quit: false,
+            reference: None,
         }
     }
 

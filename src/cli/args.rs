@@ -190,6 +190,17 @@ pub struct FrameArgs {
     /// The selected joint (1 or 2): the surface, rules and FNN panels show it.
     #[arg(long, value_name = "J", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
     pub joint: u8,
+    /// A reference run to compare against (a preset file or built-in stem), run to the same
+    /// time (or to its end): its errors dim behind the live ones, ref and Δ % in the measures.
+    #[arg(long, value_name = "PRESET")]
+    pub reference: Option<String>,
+    /// Override a key of the reference's preset (repeatable; needs --reference).
+    #[arg(
+        long = "reference-set",
+        value_name = "KEY=VALUE",
+        requires = "reference"
+    )]
+    pub reference_set: Vec<String>,
 }
 
 /// `armlab figures …`.

@@ -41,8 +41,39 @@ pub fn frame(a: &FrameArgs) -> Result<Exit, Failed> {
         focus: a.focus,
         joint: usize::from(a.joint.clamp(1, 2)) - 1,
     };
-    let text = render_frame(&loaded, at, view);
+    let reference = match &a.reference {
+        Some(r) => Some(reference_run(r, &a.reference_set, at)?),
+        None => None,
+    };
+    let text = render_frame_with(&loaded, at, view, reference);
     Ok(emit(&text, Exit::Success))
+}
+
+/// `--reference PRESET` with its `--reference-set` overrides, run from t = 0 to `at` (or to its
+/// own end, when shorter) by the workbench's engine. A bad preset or override is named with
+/// the flag it came from.
+fn reference_run(
+    preset: &str,
+    set: &[String],
+    at: f64,
+) -> Result<crate::app::reference::ReferenceRun, Failed> {
+    let loaded = load(preset, set).map_err(|e| {
+        let e = e.replace("--set ", "--reference-set ");
+        Failed::Input(format!("--reference {preset}: {e}"))
+    })?;
+    let until = at.min(loaded.scenario.sim.duration_s);
+    let with = if set.is_empty() {
+        String::new()
+    } else {
+        format!(" with {}", set.join(", "))
+    };
+    let label = format!("{}{with} at t = {until:.1} s", loaded.stem);
+    let label = crate::fmt::printable(&label).into_owned();
+    Ok(crate::app::reference::ReferenceRun::run(
+        label,
+        loaded.scenario,
+        until,
+    ))
 }
 
 /// The name `--focus` gives a panel choice.
@@ -86,6 +117,16 @@ fn check_focus(loaded: &preset::Loaded, focus: PanelArg) -> Result<(), Failed> {
 /// The workbench on `loaded`, paused at simulated time `at`, drawn as `view` says: plain lines
 /// for [`ColorArg::None`], otherwise ANSI SGR escapes from the same buffer.
 pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String {
+    render_frame_with(loaded, at, view, None)
+}
+
+/// [`render_frame`] with `reference` pinned (`--reference`).
+pub fn render_frame_with(
+    loaded: &preset::Loaded,
+    at: f64,
+    view: FrameView,
+    reference: Option<crate::app::reference::ReferenceRun>,
+) -> String {
     let FrameView {
         w,
         h,
@@ -106,6 +147,9 @@ pub fn render_frame(loaded: &preset::Loaded, at: f64, view: FrameView) -> String
     app.view.focus = focus.panel();
     app.view.joint = joint;
     app.advance(n);
+    if let Some(r) = reference {
+        app.pin_reference(r);
+    }
     let mode = match color {
         ColorArg::None => ColorMode::Mono,
         ColorArg::Ansi16 => ColorMode::Ansi16,

@@ -213,6 +213,15 @@ impl<T: Clone> Chunks<T> {
             .chain(self.cur.iter())
     }
 
+    /// Item `i` (oldest first), if held.
+    pub fn get(&self, i: usize) -> Option<&T> {
+        match self.frozen.get(i / CHUNK) {
+            Some(c) => c.get(i % CHUNK),
+            None if i / CHUNK == self.frozen.len() => self.cur.get(i % CHUNK),
+            None => None,
+        }
+    }
+
     /// Drops everything.
     pub fn clear(&mut self) {
         self.frozen.clear();
@@ -274,6 +283,14 @@ impl StepLog {
     /// The most steps it holds.
     pub fn capacity(&self) -> usize {
         self.cap
+    }
+
+    /// Step `k`'s tracking error e = qd − q (as the CSV writes it) and applied torque of
+    /// `kind`, per joint; `None` past what is held or after the controller stopped.
+    pub fn at(&self, k: usize, kind: ControllerKind) -> Option<([f64; 2], [f64; 2])> {
+        let q_ref = self.q_ref.get(k)?;
+        let r = self.per.get(kind)?.get(k)?;
+        Some(([q_ref[0] - r.q[0], q_ref[1] - r.q[1]], r.tau))
     }
 
     /// t of the last step held (s).

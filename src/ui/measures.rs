@@ -281,6 +281,9 @@ fn notes(view: &View, rows: &[PanelRow], paper: Paper) -> Vec<String> {
 
 /// The measures panel.
 pub fn metrics(view: &View, focused: bool, area: Rect, buf: &mut Buffer) {
+    if view.app.reference().is_some() {
+        return super::reference::metrics(view, focused, area, buf);
+    }
     let t = view.theme;
     let title = Line::from(vec![
         Span::styled("Measures so far", t.strong()),

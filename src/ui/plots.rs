@@ -28,6 +28,7 @@ pub struct PlotCache {
     fnn_now: Vec<Vec<(f64, f64)>>,
     fnn_init: Vec<Vec<(f64, f64)>>,
     fnn_series: [Vec<(f64, f64)>; 2],
+    reference: super::reference::RefCache,
 }
 
 fn slot(kind: ControllerKind) -> usize {
@@ -108,10 +109,12 @@ fn y_labels(lo: f64, hi: f64, rows: u16, f: impl Fn(f64) -> String) -> Vec<Strin
 }
 
 /// A chart of `series` (kind, points) on x in `x`, y in `y`, drawn in reverse display order so
-/// fuzzy + FNN lies on top.
+/// fuzzy + FNN lies on top, over the time cursor; the reference's traces `refs` behind them.
+#[allow(clippy::too_many_arguments)]
 fn chart(
     view: &View,
     series: &[(ControllerKind, &[(f64, f64)])],
+    refs: &[(ControllerKind, &[(f64, f64)])],
     x: (f64, f64),
     y: (f64, f64),
     labels: Vec<String>,
@@ -119,17 +122,25 @@ fn chart(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let datasets = series
-        .iter()
-        .rev()
-        .map(|(k, pts)| {
+    let cursor = super::cursor::line(view, y);
+    let ref_labels = (!refs.is_empty()).then(|| labels.clone());
+    let mut datasets = Vec::with_capacity(series.len() + 1);
+    if let Some(c) = &cursor {
+        datasets.push(
             Dataset::default()
-                .marker(t.series_marker(*k))
+                .marker(t.marker)
                 .graph_type(GraphType::Line)
-                .style(t.series(*k))
-                .data(pts)
-        })
-        .collect();
+                .style(t.marker_style())
+                .data(c),
+        );
+    }
+    datasets.extend(series.iter().rev().map(|(k, pts)| {
+        Dataset::default()
+            .marker(t.series_marker(*k))
+            .graph_type(GraphType::Line)
+            .style(t.series(*k))
+            .data(pts)
+    }));
     Chart::new(datasets)
         .x_axis(Axis::default().bounds([x.0, x.1]).style(t.faint()))
         .y_axis(
@@ -140,6 +151,9 @@ fn chart(
         )
         .legend_position(None)
         .render(plot, buf);
+    if let Some(labels) = ref_labels {
+        super::reference::behind(view, refs, (x, y), labels, plot, buf);
+    }
 }
 
 fn samples<'v>(view: &'v View) -> &'v [PlotSample] {
@@ -180,12 +194,20 @@ pub fn error_chart(
         );
         ranges.push((k, r));
     }
+    // The reference's traces share each scale: the ranges hold them too.
+    let refs = &mut cache.reference;
+    for (k, (lo, hi)) in super::reference::fill(view, refs, j, log) {
+        if let Some((_, r)) = ranges.iter_mut().find(|(x, _)| *x == k) {
+            *r = (r.0.min(lo), r.1.max(hi));
+        }
+    }
+    let (bufs, refs) = (&cache.err[j], &cache.reference);
     let n = view.shown.len().max(1);
     match app.view.error_view {
         ErrorView::Own if plot.height as usize >= 2 * n => {
-            own_scales(view, bufs, &ranges, j, [plot, side], buf);
+            own_scales(view, (bufs, refs), &ranges, j, [plot, side], buf);
         }
-        _ => one_scale(view, bufs, &ranges, j, [plot, side], buf),
+        _ => one_scale(view, (bufs, refs), &ranges, j, [plot, side], buf),
     }
 }
 
@@ -233,7 +255,7 @@ fn error_title(view: &View, j: usize, area: Rect) -> Line<'static> {
 /// controller's points in `bufs`), its readout beside it.
 fn own_scales(
     view: &View,
-    bufs: &[Vec<(f64, f64)>],
+    (bufs, refs): (&[Vec<(f64, f64)>], &super::reference::RefCache),
     ranges: &[(ControllerKind, (f64, f64))],
     j: usize,
     [plot, side]: [Rect; 2],
@@ -246,7 +268,20 @@ fn own_scales(
         let (lo, hi) = fitted(lo, hi);
         let labels = y_labels(lo, hi, strips[i].height, crate::fmt::sci_signed);
         let series = [(k, bufs[slot(k)].as_slice())];
-        chart(view, &series, view.window, (lo, hi), labels, strips[i], buf);
+        let refs = super::reference::series(view, refs, j, &[k]);
+        chart(
+            view,
+            &series,
+            &refs,
+            view.window,
+            (lo, hi),
+            labels,
+            strips[i],
+            buf,
+        );
+        if !refs.is_empty() {
+            super::reference::label(view, strips[i], buf);
+        }
         let lines = readout(view, k, j, sides[i].height);
         Paragraph::new(lines).render(sides[i], buf);
     }
@@ -256,7 +291,7 @@ fn own_scales(
 /// column's rows.
 fn one_scale(
     view: &View,
-    bufs: &[Vec<(f64, f64)>],
+    (bufs, refs): (&[Vec<(f64, f64)>], &super::reference::RefCache),
     ranges: &[(ControllerKind, (f64, f64))],
     j: usize,
     [plot, side]: [Rect; 2],
@@ -279,7 +314,20 @@ fn one_scale(
         .iter()
         .map(|&k| (k, bufs[slot(k)].as_slice()))
         .collect();
-    chart(view, &series, view.window, (lo, hi), labels, plot, buf);
+    let refs = super::reference::series(view, refs, j, &view.shown);
+    chart(
+        view,
+        &series,
+        &refs,
+        view.window,
+        (lo, hi),
+        labels,
+        plot,
+        buf,
+    );
+    if !refs.is_empty() {
+        super::reference::label(view, plot, buf);
+    }
     let mut lines = Vec::new();
     let rows_each = (side.height as usize / n).max(1);
     for &k in &view.shown {
@@ -378,7 +426,7 @@ pub fn torque_chart(
         .map(|&k| (k, cache.tau[slot(k)].as_slice()))
         .collect();
     let y = (-tau_max, tau_max);
-    chart(view, &series, view.window, y, labels, plot, buf);
+    chart(view, &series, &[], view.window, y, labels, plot, buf);
     let lines = torque_readouts(view, j, tau_max, side);
     Paragraph::new(fit::fit_lines(lines, side.height as usize, t.faint())).render(side, buf);
 }

@@ -159,3 +159,75 @@ fn the_rule_panel_after_a_divergence() {
     assert!(f.contains("Rules · joint 1 · fuzzy ·"), "{f}");
     assert!(f.contains("of 49 fired"), "{f}");
 }
+
+#[test]
+fn a_reference_run_is_drawn_beside_the_frame() {
+    let f = frame(&[
+        "case1-m2-3",
+        "--at",
+        "30",
+        "--reference",
+        "case1-m2-3",
+        "--reference-set",
+        "plant.m2=6",
+    ]);
+    assert!(f.contains("Measures so far live · ref · Δ %"), "{f}");
+    assert!(
+        f.contains("ref: case1-m2-3 with plant.m2=6 at t = 30.0 s"),
+        "{f}"
+    );
+    assert_eq!(f.matches("• ref").count(), 4, "{f}");
+    // Through the library: the same frame as the workbench's with that reference pinned.
+    let loaded = armlab::preset::load_with(
+        "case1-m2-3",
+        &armlab::preset::parse_overrides(&["plant.m2=6".to_string()]).unwrap(),
+    )
+    .unwrap();
+    let r = armlab::app::reference::ReferenceRun::run(
+        "case1-m2-3 with plant.m2=6 at t = 30.0 s".into(),
+        loaded.scenario,
+        30.0,
+    );
+    let live = armlab::preset::load_with("case1-m2-3", &[]).unwrap();
+    let view = armlab::cli::FrameView {
+        w: 120,
+        h: 40,
+        color: armlab::cli::ColorArg::None,
+        focus: armlab::cli::PanelArg::Errors,
+        joint: 0,
+    };
+    assert_eq!(
+        armlab::cli::render_frame_with(&live, 30.0, view, Some(r)),
+        f
+    );
+}
+
+#[test]
+fn a_bad_reference_is_named_with_its_flag() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
+            .arg("frame")
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, err) = run(&["case1-m2-3", "--reference", "no-such-preset"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--reference no-such-preset"), "{err}");
+    let (code, err) = run(&[
+        "case1-m2-3",
+        "--reference",
+        "case1-m2-3",
+        "--reference-set",
+        "plant.m2=abc",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("--reference-set plant.m2=abc"), "{err}");
+    let (code, err) = run(&["case1-m2-3", "--reference-set", "plant.m2=6"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--reference"), "{err}");
+}

@@ -49,6 +49,11 @@ pub struct Rig {
 impl Rig {
     /// A rig advanced to `t_s` of simulated time, its first (full) frame already drawn.
     pub fn new(mode: ColorMode, w: u16, h: u16, t_s: f64) -> Self {
+        Rig::with(mode, w, h, t_s, &[])
+    }
+
+    /// [`Rig::new`], with `first` applied at `t_s` (a reference pinned, a cursor on).
+    pub fn with(mode: ColorMode, w: u16, h: u16, t_s: f64, first: &[Action]) -> Self {
         let scn = armlab::preset::parse(CASE).unwrap();
         let mut app = App::new(scn, "case1-m2-3", "case1-m2-3", Config::default());
         update(
@@ -58,6 +63,9 @@ impl Rig {
                 max_steps: u64::MAX,
             },
         );
+        for a in first {
+            update(&mut app, a.clone());
+        }
         let count = Count::default();
         let opts = TerminalOptions {
             viewport: Viewport::Fixed(Rect::new(0, 0, w, h)),
@@ -98,7 +106,18 @@ impl Rig {
 
 /// Bytes of `n` steady-state frames at `w × h`, after 12 s of simulated time: (mean, worst).
 pub fn steady_bytes(mode: ColorMode, w: u16, h: u16, n: usize) -> (f64, usize) {
-    let mut rig = Rig::new(mode, w, h, 12.0);
+    steady_bytes_with(mode, w, h, n, &[])
+}
+
+/// [`steady_bytes`] with `first` applied before the frames (at 12 s).
+pub fn steady_bytes_with(
+    mode: ColorMode,
+    w: u16,
+    h: u16,
+    n: usize,
+    first: &[Action],
+) -> (f64, usize) {
+    let mut rig = Rig::with(mode, w, h, 12.0, first);
     let mut total = 0;
     let mut worst = 0;
     for _ in 0..n {

@@ -5,6 +5,7 @@
 
 use crate::frames;
 
+use armlab::app::Action;
 use armlab::ui::theme::ColorMode;
 
 const LIMIT: usize = 6 * 1024;
@@ -32,4 +33,41 @@ fn the_byte_count_is_deterministic() {
     let a = frames::steady_bytes(ColorMode::TrueColor, 120, 40, 30);
     let b = frames::steady_bytes(ColorMode::TrueColor, 120, 40, 30);
     assert_eq!(a, b);
+}
+
+#[test]
+fn with_a_reference_pinned_a_steady_frame_still_writes_at_most_6_kb() {
+    // The preset's run pinned at 12 s, and the cursor on there as well: both drawn every frame.
+    let pin = [Action::PinReference { preset: true }];
+    let both = [Action::PinReference { preset: true }, Action::ToggleCursor];
+    for (w, h) in [(120, 40), (80, 24)] {
+        for mode in [ColorMode::TrueColor, ColorMode::Ansi16, ColorMode::Mono] {
+            for (what, first) in [("reference", &pin[..]), ("reference + cursor", &both[..])] {
+                let (mean, worst) = frames::steady_bytes_with(mode, w, h, 90, first);
+                println!("{w}x{h} {mode:?} {what}: {mean:.0} B/frame mean, {worst} B worst");
+                assert!(
+                    worst <= LIMIT,
+                    "{w}x{h} {mode:?} {what}: a frame wrote {worst} B"
+                );
+                assert!(mean > 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn paused_with_a_reference_and_a_cursor_nothing_more_is_sent() {
+    // A paused frame with nothing changed writes no cell: only the terminal's bookkeeping
+    // (the cursor hidden and put back), the same bytes as a paused frame without them.
+    let paused = |first: &[Action]| {
+        let mut rig = frames::Rig::with(ColorMode::TrueColor, 120, 40, 12.0, first);
+        armlab::app::update(&mut rig.app, Action::TogglePause);
+        rig.frame();
+        (0..5).map(|_| rig.frame()).collect::<Vec<_>>()
+    };
+    let base = paused(&[]);
+    let both = paused(&[Action::PinReference { preset: true }, Action::ToggleCursor]);
+    println!("paused frames: {base:?} B without, {both:?} B with a reference and a cursor");
+    assert!(base.iter().all(|&b| b == base[0] && b < 64), "{base:?}");
+    assert_eq!(both, base);
 }
