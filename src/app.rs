@@ -13,14 +13,17 @@
 //!
 //! Files: `action` (actions, effects), `session`, `view`, `workbench` (`App`), `update`,
 //! `keymap`, `tune` and `effects` (what `update` does to tune and to deal with files),
-//! `history` (plot history), `trail` (the arm's recent angles), `map` (the robustness map's state).
+//! `history` (plot history), `trail` (the arm's recent angles), `map` (the robustness map's
+//! state), `reference` (a pinned run to compare against), `cursor` (the plots' time cursor).
 
 mod action;
+mod cursor;
 pub mod editor;
 mod effects;
 pub mod history;
 pub mod keymap;
 pub mod map;
+pub mod reference;
 mod session;
 pub mod settle;
 pub mod trail;
@@ -30,6 +33,7 @@ mod view;
 mod workbench;
 
 pub use action::{Action, Effect, ExportJob};
+pub use cursor::{CursorAt, CursorStep, CursorValues};
 pub use session::{
     Clock, DEFAULT_SPEED, Exporting, MAX_RECORDS, MAX_STEPS_PER_TICK, SAMPLE_EVERY_S, SPEEDS,
     Session, TRACE_CAP,

@@ -24,6 +24,7 @@
 
 pub mod ansi;
 pub mod arm;
+pub mod cursor;
 pub mod fit;
 pub mod heatmap;
 pub mod layout;
@@ -31,6 +32,7 @@ pub mod map;
 pub mod measures;
 pub mod overlay;
 pub mod plots;
+pub mod reference;
 pub mod rules;
 pub mod text;
 pub mod theme;
@@ -270,6 +272,15 @@ fn full(view: &View, cache: &mut Cache, f: &layout::Full, buf: &mut Buffer) {
 }
 
 fn errors_column(view: &View, cache: &mut Cache, areas: layout::ErrorAreas, buf: &mut Buffer) {
+    // The time cursor's readout, when it is on, takes the rows under the charts.
+    let whole = areas.joints[0].union(areas.torque);
+    let rest = cursor::reserve(view, whole, buf);
+    let areas = if rest == whole {
+        areas
+    } else {
+        let own = view.app.view.error_view == crate::app::ErrorView::Own;
+        layout::error_areas(rest, view.shown.len(), own)
+    };
     let focused = view.app.view.focus == Panel::Errors;
     let [j1, j2] = areas.joints;
     plots::error_chart(view, &mut cache.plots, 0, focused, j1, buf);

@@ -20,6 +20,8 @@ mod layout;
 mod map;
 #[path = "tui/nudge_text.rs"]
 mod nudge_text;
+#[path = "tui/reference.rs"]
+mod reference;
 #[path = "tui/rel_app.rs"]
 mod rel_app;
 #[path = "tui/replay_end.rs"]

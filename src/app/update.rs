@@ -4,6 +4,7 @@
 //! sweep map, leave dialog). Each acts only on the actions its [`keymap`](super::keymap) rows
 //! bind.
 
+use super::action::CursorStep;
 use super::action::{Action, Effect};
 use super::editor::LineEditor;
 use super::keymap;
@@ -52,7 +53,12 @@ pub fn update(app: &mut App, action: Action) -> Vec<Effect> {
 /// No overlay open: the panels, the clock, tuning, files.
 fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
     let tuning = app.view.focus == Panel::Tuning;
+    let cursor = app.view.cursor.is_some();
     match action {
+        Action::Back if cursor => {
+            app.toggle_cursor();
+            Vec::new()
+        }
         // A run opened from a map cell: Esc goes back to the map (once; Esc there closes it).
         Action::Back if app.back_to_map() => {
             app.view.from_map = false;
@@ -91,6 +97,11 @@ fn workbench(app: &mut App, action: Action) -> Vec<Effect> {
             app.say("tuning: press t (or Tab to the tuning panel) first", false);
             Vec::new()
         }
+        Action::PinReference { .. }
+        | Action::ClearReference
+        | Action::ToggleCursor
+        | Action::CursorMove { .. } => compare(app, action),
+        Action::Left | Action::Right if cursor => compare(app, action),
         Action::Pasted { chars } => {
             app.say(
                 format!("paste ignored ({chars} characters): the workbench takes keys only"),
@@ -149,6 +160,30 @@ fn tune(app: &mut App, action: Action) -> Vec<Effect> {
         }
         _ => Vec::new(),
     }
+}
+
+/// The workbench's reference and cursor keys. Without a cursor, Shift-← and Shift-→ are ←
+/// and → as they always were.
+fn compare(app: &mut App, action: Action) -> Vec<Effect> {
+    match action {
+        Action::PinReference { preset } => app.pin(preset),
+        Action::ClearReference => app.clear_reference(),
+        Action::ToggleCursor => app.toggle_cursor(),
+        Action::Left | Action::Right => {
+            app.move_cursor(CursorStep::Sample, action == Action::Right)
+        }
+        Action::CursorMove { by, forward } if app.view.cursor.is_some() => {
+            app.move_cursor(by, forward)
+        }
+        Action::CursorMove {
+            by: CursorStep::Second,
+            forward,
+        } => {
+            return workbench(app, if forward { Action::Right } else { Action::Left });
+        }
+        _ => {}
+    }
+    Vec::new()
 }
 
 /// The workbench's keys that change only what is shown.
