@@ -6,7 +6,6 @@
 
 use super::history::{PlotSample, PlotTrace};
 use super::session::{TRACE_CAP, sample_every};
-use super::workbench::App;
 use crate::sim::metrics::JointMeasures;
 use crate::sim::{ByController, ControllerKind, Lab, Scenario};
 
@@ -108,57 +107,6 @@ impl ReferenceRun {
     /// True when it holds no sample.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
-    }
-}
-
-impl App {
-    /// The pinned reference, if any.
-    pub fn reference(&self) -> Option<&ReferenceRun> {
-        self.reference.as_deref()
-    }
-
-    /// Pins `r` as the reference (replacing any), outside [`update`](crate::app::update())
-    /// too: `armlab frame --reference` pins a run of its own.
-    pub fn pin_reference(&mut self, r: ReferenceRun) {
-        self.reference = Some(Box::new(r));
-    }
-
-    /// `b`: the run so far as the reference; `B` (`preset`): the preset's untouched run, from
-    /// t = 0 to its end.
-    pub(super) fn pin(&mut self, preset: bool) {
-        let t = self.session().now_s();
-        let r = if preset {
-            let label = format!("{} untouched, to its end", self.stem());
-            let scn = self.preset().clone();
-            let end = scn.sim.duration_s;
-            ReferenceRun::run(label, scn, end)
-        } else {
-            let how = if self.tuned() {
-                "as tuned"
-            } else {
-                "as loaded"
-            };
-            let label = format!("{} {how} at t = {t:.1} s", self.stem());
-            ReferenceRun::of_lab(label, self.lab(), self.history())
-        };
-        let said = format!(
-            "reference pinned: {} (n clears it)",
-            crate::fmt::printable(&r.label)
-        );
-        self.pin_reference(r);
-        self.say(said, false);
-    }
-
-    /// `n`: no reference any more.
-    pub(super) fn clear_reference(&mut self) {
-        if self.reference.take().is_some() {
-            self.say("reference cleared", false);
-        } else {
-            self.say(
-                "no reference pinned (b pins this run, B the preset's)",
-                false,
-            );
-        }
     }
 }
 

@@ -398,3 +398,55 @@ impl App {
         vec![Effect::Record(journal::entry_line(&e))]
     }
 }
+
+/// The reference run ([`super::reference`]): pinned, replaced and cleared here.
+impl App {
+    /// The pinned reference, if any.
+    pub fn reference(&self) -> Option<&super::reference::ReferenceRun> {
+        self.reference.as_deref()
+    }
+
+    /// Pins `r` as the reference (replacing any), outside [`update`](crate::app::update())
+    /// too: `armlab frame --reference` pins a run of its own.
+    pub fn pin_reference(&mut self, r: super::reference::ReferenceRun) {
+        self.reference = Some(Box::new(r));
+    }
+
+    /// `b`: the run so far as the reference; `B` (`preset`): the preset's untouched run, from
+    /// t = 0 to its end.
+    pub(super) fn pin(&mut self, preset: bool) {
+        let t = self.session().now_s();
+        let r = if preset {
+            let label = format!("{} untouched, to its end", self.stem());
+            let scn = self.preset().clone();
+            let end = scn.sim.duration_s;
+            super::reference::ReferenceRun::run(label, scn, end)
+        } else {
+            let how = if self.tuned() {
+                "as tuned"
+            } else {
+                "as loaded"
+            };
+            let label = format!("{} {how} at t = {t:.1} s", self.stem());
+            super::reference::ReferenceRun::of_lab(label, self.lab(), self.history())
+        };
+        let said = format!(
+            "reference pinned: {} (n clears it)",
+            crate::fmt::printable(&r.label)
+        );
+        self.pin_reference(r);
+        self.say(said, false);
+    }
+
+    /// `n`: no reference any more.
+    pub(super) fn clear_reference(&mut self) {
+        if self.reference.take().is_some() {
+            self.say("reference cleared", false);
+        } else {
+            self.say(
+                "no reference pinned (b pins this run, B the preset's)",
+                false,
+            );
+        }
+    }
+}

@@ -13,14 +13,6 @@ use super::{View, fit};
 use crate::app::CursorAt;
 use crate::fmt::{compact_signed, sci_signed};
 
-/// The cursor's line on a chart with y in `y`, when the cursor is on and in the plot window.
-pub fn line(view: &View, y: (f64, f64)) -> Option<[(f64, f64); 2]> {
-    let k = view.app.view.cursor?;
-    let t = k as f64 * view.app.lab().scenario().sim.dt_s;
-    let (t0, t1) = view.window;
-    (t0..=t1).contains(&t).then_some([(t, y.0), (t, y.1)])
-}
-
 /// Takes the readout's rows off the bottom of `area` and draws it there, when the cursor is on;
 /// returns what is left for the charts.
 pub fn reserve(view: &View, area: Rect, buf: &mut Buffer) -> Rect {

@@ -122,7 +122,7 @@ fn chart(
     buf: &mut Buffer,
 ) {
     let t = view.theme;
-    let cursor = super::cursor::line(view, y);
+    let cursor = cursor_line(view, y);
     let ref_labels = (!refs.is_empty()).then(|| labels.clone());
     let mut datasets = Vec::with_capacity(series.len() + 1);
     if let Some(c) = &cursor {
@@ -963,4 +963,12 @@ fn curves(bufs: &mut Vec<Vec<(f64, f64)>>, net: &Fnn, i: usize, lo: f64, hi: f64
             }
         }
     }
+}
+
+/// The cursor's line on a chart with y in `y`, when the cursor is on and in the plot window.
+fn cursor_line(view: &View, y: (f64, f64)) -> Option<[(f64, f64); 2]> {
+    let k = view.app.view.cursor?;
+    let t = k as f64 * view.app.lab().scenario().sim.dt_s;
+    let (t0, t1) = view.window;
+    (t0..=t1).contains(&t).then_some([(t, y.0), (t, y.1)])
 }
