@@ -57,11 +57,14 @@ fn triangles(fll: &str) -> String {
         + "\n"
 }
 
-/// The controllers' reports with each rule-usage list in name order: a file that lists the
-/// rules in another order lists the same usage in its own order.
+/// The controllers' reports with each rule-usage list in name order (a file that lists the
+/// rules in another order lists the same usage in its own order) and without the paper's row:
+/// an imported controller is not the paper's own, so its row is null (preset::Case), while the
+/// measures are the same.
 fn canonical(controllers: &Value) -> Value {
     let mut v = controllers.clone();
     for c in v.as_object_mut().unwrap().values_mut() {
+        c.as_object_mut().unwrap().remove("paper");
         let Some(joints) = c.get_mut("rules").and_then(Value::as_array_mut) else {
             continue;
         };

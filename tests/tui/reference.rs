@@ -67,8 +67,8 @@ fn tuned_against_preset() -> App {
         },
     );
     update(&mut a, Action::Reset);
-    update(&mut a, Action::FocusNext);
-    assert_eq!(a.view.focus, Panel::Errors);
+    // Back on the errors (Tab from the tuning panel goes on to the arm's tab).
+    a.view.focus = Panel::Errors;
     run_to(&mut a, 30.0);
     a
 }
