@@ -158,7 +158,16 @@ pub fn main(preset: Option<&str>, args: &Options) -> Result<(), String> {
     };
     let result = entered
         .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())))
-        .and_then(|mut terminal| run(&mut terminal, &mut app, &theme, args.fps, &mut journal));
+        .and_then(|mut terminal| {
+            let ran = run(&mut terminal, &mut app, &theme, args.fps, &mut journal);
+            // ratatui's Terminal shows the cursor when dropped and `eprintln!`s a failure, a
+            // panic (status 101) when standard error is the lost terminal too: the cursor is
+            // shown here instead, and the Terminal forgotten when that fails.
+            if ran.is_err() || terminal.show_cursor().is_err() {
+                std::mem::forget(terminal);
+            }
+            ran
+        });
     match result {
         Ok(()) => {
             // Quitting during an export abandons it: no part file outlives the process.
