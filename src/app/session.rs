@@ -256,6 +256,12 @@ impl Session {
         &self.preset
     }
 
+    /// The preset as read, before `--set` or a sweep cell's values (what the case is taken
+    /// against, and the run `B` pins).
+    pub fn origin(&self) -> &Scenario {
+        &self.origin
+    }
+
     /// The preset's file stem (export names).
     pub fn stem(&self) -> &str {
         &self.stem

@@ -417,8 +417,9 @@ impl App {
     pub(super) fn pin(&mut self, preset: bool) {
         let t = self.session().now_s();
         let r = if preset {
+            // The preset as read: before `--set`, a sweep cell's values and any tuning.
             let label = format!("{} untouched, to its end", self.stem());
-            let scn = self.preset().clone();
+            let scn = self.session.origin().clone();
             let end = scn.sim.duration_s;
             super::reference::ReferenceRun::run(label, scn, end)
         } else {

@@ -369,3 +369,38 @@ fn cursor_readout_without_a_reference_120x40() {
     update(&mut a, Action::Left);
     insta::assert_snapshot!(text(&render(&a, &theme(ColorMode::TrueColor), 120, 40)));
 }
+
+#[test]
+fn the_presets_run_is_the_preset_as_read_not_its_set_values() {
+    // `tui case1-m2-3 --set plant.m2=6`: `B` pins the preset's own m2 = 3 run, so the live
+    // m2 = 6 run is compared against the preset, not against itself.
+    let origin = armlab::preset::parse(CASE).unwrap();
+    let mut set = origin.clone();
+    set.plant.m2 = 6.0;
+    let config = Config {
+        export_dir: std::env::temp_dir().join("armlab-tui-reference-unused"),
+        preset_dir: None,
+        version: "test",
+        recording: false,
+    };
+    let mut a = App::with_origin(
+        set,
+        Some(origin.clone()),
+        "case1-m2-3",
+        "case1-m2-3",
+        config,
+    );
+    update(&mut a, Action::PinReference { preset: true });
+    let mut lab = armlab::sim::Lab::new(origin);
+    while lab.step().is_some() {}
+    let r = a.reference().expect("pinned");
+    for k in [FF, CT] {
+        let want = lab.measures(k);
+        let got = r.measures.get(k).expect("a controller of the preset");
+        assert_eq!(format!("{got:?}"), format!("{want:?}"), "{k:?}");
+    }
+    run_to(&mut a, 30.0);
+    let live = a.lab().measures(FF);
+    let r = a.reference().unwrap().measures.get(FF).unwrap();
+    assert_ne!(live[1].msat, r[1].msat, "m2 = 6 is not m2 = 3");
+}
