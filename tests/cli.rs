@@ -5,6 +5,8 @@
 #[path = "support/pty.rs"]
 mod pty;
 
+#[path = "cli/bin.rs"]
+mod bin;
 #[path = "cli/frame_arm.rs"]
 mod frame_arm;
 #[path = "cli/frame_now.rs"]

@@ -30,6 +30,8 @@ mod replay_end;
 mod robust;
 #[path = "tui/rules.rs"]
 mod rules;
+#[path = "tui/screen.rs"]
+mod screen;
 #[path = "tui/settle.rs"]
 mod settle;
 #[path = "tui/snapshots.rs"]

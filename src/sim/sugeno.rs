@@ -403,14 +403,7 @@ impl SugenoSystem {
     /// names (system, variables, terms) and the ranges, which [`SugenoSystem::eval`] never reads,
     /// may differ. Comparisons are bitwise (`==` on f64, so 0.0 and −0.0 are equal).
     pub fn same_function(&self, other: &Self) -> bool {
-        let inputs = self.inputs.iter().zip(&other.inputs).all(|(a, b)| {
-            a.terms.len() == b.terms.len()
-                && a.terms
-                    .iter()
-                    .zip(&b.terms)
-                    .all(|(s, t)| s.membership == t.membership)
-        });
-        inputs
+        self.same_inputs(other)
             && self.output.terms.len() == other.output.terms.len()
             && self
                 .output
@@ -421,6 +414,17 @@ impl SugenoSystem {
             && self.rules == other.rules
             && self.conjunction == other.conjunction
             && self.defuzzifier == other.defuzzifier
+    }
+
+    /// The same membership shapes and parameters per input, in the same order (bitwise).
+    fn same_inputs(&self, other: &Self) -> bool {
+        self.inputs.iter().zip(&other.inputs).all(|(a, b)| {
+            a.terms.len() == b.terms.len()
+                && a.terms
+                    .iter()
+                    .zip(&b.terms)
+                    .all(|(s, t)| s.membership == t.membership)
+        })
     }
 
     /// True when `self` and `other` compute the same function whatever the order of their rules
@@ -444,14 +448,7 @@ impl SugenoSystem {
             }
             m.into_iter().collect()
         };
-        let inputs = self.inputs.iter().zip(&other.inputs).all(|(a, b)| {
-            a.terms.len() == b.terms.len()
-                && a.terms
-                    .iter()
-                    .zip(&b.terms)
-                    .all(|(s, t)| s.membership == t.membership)
-        });
-        inputs
+        self.same_inputs(other)
             && self.conjunction == other.conjunction
             && self.defuzzifier == other.defuzzifier
             && map(self).is_some_and(|m| map(other) == Some(m))

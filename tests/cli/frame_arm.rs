@@ -1,19 +1,7 @@
 //! `armlab frame --focus arm`: the arm panel through the binary, at the plant's lengths as
 //! `--set` gives them, at the edges (lengths 1e-3 and 1e3, a diverged run), at every size.
 
-fn frame(args: &[&str]) -> String {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
-        .arg("frame")
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use crate::bin::frame;
 
 #[test]
 fn the_arm_tab_draws_the_lengths_it_is_given() {

@@ -2,19 +2,7 @@
 //! (every 10 ms): panels that show the same quantity agree on one screen. And what a panel says
 //! after a divergence is what happened (no raw NaN, no "learning", no number cut mid-way).
 
-fn frame(args: &[&str]) -> String {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_armlab"))
-        .arg("frame")
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use crate::bin::frame;
 
 /// The number right after `key` in the first line holding it.
 fn number_after(text: &str, key: &str) -> f64 {

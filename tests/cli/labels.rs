@@ -4,21 +4,8 @@
 //! a replay exports under the preset's stem.
 
 use std::path::Path;
-use std::process::Command;
 
-fn armlab(args: &[&str], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_armlab"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use crate::bin::armlab_in as armlab;
 
 fn here(args: &[&str]) -> String {
     armlab(args, Path::new("."))

@@ -3,11 +3,12 @@
 //! and the finished run with two and four controllers at 80×24 (its tab) and 120×40 (the
 //! fuzzy column while it has focus), and the panel under extreme lengths and angles.
 
+use crate::screen::{colour, mono, render, run_to, text};
 use armlab::app::{App, Config, Panel};
 use armlab::sim::ControllerKind::{self, ComputedTorque as CT, Fuzzy as FZ, FuzzyFnn as FF, Pid};
 use armlab::sim::Scenario;
+use armlab::ui::View;
 use armlab::ui::theme::{ColorMode, Theme};
-use armlab::ui::{self, Cache, View};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier};
@@ -34,33 +35,6 @@ fn app_of(mut scn: Scenario, kinds: &[ControllerKind]) -> App {
 
 fn case(kinds: &[ControllerKind]) -> App {
     app_of(armlab::preset::parse(CASE).unwrap(), kinds)
-}
-
-/// Runs to simulated time `t` (the end at most), paused.
-fn run_to(app: &mut App, t: f64) {
-    let dt = app.lab().scenario().sim.dt_s;
-    let n = ((t / dt).round() as u64).saturating_sub(app.lab().steps_taken());
-    app.set_paused(true);
-    app.advance(n);
-}
-
-fn render(app: &App, theme: &Theme, w: u16, h: u16) -> Buffer {
-    let area = Rect::new(0, 0, w, h);
-    let mut buf = Buffer::empty(area);
-    ui::render(app, theme, &mut Cache::default(), area, &mut buf);
-    buf
-}
-
-fn text(buf: &Buffer) -> String {
-    armlab::ui::ansi::plain(buf)
-}
-
-fn colour() -> Theme {
-    Theme::new(ColorMode::TrueColor, Marker::Braille)
-}
-
-fn mono() -> Theme {
-    Theme::new(ColorMode::Mono, Marker::Braille)
 }
 
 /// The arm panel alone in `rect` of a `w × h` buffer first filled with `X`.

@@ -10,15 +10,18 @@ use armlab::ui::theme::ColorMode;
 
 const LIMIT: usize = 6 * 1024;
 
+/// Every colour mode a terminal can be in.
+const MODES: [ColorMode; 4] = [
+    ColorMode::TrueColor,
+    ColorMode::Indexed256,
+    ColorMode::Ansi16,
+    ColorMode::Mono,
+];
+
 #[test]
 fn a_steady_frame_writes_at_most_6_kb() {
     for (w, h) in [(120, 40), (80, 24)] {
-        for mode in [
-            ColorMode::TrueColor,
-            ColorMode::Indexed256,
-            ColorMode::Ansi16,
-            ColorMode::Mono,
-        ] {
+        for mode in MODES {
             let (mean, worst) = frames::steady_bytes(mode, w, h, 90);
             println!("{w}x{h} {mode:?}: {mean:.0} B/frame mean, {worst} B worst over 90 frames");
             assert!(worst <= LIMIT, "{w}x{h} {mode:?}: a frame wrote {worst} B");
@@ -53,12 +56,7 @@ fn arm_bytes(mode: ColorMode, w: u16, h: u16, n: usize) -> (f64, usize) {
 #[test]
 fn a_steady_frame_of_the_arm_writes_at_most_6_kb() {
     for (w, h) in [(120, 40), (80, 24)] {
-        for mode in [
-            ColorMode::TrueColor,
-            ColorMode::Indexed256,
-            ColorMode::Ansi16,
-            ColorMode::Mono,
-        ] {
+        for mode in MODES {
             let (mean, worst) = arm_bytes(mode, w, h, 90);
             println!(
                 "arm {w}x{h} {mode:?}: {mean:.0} B/frame mean, {worst} B worst over 90 frames"

@@ -3,6 +3,7 @@
 //! rows that still hold; the journal records the export files actually written; the leave
 //! dialog names the file `s` writes.
 
+use crate::screen::run_to;
 use armlab::app::{Action, App, Config, Effect, Overlay, update};
 use armlab::ui::theme::{ColorMode, Theme};
 use armlab::ui::{self, Cache};
@@ -30,12 +31,6 @@ fn screen(app: &App, w: u16, h: u16) -> String {
     let theme = Theme::new(ColorMode::Mono, Marker::Braille);
     ui::render(app, &theme, &mut Cache::default(), area, &mut buf);
     armlab::ui::ansi::plain(&buf)
-}
-
-fn run_to(app: &mut App, t: f64) {
-    let n = (t / app.lab().scenario().sim.dt_s).round() as u64 - app.lab().steps_taken();
-    app.set_paused(true);
-    app.advance(n);
 }
 
 #[test]

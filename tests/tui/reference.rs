@@ -4,14 +4,12 @@
 //! the cursor moves by a step, a sample and a second and reads every series out, with Δ against
 //! the reference. Snapshots at t ≈ 0 and at the finished state, at 80×24 and 120×40.
 
+use crate::screen::{render, run_to, text, theme};
 use armlab::app::{Action, App, Config, CursorStep, ErrorView, Panel};
 use armlab::sim::ControllerKind::{ComputedTorque as CT, FuzzyFnn as FF};
-use armlab::ui::theme::{ColorMode, Theme};
-use armlab::ui::{self, Cache};
+use armlab::ui::theme::ColorMode;
 use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
 use ratatui::style::Modifier;
-use ratatui::symbols::Marker;
 
 const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
 
@@ -28,29 +26,6 @@ fn app() -> App {
         recording: false,
     };
     App::new(scn, "case1-m2-3", "case1-m2-3", config)
-}
-
-/// Runs to simulated time `t` (from where the run is) and pauses.
-fn run_to(app: &mut App, t: f64) {
-    let dt = app.lab().scenario().sim.dt_s;
-    let n = (t / dt).round() as u64 - app.lab().steps_taken();
-    app.set_paused(true);
-    app.advance(n);
-}
-
-fn render(app: &App, theme: &Theme, w: u16, h: u16) -> Buffer {
-    let area = Rect::new(0, 0, w, h);
-    let mut buf = Buffer::empty(area);
-    ui::render(app, theme, &mut Cache::default(), area, &mut buf);
-    buf
-}
-
-fn text(buf: &Buffer) -> String {
-    armlab::ui::ansi::plain(buf)
-}
-
-fn theme(mode: ColorMode) -> Theme {
-    Theme::new(mode, Marker::Braille)
 }
 
 /// The preset's untouched run pinned (`B`), then fuzzy.ge doubled (`L` in the tuning panel),

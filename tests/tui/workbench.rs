@@ -3,13 +3,12 @@
 //! compensator switch, no number cut at any size, honest live measures, typed values, nothing
 //! lost by accident, focus that means something.
 
+use crate::screen::{colour, render, run_to, text};
 use armlab::app::{Action, App, Config, ErrorView, Overlay, Panel};
 use armlab::fmt;
 use armlab::sim::ControllerKind::{self, ComputedTorque as CT, FuzzyFnn as FF};
 use armlab::ui::theme::{ColorMode, Theme};
-use armlab::ui::{self, Cache};
 use ratatui::buffer::Buffer;
-use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
 
 const CASE: &str = include_str!("../tui_fixture/case1-m2-3.toml");
@@ -41,29 +40,6 @@ fn app() -> App {
 
 fn builtin(stem: &str, kinds: Option<&[ControllerKind]>) -> App {
     app_on(armlab::preset::builtin(stem).unwrap(), stem, kinds)
-}
-
-/// Runs to simulated time `t` and pauses.
-fn run_to(app: &mut App, t: f64) {
-    let dt = app.lab().scenario().sim.dt_s;
-    let n = (t / dt).round() as u64 - app.lab().steps_taken();
-    app.set_paused(true);
-    app.advance(n);
-}
-
-fn render(app: &App, theme: &Theme, w: u16, h: u16) -> Buffer {
-    let area = Rect::new(0, 0, w, h);
-    let mut buf = Buffer::empty(area);
-    ui::render(app, theme, &mut Cache::default(), area, &mut buf);
-    buf
-}
-
-fn text(buf: &Buffer) -> String {
-    armlab::ui::ansi::plain(buf)
-}
-
-fn colour() -> Theme {
-    Theme::new(ColorMode::TrueColor, Marker::Braille)
 }
 
 /// The rows (y) of the block whose title contains `title`: from its top border to its bottom.
