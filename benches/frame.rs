@@ -47,6 +47,30 @@ fn benches(c: &mut Criterion) {
         })
     });
 
+    // The errors with the preset's run pinned behind them and the time cursor on: the
+    // reference's traces, the Measures' ref and Δ % columns, the cursor's readout.
+    let scn = armlab::preset::parse(frames::CASE).unwrap();
+    let mut pinned = App::new(scn, "case1-m2-3", "case1-m2-3", Config::default());
+    let tick = armlab::app::Action::Tick {
+        dt_wall_s: 12.0,
+        max_steps: u64::MAX,
+    };
+    armlab::app::update(&mut pinned, tick);
+    armlab::app::update(
+        &mut pinned,
+        armlab::app::Action::PinReference { preset: true },
+    );
+    armlab::app::update(&mut pinned, armlab::app::Action::ToggleCursor);
+    c.bench_function("frame_render_120x40_reference_cursor", |b| {
+        b.iter(|| {
+            term.draw(|f| {
+                let a = f.area();
+                ui::render(black_box(&pinned), &theme, &mut cache, a, f.buffer_mut());
+            })
+            .unwrap();
+        })
+    });
+
     // The rule panel in focus: its trail recounts the last period's firings every frame.
     app.view.focus = armlab::app::Panel::Rules;
     c.bench_function("frame_render_120x40_rules_panel", |b| {

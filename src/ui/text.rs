@@ -50,13 +50,19 @@ fn fmt_speed(s: f64) -> String {
 /// ([`header_tail`]). Dropped first when narrow: the version, then the stem, then the step
 /// count's total.
 pub fn header(view: &View, area: Rect, buf: &mut Buffer) {
-    let least: usize = header_head(view, [false; 3]).iter().map(Span::width).sum();
+    // A run changed from its preset names what changed before it counts steps: the step count
+    // is the last thing dropped to make room for the `✎` mark.
+    let changed = !view.app.case().unchanged();
+    let least: usize = header_head(view, [false, false, false, !changed])
+        .iter()
+        .map(Span::width)
+        .sum();
     let tail = header_tail(view, (area.width as usize).saturating_sub(least));
     let tail_w: usize = tail.iter().map(Span::width).sum();
     let w = (area.width as usize).saturating_sub(tail_w);
-    let mut shown = [true, true, true];
+    let mut shown = [true; 4];
     let mut spans = header_head(view, shown);
-    for k in 0..3 {
+    for k in 0..if changed { 4 } else { 3 } {
         if spans.iter().map(Span::width).sum::<usize>() <= w {
             break;
         }
@@ -74,9 +80,9 @@ fn sep(t: &Theme) -> Span<'static> {
 }
 
 /// The header's head: the version, the scenario's name and stem, the time, the speed, the
-/// state and the step count; `shown` says whether the version, the stem and the step count's
-/// total are in it.
-fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
+/// state and the step count; `shown` says whether the version, the stem, the step count's
+/// total and the step count itself are in it.
+fn header_head(view: &View, shown: [bool; 4]) -> Vec<Span<'static>> {
     let t = view.theme;
     let app = view.app;
     let lab = app.lab();
@@ -113,6 +119,9 @@ fn header_head(view: &View, shown: [bool; 3]) -> Vec<Span<'static>> {
     spans.push(Span::raw(speed_label(view)));
     spans.push(sep(t));
     spans.push(Span::styled(state, t.strong()));
+    if !shown[3] {
+        return spans;
+    }
     spans.push(sep(t));
     spans.push(Span::raw(if shown[2] {
         format!("step {}/{}", lab.steps_taken(), lab.total_steps())

@@ -93,9 +93,16 @@ fn a_sweep_cell_opened_names_its_values_against_the_preset() {
     let wide = screen(&a, 200, 50);
     let full = "✎ plant.m2 9 (preset 3), disturbance.b 150 (preset 0)";
     assert!(wide.lines().next().unwrap().contains(full), "{wide}");
-    // Narrower, the mark drops the preset's values before it drops the keys.
+    // At 120 columns the step count makes room for the whole mark; at 100 the mark drops the
+    // preset's values before it drops the keys.
     let t = screen(&a, 120, 40);
     let header = t.lines().next().unwrap();
+    assert!(
+        header.ends_with(full) && !header.contains("step"),
+        "{header}"
+    );
+    let narrow = screen(&a, 100, 30);
+    let header = narrow.lines().next().unwrap();
     assert!(
         header.ends_with("✎ plant.m2 9, disturbance.b 150"),
         "{header}"
