@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod model;
 pub mod param;
 pub mod plant;
+pub mod realism;
 pub mod scenario;
 pub mod sugeno;
 pub mod trajectory;

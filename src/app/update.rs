@@ -405,6 +405,7 @@ mod tests {
                 msat: [Some(1.0), Some(1.0)],
                 ts: [Some(1.0), Some(1.0)],
                 clamped: [0, 0],
+                tv: [Some(0.5), Some(0.5)],
                 status: Status::Ok,
             };
             let mut results = ByController::new();

@@ -34,12 +34,14 @@ use crate::sim::scenario::PaperRef;
 use crate::sim::{ControllerKind, Scenario};
 
 /// The top-level tables whose keys make the run's case.
-const RUN_TABLES: [&str; 6] = [
+const RUN_TABLES: [&str; 8] = [
     "sim",
     "plant",
     "initial",
     "trajectory",
     "disturbance",
+    "sensor",
+    "actuator",
     "measures",
 ];
 
@@ -158,6 +160,8 @@ fn same_run(a: &Scenario, b: &Scenario) -> bool {
         && a.initial == b.initial
         && a.trajectory == b.trajectory
         && a.disturbance == b.disturbance
+        && a.sensor == b.sensor
+        && a.actuator == b.actuator
         && a.measures == b.measures;
     whole
         || crate::schema::all()

@@ -21,6 +21,9 @@ pub struct ControllerReport {
     pub ts: [Option<f64>; 2],
     /// The larger of the two settling times (s), as the paper reports one figure.
     pub ts_max: Option<f64>,
+    /// Mean |τ(k) − τ(k − 1)| of the applied torque per joint (N·m): chattering.
+    #[serde(default)]
+    pub tv: [Option<f64>; 2],
     /// Steps in which each joint's torque was clamped.
     pub clamped_steps: [u64; 2],
     /// Samples taken.
@@ -197,6 +200,7 @@ fn controller_report(lab: &Lab, kind: ControllerKind) -> ControllerReport {
         msat,
         ts,
         ts_max,
+        tv: [m[0].tv, m[1].tv],
         clamped_steps: lab.clamped_steps(kind),
         steps,
         status,

@@ -62,6 +62,8 @@ pub struct JointRow {
     pub paper: [Option<f64>; 4],
     /// Steps in which this joint's torque was clamped.
     pub clamped: u64,
+    /// Mean |τ(k) − τ(k − 1)| of the applied torque (N·m; not a paper measure).
+    pub tv: Option<f64>,
     /// True while msse and ts are still settling (a live table; never in a report).
     pub settling: bool,
 }
@@ -79,6 +81,7 @@ impl JointRow {
                 ]
             }),
             clamped,
+            tv: m.tv,
             settling: false,
         }
     }
@@ -151,6 +154,7 @@ impl MeasureTable {
                     mse: c.mse[j],
                     msat: c.msat[j],
                     ts: c.ts[j],
+                    tv: c.tv[j],
                 };
                 let paper = c.paper.as_ref();
                 ControllerRows {
@@ -208,12 +212,17 @@ impl MeasureTable {
 const RUN_WIDTHS: [usize; 4] = [11, 11, 11, 7];
 
 /// One line of the run table.
-fn run_line(name: &str, joint: &str, cells: &[(String, String); 4], clamped: &str) -> String {
+fn run_line(
+    name: &str,
+    joint: &str,
+    cells: &[(String, String); 4],
+    [clamped, tv]: [&str; 2],
+) -> String {
     let mut l = format!("{name:<16} {joint:>5}");
     for ((a, p), w) in cells.iter().zip(RUN_WIDTHS) {
         let _ = write!(l, "  {a:>w$} {p:>w$}");
     }
-    let _ = writeln!(l, "  {clamped:>8}");
+    let _ = writeln!(l, "  {clamped:>8}  {tv:>9}");
     l
 }
 
@@ -258,7 +267,12 @@ pub fn run_table(r: &Report) -> String {
         );
     }
     let heads = Measure::ALL.map(|m| (format!("{} {}", m.name(), table_unit(m).2), "paper".into()));
-    s.push_str(&run_line("controller", "joint", &heads, "clamped"));
+    s.push_str(&run_line(
+        "controller",
+        "joint",
+        &heads,
+        ["clamped", "tv N·m"],
+    ));
     for c in &MeasureTable::of_report(r).controllers {
         for (j, row) in c.joints.iter().enumerate() {
             let cells = Measure::ALL.map(|m| {
@@ -272,7 +286,10 @@ pub fn run_table(r: &Report) -> String {
                 name,
                 &(j + 1).to_string(),
                 &cells,
-                &row.clamped.to_string(),
+                [
+                    &row.clamped.to_string(),
+                    &or_na(row.tv, |x| format!("{x:.3e}")),
+                ],
             ));
         }
         let label = c.kind.label();

@@ -12,6 +12,7 @@ use crate::sim::kind::ControllerTables;
 use crate::sim::metrics::MeasureParams;
 use crate::sim::param::{Absent, ParamRow, Range, Shape, TableRows};
 use crate::sim::plant::PlantParams;
+use crate::sim::realism::{ActuatorParams, SensorParams};
 use crate::sim::scenario::{
     DivergenceLimits, InitialState, LabParams, PaperRef, Scenario, SimParams,
 };
@@ -81,6 +82,11 @@ pub fn describe(range: Range, leaf: &str) -> String {
         Range::Positive => "> 0".into(),
         Range::NonNegative => ">= 0".into(),
         Range::UpTo(max) => format!("0 < {leaf} <= {}", crate::fmt::num(max)),
+        Range::Between(lo, hi) => format!(
+            "{} <= {leaf} <= {}",
+            crate::fmt::num(lo),
+            crate::fmt::num(hi)
+        ),
         Range::Whole(lo, hi) => format!("{lo} <= {leaf} <= {hi}"),
         Range::Odd(lo, hi) => format!("odd, {lo} <= {leaf} <= {hi}"),
         Range::OneOf(words) => words
@@ -122,6 +128,8 @@ fn tables_in_order() -> Vec<Table> {
         Table::own("initial", InitialState::rows(), false),
         Table::own("trajectory", Trajectory::rows(), false),
         Table::own("disturbance", Disturbance::rows(), true),
+        Table::own("sensor", SensorParams::rows(), true),
+        Table::own("actuator", ActuatorParams::rows(), true),
     ];
     for name in ControllerTables::names() {
         let Some(kind) = ControllerKind::of_table(name) else {

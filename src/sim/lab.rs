@@ -13,6 +13,7 @@ use super::integrator::{ArmState, StepStart, rk4_steps_with};
 use super::kind::{ByController, ControllerKind};
 use super::metrics::{JointAccumulator, JointMeasures};
 use super::plant::{Trig, clamp_torque};
+use super::realism::{Lag, Sensor};
 use super::scenario::Scenario;
 
 /// Samples reserved up front in each measure accumulator.
@@ -136,6 +137,10 @@ pub struct Run {
     metrics: [JointAccumulator; 2],
     clamped_steps: [u64; 2],
     status: RunStatus,
+    /// What the controller measures the arm through (`None`: the true state, on time).
+    sensor: Option<Sensor>,
+    /// The drive's lag (`None`: the clamped command is applied as it is).
+    lag: Option<Lag>,
 }
 
 impl Run {
@@ -153,6 +158,8 @@ impl Run {
             ],
             clamped_steps: [0; 2],
             status: RunStatus::Ok,
+            sensor: Sensor::new(&scn.sensor, dt),
+            lag: Lag::new(&scn.actuator, dt),
         }
     }
 
@@ -164,6 +171,12 @@ impl Run {
         }
         self.clamped_steps = [0; 2];
         self.status = RunStatus::Ok;
+        if let Some(s) = &mut self.sensor {
+            s.reset();
+        }
+        if let Some(l) = &mut self.lag {
+            l.reset();
+        }
     }
 
     /// The controller.
@@ -228,13 +241,25 @@ impl Run {
         let scn = ctx.scenario;
         let t = ctx.t;
         let trig = Trig::of(&self.state.q);
-        let sample = Sample {
-            t,
-            state: &self.state,
-            trig: &trig,
-            reference: ctx.reference,
+        let requested = match &mut self.sensor {
+            // The ideal sensor: the controller sees the true state and shares its trigonometry
+            // with the plant's first RK4 stage.
+            None => self.controller.torque(&Sample {
+                t,
+                state: &self.state,
+                trig: &trig,
+                reference: ctx.reference,
+            }),
+            Some(sensor) => {
+                let seen = sensor.measure(&self.state);
+                self.controller.torque(&Sample {
+                    t,
+                    state: &seen,
+                    trig: &Trig::of(&seen.q),
+                    reference: ctx.reference,
+                })
+            }
         };
-        let requested = self.controller.torque(&sample);
         if let Some(i) = (0..2).find(|&i| !requested[i].is_finite()) {
             let cause = match self.controller.undefined_at(i) {
                 Some((em, dem)) => DivergenceCause::NoRuleFires {
@@ -247,8 +272,14 @@ impl Run {
             self.diverge(t, cause);
             return false;
         }
-        let (tau, clamped) = clamp_torque(&requested, scn.plant.tau_max);
-        self.controller.applied(&tau, clamped);
+        let (commanded, clamped) = clamp_torque(&requested, scn.plant.tau_max);
+        // The controller learns what its drive accepted (the clamped command: anti-windup);
+        // the plant and the measures get what the drive applies.
+        self.controller.applied(&commanded, clamped);
+        let tau = match &mut self.lag {
+            None => commanded,
+            Some(lag) => lag.apply(&commanded),
+        };
         let e: Vector2<f64> = ctx.reference.q - self.state.q;
         out.q = self.state.q.into();
         out.dq = self.state.dq.into();
@@ -580,15 +611,24 @@ impl Lab {
     /// Takes the parameters of `scenario` from the next step on: the plant, the disturbance,
     /// the limits and every controller's gains and rates. What the controllers learned, the
     /// states and the measures so far are kept. The sample time, the length of the run, the
-    /// initial state and the controller set are the running ones (they need a new Lab).
+    /// initial state, the controller set, the sensor and the actuator are the running ones
+    /// (they need a new Lab).
     pub fn retune(&mut self, scenario: &Scenario) {
         let keep = (
             self.scenario.sim,
             self.scenario.initial,
             self.scenario.lab.clone(),
+            self.scenario.sensor,
+            self.scenario.actuator,
         );
         self.scenario = scenario.clone();
-        (self.scenario.sim, self.scenario.initial, self.scenario.lab) = keep;
+        (
+            self.scenario.sim,
+            self.scenario.initial,
+            self.scenario.lab,
+            self.scenario.sensor,
+            self.scenario.actuator,
+        ) = keep;
         let ctx = self.scenario.context();
         for (kind, run) in self.runs.iter_mut() {
             kind.retune(run.controller.as_mut(), &self.scenario.ctl, &ctx);

@@ -3,7 +3,9 @@
 //! - **mse**  = (1/T) Σk e_k² dt (rad²), **msat** = (1/T) Σk τ_k² dt of the applied torque (N²·m²);
 //! - **msse** = max |e| over the steady window, the last `steady_window_s` of the run (rad);
 //! - **ts**   = the first time after which |e| stays inside max(band_rel·|e(0)|, band_msse·msse)
-//!   for good: the last exit from the band, never the first entry (s).
+//!   for good: the last exit from the band, never the first entry (s);
+//! - **tv**   = (1/(N − 1)) Σ_{k ≥ 1} |τ_k − τ_{k−1}| of the applied torque, its mean change per
+//!   step (chattering; N·m, "n/a" below two samples). It depends on dt: compare runs at one dt.
 //!
 //! Live (before the end) the same formulas apply to the run so far: mse and msat divide by the
 //! elapsed time, msse is taken over the last window up to now, ts against that msse.
@@ -68,6 +70,8 @@ pub struct JointMeasures {
     pub msat: Option<f64>,
     /// Settling time (s).
     pub ts: Option<f64>,
+    /// Mean |τ(k) − τ(k − 1)| of the applied torque (N·m).
+    pub tv: Option<f64>,
 }
 
 /// The most entries a joint's staircase holds (1 MiB): more than any run at a usual dt needs
@@ -81,6 +85,9 @@ pub struct JointAccumulator {
     n: u64,
     sum_e2: f64,
     sum_tau2: f64,
+    /// Σ |τ_k − τ_{k−1}| and the last τ.
+    sum_dtau: f64,
+    last_tau: f64,
     e0: f64,
     /// (sample index, |e|), strictly decreasing in |e| as the index grows.
     stair: Vec<(u64, f64)>,
@@ -94,6 +101,8 @@ impl JointAccumulator {
             n: 0,
             sum_e2: 0.0,
             sum_tau2: 0.0,
+            sum_dtau: 0.0,
+            last_tau: 0.0,
             e0: 0.0,
             stair: Vec::with_capacity(capacity.max(1)),
         }
@@ -105,7 +114,10 @@ impl JointAccumulator {
         let a = e.abs();
         if self.n == 0 {
             self.e0 = a;
+        } else {
+            self.sum_dtau += (tau - self.last_tau).abs();
         }
+        self.last_tau = tau;
         self.sum_e2 += e * e;
         self.sum_tau2 += tau * tau;
         while let Some(&(_, v)) = self.stair.last() {
@@ -147,6 +159,8 @@ impl JointAccumulator {
         self.n = 0;
         self.sum_e2 = 0.0;
         self.sum_tau2 = 0.0;
+        self.sum_dtau = 0.0;
+        self.last_tau = 0.0;
         self.e0 = 0.0;
         self.stair.clear();
     }
@@ -197,6 +211,7 @@ impl JointAccumulator {
             mse: finite(Some(self.sum_e2 * self.dt / elapsed)),
             msat: finite(Some(self.sum_tau2 * self.dt / elapsed)),
             ts: finite(ts),
+            tv: finite((self.n > 1).then(|| self.sum_dtau / (self.n - 1) as f64)),
         }
     }
 }

@@ -46,6 +46,8 @@ pub enum Range {
     NonNegative,
     /// 0 < x ≤ max.
     UpTo(f64),
+    /// lo ≤ x ≤ hi.
+    Between(f64, f64),
     /// lo ≤ x ≤ hi, whole.
     Whole(usize, usize),
     /// lo ≤ x ≤ hi, odd and whole.
@@ -64,6 +66,7 @@ impl Range {
             Range::Positive => v > 0.0,
             Range::NonNegative => v >= 0.0,
             Range::UpTo(max) => v > 0.0 && v <= max,
+            Range::Between(lo, hi) => v >= lo && v <= hi,
             Range::Whole(lo, hi) => v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64,
             Range::Odd(lo, hi) => {
                 v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64 && (v as u64) % 2 == 1

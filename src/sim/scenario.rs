@@ -12,6 +12,7 @@ use super::kind::{ByController, ControllerKind, ControllerTables};
 use super::metrics::MeasureParams;
 use super::param::{Absent, ParamRow, Range, Shape};
 use super::plant::PlantParams;
+use super::realism::{ActuatorParams, SensorParams};
 use super::trajectory::Trajectory;
 
 /// The most samples one run may take (`duration_s / dt_s`; validation refuses longer runs):
@@ -193,6 +194,12 @@ pub struct Scenario {
     /// Plant-side load disturbance.
     #[serde(default)]
     pub disturbance: Disturbance,
+    /// How the controllers measure the arm (ideal, and left out of files, by default).
+    #[serde(default, skip_serializing_if = "SensorParams::is_default")]
+    pub sensor: SensorParams,
+    /// The drive between the controllers and the plant (ideal, and left out, by default).
+    #[serde(default, skip_serializing_if = "ActuatorParams::is_default")]
+    pub actuator: ActuatorParams,
     /// Every controller's parameter table (`[computed_torque]`, `[pid]`, `[fuzzy]`, `[fnn]`,
     /// …), written as top-level tables.
     #[serde(flatten)]

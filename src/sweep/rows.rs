@@ -1,11 +1,13 @@
 //! One CSV row per run: its index, its seed, the value of every varied key, then per
-//! controller and joint msse, mse, msat, ts and clamped steps, and the controller's status.
+//! controller and joint msse, mse, msat, ts, clamped steps and tv, and the controller's status.
 //!
 //! ```text
 //! run,seed,plant.m2,disturbance.b,fuzzy_fnn_msse1_rad,fuzzy_fnn_mse1_rad2,fuzzy_fnn_msat1_n2m2,
-//!   fuzzy_fnn_ts1_s,fuzzy_fnn_clamped1,fuzzy_fnn_msse2_rad,…,fuzzy_fnn_status,
+//!   fuzzy_fnn_ts1_s,fuzzy_fnn_clamped1,fuzzy_fnn_tv1_nm,fuzzy_fnn_msse2_rad,…,fuzzy_fnn_status,
 //!   fuzzy_fnn_diverged_t_s,fuzzy_fnn_cause,computed_torque_msse1_rad,…
 //! ```
+//!
+//! Files written before tv was measured (no `_tv1_nm` columns) are still read: their tv is n/a.
 //!
 //! Numbers are written in their shortest round-trip form (as `armlab run --json` prints them),
 //! so a value read back is the same f64. A measure that is undefined (a diverged controller) is
@@ -53,6 +55,8 @@ pub struct RowOutcome {
     pub ts: [Option<f64>; 2],
     /// Clamped steps per joint.
     pub clamped: [u64; 2],
+    /// Mean |τ(k) − τ(k − 1)| of the applied torque per joint (N·m).
+    pub tv: [Option<f64>; 2],
     /// Ok or diverged.
     pub status: RowStatus,
 }
@@ -114,6 +118,7 @@ impl Row {
                 msat: [m[0].msat, m[1].msat],
                 ts: [m[0].ts, m[1].ts],
                 clamped: lab.clamped_steps(k),
+                tv: [m[0].tv, m[1].tv],
                 status: match lab.status(k) {
                     RunStatus::Ok => overflowed(&m, lab.run(k).map_or(0, |r| r.samples())),
                     RunStatus::Diverged { t_s, cause } => RowStatus::Diverged {
@@ -145,7 +150,7 @@ const MEASURES: [(&str, &str); 4] = [
     ("ts", "s"),
 ];
 
-/// Fields per controller: five per joint, then status, time and cause.
+/// Fields per controller without tv: five per joint, then status, time and cause.
 const PER_CONTROLLER: usize = 13;
 
 /// The columns of a sweep's CSV.
@@ -157,9 +162,22 @@ pub struct Columns {
     pub whole: Vec<bool>,
     /// The controllers, in display order.
     pub kinds: Vec<ControllerKind>,
+    /// Whether each joint has a tv column (after its clamped count): every sweep armlab runs
+    /// now; false for a file written before tv was measured.
+    pub tv: bool,
 }
 
 impl Columns {
+    /// Fields per joint: msse, mse, msat, ts, clamped, and tv when measured.
+    fn per_joint(&self) -> usize {
+        5 + usize::from(self.tv)
+    }
+
+    /// Fields per controller: the joints', then status, time and cause.
+    fn per_controller(&self) -> usize {
+        2 * self.per_joint() + 3
+    }
+
     /// The header row.
     pub fn header(&self) -> Vec<String> {
         let mut h = vec!["run".to_string(), "seed".to_string()];
@@ -171,6 +189,9 @@ impl Columns {
                     h.push(format!("{c}_{m}{j}_{unit}"));
                 }
                 h.push(format!("{c}_clamped{j}"));
+                if self.tv {
+                    h.push(format!("{c}_tv{j}_nm"));
+                }
             }
             h.push(format!("{c}_status"));
             h.push(format!("{c}_diverged_t_s"));
@@ -191,11 +212,13 @@ impl Columns {
             .ok_or_else(bad)?;
         let keys: Vec<String> = h[2..first_measure].to_vec();
         let rest = &h[first_measure..];
-        if !rest.len().is_multiple_of(PER_CONTROLLER) {
+        let tv = rest.get(5).is_some_and(|c| c.ends_with("_tv1_nm"));
+        let per = PER_CONTROLLER + 2 * usize::from(tv);
+        if !rest.len().is_multiple_of(per) {
             return Err(bad());
         }
         let kinds = rest
-            .chunks(PER_CONTROLLER)
+            .chunks(per)
             .map(|c| {
                 let name = c[0].strip_suffix("_msse1_rad").ok_or_else(bad)?;
                 ControllerKind::from_key(name).ok_or_else(bad)
@@ -208,7 +231,12 @@ impl Columns {
                     .is_ok_and(|k| k.param.shape == crate::schema::Shape::Count)
             })
             .collect();
-        let c = Columns { keys, whole, kinds };
+        let c = Columns {
+            keys,
+            whole,
+            kinds,
+            tv,
+        };
         if c.header() != h {
             return Err(bad());
         }
@@ -237,7 +265,7 @@ impl Columns {
         }
         for &k in &self.kinds {
             let Some(o) = row.results.get(k) else {
-                f.extend(std::iter::repeat_n(String::new(), PER_CONTROLLER));
+                f.extend(std::iter::repeat_n(String::new(), self.per_controller()));
                 continue;
             };
             for j in 0..2 {
@@ -245,6 +273,9 @@ impl Columns {
                     f.push(m.map(&mut num).unwrap_or_default());
                 }
                 f.push(o.clamped[j].to_string());
+                if self.tv {
+                    f.push(o.tv[j].map(&mut num).unwrap_or_default());
+                }
             }
             match &o.status {
                 RowStatus::Ok => f.extend(["ok".to_string(), String::new(), String::new()]),
@@ -261,74 +292,23 @@ impl Columns {
 
     /// Parses one record. The error says which field is wrong.
     pub fn parse(&self, rec: &csv::StringRecord) -> Result<Row, RowError> {
-        let want = 2 + self.keys.len() + PER_CONTROLLER * self.kinds.len();
+        let per = self.per_controller();
+        let want = 2 + self.keys.len() + per * self.kinds.len();
         if rec.len() != want {
             return Err(RowError::Fields {
                 got: rec.len(),
                 want,
             });
         }
-        let field = |i: usize| rec.get(i).unwrap_or("");
-        let int = |i: usize| -> Result<u64, RowError> {
-            field(i).parse().map_err(|_| RowError::NotWhole {
-                field: i + 1,
-                text: field(i).to_string(),
-            })
-        };
-        let num = |i: usize| -> Result<f64, RowError> {
-            field(i).parse().map_err(|_| RowError::NotNumber {
-                field: i + 1,
-                text: field(i).to_string(),
-            })
-        };
-        let opt = |i: usize| -> Result<Option<f64>, RowError> {
-            if field(i).is_empty() {
-                Ok(None)
-            } else {
-                num(i).map(Some)
-            }
-        };
-        let index = int(0)?;
-        let seed = int(1)?;
+        let r = Record(rec);
+        let index = r.int(0)?;
+        let seed = r.int(1)?;
         let values = (0..self.keys.len())
-            .map(|i| num(2 + i))
+            .map(|i| r.num(2 + i))
             .collect::<Result<Vec<_>, _>>()?;
         let mut results = ByController::new();
         for (n, &k) in self.kinds.iter().enumerate() {
-            let b = 2 + self.keys.len() + n * PER_CONTROLLER;
-            let mut o = RowOutcome {
-                msse: [None; 2],
-                mse: [None; 2],
-                msat: [None; 2],
-                ts: [None; 2],
-                clamped: [0; 2],
-                status: RowStatus::Ok,
-            };
-            for j in 0..2 {
-                let c = b + 5 * j;
-                o.msse[j] = opt(c)?;
-                o.mse[j] = opt(c + 1)?;
-                o.msat[j] = opt(c + 2)?;
-                o.ts[j] = opt(c + 3)?;
-                o.clamped[j] = int(c + 4)?;
-            }
-            o.status = match field(b + 10) {
-                "ok" => RowStatus::Ok,
-                "diverged" => RowStatus::Diverged {
-                    t_s: num(b + 11)?,
-                    cause: field(b + 12).to_string(),
-                },
-                "overflow" => RowStatus::Overflow {
-                    measures: field(b + 12).to_string(),
-                },
-                other => {
-                    return Err(RowError::Status {
-                        field: b + 11,
-                        text: other.to_string(),
-                    });
-                }
-            };
-            results.insert(k, o);
+            results.insert(k, self.outcome(&r, 2 + self.keys.len() + n * per)?);
         }
         Ok(Row {
             index,
@@ -336,6 +316,79 @@ impl Columns {
             values,
             results,
         })
+    }
+
+    /// One controller's outcome from the fields of record `r` from `b` on.
+    fn outcome(&self, r: &Record<'_>, b: usize) -> Result<RowOutcome, RowError> {
+        let mut o = RowOutcome {
+            msse: [None; 2],
+            mse: [None; 2],
+            msat: [None; 2],
+            ts: [None; 2],
+            clamped: [0; 2],
+            tv: [None; 2],
+            status: RowStatus::Ok,
+        };
+        for j in 0..2 {
+            let c = b + self.per_joint() * j;
+            o.msse[j] = r.opt(c)?;
+            o.mse[j] = r.opt(c + 1)?;
+            o.msat[j] = r.opt(c + 2)?;
+            o.ts[j] = r.opt(c + 3)?;
+            o.clamped[j] = r.int(c + 4)?;
+            if self.tv {
+                o.tv[j] = r.opt(c + 5)?;
+            }
+        }
+        let s = b + 2 * self.per_joint();
+        o.status = match r.field(s) {
+            "ok" => RowStatus::Ok,
+            "diverged" => RowStatus::Diverged {
+                t_s: r.num(s + 1)?,
+                cause: r.field(s + 2).to_string(),
+            },
+            "overflow" => RowStatus::Overflow {
+                measures: r.field(s + 2).to_string(),
+            },
+            other => {
+                return Err(RowError::Status {
+                    field: s + 1,
+                    text: other.to_string(),
+                });
+            }
+        };
+        Ok(o)
+    }
+}
+
+/// The fields of one CSV record, read by position; errors name the field (1-based).
+struct Record<'a>(&'a csv::StringRecord);
+
+impl Record<'_> {
+    fn field(&self, i: usize) -> &str {
+        self.0.get(i).unwrap_or("")
+    }
+
+    fn int(&self, i: usize) -> Result<u64, RowError> {
+        self.field(i).parse().map_err(|_| RowError::NotWhole {
+            field: i + 1,
+            text: self.field(i).to_string(),
+        })
+    }
+
+    fn num(&self, i: usize) -> Result<f64, RowError> {
+        self.field(i).parse().map_err(|_| RowError::NotNumber {
+            field: i + 1,
+            text: self.field(i).to_string(),
+        })
+    }
+
+    fn opt(&self, i: usize) -> Result<Option<f64>, RowError> {
+        if self.field(i).is_empty() {
+            Ok(None)
+        } else {
+            self.num(i).map(Some)
+        }
     }
 }
 
@@ -499,6 +552,7 @@ mod tests {
             keys: vec!["plant.m2".into(), "fnn.p".into()],
             whole: vec![false, true],
             kinds: ControllerKind::PAPER.to_vec(),
+            tv: true,
         }
     }
 
@@ -512,6 +566,7 @@ mod tests {
                 msat: [Some(2800.5), Some(1.0 / 3.0)],
                 ts: [Some(1.5), Some(0.0)],
                 clamped: [3, 0],
+                tv: [Some(0.25), None],
                 status: RowStatus::Ok,
             },
         );
@@ -523,6 +578,7 @@ mod tests {
                 msat: [None; 2],
                 ts: [None; 2],
                 clamped: [1, 2],
+                tv: [None; 2],
                 status: RowStatus::Diverged {
                     t_s: 0.001,
                     cause: "joint 1 speed 1.2e3 rad/s exceeds 1e3 rad/s, or \"so\"".into(),
@@ -552,6 +608,25 @@ mod tests {
         let h: Vec<String> = recs[0].iter().map(String::from).collect();
         assert_eq!(Columns::from_header(&h).unwrap(), c);
         assert_eq!(c.parse(&recs[1]).unwrap(), row(4));
+    }
+
+    #[test]
+    fn a_file_written_before_tv_reads_with_tv_na() {
+        let old = Columns {
+            tv: false,
+            ..cols()
+        };
+        let h = old.header();
+        assert!(!h.iter().any(|c| c.contains("_tv")), "{h:?}");
+        assert_eq!(h.len() + 4, cols().header().len());
+        assert_eq!(Columns::from_header(&h).unwrap(), old);
+        let fields = old.fields(&row(2));
+        let back = old.parse(&csv::StringRecord::from(fields)).unwrap();
+        let mut want = row(2);
+        for (_, o) in want.results.iter_mut() {
+            o.tv = [None; 2];
+        }
+        assert_eq!(back, want);
     }
 
     #[test]

@@ -262,6 +262,8 @@ pub struct Plan {
     /// The base values of the `--dist` keys (the nominal of `pct`).
     nominal: Vec<f64>,
     total: u64,
+    /// True when each run draws its own sensor noise ([`Plan::sensor_seed`]).
+    noise_per_run: bool,
 }
 
 /// Parses a number of a flag: Rust's float syntax, finite.
@@ -524,6 +526,10 @@ impl Plan {
             .map(|k| k.number(&base).unwrap_or(f64::NAN))
             .collect();
         check_pct_ends(&dist, &keys[vary.len()..], &nominal)?;
+        let seed_given = |p: &str| p == "sensor.seed";
+        let noise_per_run = base.sensor.noisy()
+            && !keys.iter().any(|k| seed_given(&k.param.path))
+            && !set_paths.iter().any(|(p, _)| seed_given(p));
         let spec = Spec {
             preset: args.preset.to_string(),
             set: args.set.to_vec(),
@@ -539,7 +545,19 @@ impl Plan {
             keys,
             nominal,
             total,
+            noise_per_run,
         })
+    }
+
+    /// The sensor seed of `point` when each run draws its own noise (the base has sensor
+    /// noise, and no `--vary` or `--set` gives `sensor.seed`): the run's seed mixed with the
+    /// preset's `sensor.seed`, cut to 53 bits (`run_seed(seed, sensor.seed) >> 11`), so runs
+    /// differ, `--seed` and the preset's seed both change them, and a row reproduces alone with
+    /// `--set sensor.seed=…` ([`Plan::reproduce`] adds it). `None` otherwise: every run uses
+    /// the base's.
+    pub fn sensor_seed(&self, point: &Point) -> Option<u64> {
+        self.noise_per_run
+            .then(|| run_seed(point.seed, self.base.sensor.seed) >> 11)
     }
 
     /// Runs in the whole sweep.
@@ -582,6 +600,7 @@ impl Plan {
                 .map(|k| k.param.shape == Shape::Count)
                 .collect(),
             kinds: self.kinds(),
+            tv: true,
         }
     }
 
@@ -606,6 +625,9 @@ impl Plan {
         for (k, &v) in self.keys.iter().zip(&point.values) {
             // Numeric keys of an existing scenario: setting cannot fail.
             let _ = k.set_number(&mut s, v);
+        }
+        if let Some(seed) = self.sensor_seed(point) {
+            s.sensor.seed = seed;
         }
         s
     }
@@ -663,7 +685,11 @@ impl Plan {
     /// The `--set` arguments that make `armlab run PRESET` run `point` alone, bit-identically:
     /// the sweep's `--set` flags, its `--controllers`, then each varied key.
     pub fn reproduce(&self, point: &Point) -> Vec<String> {
-        self.columns().set_args(self.spec.base_set(), &point.values)
+        let mut args = self.columns().set_args(self.spec.base_set(), &point.values);
+        if let Some(seed) = self.sensor_seed(point) {
+            args.push(format!("sensor.seed={seed}"));
+        }
+        args
     }
 }
 

@@ -1,5 +1,5 @@
-//! What a sweep amounts to: per controller and joint, the min / median / p95 / max of msse and
-//! mse over the runs where the controller ran to the end; the worst point (the run with the
+//! What a sweep amounts to: per controller and joint, the min / median / p95 / max of msse,
+//! mse and tv over the runs where the controller ran to the end; the worst point (the run with the
 //! largest msse on either joint) with its varied values; the runs where a controller diverged;
 //! and the share of runs where fuzzy + FNN's msse is at least 10× below computed torque's on
 //! both joints.
@@ -119,6 +119,8 @@ pub struct ControllerSummary {
     pub msse: [Option<Stats>; 2],
     /// mse per joint over its ok runs (rad²).
     pub mse: [Option<Stats>; 2],
+    /// tv per joint over its ok runs (N·m): the applied torque's mean change per step.
+    pub tv: [Option<Stats>; 2],
     /// Its worst ok run.
     pub worst: Option<Worst>,
     /// Its first diverged run.
@@ -160,6 +162,7 @@ pub struct Summary {
 struct ControllerTally {
     msse: [Vec<f64>; 2],
     mse: [Vec<f64>; 2],
+    tv: [Vec<f64>; 2],
     ok: u64,
     diverged: u64,
     worst: Option<(f64, u64, Vec<f64>, [f64; 2])>,
@@ -225,6 +228,7 @@ impl Builder {
                     for j in 0..2 {
                         a.msse[j].extend(o.msse[j]);
                         a.mse[j].extend(o.mse[j]);
+                        a.tv[j].extend(o.tv[j]);
                     }
                     if let [Some(x), Some(y)] = o.msse {
                         let m = x.max(y);
@@ -264,11 +268,13 @@ impl Builder {
         let controllers = self.acc.map(|_, a| {
             let mut a_msse = a.msse.clone();
             let mut a_mse = a.mse.clone();
+            let mut a_tv = a.tv.clone();
             ControllerSummary {
                 ok: a.ok,
                 diverged: a.diverged,
                 msse: [Stats::of(&mut a_msse[0]), Stats::of(&mut a_msse[1])],
                 mse: [Stats::of(&mut a_mse[0]), Stats::of(&mut a_mse[1])],
+                tv: [Stats::of(&mut a_tv[0]), Stats::of(&mut a_tv[1])],
                 worst: a.worst.as_ref().map(|(_, run, v, msse)| Worst {
                     run: *run,
                     values: self.values(v),
@@ -354,7 +360,7 @@ impl Summary {
         s
     }
 
-    /// The quantile table: per controller and joint, msse and mse's min, median, p95 and max,
+    /// The quantile table: per controller and joint, msse, mse and tv's min, median, p95 and max,
     /// with the runs that ran and diverged.
     fn write_quantiles(&self, s: &mut String) {
         let _ = writeln!(
@@ -364,7 +370,12 @@ impl Summary {
         );
         for (kind, c) in self.controllers.iter() {
             for j in 0..2 {
-                for (name, st) in [("msse rad", c.msse[j]), ("mse rad²", c.mse[j])] {
+                let rows = [
+                    ("msse rad", c.msse[j]),
+                    ("mse rad²", c.mse[j]),
+                    ("tv N·m", c.tv[j]),
+                ];
+                for (name, st) in rows {
                     let first = j == 0 && name.starts_with("msse");
                     let only_first = |v: u64| if first { v.to_string() } else { String::new() };
                     let _ = writeln!(
@@ -457,6 +468,7 @@ mod tests {
             msat: [None; 2],
             ts: [None; 2],
             clamped: [0; 2],
+            tv: [None; 2],
             status: if diverged {
                 RowStatus::Diverged {
                     t_s: 1.0,
@@ -474,6 +486,7 @@ mod tests {
             keys: vec!["plant.m2".into()],
             whole: vec![false],
             kinds: ControllerKind::PAPER.to_vec(),
+            tv: true,
         };
         let spec = Spec {
             preset: "case1-m2-3".into(),

@@ -24,6 +24,7 @@ fn outcome(msse: f64, diverged: bool) -> RowOutcome {
             msat: [None; 2],
             ts: [None; 2],
             clamped: [7, 0],
+            tv: [None; 2],
             status: RowStatus::Diverged {
                 t_s: 2.5,
                 cause: "joint 1 speed 1.0e3 rad/s exceeds 1e3 rad/s".into(),
@@ -36,6 +37,7 @@ fn outcome(msse: f64, diverged: bool) -> RowOutcome {
         msat: [Some(2500.0 + msse * 1e4), Some(400.0)],
         ts: [Some(1.5), Some(0.5)],
         clamped: [0, 3],
+        tv: [Some(0.1), Some(0.2)],
         status: RowStatus::Ok,
     }
 }
