@@ -14,8 +14,13 @@ use armlab::preset;
 use armlab::sim::{ControllerKind, Lab};
 
 fn count(stem: &str, kinds: &[ControllerKind]) {
+    count_with(stem, kinds, |_| {});
+}
+
+fn count_with(stem: &str, kinds: &[ControllerKind], f: impl Fn(&mut armlab::sim::Scenario)) {
     let mut scn = preset::parse(preset::builtin(stem).unwrap()).unwrap();
     scn.lab.controllers = kinds.to_vec();
+    f(&mut scn);
     let mut lab = Lab::new(scn);
     let before = allocations();
     let mut steps = 0u64;
@@ -45,4 +50,15 @@ fn stepping_allocates_nothing() {
 #[test]
 fn stepping_four_controllers_allocates_nothing() {
     count("case2-b100", ControllerKind::ALL);
+}
+
+#[test]
+fn stepping_with_noise_delay_filter_and_lag_allocates_nothing() {
+    count_with("case1-m2-3", ControllerKind::ALL, |s| {
+        s.sensor.noise_rad = [1e-4, 1e-4];
+        s.sensor.seed = 3;
+        s.sensor.filter_hz = 100.0;
+        s.sensor.delay_steps = 1000;
+        s.actuator.lag_s = 0.002;
+    });
 }

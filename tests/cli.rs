@@ -15,6 +15,8 @@ mod labels;
 mod output;
 #[path = "cli/presets.rs"]
 mod presets;
+#[path = "cli/realism.rs"]
+mod realism;
 #[path = "cli/rel3_cli.rs"]
 mod rel3_cli;
 #[path = "cli/rel_cli.rs"]

@@ -10,5 +10,7 @@ mod divergence;
 mod model;
 #[path = "sim/props.rs"]
 mod props;
+#[path = "sim/realism.rs"]
+mod realism;
 #[path = "sim/regression.rs"]
 mod regression;

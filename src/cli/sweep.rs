@@ -107,7 +107,9 @@ fn write_meta(out: &Path, meta: &SweepMeta) -> Result<(), String> {
 fn summarise(out: &Path, meta: &SweepMeta, runs: u64) -> Result<Summary, String> {
     let columns = meta.layout().map_err(|e| e.to_string())?;
     let mut expect = Expect::of_meta(meta).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut b = Builder::new(&columns, &meta.spec);
+    let base = serde_json::from_value::<crate::sim::Scenario>(meta.base.clone()).ok();
+    let mut b = Builder::new(&columns, &meta.spec)
+        .with_noise_per_run(base.and_then(|b| meta.spec.noise_per_run(&b)));
     for_each_row(out, &columns, expect.len(), |row| {
         expect.check(&row)?;
         b.add(&row);

@@ -102,6 +102,21 @@ pub struct Spec {
 }
 
 impl Spec {
+    /// True when a `--vary`, `--dist` or `--set` gives `sensor.seed` (every run then takes
+    /// that seed, not one of its own).
+    pub fn gives_sensor_seed(&self) -> bool {
+        let named = |k: &str| k.trim() == SENSOR_SEED;
+        self.vary.iter().any(|v| named(&v.key))
+            || self.dist.iter().any(|d| named(&d.key))
+            || set_paths(&self.set).is_ok_and(|s| s.iter().any(|(p, _)| named(p)))
+    }
+
+    /// The preset's sensor seed when each run of this sweep of `base` draws its own sensor
+    /// noise ([`run_sensor_seed`]): `base` has sensor noise and no flag gives the seed.
+    pub fn noise_per_run(&self, base: &Scenario) -> Option<u64> {
+        (base.sensor.noisy() && !self.gives_sensor_seed()).then_some(base.sensor.seed)
+    }
+
     /// The `--set` arguments every run shares: the sweep's `--set` flags, then its
     /// `--controllers` as `lab.controllers=…`.
     pub fn base_set(&self) -> Vec<String> {
@@ -262,8 +277,9 @@ pub struct Plan {
     /// The base values of the `--dist` keys (the nominal of `pct`).
     nominal: Vec<f64>,
     total: u64,
-    /// True when each run draws its own sensor noise ([`Plan::sensor_seed`]).
-    noise_per_run: bool,
+    /// The preset's sensor seed when each run draws its own sensor noise
+    /// ([`Spec::noise_per_run`]).
+    noise_per_run: Option<u64>,
 }
 
 /// Parses a number of a flag: Rust's float syntax, finite.
@@ -463,6 +479,17 @@ pub fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The key of the sensor's seed.
+const SENSOR_SEED: &str = "sensor.seed";
+
+/// The sensor seed of the run seeded `seed` in a sweep whose preset's sensor seed is `base`,
+/// when each run draws its own noise ([`Spec::noise_per_run`]): `run_seed(seed, base) >> 11`,
+/// 53 bits (the schema's range), so runs differ, `--seed` and the preset's seed both change
+/// them, and a row reproduces alone with `--set sensor.seed=…`.
+pub fn run_sensor_seed(seed: u64, base: u64) -> u64 {
+    run_seed(seed, base) >> 11
+}
+
 /// The seed of run `index` of a sweep seeded `seed`; distinct for distinct indices.
 pub fn run_seed(seed: u64, index: u64) -> u64 {
     splitmix64(splitmix64(seed) ^ index)
@@ -526,10 +553,6 @@ impl Plan {
             .map(|k| k.number(&base).unwrap_or(f64::NAN))
             .collect();
         check_pct_ends(&dist, &keys[vary.len()..], &nominal)?;
-        let seed_given = |p: &str| p == "sensor.seed";
-        let noise_per_run = base.sensor.noisy()
-            && !keys.iter().any(|k| seed_given(&k.param.path))
-            && !set_paths.iter().any(|(p, _)| seed_given(p));
         let spec = Spec {
             preset: args.preset.to_string(),
             set: args.set.to_vec(),
@@ -539,6 +562,7 @@ impl Plan {
             seed: args.seed.unwrap_or(0),
             dist,
         };
+        let noise_per_run = spec.noise_per_run(&base);
         Ok(Plan {
             spec,
             base,
@@ -549,15 +573,12 @@ impl Plan {
         })
     }
 
-    /// The sensor seed of `point` when each run draws its own noise (the base has sensor
-    /// noise, and no `--vary` or `--set` gives `sensor.seed`): the run's seed mixed with the
-    /// preset's `sensor.seed`, cut to 53 bits (`run_seed(seed, sensor.seed) >> 11`), so runs
-    /// differ, `--seed` and the preset's seed both change them, and a row reproduces alone with
-    /// `--set sensor.seed=…` ([`Plan::reproduce`] adds it). `None` otherwise: every run uses
-    /// the base's.
+    /// The sensor seed of `point` when each run draws its own noise ([`run_sensor_seed`];
+    /// [`Plan::reproduce`] adds it to the `--set` arguments). `None` otherwise: every run
+    /// uses the base's.
     pub fn sensor_seed(&self, point: &Point) -> Option<u64> {
         self.noise_per_run
-            .then(|| run_seed(point.seed, self.base.sensor.seed) >> 11)
+            .map(|base| run_sensor_seed(point.seed, base))
     }
 
     /// Runs in the whole sweep.

@@ -165,7 +165,7 @@ struct ControllerTally {
     tv: [Vec<f64>; 2],
     ok: u64,
     diverged: u64,
-    worst: Option<(f64, u64, Vec<f64>, [f64; 2])>,
+    worst: Option<(f64, u64, Vec<f64>, [f64; 2], u64)>,
     first_diverged: Option<FirstDiverged>,
 }
 
@@ -174,6 +174,8 @@ pub struct Builder {
     keys: Vec<String>,
     columns: Columns,
     set: Vec<String>,
+    /// The preset's sensor seed when each run draws its own noise.
+    noise_per_run: Option<u64>,
     acc: ByController<ControllerTally>,
     rows: u64,
     claim: Option<(u64, u64)>,
@@ -188,12 +190,21 @@ impl Builder {
             keys: columns.keys.clone(),
             columns: columns.clone(),
             set: spec.base_set(),
+            noise_per_run: None,
             acc: ByController::from_kinds(columns.kinds.iter().copied(), |_| {
                 ControllerTally::default()
             }),
             rows: 0,
             claim: both.then_some((0, 0)),
         }
+    }
+
+    /// The builder of a sweep whose runs each draw their own sensor noise from the preset's
+    /// sensor seed `base` ([`crate::sweep::spec::Spec::noise_per_run`]), so that the worst
+    /// run's command carries its seed.
+    pub fn with_noise_per_run(mut self, base: Option<u64>) -> Self {
+        self.noise_per_run = base;
+        self
     }
 
     fn values(&self, v: &[f64]) -> Values {
@@ -233,7 +244,7 @@ impl Builder {
                     if let [Some(x), Some(y)] = o.msse {
                         let m = x.max(y);
                         if a.worst.as_ref().is_none_or(|w| m > w.0) {
-                            a.worst = Some((m, row.index, row.values.clone(), [x, y]));
+                            a.worst = Some((m, row.index, row.values.clone(), [x, y], row.seed));
                         }
                     }
                 }
@@ -259,8 +270,13 @@ impl Builder {
     }
 
     /// The `--set` arguments that run a point of these values alone.
-    fn reproduce(&self, values: &[f64]) -> Vec<String> {
-        self.columns.set_args(self.set.clone(), values)
+    fn reproduce(&self, values: &[f64], seed: u64) -> Vec<String> {
+        let mut args = self.columns.set_args(self.set.clone(), values);
+        if let Some(base) = self.noise_per_run {
+            let seed = super::spec::run_sensor_seed(seed, base);
+            args.push(format!("sensor.seed={seed}"));
+        }
+        args
     }
 
     /// The summary of the rows added, for the CSV `out` that should hold `runs` runs.
@@ -275,11 +291,11 @@ impl Builder {
                 msse: [Stats::of(&mut a_msse[0]), Stats::of(&mut a_msse[1])],
                 mse: [Stats::of(&mut a_mse[0]), Stats::of(&mut a_mse[1])],
                 tv: [Stats::of(&mut a_tv[0]), Stats::of(&mut a_tv[1])],
-                worst: a.worst.as_ref().map(|(_, run, v, msse)| Worst {
+                worst: a.worst.as_ref().map(|(_, run, v, msse, seed)| Worst {
                     run: *run,
                     values: self.values(v),
                     msse: *msse,
-                    set: self.reproduce(v),
+                    set: self.reproduce(v, *seed),
                 }),
                 first_diverged: a.first_diverged.clone(),
             }
