@@ -158,6 +158,9 @@ pub struct Summary {
     pub ff_beats_ct_10x: Option<Claim>,
 }
 
+/// The worst run so far: its larger msse, index, varied values, msse per joint and seed.
+type WorstSoFar = (f64, u64, Vec<f64>, [f64; 2], u64);
+
 #[derive(Default)]
 struct ControllerTally {
     msse: [Vec<f64>; 2],
@@ -165,7 +168,7 @@ struct ControllerTally {
     tv: [Vec<f64>; 2],
     ok: u64,
     diverged: u64,
-    worst: Option<(f64, u64, Vec<f64>, [f64; 2], u64)>,
+    worst: Option<WorstSoFar>,
     first_diverged: Option<FirstDiverged>,
 }
 
