@@ -19,6 +19,10 @@ pub fn paper_reports() -> Vec<Report> {
             let mut evidence = crate::report::verdict::Evidence::new(&lab);
             lab.run_to_end(|s| evidence.push(s));
             let mut rep = Report::new(stem, &lab);
+            // The paper has no tv: its tables and JSON have the paper's measures only.
+            for (_, c) in rep.controllers.iter_mut() {
+                c.tv = [None; 2];
+            }
             crate::report::verdict::attach(&mut rep, &evidence);
             rep
         })

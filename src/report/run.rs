@@ -21,8 +21,9 @@ pub struct ControllerReport {
     pub ts: [Option<f64>; 2],
     /// The larger of the two settling times (s), as the paper reports one figure.
     pub ts_max: Option<f64>,
-    /// Mean |τ(k) − τ(k − 1)| of the applied torque per joint (N·m): chattering.
-    #[serde(default)]
+    /// Mean |τ(k) − τ(k − 1)| of the applied torque per joint (N·m): chattering. Not a paper
+    /// measure: `armlab paper` leaves it out (both `None`, not serialised).
+    #[serde(default, skip_serializing_if = "none_of_two")]
     pub tv: [Option<f64>; 2],
     /// Steps in which each joint's torque was clamped.
     pub clamped_steps: [u64; 2],
@@ -40,6 +41,10 @@ pub struct ControllerReport {
     /// for `armlab paper`; absent elsewhere).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub verdicts: Option<crate::report::verdict::Verdicts>,
+}
+
+fn none_of_two(v: &[Option<f64>; 2]) -> bool {
+    v.iter().all(Option::is_none)
 }
 
 /// How a controller's run ended, as reported: the run's own status, or `overflow` when it ran
