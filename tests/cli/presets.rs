@@ -316,8 +316,9 @@ fn diverge_demo_diverges_with_status_3_and_the_other_runs_on() {
         .iter()
         .position(|l| l.starts_with("computed torque"))
         .unwrap();
-    assert_eq!(rows[ff].matches("n/a").count(), 4, "{}", rows[ff]);
-    assert_eq!(rows[ff + 1].matches("n/a").count(), 4, "{}", rows[ff + 1]);
+    // The four paper measures and tv.
+    assert_eq!(rows[ff].matches("n/a").count(), 5, "{}", rows[ff]);
+    assert_eq!(rows[ff + 1].matches("n/a").count(), 5, "{}", rows[ff + 1]);
     assert!(!rows[ct].contains("n/a"), "{}", rows[ct]);
     // The diagnostic names the controller, its time and cause (issue 13: no "see above").
     assert!(
