@@ -102,6 +102,21 @@ pub struct Spec {
 }
 
 impl Spec {
+    /// True when a `--vary`, `--dist` or `--set` gives `sensor.seed` (every run then takes
+    /// that seed, not one of its own).
+    pub fn gives_sensor_seed(&self) -> bool {
+        let named = |k: &str| k.trim() == SENSOR_SEED;
+        self.vary.iter().any(|v| named(&v.key))
+            || self.dist.iter().any(|d| named(&d.key))
+            || set_paths(&self.set).is_ok_and(|s| s.iter().any(|(p, _)| named(p)))
+    }
+
+    /// The preset's sensor seed when each run of this sweep of `base` draws its own sensor
+    /// noise ([`run_sensor_seed`]): `base` has sensor noise and no flag gives the seed.
+    pub fn noise_per_run(&self, base: &Scenario) -> Option<u64> {
+        (base.sensor.noisy() && !self.gives_sensor_seed()).then_some(base.sensor.seed)
+    }
+
     /// The `--set` arguments every run shares: the sweep's `--set` flags, then its
     /// `--controllers` as `lab.controllers=…`.
     pub fn base_set(&self) -> Vec<String> {
@@ -262,6 +277,9 @@ pub struct Plan {
     /// The base values of the `--dist` keys (the nominal of `pct`).
     nominal: Vec<f64>,
     total: u64,
+    /// The preset's sensor seed when each run draws its own sensor noise
+    /// ([`Spec::noise_per_run`]).
+    noise_per_run: Option<u64>,
 }
 
 /// Parses a number of a flag: Rust's float syntax, finite.
@@ -461,6 +479,17 @@ pub fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The key of the sensor's seed.
+const SENSOR_SEED: &str = "sensor.seed";
+
+/// The sensor seed of the run seeded `seed` in a sweep whose preset's sensor seed is `base`,
+/// when each run draws its own noise ([`Spec::noise_per_run`]): `run_seed(seed, base) >> 11`,
+/// 53 bits (the schema's range), so runs differ, `--seed` and the preset's seed both change
+/// them, and a row reproduces alone with `--set sensor.seed=…`.
+pub fn run_sensor_seed(seed: u64, base: u64) -> u64 {
+    run_seed(seed, base) >> 11
+}
+
 /// The seed of run `index` of a sweep seeded `seed`; distinct for distinct indices.
 pub fn run_seed(seed: u64, index: u64) -> u64 {
     splitmix64(splitmix64(seed) ^ index)
@@ -533,13 +562,23 @@ impl Plan {
             seed: args.seed.unwrap_or(0),
             dist,
         };
+        let noise_per_run = spec.noise_per_run(&base);
         Ok(Plan {
             spec,
             base,
             keys,
             nominal,
             total,
+            noise_per_run,
         })
+    }
+
+    /// The sensor seed of `point` when each run draws its own noise ([`run_sensor_seed`];
+    /// [`Plan::reproduce`] adds it to the `--set` arguments). `None` otherwise: every run
+    /// uses the base's.
+    pub fn sensor_seed(&self, point: &Point) -> Option<u64> {
+        self.noise_per_run
+            .map(|base| run_sensor_seed(point.seed, base))
     }
 
     /// Runs in the whole sweep.
@@ -582,6 +621,7 @@ impl Plan {
                 .map(|k| k.param.shape == Shape::Count)
                 .collect(),
             kinds: self.kinds(),
+            tv: true,
         }
     }
 
@@ -606,6 +646,9 @@ impl Plan {
         for (k, &v) in self.keys.iter().zip(&point.values) {
             // Numeric keys of an existing scenario: setting cannot fail.
             let _ = k.set_number(&mut s, v);
+        }
+        if let Some(seed) = self.sensor_seed(point) {
+            s.sensor.seed = seed;
         }
         s
     }
@@ -663,7 +706,11 @@ impl Plan {
     /// The `--set` arguments that make `armlab run PRESET` run `point` alone, bit-identically:
     /// the sweep's `--set` flags, its `--controllers`, then each varied key.
     pub fn reproduce(&self, point: &Point) -> Vec<String> {
-        self.columns().set_args(self.spec.base_set(), &point.values)
+        let mut args = self.columns().set_args(self.spec.base_set(), &point.values);
+        if let Some(seed) = self.sensor_seed(point) {
+            args.push(format!("sensor.seed={seed}"));
+        }
+        args
     }
 }
 
