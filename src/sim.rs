@@ -8,6 +8,7 @@ pub mod fuzzy;
 pub mod integrator;
 pub mod kind;
 pub mod lab;
+pub mod lanes;
 pub mod metrics;
 pub mod model;
 pub mod param;

@@ -20,6 +20,7 @@
 pub mod check;
 pub mod engine;
 pub mod error;
+pub mod lanes;
 pub mod rows;
 pub mod shard;
 pub mod spec;

@@ -20,6 +20,8 @@
 //! Batched per input with [`exp_lanes`], it costs less than the 2p calls into the system's
 //! libm it replaces.
 
+pub(crate) mod lane_math;
+
 /// 1.5·2⁵²: adding and subtracting it rounds a double of magnitude < 2⁵¹ to an integer.
 const TOINT: f64 = 1.5 / f64::EPSILON;
 /// 2/π.

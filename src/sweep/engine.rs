@@ -93,7 +93,10 @@ pub fn execute<E>(
     let n = todo.len();
     let jobs = jobs.clamp(1, n.clamp(1, 1024) as usize);
     let next = AtomicU64::new(0);
-    let window = AHEAD * jobs as u64;
+    // Runs are taken `span` at a time: one on the scalar path, L for the lane engine.
+    let width = super::lanes::width();
+    let span = width.max(1) as u64;
+    let window = AHEAD * jobs as u64 * span;
     let written = Written::new();
     let abort = AtomicBool::new(false);
     let halted = || stop.load(Ordering::Relaxed) || abort.load(Ordering::Relaxed);
@@ -108,20 +111,27 @@ pub fn execute<E>(
         if halted() {
             break;
         }
-        let p = next.fetch_add(1, Ordering::Relaxed);
+        let p = next.fetch_add(span, Ordering::Relaxed);
         if p >= n {
             break;
         }
-        written.wait_for(p, window, halted);
+        let end = (p + span).min(n);
+        written.wait_for(end - 1, window, halted);
         if halted() {
             break;
         }
         // A run in flight when the stop flag is set is dropped whole; one that finished
         // is kept.
-        let row = run_one(plan, todo.index(p), stop);
-        let dropped = row.is_none();
-        if tx.send((p, row)).is_err() || dropped {
-            break;
+        let rows = if width == 0 {
+            vec![run_one(plan, todo.index(p), stop)]
+        } else {
+            super::lanes::run_span(plan, todo, (p, end), width, stop)
+        };
+        for (q, row) in (p..).zip(rows) {
+            let dropped = row.is_none();
+            if tx.send((q, row)).is_err() || dropped {
+                return;
+            }
         }
     };
     std::thread::scope(|s| {

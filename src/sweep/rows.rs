@@ -58,6 +58,30 @@ pub struct RowOutcome {
 }
 
 impl RowOutcome {
+    /// The outcome of a controller whose run ended with measures `m`, `clamped` steps and
+    /// `status` after `samples` samples.
+    pub fn of(
+        m: [crate::sim::metrics::JointMeasures; 2],
+        clamped: [u64; 2],
+        status: RunStatus,
+        samples: u64,
+    ) -> RowOutcome {
+        RowOutcome {
+            msse: [m[0].msse, m[1].msse],
+            mse: [m[0].mse, m[1].mse],
+            msat: [m[0].msat, m[1].msat],
+            ts: [m[0].ts, m[1].ts],
+            clamped,
+            status: match status {
+                RunStatus::Ok => overflowed(&m, samples),
+                RunStatus::Diverged { t_s, cause } => RowStatus::Diverged {
+                    t_s,
+                    cause: cause.to_string(),
+                },
+            },
+        }
+    }
+
     /// True when the controller diverged.
     pub fn diverged(&self) -> bool {
         matches!(self.status, RowStatus::Diverged { .. })
@@ -107,21 +131,13 @@ impl Row {
     /// The row of a finished `lab`.
     pub fn of_lab(index: u64, seed: u64, values: Vec<f64>, lab: &Lab) -> Row {
         let results = ByController::from_kinds(lab.kinds(), |k| {
-            let m = lab.measures(k);
-            RowOutcome {
-                msse: [m[0].msse, m[1].msse],
-                mse: [m[0].mse, m[1].mse],
-                msat: [m[0].msat, m[1].msat],
-                ts: [m[0].ts, m[1].ts],
-                clamped: lab.clamped_steps(k),
-                status: match lab.status(k) {
-                    RunStatus::Ok => overflowed(&m, lab.run(k).map_or(0, |r| r.samples())),
-                    RunStatus::Diverged { t_s, cause } => RowStatus::Diverged {
-                        t_s,
-                        cause: cause.to_string(),
-                    },
-                },
-            }
+            let samples = lab.run(k).map_or(0, |r| r.samples());
+            RowOutcome::of(
+                lab.measures(k),
+                lab.clamped_steps(k),
+                lab.status(k),
+                samples,
+            )
         });
         Row {
             index,
