@@ -9,6 +9,8 @@ mod pty;
 
 #[path = "sweep/cli.rs"]
 mod cli;
+#[path = "sweep/lanes.rs"]
+mod lanes;
 #[path = "sweep/map.rs"]
 mod map;
 #[path = "sweep/rel_round3.rs"]
