@@ -213,7 +213,7 @@ fn every_lane_is_the_scalar_lab_in_the_library() {
             .iter()
             .any(|s| matches!(s, RunStatus::Diverged { .. }))
     );
-    assert!(statuses.iter().any(|s| *s == RunStatus::Ok));
+    assert!(statuses.contains(&RunStatus::Ok));
 }
 
 #[test]
