@@ -8,7 +8,7 @@
 use super::{
     C1, C2, C3, C4, C5, C6, EXP_SHIFT, EXP_TAB, HIGH_WORD_LIMIT, HIGH_WORD_PIO4, HIGH_WORD_TINY,
     INV_LN2_N, INV_PIO2, LN2_HI_N, LN2_LO_N, PIO2_1, PIO2_1T, S1, S2, S3, S4, S5, S6, TOINT, exp,
-    exponent, sin_cos,
+    sin_cos,
 };
 use crate::sim::lanes::simd::Lane;
 
@@ -51,48 +51,43 @@ fn kernel_cos<V: Lane>(x: V, y: V) -> V {
     w + (((k::<V>(1.0) - w) - hz) + (z * r - x * y))
 }
 
-#[inline(always)]
-fn flag(b: bool) -> f64 {
-    f64::from_bits(if b { u64::MAX } else { 0 })
-}
+/// |x| at and above which the reduction here is not used (high word `HIGH_WORD_LIMIT`).
+const LIMIT: f64 = f64::from_bits((HIGH_WORD_LIMIT as u64) << 32);
+/// |x| below which sin x = x (high word below `HIGH_WORD_TINY`).
+const TINY: f64 = f64::from_bits((HIGH_WORD_TINY as u64) << 32);
+/// |x| below which no reduction is needed (high word at most `HIGH_WORD_PIO4`).
+const PIO4_ABOVE: f64 = f64::from_bits((HIGH_WORD_PIO4 as u64 + 1) << 32);
+/// 2⁻¹⁶.
+const TWO_M16: f64 = 1.0 / 65536.0;
 
-/// (sin x, cos x) of every lane, bit for bit [`super::sin_cos`] of each.
+/// (sin x, cos x) of every lane, bit for bit [`super::sin_cos`] of each. The scalar tests on
+/// the high word and the exponents are the same tests on magnitudes: high < h ⟺ |x| <
+/// from_bits(h·2³²), and exponent(y0) ≥ e − 16 ⟺ |y0| ≥ 2^(e − 1023 − 16).
 #[inline(always)]
 pub fn sin_cos_lanes<V: Lane>(x: V) -> (V, V) {
+    let (ones, none) = (k::<V>(f64::from_bits(u64::MAX)), k::<V>(0.0));
+    let ax = x.abs();
+    let small = ax.lt(k(PIO4_ABOVE));
     let z = x * k(INV_PIO2) + k(TOINT);
     let fnv = z - k(TOINT);
     let r = x - fnv * k(PIO2_1);
     let w = fnv * k(PIO2_1T);
     let y0 = r - w;
-    let (mut xs, mut zs, mut ys) = ([0.0; MAX_L], [0.0; MAX_L], [0.0; MAX_L]);
-    x.store(&mut xs);
-    z.store(&mut zs);
-    y0.store(&mut ys);
-    let (mut small, mut odd, mut flip) = ([0.0; MAX_L], [0.0; MAX_L], [0.0; MAX_L]);
-    let mut rare = false;
-    for i in 0..V::L {
-        let high = (xs[i].to_bits() >> 32) as u32 & 0x7fff_ffff;
-        let ex = (high >> 20) as i32;
-        let is_small = high <= HIGH_WORD_PIO4;
-        rare |= !(HIGH_WORD_TINY..HIGH_WORD_LIMIT).contains(&high)
-            || (!is_small && ex - exponent(ys[i]) > 16);
-        // z = 1.5·2⁵² + n exactly: the low bits of its pattern are n mod 4.
-        let n = zs[i].to_bits();
-        small[i] = flag(is_small);
-        odd[i] = flag(!is_small && n & 1 == 1);
-        flip[i] = flag(!is_small && (n >> 1) & 1 == 1);
-    }
-    if rare {
+    // One round of the reduction is enough (the scalar code's ex − exponent(y0) ≤ 16).
+    let one_round = y0.abs().ge(ax.exp_floor() * k(TWO_M16));
+    let in_range = ax.ge(k(TINY)).select(ax.lt(k(LIMIT)), none);
+    if !in_range.select(small.select(ones, one_round), none).all() {
+        let mut xs = [0.0; MAX_L];
+        x.store(&mut xs);
         return rare_sin_cos(&xs[..V::L]);
     }
-    let small = V::load(&small);
     let y0 = small.select(x, y0);
-    let y1 = small.select(k(0.0), (r - y0) - w);
+    let y1 = small.select(none, (r - y0) - w);
     let s = small.select(kernel_sin_plain(x), kernel_sin_tail(y0, y1));
     let c = kernel_cos(y0, y1);
-    let odd = V::load(&odd);
+    // Quadrant n mod 4 (0 where no reduction was needed).
+    let (odd, flip) = V::quadrant(small.select(k(TOINT), z));
     let (sn, cs) = (odd.select(c, s), odd.select(-s, c));
-    let flip = V::load(&flip);
     (flip.select(-sn, sn), flip.select(-cs, cs))
 }
 

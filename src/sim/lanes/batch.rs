@@ -108,10 +108,13 @@ impl<V: Lane> FfLanes<V> {
         tau
     }
 
-    /// `FuzzyFnn::is_finite` of lane i.
-    fn finite(&self, i: usize) -> bool {
-        self.fnn.iter().all(|f| f.finite.lane(i).to_bits() != 0)
-            && self.prev.iter().all(|v| v.lane(i).is_finite())
+    /// `FuzzyFnn::is_finite` of each lane.
+    fn finite(&self) -> [bool; 4] {
+        let nets = self.fnn.each_ref().map(|f| lanes_of(f.finite));
+        let prev = self.prev.map(lanes_of);
+        [0, 1, 2, 3].map(|i| {
+            nets.iter().all(|m| m[i].to_bits() != 0) && prev.iter().all(|v| v[i].is_finite())
+        })
     }
 
     /// Lane i's networks as new (a stopped controller's lane, kept finite).
@@ -311,9 +314,10 @@ impl<V: Lane> Batch<'_, V> {
     fn sample(&mut self, c: usize, r: &RefLanes<V>, req: &Pair<V>, live: &[bool; 4]) -> Pair<V> {
         let mut tau = [[0.0; 4]; 2];
         let kl = &mut self.kinds[c];
+        let (req, rq, q) = (req.map(lanes_of), r.q.map(lanes_of), kl.arm.q.map(lanes_of));
         for i in (0..V::L).filter(|&i| live[i]) {
             let scn = self.lanes[i];
-            let requested = Vector2::new(req[0].lane(i), req[1].lane(i));
+            let requested = Vector2::new(req[0][i], req[1][i]);
             if let Some(j) = (0..2).find(|&j| !requested[j].is_finite()) {
                 let t_s = self.k as f64 * scn.sim.dt_s;
                 let cause = DivergenceCause::NonFiniteTorque { joint: j + 1 };
@@ -324,8 +328,7 @@ impl<V: Lane> Batch<'_, V> {
             let (t, clamped) = clamp_torque(&requested, scn.plant.tau_max);
             let o = &mut kl.out[i];
             for j in 0..2 {
-                let e = r.q[j].lane(i) - kl.arm.q[j].lane(i);
-                o.metrics[j].push(e, t[j]);
+                o.metrics[j].push(rq[j][i] - q[j][i], t[j]);
                 o.clamped[j] += u64::from(clamped[j]);
                 tau[j][i] = t[j];
             }
@@ -340,17 +343,18 @@ impl<V: Lane> Batch<'_, V> {
     fn advance(&mut self, c: usize, new: ArmLanes<V>, live: &[bool; 4]) {
         let kl = &mut self.kinds[c];
         let mut keep = [0.0; 4];
+        let (nq, ndq) = (new.q.map(lanes_of), new.dq.map(lanes_of));
+        let finite = match &kl.law {
+            Law::FuzzyFnn(ff) => ff.finite(),
+            Law::ComputedTorque(_) => [true; 4],
+        };
         for i in 0..V::L {
             if !(live[i] && kl.alive[i]) {
                 continue;
             }
             let scn = self.lanes[i];
-            let q = [new.q[0].lane(i), new.q[1].lane(i)];
-            let dq = [new.dq[0].lane(i), new.dq[1].lane(i)];
-            let finite = match &kl.law {
-                Law::FuzzyFnn(ff) => ff.finite(i),
-                Law::ComputedTorque(_) => true,
-            };
+            let (q, dq) = ([nq[0][i], nq[1][i]], [ndq[0][i], ndq[1][i]]);
+            let finite = finite[i];
             if let Some(cause) = check(scn, q, dq, finite) {
                 let t_s = self.k as f64 * scn.sim.dt_s + scn.sim.dt_s;
                 kl.out[i].status = RunStatus::Diverged { t_s, cause };
@@ -371,6 +375,14 @@ impl<V: Lane> Batch<'_, V> {
             dq: pick(&new.dq, &self.initial.dq),
         };
     }
+}
+
+/// The lanes of `v` (the first L of 4).
+#[inline(always)]
+fn lanes_of<V: Lane>(v: V) -> [f64; 4] {
+    let mut a = [0.0; 4];
+    v.store(&mut a);
+    a
 }
 
 /// `Run::check` and `Run::check_slow` on one lane's new state.

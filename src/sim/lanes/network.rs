@@ -85,18 +85,23 @@ impl<V: Lane> FnnLanes<V> {
     }
 
     /// τfn at (em, ėm) with the parameters before the update, and the update from L
-    /// (`Fnn::step` with `FnnUpdate::Before`).
+    /// (`Fnn::step` with `FnnUpdate::Before`); p's of the presets by code of their own size.
     #[inline(always)]
     pub fn step(&mut self, em: V, emd: V, l: V) -> V {
-        let (lw, lm, ls) = (self.mu[0] * l, self.mu[1] * l, self.mu[2] * l);
-        let first = !self.has_prev;
-        self.has_prev = true;
-        let x = [self.scale[0] * em, self.scale[1] * emd];
-        let p = self.p;
+        match self.p {
+            2 => self.fused::<2>(em, emd, l),
+            3 => self.fused::<3>(em, emd, l),
+            5 => self.fused::<5>(em, emd, l),
+            7 => self.fused::<7>(em, emd, l),
+            _ => self.fused::<MAX_P>(em, emd, l),
+        }
+    }
+
+    /// The memberships of both inputs, u = (x − m)/σ and 1/σ (`fused` in `fnn`).
+    #[inline(always)]
+    fn gaussians<const N: usize>(&self, p: usize, x: [V; 2]) -> [[[V; N]; 2]; 3] {
         let z = V::splat(0.0);
-        let mut mu = [[z; MAX_P]; 2];
-        let mut u = [[z; MAX_P]; 2];
-        let mut inv = [[z; MAX_P]; 2];
+        let (mut mu, mut u, mut inv) = ([[z; N]; 2], [[z; N]; 2], [[z; N]; 2]);
         for i in 0..2 {
             for j in 0..p {
                 inv[i][j] = V::splat(1.0) / self.sigma[i][j];
@@ -104,8 +109,20 @@ impl<V: Lane> FnnLanes<V> {
                 mu[i][j] = exp_lanes(-u[i][j] * u[i][j]);
             }
         }
+        [mu, u, inv]
+    }
+
+    #[inline(always)]
+    fn fused<const N: usize>(&mut self, em: V, emd: V, l: V) -> V {
+        let p = if N == MAX_P { self.p } else { N };
+        let (lw, lm, ls) = (self.mu[0] * l, self.mu[1] * l, self.mu[2] * l);
+        let first = !self.has_prev;
+        self.has_prev = true;
+        let x = [self.scale[0] * em, self.scale[1] * emd];
+        let [mu, u, inv] = self.gaussians::<N>(p, x);
+        let z = V::splat(0.0);
         let mut nonfinite = z;
-        let mut s = [[z; MAX_P]; 2];
+        let mut s = [[z; N]; 2];
         let mut out = z;
         for a in 0..p {
             for b in 0..p {

@@ -13,7 +13,7 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use wide::{f64x2, f64x4};
+use wide::{f64x2, f64x4, u64x2, u64x4};
 
 /// L doubles, operated on lane by lane. A mask is a `Self` whose lanes are all ones (true) or
 /// all zeros (false).
@@ -42,6 +42,13 @@ pub trait Lane:
     fn lt(self, b: Self) -> Self;
     /// Lane-wise a == b.
     fn eq(self, b: Self) -> Self;
+    /// Lane-wise a >= b.
+    fn ge(self, b: Self) -> Self;
+    /// 2^(e − 1023) for the biased exponent e of each lane (sign and mantissa cleared).
+    fn exp_floor(self) -> Self;
+    /// From z = 1.5·2⁵² + n (n an integer, |n| < 2⁵¹), the masks of n odd and of bit 1 of n
+    /// (the low bits of z's pattern are n mod 4).
+    fn quadrant(z: Self) -> (Self, Self);
     /// Lane-wise `if self { a } else { b }` (`self` a mask).
     fn select(self, a: Self, b: Self) -> Self;
     /// True when every lane of the mask is set.
@@ -84,6 +91,22 @@ impl Lane for f64 {
         mask(self == b)
     }
     #[inline(always)]
+    fn ge(self, b: Self) -> Self {
+        mask(self >= b)
+    }
+    #[inline(always)]
+    fn exp_floor(self) -> Self {
+        f64::from_bits(self.to_bits() & EXP_BITS)
+    }
+    #[inline(always)]
+    fn quadrant(z: Self) -> (Self, Self) {
+        let n = z.to_bits();
+        (
+            f64::from_bits((n & 1).wrapping_neg()),
+            f64::from_bits(((n >> 1) & 1).wrapping_neg()),
+        )
+    }
+    #[inline(always)]
     fn select(self, a: Self, b: Self) -> Self {
         if self.to_bits() != 0 { a } else { b }
     }
@@ -97,13 +120,16 @@ impl Lane for f64 {
     }
 }
 
+/// The exponent field of a double.
+const EXP_BITS: u64 = 0x7ff0_0000_0000_0000;
+
 #[inline(always)]
 fn mask(b: bool) -> f64 {
     f64::from_bits(if b { u64::MAX } else { 0 })
 }
 
 macro_rules! wide_lane {
-    ($t:ty, $n:literal) => {
+    ($t:ty, $u:ty, $n:literal) => {
         impl Lane for $t {
             const L: usize = $n;
             #[inline(always)]
@@ -132,6 +158,22 @@ macro_rules! wide_lane {
                 self.simd_eq(b)
             }
             #[inline(always)]
+            fn ge(self, b: Self) -> Self {
+                self.simd_ge(b)
+            }
+            #[inline(always)]
+            fn exp_floor(self) -> Self {
+                self & <$t>::splat(f64::from_bits(EXP_BITS))
+            }
+            #[inline(always)]
+            fn quadrant(z: Self) -> (Self, Self) {
+                let (n, one, zero) = (z.to_bits(), <$u>::splat(1), <$u>::splat(0));
+                (
+                    <$t>::from_bits(zero - (n & one)),
+                    <$t>::from_bits(zero - ((n >> 1) & one)),
+                )
+            }
+            #[inline(always)]
             fn select(self, a: Self, b: Self) -> Self {
                 <$t>::select(self, a, b)
             }
@@ -147,8 +189,8 @@ macro_rules! wide_lane {
     };
 }
 
-wide_lane!(f64x2, 2);
-wide_lane!(f64x4, 4);
+wide_lane!(f64x2, u64x2, 2);
+wide_lane!(f64x4, u64x4, 4);
 
 /// The widths the lane engine runs: 1 (its scalar form), 2 and 4.
 pub const WIDTHS: [usize; 3] = [1, 2, 4];
