@@ -7,6 +7,8 @@ mod counting;
 // The other allocation tests share this binary's allocator (a binary has one).
 #[path = "alloc/fis_alloc.rs"]
 mod fis_alloc;
+#[path = "alloc/lanes_alloc.rs"]
+mod lanes_alloc;
 
 use counting::allocations;
 
