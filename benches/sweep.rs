@@ -1,12 +1,20 @@
 //! Benchmark of `armlab sweep`'s engine: 1 000 runs of the paper's two controllers (30 s each,
 //! case1-m2-3 with m2 over 1 000 values of 1…9 kg), rows formatted as CSV into a sink, with
-//! `--jobs 2` and `--jobs 1`. Each iteration takes seconds, so 10 flat samples.
+//! `--jobs 2` and `--jobs 1`. Each iteration takes seconds, so 10 flat samples. That group runs
+//! the lane width `execute` picks (`ARMLAB_SWEEP_LANES`, default the CPU's); with
+//! `ARMLAB_SWEEP_LANES=0` it is the scalar path.
+//!
+//! `sweep_per_run_lanes_vs_scalar`: the per-run cost of the lane engine (`sim::lanes::run`,
+//! widths 2 and 4 and the CPU's) against the scalar Lab on the same machine in one run, 8 runs
+//! of 30 s (case1-m2-3, m2 over 1…9 kg), for the paper's two controllers and each alone.
 //! `cargo bench --bench sweep`
 
 use std::hint::black_box;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
+use armlab::sim::lanes::{self, simd::native_width};
+use armlab::sim::{ControllerKind, Lab, Scenario};
 use armlab::sweep::rows::csv_writer;
 use armlab::sweep::{Plan, SpecArgs, Todo, execute};
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
@@ -48,5 +56,58 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(sweep_benches, benches);
+/// 8 runs of case1-m2-3 with m2 over 1…9 kg, running `kinds`.
+fn runs(kinds: &[ControllerKind]) -> Vec<Scenario> {
+    let base = armlab::preset::parse(armlab::preset::builtin("case1-m2-3").unwrap()).unwrap();
+    (0..8)
+        .map(|i| {
+            let mut s = base.clone();
+            s.plant.m2 = 1.0 + i as f64;
+            s.lab.controllers = kinds.to_vec();
+            s
+        })
+        .collect()
+}
+
+fn scalar(runs: &[Scenario]) -> u64 {
+    runs.iter()
+        .map(|s| {
+            let mut lab = Lab::new(s.clone());
+            lab.run_to_end(|_| {});
+            lab.steps_taken()
+        })
+        .sum()
+}
+
+fn in_lanes(runs: &[Scenario], width: usize) -> u64 {
+    let out = lanes::run(runs, width, &|| false).expect("not halted");
+    out.iter().map(|r| r[0].1.metrics[0].samples()).sum()
+}
+
+fn per_run(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sweep_per_run_lanes_vs_scalar");
+    g.sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(20));
+    let sets: [(&str, &[ControllerKind]); 3] = [
+        ("paper_two", &ControllerKind::PAPER),
+        ("fuzzy_fnn", &[ControllerKind::FuzzyFnn]),
+        ("computed_torque", &[ControllerKind::ComputedTorque]),
+    ];
+    for (name, kinds) in sets {
+        let r = runs(kinds);
+        g.bench_function(format!("{name}/scalar"), |b| {
+            b.iter(|| assert_eq!(scalar(black_box(&r)), 8 * 30_000))
+        });
+        for (label, width) in [("lanes_2", 2), ("lanes_4", 4), ("lanes_cpu", native_width())] {
+            g.bench_function(format!("{name}/{label}"), |b| {
+                b.iter(|| assert_eq!(in_lanes(black_box(&r), width), 8 * 30_000))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(sweep_benches, benches, per_run);
 criterion_main!(sweep_benches);
