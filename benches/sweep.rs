@@ -100,7 +100,11 @@ fn per_run(c: &mut Criterion) {
         g.bench_function(format!("{name}/scalar"), |b| {
             b.iter(|| assert_eq!(scalar(black_box(&r)), 8 * 30_000))
         });
-        for (label, width) in [("lanes_2", 2), ("lanes_4", 4), ("lanes_cpu", native_width())] {
+        for (label, width) in [
+            ("lanes_2", 2),
+            ("lanes_4", 4),
+            ("lanes_cpu", native_width()),
+        ] {
             g.bench_function(format!("{name}/{label}"), |b| {
                 b.iter(|| assert_eq!(in_lanes(black_box(&r), width), 8 * 30_000))
             });

@@ -67,12 +67,12 @@ const HALT_CHECK_STEPS: u64 = 2048;
 /// Per run of a batch, its controllers' outcomes in the run's controller order.
 pub type Outcomes = Vec<Vec<(ControllerKind, LaneOutcome)>>;
 
-struct Job<'a> {
+struct LaneJob<'a> {
     runs: &'a [Scenario],
     halt: &'a dyn Fn() -> bool,
 }
 
-impl LaneFn for Job<'_> {
+impl LaneFn for LaneJob<'_> {
     type Out = Option<Outcomes>;
 
     #[inline(always)]
@@ -100,5 +100,5 @@ pub fn run(runs: &[Scenario], width: usize, halt: &dyn Fn() -> bool) -> Option<O
     if runs.is_empty() {
         return Some(Vec::new());
     }
-    simd::dispatch(width, Job { runs, halt })
+    simd::dispatch(width, LaneJob { runs, halt })
 }

@@ -71,6 +71,30 @@ pub fn run_one(plan: &Plan, index: u64, stop: &AtomicBool) -> Option<Row> {
     Some(Row::of_lab(point.index, point.seed, point.values, &lab))
 }
 
+/// The rows of todo positions `from..to`: in lanes of `width` (0: the scalar path) where the
+/// lane engine takes the span, else run by run; `None` for a run dropped by `stop`.
+fn rows_of(
+    plan: &Plan,
+    todo: &Todo,
+    (from, to): (u64, u64),
+    width: usize,
+    stop: &AtomicBool,
+) -> Vec<Option<Row>> {
+    if width > 0
+        && let Some(rows) = super::lanes::run_span(plan, todo, (from, to), width, stop)
+    {
+        return rows;
+    }
+    // As on one run at a time: no run starts once the flag is set.
+    (from..to)
+        .map(|p| {
+            (!stop.load(Ordering::Relaxed))
+                .then(|| run_one(plan, todo.index(p), stop))
+                .flatten()
+        })
+        .collect()
+}
+
 /// How an execution ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Done {
@@ -94,8 +118,7 @@ pub fn execute<E>(
     let jobs = jobs.clamp(1, n.clamp(1, 1024) as usize);
     let next = AtomicU64::new(0);
     // Runs are taken `span` at a time: one on the scalar path, L for the lane engine.
-    let width = super::lanes::width();
-    let span = width.max(1) as u64;
+    let (width, span) = super::lanes::width_and_span();
     let window = AHEAD * jobs as u64 * span;
     let written = Written::new();
     let abort = AtomicBool::new(false);
@@ -117,17 +140,9 @@ pub fn execute<E>(
         }
         let end = (p + span).min(n);
         written.wait_for(end - 1, window, halted);
-        if halted() {
-            break;
-        }
-        // A run in flight when the stop flag is set is dropped whole; one that finished
-        // is kept.
-        let rows = if width == 0 {
-            vec![run_one(plan, todo.index(p), stop)]
-        } else {
-            super::lanes::run_span(plan, todo, (p, end), width, stop)
-        };
-        for (q, row) in (p..).zip(rows) {
+        // A run (span) in flight when the stop flag is set is dropped whole, a finished one kept.
+        let rows = (!halted()).then(|| rows_of(plan, todo, (p, end), width, stop));
+        for (q, row) in (p..).zip(rows.into_iter().flatten()) {
             let dropped = row.is_none();
             if tx.send((q, row)).is_err() || dropped {
                 return;

@@ -1,6 +1,6 @@
 //! The sweep's side of the lane engine ([`crate::sim::lanes`]): which width runs, and the rows
 //! of a span of consecutive runs stepped L at a time. Spans the lane engine does not take
-//! ([`crate::sim::lanes::supports`], one shape per span) run on the scalar path, run by run.
+//! ([`crate::sim::lanes::supports`], one shape per span) are left to the scalar path.
 //!
 //! `ARMLAB_SWEEP_LANES` picks the width: `1`, `2` or `4` force it, `0` (or `scalar`) runs the
 //! scalar path only; unset (or `auto`), the CPU's ([`crate::sim::lanes::simd::native_width`]).
@@ -8,7 +8,6 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::engine::run_one;
 use super::rows::{Row, RowOutcome};
 use super::shard::Todo;
 use super::spec::Plan;
@@ -30,36 +29,36 @@ pub fn width() -> usize {
     }
 }
 
-/// The rows of todo positions `from..to` of `plan`, in order; `None` for the runs dropped when
-/// `stop` was set meanwhile (a span in lanes is dropped whole).
+/// [`width`], and the runs a worker takes at a time (the width, 1 for the scalar path).
+pub fn width_and_span() -> (usize, u64) {
+    let w = width();
+    (w, w.max(1) as u64)
+}
+
+/// The rows of todo positions `from..to` of `plan` stepped `width` at a time, in order
+/// (`None` for every run when `stop` was set meanwhile: a span is dropped whole); `None` when
+/// the lane engine does not take the span (a run it does not [`lanes::supports`], or two
+/// shapes), for the scalar path to run.
 pub fn run_span(
     plan: &Plan,
     todo: &Todo,
     (from, to): (u64, u64),
     width: usize,
     stop: &AtomicBool,
-) -> Vec<Option<Row>> {
+) -> Option<Vec<Option<Row>>> {
     let points: Vec<_> = (from..to).map(|p| plan.point(todo.index(p))).collect();
     let scns: Vec<Scenario> = points.iter().map(|p| plan.scenario(p)).collect();
-    let lanes_take = width > 0
-        && scns
-            .iter()
-            .all(|s| lanes::supports(s) && lanes::same_shape(s, &scns[0]));
-    if !lanes_take {
-        return (from..to)
-            .map(|p| {
-                // As the scalar engine's workers: no run starts once the flag is set.
-                (!stop.load(Ordering::Relaxed))
-                    .then(|| run_one(plan, todo.index(p), stop))
-                    .flatten()
-            })
-            .collect();
+    let take = scns
+        .iter()
+        .all(|s| lanes::supports(s) && lanes::same_shape(s, &scns[0]));
+    if !take {
+        return None;
     }
     let halt = || stop.load(Ordering::Relaxed);
     let Some(outcomes) = lanes::run(&scns, width, &halt) else {
-        return vec![None; scns.len()];
+        return Some(vec![None; scns.len()]);
     };
-    points
+    let rows = points
         .into_iter()
         .zip(outcomes)
         .zip(&scns)
@@ -75,7 +74,8 @@ pub fn run_span(
                 results,
             })
         })
-        .collect()
+        .collect();
+    Some(rows)
 }
 
 /// A controller's row fields from its lane outcome, as `Row::of_lab` takes them from a Lab.

@@ -125,7 +125,7 @@ impl<V: Lane> FfLanes<V> {
     }
 }
 
-enum Law<V> {
+enum LaneLaw<V> {
     FuzzyFnn(Box<FfLanes<V>>),
     ComputedTorque(CtLanes<V>),
 }
@@ -133,7 +133,7 @@ enum Law<V> {
 /// One controller on L lanes, with its plants.
 struct KindLanes<V> {
     kind: ControllerKind,
-    law: Law<V>,
+    law: LaneLaw<V>,
     arm: ArmLanes<V>,
     out: Vec<LaneOutcome>,
     alive: [bool; 4],
@@ -203,10 +203,10 @@ impl<'a, V: Lane> Batch<'a, V> {
     }
 }
 
-fn law_of<V: Lane>(kind: ControllerKind, lanes: &[&Scenario]) -> Law<V> {
+fn law_of<V: Lane>(kind: ControllerKind, lanes: &[&Scenario]) -> LaneLaw<V> {
     let lane = |i: usize| lanes[i];
     match kind {
-        ControllerKind::FuzzyFnn => Law::FuzzyFnn(Box::new(FfLanes::new(lanes))),
+        ControllerKind::FuzzyFnn => LaneLaw::FuzzyFnn(Box::new(FfLanes::new(lanes))),
         _ => {
             let ct = |i: usize| {
                 let s = lane(i);
@@ -223,9 +223,9 @@ fn law_of<V: Lane>(kind: ControllerKind, lanes: &[&Scenario]) -> Law<V> {
     }
 }
 
-impl<V> From<CtLanes<V>> for Law<V> {
+impl<V> From<CtLanes<V>> for LaneLaw<V> {
     fn from(c: CtLanes<V>) -> Self {
-        Law::ComputedTorque(c)
+        LaneLaw::ComputedTorque(c)
     }
 }
 
@@ -300,8 +300,8 @@ impl<V: Lane> Batch<'_, V> {
         let kl = &mut self.kinds[c];
         let trig0 = TrigLanes::of(&kl.arm.q);
         let req = match &mut kl.law {
-            Law::FuzzyFnn(ff) => ff.torque(r, &kl.arm, mask),
-            Law::ComputedTorque(ct) => ct.torque(r, &kl.arm, &trig0),
+            LaneLaw::FuzzyFnn(ff) => ff.torque(r, &kl.arm, mask),
+            LaneLaw::ComputedTorque(ct) => ct.torque(r, &kl.arm, &trig0),
         };
         let tau = self.sample(c, r, &req, &live);
         let kl = &mut self.kinds[c];
@@ -345,8 +345,8 @@ impl<V: Lane> Batch<'_, V> {
         let mut keep = [0.0; 4];
         let (nq, ndq) = (new.q.map(lanes_of), new.dq.map(lanes_of));
         let finite = match &kl.law {
-            Law::FuzzyFnn(ff) => ff.finite(),
-            Law::ComputedTorque(_) => [true; 4],
+            LaneLaw::FuzzyFnn(ff) => ff.finite(),
+            LaneLaw::ComputedTorque(_) => [true; 4],
         };
         for i in 0..V::L {
             if !(live[i] && kl.alive[i]) {
@@ -364,7 +364,7 @@ impl<V: Lane> Batch<'_, V> {
             }
         }
         for i in (0..V::L).filter(|&i| live[i] && !kl.alive[i]) {
-            if let Law::FuzzyFnn(ff) = &mut kl.law {
+            if let LaneLaw::FuzzyFnn(ff) = &mut kl.law {
                 ff.reset_lane(i, &Fnn::new(&self.lanes[i].ctl.fnn));
             }
         }
