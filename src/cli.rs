@@ -1,5 +1,5 @@
 //! The headless command line: [`args`] is what clap reads, one file per command carries it out
-//! ([`run`](mod@run), [`paper`], [`sweep`] with `sweep merge`, [`replay`], [`frame`],
+//! ([`run`](mod@run), [`paper`], [`sweep`] with `sweep merge`, [`tune`], [`replay`], [`frame`],
 //! [`figures`], [`fis`]; `tui` is the workbench's, [`crate::tui`]), and [`run()`] dispatches
 //! to them. Commands read files, print, and end with a typed status ([`Exit`]) that `main`
 //! turns into the exit code: 0 ok, 2 bad input (preset, flags, export target, a file that
@@ -22,6 +22,7 @@ pub mod paper;
 pub mod replay;
 pub mod run;
 pub mod sweep;
+pub mod tune;
 
 pub use args::{
     Cli, ColorArg, Command, FrameView, MarkerArg, PanelArg, RunArgs, SweepArgs, TuiArgs,
@@ -52,6 +53,7 @@ pub fn run(cli: Cli) -> Exit {
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Paper { json }) => Ok(paper::paper(json)),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Tune(a)) => tune::run(&a),
         Some(Command::Tui { preset, args }) => workbench(preset.as_deref(), &args),
         Some(Command::Replay(a)) => replay::replay(&a.file, a.json, a.export.as_deref(), a.force),
         Some(Command::Frame(a)) => frame::frame(&a),

@@ -33,6 +33,7 @@ mod chart;
 mod draw;
 mod plots;
 mod sweep;
+mod tune;
 
 use std::fmt;
 use std::sync::OnceLock;
@@ -524,6 +525,109 @@ pub fn render_sweep(
         if matches!(opts.format, Format::Png | Format::Both) {
             let name = names.next().unwrap_or_default();
             let rgb = sweep::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
+            let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
+                figure: name.clone(),
+                message,
+            })?;
+            out.push((name, bytes));
+        }
+    }
+    Ok(out)
+}
+
+/// A varied key of a tune.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuneKey {
+    /// Its path (`fuzzy.ge`).
+    pub path: String,
+    /// Searched on a log scale.
+    pub log: bool,
+    /// Its range's lower end.
+    pub lo: f64,
+    /// Its range's upper end.
+    pub hi: f64,
+}
+
+/// One evaluation of a tune.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TunePoint {
+    /// The objective, `None` when infeasible.
+    pub objective: Option<f64>,
+    /// The keys' values.
+    pub values: Vec<f64>,
+}
+
+/// A tune's history, ready to draw.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TuneData {
+    /// The history's file name (titles).
+    pub name: String,
+    /// Output file names start with it.
+    pub stem: String,
+    /// The tune's preset.
+    pub preset: String,
+    /// The objective as given.
+    pub objective: String,
+    /// The method.
+    pub method: String,
+    /// The controller tuned.
+    pub controller: String,
+    /// The varied keys.
+    pub keys: Vec<TuneKey>,
+    /// The evaluations, in index order.
+    pub points: Vec<TunePoint>,
+}
+
+/// The file names [`render_tune`] gives `data`, in its order.
+pub fn tune_file_names(data: &TuneData, format: Format) -> Vec<String> {
+    let stem = safe_stem(&data.stem);
+    let mut out = Vec::new();
+    for p in ["objective", "paths"] {
+        if matches!(format, Format::Svg | Format::Both) {
+            out.push(format!("{stem}-{p}.svg"));
+        }
+        if matches!(format, Format::Png | Format::Both) {
+            out.push(format!("{stem}-{p}.png"));
+        }
+    }
+    out
+}
+
+/// Renders the figures of a tune: (file name, bytes) in the order of [`tune_file_names`].
+pub fn render_tune(
+    data: &TuneData,
+    opts: &FigureOptions,
+) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
+    check_size(opts.size).map_err(|why| FigureError::Size {
+        given: format!("{}x{}", opts.size.0, opts.size.1),
+        why,
+    })?;
+    if data.points.is_empty() || data.keys.is_empty() {
+        return Err(FigureError::Data(
+            "the tune has no evaluations to draw".into(),
+        ));
+    }
+    if data
+        .points
+        .iter()
+        .any(|p| p.values.len() != data.keys.len())
+    {
+        return Err(FigureError::Data(
+            "a row's values do not match the keys".into(),
+        ));
+    }
+    register_font()?;
+    let mut names = tune_file_names(data, opts.format).into_iter();
+    let mut out = Vec::new();
+    for fig in [tune::TuneFigure::Objective, tune::TuneFigure::Paths] {
+        if matches!(opts.format, Format::Svg | Format::Both) {
+            let name = names.next().unwrap_or_default();
+            let bytes = tune::svg(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
+            out.push((name, bytes));
+        }
+        if matches!(opts.format, Format::Png | Format::Both) {
+            let name = names.next().unwrap_or_default();
+            let rgb = tune::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
             let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
                 figure: name.clone(),
                 message,

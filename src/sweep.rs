@@ -25,6 +25,7 @@ pub mod shard;
 pub mod spec;
 pub mod summary;
 pub mod table;
+pub mod tune;
 
 use std::path::{Path, PathBuf};
 

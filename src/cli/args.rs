@@ -97,6 +97,10 @@ pub enum Command {
     /// Run a preset over a grid of parameter values and/or Monte Carlo draws, in parallel:
     /// one CSV row of measures per run.
     Sweep(SweepArgs),
+    /// Search a controller's gains for the least objective (msse, mse, msat, weighted sums,
+    /// over several scenarios) with Nelder-Mead, CMA-ES or particle swarm; write the tuned
+    /// preset, and with --history one CSV row per evaluation.
+    Tune(TuneArgs),
     /// Open the live workbench on a preset.
     Tui {
         /// A preset file or built-in stem; the default is case1-m2-3.
@@ -206,15 +210,19 @@ pub struct FrameArgs {
 /// `armlab figures …`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FiguresArgs {
-    /// A preset file or built-in stem (not with --paper or --sweep).
-    #[arg(required_unless_present_any = ["paper", "sweep"], conflicts_with_all = ["paper", "sweep"])]
+    /// A preset file or built-in stem (not with --paper, --sweep or --tune).
+    #[arg(required_unless_present_any = ["paper", "sweep", "tune"], conflicts_with_all = ["paper", "sweep", "tune"])]
     pub preset: Option<String>,
     /// Override a preset key (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep"])]
+    #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep", "tune"])]
     pub set: Vec<String>,
     /// The three tabled presets with every controller, and tables.md (the verdict tables).
-    #[arg(long, conflicts_with = "sweep")]
+    #[arg(long, conflicts_with_all = ["sweep", "tune"])]
     pub paper: bool,
+    /// A tune's history (`armlab tune … --history FILE.csv`, its sidecar beside it): the
+    /// objective against the evaluation with the best so far, and the varied keys' paths.
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "sweep")]
+    pub tune: Option<PathBuf>,
     /// A sweep CSV (`armlab sweep … --out FILE.csv`, its sidecar beside it): the msse maps
     /// per controller and computed torque over fuzzy + FNN, or the Monte Carlo distribution.
     #[arg(long, value_name = "FILE.csv")]
@@ -311,6 +319,72 @@ pub struct SweepArgs {
     /// Run only the runs whose index is ≡ I (mod N), for job arrays; join with `sweep merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+}
+
+/// `armlab tune PRESET --vary KEY=LO:HI … --out TUNED.toml`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct TuneArgs {
+    /// A preset file, or the stem of a built-in preset (e.g. case1-m2-3).
+    pub preset: String,
+    /// A key to tune and its range (repeatable): `--vary fuzzy.ge=10:200`. A range with
+    /// LO > 0 and HI/LO ≥ 100 is searched on a log scale.
+    #[arg(long = "vary", value_name = "KEY=LO:HI", required = true)]
+    pub vary: Vec<String>,
+    /// The tuned preset to write (its comments say how it was found).
+    #[arg(long, value_name = "TUNED.toml")]
+    pub out: PathBuf,
+    /// What to minimise, of the controller's measures: msse, mse, msat (the worse joint's;
+    /// msse[1] for one joint) and weighted sums: `msse+1e-6*msat`.
+    #[arg(long, value_name = "EXPR", default_value = "msse")]
+    pub objective: String,
+    /// The controller whose keys vary and whose measures count (default: the one whose table
+    /// the first --vary key is in).
+    #[arg(long, value_name = "KIND")]
+    pub controller: Option<String>,
+    /// Run only that controller in the evaluations (the others do not change its measures).
+    #[arg(long)]
+    pub alone: bool,
+    /// Evaluate every candidate on each of these values too (repeatable: the scenarios are the
+    /// product): `--over plant.m2=1,3,7`.
+    #[arg(long = "over", value_name = "KEY=v1,v2,…")]
+    pub over: Vec<String>,
+    /// How the scenarios' objectives become one: the worst or the mean.
+    #[arg(long, value_name = "HOW", default_value = "worst", value_parser = ["worst", "mean"])]
+    pub reduce: String,
+    /// The optimiser: argmin's nelder-mead or particle swarm (pso), or CMA-ES (cmaes crate).
+    #[arg(long, value_name = "METHOD", default_value = "cmaes", value_parser = ["nelder-mead", "cmaes", "pso"])]
+    pub method: String,
+    /// Evaluations at most (each runs every scenario once).
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub budget: u64,
+    /// The seed of the stochastic methods (and of each scenario's run seed).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Override a preset key for every evaluation, and in the tuned preset (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// A candidate with any clamped step is infeasible.
+    #[arg(long)]
+    pub no_clamp: bool,
+    /// Candidates evaluated at once (default: the number of cores); the history is the same
+    /// for every J.
+    #[arg(long, value_name = "J", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+    /// Write one CSV row per evaluation here (its sidecar is FILE.meta.json beside it).
+    #[arg(long, value_name = "FILE.csv")]
+    pub history: Option<PathBuf>,
+    /// Continue the tune of --history from its last row (the same flags; --jobs may differ).
+    #[arg(long, requires = "history", conflicts_with = "force")]
+    pub resume: bool,
+    /// Replace an existing --out and --history.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress on standard error.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Subcommands of `armlab sweep`.

@@ -73,6 +73,9 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
     let source = FigureSource::of(a);
     let (out, force) = (a.out.as_path(), a.force);
     let size = figures::parse_size(&a.size).map_err(|e| format!("--size: {e}"))?;
+    if let Some(history) = &a.tune {
+        return super::tune::figures(history, out, Format::from(a.format), size, force);
+    }
     if let FigureSource::Sweep(csv) = source {
         return sweep(csv, out, Format::from(a.format), size, force);
     }

@@ -15,8 +15,8 @@ use std::time::Duration;
 
 use super::rows::Row;
 use super::shard::Todo;
-use super::spec::Plan;
-use crate::sim::Lab;
+use super::spec::{Plan, Point};
+use crate::sim::{Lab, Scenario};
 
 /// How many rows per worker may be finished ahead of the one the writer waits for.
 pub const AHEAD: u64 = 4;
@@ -60,7 +60,13 @@ const STOP_CHECK_STEPS: u64 = 2048;
 /// meanwhile (the run is dropped whole).
 pub fn run_one(plan: &Plan, index: u64, stop: &AtomicBool) -> Option<Row> {
     let point = plan.point(index);
-    let mut lab = Lab::new(plan.scenario(&point));
+    run_scenario(plan.scenario(&point), point, stop)
+}
+
+/// Runs `scenario` (the one of `point`) to its end and returns its row; `None` when `stop` was
+/// set meanwhile. The one evaluation of a sweep's run and of a tune's candidate.
+pub fn run_scenario(scenario: Scenario, point: Point, stop: &AtomicBool) -> Option<Row> {
+    let mut lab = Lab::new(scenario);
     let mut k = 0u64;
     while lab.step().is_some() {
         k += 1;

@@ -265,7 +265,7 @@ pub struct Plan {
 }
 
 /// Parses a number of a flag: Rust's float syntax, finite.
-fn number(text: &str) -> Result<f64, ArgError> {
+pub fn number(text: &str) -> Result<f64, ArgError> {
     let t = text.trim();
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
@@ -275,7 +275,7 @@ fn number(text: &str) -> Result<f64, ArgError> {
 }
 
 /// A key a sweep may vary: a number, a whole number, or one element of a pair.
-fn numeric_key(text: &str, dist: bool) -> Result<Key, ArgError> {
+pub fn numeric_key(text: &str, dist: bool) -> Result<Key, ArgError> {
     let key = Key::parse(text.trim())?;
     let refused = match (key.param.shape, key.elem) {
         (Shape::Number, _) | (Shape::Pair, Some(_)) => return Ok(key),
@@ -297,7 +297,7 @@ fn numeric_key(text: &str, dist: bool) -> Result<Key, ArgError> {
 }
 
 /// Whether `v` is a value `key` accepts on its own (its range, whole for a count).
-fn check_value(key: &Key, v: f64) -> Result<(), ArgError> {
+pub fn check_value(key: &Key, v: f64) -> Result<(), ArgError> {
     let p = key.param;
     if p.shape == Shape::Count && v.fract() != 0.0 {
         return Err(ArgError::NotWhole {
