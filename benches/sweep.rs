@@ -1,6 +1,11 @@
 //! Benchmark of `armlab sweep`'s engine: 1 000 runs of the paper's two controllers (30 s each,
 //! case1-m2-3 with m2 over 1 000 values of 1…9 kg), rows formatted as CSV into a sink, with
 //! `--jobs 2` and `--jobs 1`. Each iteration takes seconds, so 10 flat samples.
+//!
+//! And `armlab tune` against the sweep it must not cost more than 1.1× of (issue 21): a
+//! 400-evaluation particle-swarm tune of `pid.kp[1]` over 100…100 000 on case1-m2-3 (PID alone,
+//! 5 s runs), beside a 400-run sweep of the same key over the same range, both with `--jobs 2`
+//! and `--jobs 1` (the tune's scaling on two cores is jobs_1 / jobs_2).
 //! `cargo bench --bench sweep`
 
 use std::hint::black_box;
@@ -8,6 +13,8 @@ use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 use armlab::sweep::rows::csv_writer;
+use armlab::sweep::tune::search::{self, Record};
+use armlab::sweep::tune::{Tune, TuneSpec};
 use armlab::sweep::{Plan, SpecArgs, Todo, execute};
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 
@@ -48,5 +55,62 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(sweep_benches, benches);
+/// The setting both sides of the tune benchmark share.
+const TUNE_SET: [&str; 2] = ["sim.duration_s=5", "lab.controllers=pid"];
+
+fn tune_spec() -> TuneSpec {
+    TuneSpec {
+        preset: "case1-m2-3".into(),
+        set: TUNE_SET.iter().map(|s| s.to_string()).collect(),
+        controller: Some("pid".into()),
+        alone: false,
+        vary: vec!["pid.kp[1]=100:100000".into()],
+        over: vec![],
+        objective: "msse".into(),
+        reduce: "worst".into(),
+        method: "pso".into(),
+        budget: 400,
+        seed: 0,
+        no_clamp: false,
+    }
+}
+
+fn tune(t: &Tune, jobs: usize) -> usize {
+    let stop = AtomicBool::new(false);
+    let mut w = csv_writer(std::io::sink());
+    let mut sink = |r: &Record| {
+        w.write_record(armlab::sweep::tune::history::fields(r))
+            .map_err(|e| e.to_string())
+    };
+    search::run(t, jobs, &stop, &[], &mut sink).records.len()
+}
+
+fn tune_benches(c: &mut Criterion) {
+    let t = Tune::compile(tune_spec()).expect("a valid tune");
+    let set: Vec<String> = TUNE_SET.iter().map(|s| s.to_string()).collect();
+    let vary = ["pid.kp[1]=100:100000:400".to_string()];
+    let p = Plan::load(&SpecArgs {
+        preset: "case1-m2-3",
+        set: &set,
+        vary: &vary,
+        ..SpecArgs::default()
+    })
+    .expect("a valid sweep");
+    let mut g = c.benchmark_group("tune_400_vs_sweep_400_pid_5s");
+    g.sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(30));
+    for jobs in [2, 1] {
+        g.bench_function(format!("tune_jobs_{jobs}"), |b| {
+            b.iter(|| assert_eq!(tune(black_box(&t), jobs), 400))
+        });
+        g.bench_function(format!("sweep_jobs_{jobs}"), |b| {
+            b.iter(|| assert_eq!(sweep(black_box(&p), jobs), 400))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(sweep_benches, benches, tune_benches);
 criterion_main!(sweep_benches);

@@ -38,6 +38,7 @@ const PAGES: &[&str] = &[
     "docs/schema.md",
     "docs/reproduction.md",
     "docs/studies.md",
+    "docs/tune.md",
     "docs/interchange.md",
     "docs/errors.md",
     "docs/architecture.md",
@@ -987,6 +988,11 @@ fn errors() {
 #[test]
 fn architecture() {
     check_page("docs/architecture.md");
+}
+
+#[test]
+fn tune() {
+    check_page("docs/tune.md");
 }
 
 #[test]

@@ -15,3 +15,5 @@ mod map;
 mod rel_round3;
 #[path = "sweep/resume.rs"]
 mod resume;
+#[path = "sweep/tune.rs"]
+mod tune;

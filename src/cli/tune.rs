@@ -20,7 +20,7 @@ use crate::files::{export, lock};
 use crate::signals::{self, Stop};
 use crate::sweep::rows::{csv_reader, csv_writer};
 use crate::sweep::tune::history::{self, BestMeta, TuneMeta};
-use crate::sweep::tune::search::{self, Ended, Outcome, Record};
+use crate::sweep::tune::search::{self, Ended, Record, SearchOutcome};
 use crate::sweep::tune::{Tune, TuneSpec};
 use crate::sweep::{dir_of, meta_path, now_utc};
 
@@ -279,7 +279,7 @@ fn tune(a: &TuneArgs) -> Result<Exit, String> {
 }
 
 /// Syncs the history and writes its sidecar's final state.
-fn close(h: History, outcome: &Outcome) -> Result<(), String> {
+fn close(h: History, outcome: &SearchOutcome) -> Result<(), String> {
     let History {
         path,
         writer,
@@ -356,7 +356,7 @@ fn command_of(spec: &TuneSpec) -> String {
 }
 
 /// The tuned preset's text: how it was found, in comments, then the preset.
-fn preset_text(tune: &Tune, outcome: &Outcome, best: &Record) -> String {
+fn preset_text(tune: &Tune, outcome: &SearchOutcome, best: &Record) -> String {
     let n = tune.cases.len();
     let mut head = vec![
         format!(
@@ -408,7 +408,11 @@ fn preset_text(tune: &Tune, outcome: &Outcome, best: &Record) -> String {
 }
 
 /// Writes the best candidate as `--out`; `None` when there is none.
-fn write_preset(a: &TuneArgs, tune: &Tune, outcome: &Outcome) -> Result<Option<PathBuf>, String> {
+fn write_preset(
+    a: &TuneArgs,
+    tune: &Tune,
+    outcome: &SearchOutcome,
+) -> Result<Option<PathBuf>, String> {
     let Some(best) = search::best(&outcome.records) else {
         return Ok(None);
     };
@@ -423,7 +427,7 @@ fn write_preset(a: &TuneArgs, tune: &Tune, outcome: &Outcome) -> Result<Option<P
 }
 
 /// The result as JSON.
-fn json_of(tune: &Tune, outcome: &Outcome, resumed: usize, preset: Option<&Path>) -> String {
+fn json_of(tune: &Tune, outcome: &SearchOutcome, resumed: usize, preset: Option<&Path>) -> String {
     let keys: Vec<String> = tune.dims.iter().map(|d| d.key.path()).collect();
     let best = search::best(&outcome.records).map(|r| {
         let values: serde_json::Map<String, serde_json::Value> = keys
@@ -467,7 +471,7 @@ fn json_of(tune: &Tune, outcome: &Outcome, resumed: usize, preset: Option<&Path>
 }
 
 /// The result as text.
-fn text_of(tune: &Tune, outcome: &Outcome, preset: Option<&Path>) -> String {
+fn text_of(tune: &Tune, outcome: &SearchOutcome, preset: Option<&Path>) -> String {
     let n = outcome.records.len();
     let feasible = outcome
         .records
@@ -516,7 +520,7 @@ fn text_of(tune: &Tune, outcome: &Outcome, preset: Option<&Path>) -> String {
 fn report(
     a: &TuneArgs,
     tune: &Tune,
-    outcome: &Outcome,
+    outcome: &SearchOutcome,
     resumed: usize,
     preset: Option<&Path>,
     stop: &Stop,

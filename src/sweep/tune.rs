@@ -77,7 +77,7 @@ fn flag(flag: impl Into<String>, problem: impl Into<String>) -> TuneError {
 
 /// One scenario of `--over`: its scenario and its keys' values, `key = value`.
 #[derive(Clone, Debug)]
-pub struct Case {
+pub struct TuneCase {
     /// The scenario (the preset, `--set`, `--alone` and these values).
     pub scenario: Scenario,
     /// `key=value` of each `--over` key (empty without `--over`).
@@ -102,7 +102,7 @@ pub struct Tune {
     /// The preset with `--set` applied: what the tuned preset is written from.
     pub base: Scenario,
     /// The scenarios each candidate runs, in `--over` order (the last flag fastest).
-    pub cases: Vec<Case>,
+    pub cases: Vec<TuneCase>,
 }
 
 /// What one candidate's run of one scenario gave: the controller's measures.
@@ -390,14 +390,14 @@ fn cases_of(
     base: &Scenario,
     kind: ControllerKind,
     dims: &[Dim],
-) -> Result<Vec<Case>, TuneError> {
+) -> Result<Vec<TuneCase>, TuneError> {
     let mut first = base.clone();
     if spec.alone {
         let o = Override::parse(&format!("lab.controllers={}", kind.key()))
             .map_err(|e| flag("--alone", e.to_string()))?;
         preset::apply_override(&mut first, &o).map_err(|e| flag("--alone", e.to_string()))?;
     }
-    let mut cases = vec![Case {
+    let mut cases = vec![TuneCase {
         scenario: first,
         set: Vec::new(),
     }];
@@ -421,7 +421,7 @@ fn cases_of(
                     key.path(),
                     super::spec::format_value(&key, v)
                 ));
-                next.push(Case { scenario: s, set });
+                next.push(TuneCase { scenario: s, set });
             }
         }
         if next.len() > 10_000 {

@@ -9,7 +9,7 @@ use crate::sweep::rows::{RowOutcome, RowStatus};
 
 /// A measure the objective reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Measure {
+pub enum Quantity {
     /// The paper's msse (rad).
     Msse,
     /// The mean squared error (rad²).
@@ -18,38 +18,38 @@ pub enum Measure {
     Msat,
 }
 
-impl Measure {
+impl Quantity {
     /// Its name in an objective.
     pub fn name(self) -> &'static str {
         match self {
-            Measure::Msse => "msse",
-            Measure::Mse => "mse",
-            Measure::Msat => "msat",
+            Quantity::Msse => "msse",
+            Quantity::Mse => "mse",
+            Quantity::Msat => "msat",
         }
     }
 
-    fn of(name: &str) -> Option<Measure> {
-        [Measure::Msse, Measure::Mse, Measure::Msat]
+    fn of(name: &str) -> Option<Quantity> {
+        [Quantity::Msse, Quantity::Mse, Quantity::Msat]
             .into_iter()
             .find(|m| m.name() == name)
     }
 
     fn values(self, o: &RowOutcome) -> [Option<f64>; 2] {
         match self {
-            Measure::Msse => o.msse,
-            Measure::Mse => o.mse,
-            Measure::Msat => o.msat,
+            Quantity::Msse => o.msse,
+            Quantity::Mse => o.mse,
+            Quantity::Msat => o.msat,
         }
     }
 }
 
 /// One term of the sum: `weight * measure`, of the worse joint (`joint` `None`) or of one.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Term {
+pub struct WeightedTerm {
     /// The weight (≥ 0).
     pub weight: f64,
     /// The measure.
-    pub measure: Measure,
+    pub measure: Quantity,
     /// The joint (0 or 1), or `None` for the larger of the two.
     pub joint: Option<usize>,
 }
@@ -60,7 +60,7 @@ pub struct Objective {
     /// As given.
     pub text: String,
     /// The terms, summed left to right.
-    pub terms: Vec<Term>,
+    pub terms: Vec<WeightedTerm>,
 }
 
 /// How the scenarios of `--over` are reduced to one number.
@@ -119,14 +119,14 @@ fn split_terms(text: &str) -> Vec<&str> {
 }
 
 /// `msse`, `msse[2]`.
-fn parse_measure(text: &str) -> Option<(Measure, Option<usize>)> {
+fn parse_measure(text: &str) -> Option<(Quantity, Option<usize>)> {
     let (name, joint) = match text.strip_suffix(']').and_then(|t| t.split_once('[')) {
         Some((n, "1")) => (n, Some(0)),
         Some((n, "2")) => (n, Some(1)),
         Some(_) => return None,
         None => (text, None),
     };
-    Measure::of(name.trim()).map(|m| (m, joint))
+    Quantity::of(name.trim()).map(|m| (m, joint))
 }
 
 /// A weight: a finite number ≥ 0.
@@ -144,7 +144,7 @@ fn parse_weight(text: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_term(text: &str) -> Result<Term, String> {
+fn parse_term(text: &str) -> Result<WeightedTerm, String> {
     let t = text.trim();
     if t.is_empty() {
         return Err("a `+` with nothing on one side".into());
@@ -162,7 +162,7 @@ fn parse_term(text: &str) -> Result<Term, String> {
     let (measure, joint) = parse_measure(measure).ok_or_else(|| {
         format!("`{measure}` is not a measure: msse, mse or msat, with [1] or [2] for one joint")
     })?;
-    Ok(Term {
+    Ok(WeightedTerm {
         weight,
         measure,
         joint,
@@ -217,7 +217,7 @@ pub fn infeasible(
     match &o.status {
         RowStatus::Diverged { t_s, cause } => {
             let done = (t_s / duration_s.max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-            return Some((format!("diverged at t = {t_s} s: {cause}"), 1.0 - done));
+            return Some((format!("diverged at t = {t_s:.3} s: {cause}"), 1.0 - done));
         }
         RowStatus::Overflow { measures } => {
             return Some((format!("{measures} not finite"), 1.0));

@@ -362,7 +362,7 @@ fn cmaes_search(tune: &Tune, shared: &Shared<'_>, pool: &rayon::ThreadPool) {
 
 /// What [`run`] gives back: every record (the resumed ones first) and how it ended.
 #[derive(Debug)]
-pub struct Outcome {
+pub struct SearchOutcome {
     /// Every evaluation, in index order.
     pub records: Vec<Record>,
     /// Why it ended.
@@ -378,7 +378,7 @@ pub fn run<'a>(
     stop: &'a AtomicBool,
     resumed: &[Record],
     sink: &'a mut Sink<'a>,
-) -> Outcome {
+) -> SearchOutcome {
     let shared = Shared {
         tune,
         stop,
@@ -420,7 +420,7 @@ pub fn run<'a>(
     {
         ended = Ended::Failed("the history holds more evaluations than its search makes".into());
     }
-    Outcome {
+    SearchOutcome {
         records: state.records,
         ended,
     }
