@@ -7,12 +7,13 @@
 //!   and SIGQUIT are caught on a thread of their own, which removes this process's temporary
 //!   export files ([`crate::files::export::abandon`]) and exits with 128 + the signal's number,
 //!   as a shell reports a process killed by it (130 for Ctrl-C, 143 for SIGTERM).
-//! - `sweep`, `sweep merge` ([`stop_flag`]): while the runs (or the rows) go, SIGINT, SIGTERM,
-//!   SIGHUP and SIGQUIT set a flag the work stops at, between two rows (the sweep's sidecar
-//!   then counts the rows written; a merge removes its part file and places nothing), and the
+//! - `sweep`, `sweep merge`, `tune` ([`stop_flag`]): while the runs (or the rows) go, SIGINT,
+//!   SIGTERM, SIGHUP and SIGQUIT set a flag the work stops at, between two rows (the sweep's
+//!   sidecar then counts the rows written; a merge removes its part file and places nothing; a
+//!   tune keeps its history's complete rows and writes its best candidate so far), and the
 //!   command ends with 128 + the signal's number, as the others do. A second one exits a sweep
-//!   at once with that status (its CSV holds complete rows; `--resume` counts them again); a
-//!   merge, whose rows take microseconds, always stops at the next one.
+//!   or a tune at once with that status (its CSV holds complete rows; `--resume` counts them
+//!   again); a merge, whose rows take microseconds, always stops at the next one.
 //! - the workbench (`crate::tui::term`): the terminating signals restore the terminal and exit
 //!   128 + n; SIGTSTP and SIGCONT leave and enter it again.
 //! - `paper`, `frame`: nothing is caught; they write no file.

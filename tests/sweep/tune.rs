@@ -176,7 +176,7 @@ fn the_history_is_the_same_for_jobs_1_and_2() {
                     "--method",
                     method,
                     "--budget",
-                    "40",
+                    "42",
                     "--seed",
                     "7",
                     "--jobs",
@@ -195,8 +195,8 @@ fn the_history_is_the_same_for_jobs_1_and_2() {
         }
         assert_eq!(
             files[0].0.lines().count(),
-            41,
-            "{method}: 40 rows and the header"
+            43,
+            "{method}: 42 rows and the header"
         );
         assert!(files[0].0 == files[1].0, "{method}: the histories differ");
         assert!(
