@@ -26,6 +26,7 @@ pub mod shard;
 pub mod spec;
 pub mod summary;
 pub mod table;
+pub mod tune;
 
 use std::path::{Path, PathBuf};
 
