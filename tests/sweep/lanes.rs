@@ -228,11 +228,26 @@ fn what_the_lanes_do_not_take_goes_to_the_scalar_path() {
     pid.lab.controllers = vec![ControllerKind::FuzzyFnn, ControllerKind::Pid];
     let mut file = s.clone();
     file.ctl.fuzzy.file = Some("rules.fll".into());
+    let mut noise = s.clone();
+    noise.sensor.noise_rad = [1e-4, 1e-4];
+    let mut filter = s.clone();
+    filter.sensor.filter_hz = 50.0;
+    let mut delay = s.clone();
+    delay.sensor.delay_steps = 1;
+    let mut lag = s.clone();
+    lag.actuator.lag_s = 1e-3;
+    let mut seed_only = s.clone();
+    seed_only.sensor.seed = 7;
+    assert!(lanes::supports(&seed_only), "a seed without noise is an ideal sensor");
     for (what, t) in [
         ("fnn off", off),
         ("update after", after),
         ("pid", pid),
         ("a file", file),
+        ("sensor noise", noise),
+        ("a rate filter", filter),
+        ("a delay", delay),
+        ("an actuator lag", lag),
     ] {
         assert!(!lanes::supports(&t), "{what}");
     }
@@ -251,6 +266,20 @@ fn what_the_lanes_do_not_take_goes_to_the_scalar_path() {
             "plant.m2=1,9",
             "--controllers",
             "fuzzy_fnn,computed_torque,pid",
+        ],
+    );
+    // A sweep with the realism options on, noise seeded per run: the scalar bytes too.
+    same_bytes_everywhere(
+        "case1-m2-3",
+        &[
+            "--set",
+            "sim.duration_s=1",
+            "--set",
+            "sensor.noise_rad=[1e-4,1e-4]",
+            "--set",
+            "actuator.lag_s=1e-3",
+            "--vary",
+            "plant.m2=1,9",
         ],
     );
 }
