@@ -11,13 +11,19 @@
 //! | `<stem>-error` | tracking error e = qd − q per joint | Figs. 5–8 (case 1), 9–12 (case 2) |
 //! | `<stem>-error-log` | \|e\| on a log axis | the same data |
 //! | `<stem>-torque` | applied torque, ±τmax and the clamped steps | – |
-//! | `<stem>-learning` | RMS e per trajectory period, log axis | – |
+//! | `<stem>-learning` | RMS e per whole trajectory period, log axis | – |
 //! | `<stem>-surface` | fuzzy rule surface τf(em, ėm) with the run's operating points | Table 1 |
-//! | `<stem>-fnn-memberships` | FNN memberships, initial and final | Fig. 4 (the network) |
+//! | `<stem>-fnn-memberships` | FNN memberships, initial and final, zoomed to the inputs visited, the whole range beside | Fig. 4 (the network) |
 //! | `<stem>-fnn-weights` | FNN rule weights w (p × p) at the end | Fig. 4 |
 //! | `<stem>-fnn-output` | τfn over time | – |
 //!
 //! The last four need fuzzy + FNN data ([`FigureData::fnn`]) and are left out without it.
+//!
+//! The paper's figure set ([`PaperSet`], the presets of one of its cases run alike) is drawn by
+//! [`render_paper`]: per controller and joint, `paper-<case1|case2>-<controller>-joint<n>`, the
+//! position q with qd above the tracking error e, every preset of the case overlaid, as the
+//! paper's Figs. 5–12 show one controller and one joint each; drawn for print (text scaled to
+//! the width: ≥ 9 pt tick labels at 85 mm wide).
 //!
 //! A sweep ([`SweepData`], filled from a sweep CSV by the command line) is drawn by
 //! [`render_sweep`]: a robustness map per controller (and computed torque over fuzzy + FNN)
@@ -374,6 +380,127 @@ pub fn render(
                 message,
             })?;
             out.push((name, bytes));
+        }
+    }
+    Ok(out)
+}
+
+/// One of the paper's cases for its figure set ([`render_paper`]): every preset of the case,
+/// run with the same controllers, each with its legend label (`m2 = 3 kg (Table 2)`).
+#[derive(Clone, Debug)]
+pub struct PaperSet {
+    /// Which case.
+    pub case: PaperCase,
+    /// (legend label, run) per preset of the case, in legend order; at least one, each with the
+    /// controllers of the first in its order.
+    pub runs: Vec<(String, FigureData)>,
+}
+
+impl PaperCase {
+    /// `case1` or `case2`: the paper figures' file names' part.
+    fn part(self) -> &'static str {
+        match self {
+            PaperCase::Payload => "case1",
+            PaperCase::Disturbance => "case2",
+        }
+    }
+}
+
+/// (file stem, controller index, joint index) of every paper-layout figure of `case` with the
+/// controllers `keys`, in order.
+fn paper_stems(case: PaperCase, keys: &[&str]) -> Vec<(String, usize, usize)> {
+    let mut out = Vec::new();
+    for (k, key) in keys.iter().enumerate() {
+        for j in 0..2 {
+            let stem = format!("paper-{}-{}-joint{}", case.part(), safe_stem(key), j + 1);
+            out.push((stem, k, j));
+        }
+    }
+    out
+}
+
+impl PaperSet {
+    /// (file stem, controller index, joint index) of every figure of the set, in order.
+    fn figures(&self) -> Vec<(String, usize, usize)> {
+        let keys: Vec<&str> = self.runs.first().map_or_else(Vec::new, |(_, d)| {
+            d.controllers.iter().map(|c| c.key.as_str()).collect()
+        });
+        paper_stems(self.case, &keys)
+    }
+}
+
+/// The file names [`render_paper`] gives the sets of `cases` run with the controllers `keys`,
+/// in its order: `paper-<case1|case2>-<controller>-joint<1|2>.svg` and/or `.png`.
+pub fn paper_file_names(cases: &[PaperCase], keys: &[&str], format: Format) -> Vec<String> {
+    let mut out = Vec::new();
+    for (stem, _, _) in cases.iter().flat_map(|&c| paper_stems(c, keys)) {
+        if matches!(format, Format::Svg | Format::Both) {
+            out.push(format!("{stem}.svg"));
+        }
+        if matches!(format, Format::Png | Format::Both) {
+            out.push(format!("{stem}.png"));
+        }
+    }
+    out
+}
+
+/// The size of the paper-layout figures for options `opts`: its width, 1.3 × as tall.
+pub fn paper_size(opts: &FigureOptions) -> (u32, u32) {
+    (opts.size.0, plots::paper_height(opts.size.0))
+}
+
+/// Renders the paper's figure set: per case of `sets`, controller and joint, the position and
+/// the tracking error of every preset of the case overlaid (named as [`paper_file_names`]). The figures
+/// are `opts.size`'s width wide and 1.3 × as tall, their text scaled to the width so that every
+/// tick label prints at 9 pt or more at 85 mm wide.
+pub fn render_paper(
+    sets: &[PaperSet],
+    opts: &FigureOptions,
+) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
+    check_size(opts.size).map_err(|why| FigureError::Size {
+        given: format!("{}x{}", opts.size.0, opts.size.1),
+        why,
+    })?;
+    for set in sets {
+        let Some((_, first)) = set.runs.first() else {
+            return Err(FigureError::Data("a paper case without presets".into()));
+        };
+        for (_, d) in &set.runs {
+            validate(d)?;
+            let same = d.controllers.len() == first.controllers.len()
+                && d.controllers
+                    .iter()
+                    .zip(&first.controllers)
+                    .all(|(a, b)| a.key == b.key);
+            if !same {
+                return Err(FigureError::Data(format!(
+                    "{}: its controllers differ from {}'s",
+                    d.stem, first.stem
+                )));
+            }
+        }
+    }
+    register_font()?;
+    let size = paper_size(opts);
+    let mut out = Vec::new();
+    for set in sets {
+        for (stem, k, j) in set.figures() {
+            if matches!(opts.format, Format::Svg | Format::Both) {
+                let name = format!("{stem}.svg");
+                let bytes = plots::paper_figure(set, (k, j), size.0, false)
+                    .map_err(|m| draw_err(&name, m))?;
+                out.push((name, bytes));
+            }
+            if matches!(opts.format, Format::Png | Format::Both) {
+                let name = format!("{stem}.png");
+                let rgb = plots::paper_figure(set, (k, j), size.0, true)
+                    .map_err(|m| draw_err(&name, m))?;
+                let bytes = encode_png(&rgb, size).map_err(|message| FigureError::Png {
+                    figure: name.clone(),
+                    message,
+                })?;
+                out.push((name, bytes));
+            }
         }
     }
     Ok(out)

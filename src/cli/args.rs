@@ -212,7 +212,9 @@ pub struct FiguresArgs {
     /// Override a preset key (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep"])]
     pub set: Vec<String>,
-    /// The three tabled presets with every controller, and tables.md (the verdict tables).
+    /// The three tabled presets with every controller, tables.md (the verdict tables), and the
+    /// paper's figure set: per case, controller and joint, the position and error of every
+    /// preset of the case overlaid (paper-case1-…, paper-case2-…), drawn for print.
     #[arg(long, conflicts_with = "sweep")]
     pub paper: bool,
     /// A sweep CSV (`armlab sweep … --out FILE.csv`, its sidecar beside it): the msse maps

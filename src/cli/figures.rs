@@ -12,8 +12,8 @@ use super::out::{Exit, Failed, emit, wrote};
 use super::paper::paper_reports;
 use crate::app::map::{MapMeasure, MapState, Shown};
 use crate::figures::{
-    self, FigureData, FigureOptions, Format, MapCell, SweepAxis, SweepData, SweepDistribution,
-    SweepMap, SweepShape,
+    self, FigureData, FigureOptions, Format, MapCell, PaperCase, PaperSet, SweepAxis, SweepData,
+    SweepDistribution, SweepMap, SweepShape,
 };
 use crate::files::export::{check_targets, write_files};
 use crate::preset;
@@ -23,6 +23,19 @@ use crate::sweep::table::SweepTable;
 
 /// The name of the verdict tables `--paper` writes beside the figures.
 pub const TABLES_FILE: &str = "tables.md";
+
+/// The presets of each of the paper's cases, overlaid in its figure set (`--paper`), in legend
+/// order: the payloads of case 1 and the disturbances of case 2, the tabled ones among them.
+pub const PAPER_CASES: [(PaperCase, &[&str]); 2] = [
+    (
+        PaperCase::Payload,
+        &["case1-m2-2", "case1-m2-3", "case1-m2-5", "case1-m2-7"],
+    ),
+    (
+        PaperCase::Disturbance,
+        &["case2-b50", "case2-b100", "case2-b150"],
+    ),
+];
 
 /// What to draw: one preset, or the paper's three tabled cases.
 #[derive(Debug, Clone)]
@@ -83,7 +96,11 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         .iter()
         .flat_map(|j| figures::file_names(&j.stem, j.with_fnn(), format))
         .collect();
-    if matches!(source, FigureSource::Paper) {
+    let paper = matches!(source, FigureSource::Paper);
+    let keys: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.key()).collect();
+    if paper {
+        let cases = PAPER_CASES.map(|(c, _)| c);
+        names.extend(figures::paper_file_names(&cases, &keys, format));
         names.push(TABLES_FILE.to_string());
     }
     let paths: Vec<PathBuf> = names.iter().map(|n| out.join(n)).collect();
@@ -91,21 +108,16 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
     let opts = FigureOptions { format, size };
     let mut files = Vec::with_capacity(names.len());
     let mut diverged = Vec::new();
+    let mut runs = Vec::with_capacity(jobs.len());
     for job in &jobs {
-        let (data, lab) = FigureData::from_lab(&job.scenario, &job.stem);
-        for c in &data.controllers {
-            if let Some(t) = c.diverged_at_s {
-                diverged.push(format!(
-                    "{}: {} diverged at t = {t:.3} s (drawn up to there)",
-                    job.stem, c.label
-                ));
-            }
-        }
-        diverged.extend(overflowed(&job.stem, &lab));
+        let data = run_job(job, &mut diverged);
         let rendered = figures::render(&data, &opts).map_err(|e| format!("{}: {e}", job.stem))?;
         files.extend(rendered);
+        runs.push(data);
     }
-    if matches!(source, FigureSource::Paper) {
+    if paper {
+        let sets = paper_sets(runs, &mut diverged)?;
+        files.extend(figures::render_paper(&sets, &opts).map_err(|e| format!("--paper: {e}"))?);
         let md = crate::report::table::markdown(&paper_reports());
         files.push((TABLES_FILE.to_string(), md.into_bytes()));
     }
@@ -120,6 +132,61 @@ pub fn run(a: &FiguresArgs) -> Result<Exit, Failed> {
         Exit::Diverged
     };
     Ok(emit(&text, status))
+}
+
+/// Runs `job` for its figures, adding a line to `diverged` for each controller that diverged
+/// or overflowed.
+fn run_job(job: &Job, diverged: &mut Vec<String>) -> FigureData {
+    let (data, lab) = FigureData::from_lab(&job.scenario, &job.stem);
+    for c in &data.controllers {
+        if let Some(t) = c.diverged_at_s {
+            diverged.push(format!(
+                "{}: {} diverged at t = {t:.3} s (drawn up to there)",
+                job.stem, c.label
+            ));
+        }
+    }
+    diverged.extend(overflowed(&job.stem, &lab));
+    data
+}
+
+/// The paper's figure set: every preset of [`PAPER_CASES`] with every controller, the runs of
+/// the tabled presets (`tabled`, already made) reused. Each is labelled by its preset name's
+/// part after the comma (`m2 = 3 kg`), with its table when the paper tables it.
+fn paper_sets(
+    tabled: Vec<FigureData>,
+    diverged: &mut Vec<String>,
+) -> Result<Vec<PaperSet>, String> {
+    let mut sets = Vec::with_capacity(PAPER_CASES.len());
+    for (case, stems) in PAPER_CASES {
+        let mut runs = Vec::with_capacity(stems.len());
+        for &stem in stems {
+            let data = match tabled.iter().find(|d| d.stem == stem) {
+                Some(d) => d.clone(),
+                None => run_job(&paper_job(stem)?, diverged),
+            };
+            let name = data.preset_name.rsplit(", ").next().unwrap_or(stem);
+            let label = match data.paper_table {
+                Some(t) => format!("{name} (Table {t})"),
+                None => name.to_string(),
+            };
+            runs.push((label, data));
+        }
+        sets.push(PaperSet { case, runs });
+    }
+    Ok(sets)
+}
+
+/// The built-in preset `stem` with every controller, as `armlab paper` runs it.
+fn paper_job(stem: &str) -> Result<Job, String> {
+    let text = preset::builtin(stem)
+        .ok_or_else(|| format!("{stem}: the paper's preset is not built in"))?;
+    let mut scn = preset::parse(text).map_err(|e| crate::preset::preset_message(stem, &e))?;
+    scn.lab.controllers = ControllerKind::ALL.to_vec();
+    Ok(Job {
+        stem: stem.to_string(),
+        scenario: scn,
+    })
 }
 
 /// The `error:` lines for the controllers of `lab` whose measures overflowed (the run did not
@@ -344,19 +411,6 @@ fn jobs(source: &FigureSource<'_>) -> Result<Vec<Job>, String> {
             }])
         }
         FigureSource::Sweep(_) => Ok(vec![]),
-        FigureSource::Paper => preset::TABLED
-            .iter()
-            .map(|stem| {
-                let text = preset::builtin(stem)
-                    .ok_or_else(|| format!("{stem}: the tabled preset is not built in"))?;
-                let mut scn =
-                    preset::parse(text).map_err(|e| crate::preset::preset_message(stem, &e))?;
-                scn.lab.controllers = ControllerKind::ALL.to_vec();
-                Ok(Job {
-                    stem: stem.to_string(),
-                    scenario: scn,
-                })
-            })
-            .collect(),
+        FigureSource::Paper => preset::TABLED.iter().map(|stem| paper_job(stem)).collect(),
     }
 }

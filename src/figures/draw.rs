@@ -303,6 +303,61 @@ pub(super) fn header<DB: DrawingBackend>(
     subtitle: &str,
     legend: &[LegendEntry],
 ) -> DrawResult<DrawingArea<DB, Shift>> {
+    draw_titles(root, l, title, subtitle)?;
+    draw_legend(root, l, legend, l.title_h() + l.subtitle_h() + l.px(2.0))?;
+    let (_, below) = root.split_vertically(l.header());
+    Ok(below)
+}
+
+/// The header of a figure drawn for print: the title and subtitle, then the legend at its full
+/// font size in as many rows as it needs (22 px each at scale 1); the area below it.
+pub(super) fn print_header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    title: &str,
+    subtitle: &str,
+    legend: &[LegendEntry],
+) -> DrawResult<DrawingArea<DB, Shift>> {
+    draw_titles(root, l, title, subtitle)?;
+    let (w, _) = root.dim_in_pixel();
+    let sp = LegendSpacing::new(l);
+    let size = l.legend_font();
+    let lf = font(size);
+    let widths: Vec<i32> = legend
+        .iter()
+        .map(|e| {
+            let (tw, _) = root.estimate_text_size(&e.label, &lf).unwrap_or((0, 0));
+            sp.swatch + sp.gap + tw as i32
+        })
+        .collect();
+    let rows = legend_rows(&widths, sp.pad, w as i32 - 2 * sp.pad);
+    let row_h = l.px(22.0) as i32;
+    let top = l.title_h() + l.subtitle_h() + l.px(2.0);
+    let lf = lf.pos(Pos::new(HPos::Left, VPos::Center));
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 =
+            row.iter().map(|&k| widths[k]).sum::<i32>() + sp.pad * (row.len() as i32 - 1);
+        let mut x = (w as i32 - total) / 2;
+        let y = top as i32 + r as i32 * row_h + row_h / 2;
+        for &k in row {
+            draw_swatch(root, l, legend[k].swatch, (x, y), sp.swatch, row_h)?;
+            root.draw_text(&legend[k].label, &lf, (x + sp.swatch + sp.gap, y))
+                .msg()?;
+            x += widths[k] + sp.pad;
+        }
+    }
+    let below_px = top + (rows.len() as i32 * row_h) as u32 + l.px(6.0);
+    let (_, below) = root.split_vertically(below_px);
+    Ok(below)
+}
+
+/// The title and subtitle rows, each fitted to the width.
+fn draw_titles<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    title: &str,
+    subtitle: &str,
+) -> DrawResult {
     let (w, _) = root.dim_in_pixel();
     let cx = (w / 2) as i32;
     let (title, size) = fit_text(root, title, l.title_font(), w);
@@ -318,10 +373,7 @@ pub(super) fn header<DB: DrawingBackend>(
         &sf,
         (cx, (l.title_h() + l.subtitle_h() / 2 + l.px(2.0)) as i32),
     )
-    .msg()?;
-    draw_legend(root, l, legend, l.title_h() + l.subtitle_h() + l.px(2.0))?;
-    let (_, below) = root.split_vertically(l.header());
-    Ok(below)
+    .msg()
 }
 
 /// The spacing of legend entries (px).

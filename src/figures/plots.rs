@@ -5,6 +5,7 @@
 mod fnn;
 mod levels;
 mod panel;
+mod paper;
 mod surface;
 mod text;
 mod time;
@@ -14,7 +15,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::draw::{DrawResult, Layout, OrMsg};
-use super::{FigureData, FnnData};
+use super::{FigureData, FnnData, PaperSet};
 
 /// Which figure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,6 +109,40 @@ pub(super) fn bitmap(fig: &RunFigure, data: &FigureData, size: (u32, u32)) -> Dr
         root.present().msg()?;
     }
     Ok(buf)
+}
+
+/// The paper-layout figure of `set`, controller `ctl`, joint `j`, `w` px wide (its height is
+/// [`paper::print_height`]), as SVG text or (`bitmap`) RGB8 pixels.
+pub(super) fn paper_figure(
+    set: &PaperSet,
+    (ctl, j): (usize, usize),
+    w: u32,
+    bitmap: bool,
+) -> DrawResult<Vec<u8>> {
+    let size = (w, paper::print_height(w));
+    let l = paper::print_layout(w, bitmap);
+    if bitmap {
+        let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+            paper::case_figure(&root, set, (ctl, j), &l)?;
+            root.present().msg()?;
+        }
+        return Ok(buf);
+    }
+    let mut s = String::with_capacity(256 * 1024);
+    {
+        let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
+        root.fill(&WHITE).msg()?;
+        paper::case_figure(&root, set, (ctl, j), &l)?;
+        root.present().msg()?;
+    }
+    Ok(s.into_bytes())
+}
+
+/// The height of the paper-layout figures `w` px wide.
+pub(super) fn paper_height(w: u32) -> u32 {
+    paper::print_height(w)
 }
 
 /// Draws figure `kind` of `d` onto `root`.

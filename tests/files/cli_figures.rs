@@ -161,7 +161,24 @@ fn the_paper_gives_three_figure_sets_and_the_verdict_tables() {
     for stem in ["case1-m2-3", "case1-m2-7", "case2-b100"] {
         want.extend(figure_files(stem, &FIGURES, &["svg"]));
     }
+    // The paper's figure set: per case, controller and joint, the case's presets overlaid.
+    for case in ["case1", "case2"] {
+        for kind in armlab::sim::ControllerKind::ALL {
+            for j in 1..=2 {
+                want.push(format!("paper-{case}-{}-joint{j}.svg", kind.key()));
+            }
+        }
+    }
     assert_eq!(names(dir.path()), sorted(want));
+    let fig = std::fs::read_to_string(dir.path().join("paper-case2-fuzzy_fnn-joint2.svg")).unwrap();
+    for label in [
+        "Fuzzy + FNN, joint 2 (paper Fig. 12)",
+        "b = 50",
+        "b = 100 (Table 4)",
+        "b = 150",
+    ] {
+        assert!(fig.contains(label), "{label}");
+    }
     let md = std::fs::read_to_string(dir.path().join("tables.md")).unwrap();
     for t in ["## Table 2", "## Table 3", "## Table 4"] {
         assert!(md.contains(t), "{t}");

@@ -24,8 +24,8 @@ fn data(seconds: f64) -> FigureData {
     FigureData::from_lab_run(&scn, STEM)
 }
 
-/// One 4 s run shared by the tests (about 0.64 of a trajectory period, so the learning curve
-/// has its one partial period).
+/// One 4 s run shared by the tests (about 0.64 of a trajectory period, so the learning curve,
+/// which shows whole periods only, is empty).
 fn shared() -> &'static FigureData {
     static D: OnceLock<FigureData> = OnceLock::new();
     D.get_or_init(|| data(4.0))
@@ -220,6 +220,20 @@ fn check_figure(name: &str, img: &Img, d: &FigureData, size: (u32, u32)) {
         );
     };
     match kind {
+        "learning" if d.duration_s < d.period_s() => {
+            // Whole periods only: a run shorter than one draws no point (a partial period's
+            // RMS is a different average).
+            for r in &rects {
+                for c in &d.controllers {
+                    let n = img.count_near(colour(&c.key), *r, 12);
+                    assert!(
+                        n < 10,
+                        "{name}: {} drawn ({n} px) with no whole period",
+                        c.key
+                    );
+                }
+            }
+        }
         "positions" | "error" | "error-log" | "torque" | "learning" => {
             for r in &rects {
                 for c in &d.controllers {
@@ -421,7 +435,7 @@ fn four_controllers_all_show_and_differ_in_grey() {
 #[test]
 fn a_set_without_fuzzy_fnn_draws_the_five_run_figures() {
     let mut scn = armlab::preset::parse(armlab::preset::builtin(STEM).unwrap()).unwrap();
-    scn.sim.duration_s = 4.0; // over half a period: one point on the learning curve
+    scn.sim.duration_s = 4.0; // under one period: no point on the learning curve
     scn.lab.controllers = vec![ControllerKind::ComputedTorque, ControllerKind::Pid];
     let d = FigureData::from_lab_run(&scn, STEM);
     assert!(d.fnn.is_none());
@@ -820,5 +834,100 @@ fn a_monte_carlo_sweep_gives_its_distribution() {
             decode_png(bytes)
         };
         check_sweep_figure(name, &img, &d, SIZE);
+    }
+}
+
+/// The text of every text node with its font size (px).
+fn sized_texts(tree: &usvg::Tree) -> Vec<(String, f32)> {
+    fn walk(g: &usvg::Group, out: &mut Vec<(String, f32)>) {
+        for n in g.children() {
+            match n {
+                usvg::Node::Group(g) => walk(g, out),
+                usvg::Node::Text(t) => {
+                    for c in t.chunks() {
+                        for s in c.spans() {
+                            out.push((c.text().to_string(), s.font_size().get()));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut out = vec![];
+    walk(tree.root(), &mut out);
+    out
+}
+
+/// The paper's figure set: per case, controller and joint one figure, the case's presets
+/// overlaid and named in the legend, each drawn in its own colour in both panels; printed
+/// 85 mm wide (240.9 pt), every text is at least 9 pt.
+#[test]
+fn the_paper_layout_overlays_the_cases_and_prints_at_nine_points() {
+    let run = |stem: &str| {
+        let mut scn = armlab::preset::parse(armlab::preset::builtin(stem).unwrap()).unwrap();
+        scn.sim.duration_s = 2.0;
+        scn.lab.controllers = vec![ControllerKind::ComputedTorque, ControllerKind::FuzzyFnn];
+        FigureData::from_lab_run(&scn, stem)
+    };
+    let set = figures::PaperSet {
+        case: figures::PaperCase::Payload,
+        runs: vec![
+            ("m2 = 2 kg".into(), run("case1-m2-2")),
+            ("m2 = 7 kg (Table 3)".into(), run("case1-m2-7")),
+        ],
+    };
+    let opts = FigureOptions {
+        format: Format::Both,
+        size: SIZE,
+    };
+    let files = figures::render_paper(std::slice::from_ref(&set), &opts).expect("render");
+    let names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    // The controllers in the one display order, fuzzy + FNN first.
+    let keys = ["fuzzy_fnn", "computed_torque"];
+    assert_eq!(
+        names,
+        figures::paper_file_names(&[figures::PaperCase::Payload], &keys, Format::Both)
+    );
+    assert_eq!(names.len(), 8);
+    assert_eq!(names[0], "paper-case1-fuzzy_fnn-joint1.svg");
+    assert_eq!(names[7], "paper-case1-computed_torque-joint2.png");
+    let size = figures::paper_size(&opts);
+    assert_eq!(size, (900, 1170));
+    let min_px = 9.0 / 240.94 * size.0 as f32;
+    for (name, bytes) in &files {
+        let img = if name.ends_with(".svg") {
+            let tree = parse_svg(bytes);
+            let texts = sized_texts(&tree);
+            let all: Vec<&str> = texts.iter().map(|t| t.0.as_str()).collect();
+            for want in ["m2 = 2 kg", "m2 = 7 kg (Table 3)", "qd"] {
+                assert!(
+                    all.contains(&want),
+                    "{name}: no legend entry {want:?} in {all:?}"
+                );
+            }
+            for (t, px) in &texts {
+                assert!(
+                    *px >= min_px,
+                    "{name}: {t:?} at {px} px < {min_px} px (9 pt)"
+                );
+            }
+            rasterise(&tree)
+        } else {
+            decode_png(bytes)
+        };
+        assert_eq!((img.w, img.h), size, "{name}");
+        // Each case's colour is drawn in both panels (position, error) below the header.
+        let top = img.h / 5;
+        let mid = top + (img.h - top) / 2;
+        for colour in [[0x00, 0x72, 0xb2], [0xd5, 0x5e, 0x00]] {
+            for r in [(0, top, img.w, mid), (0, mid, img.w, img.h)] {
+                let n = img.count_near(colour, r, 12);
+                assert!(
+                    n >= 60,
+                    "{name}: case colour {colour:?} has {n} px in {r:?}"
+                );
+            }
+        }
     }
 }

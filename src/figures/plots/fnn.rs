@@ -11,7 +11,7 @@ use super::text::{subtitle, title};
 use crate::figures::chart::{Lin, Ticks, build, lin_axis, max_labels, mesh};
 use crate::figures::draw::{
     DASHED, DashPath, DrawResult, Layout, LegendEntry, OrMsg, PowerScale, SeriesStyle, Swatch,
-    controller_style, font, header, rgb, text_on,
+    controller_style, font, header, padded_range, rgb, text_on,
 };
 use crate::figures::{FigureData, FnnData, INITIAL_COLOUR, OpPoint};
 use crate::sim::fnn::Fnn;
@@ -54,6 +54,8 @@ struct MembershipPanel<'a> {
     last: &'a Fnn,
     /// The range of the input over the last period (unscaled); lo > hi when none was seen.
     seen: (f64, f64),
+    /// The range of the input over the whole run (unscaled): the zoomed panel shows it.
+    visited: (f64, f64),
 }
 
 /// The memberships per joint (rows) and input (columns), initial and final.
@@ -80,6 +82,7 @@ pub(super) fn memberships<DB: DrawingBackend>(
     let areas = body.split_evenly((2, 2));
     for j in 0..2 {
         let seen = seen_inputs(&f.operating[j], d.duration_s - d.period_s());
+        let visited = seen_inputs(&f.operating[j], f64::NEG_INFINITY);
         for (i, &seen) in seen.iter().enumerate() {
             let panel = MembershipPanel {
                 joint: j,
@@ -87,6 +90,7 @@ pub(super) fn memberships<DB: DrawingBackend>(
                 initial: &f.initial[j],
                 last: &f.last[j],
                 seen,
+                visited: visited[i],
             };
             membership_panel(&areas[j * 2 + i], l, &panel)?;
         }
@@ -128,7 +132,10 @@ fn seen_inputs(ops: &[OpPoint], t_from: f64) -> [(f64, f64); 2] {
     seen
 }
 
-/// Draws one panel: the band of the inputs seen, then the final curves, then the initial ones.
+/// Draws one panel: zoomed to the inputs the run visited (where the learned shift shows), the
+/// band of the inputs seen in the last period, the final curves, then the initial ones; beside
+/// it a narrow second panel with the memberships over their whole range, the zoomed window
+/// outlined in it.
 fn membership_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     l: &Layout,
@@ -136,27 +143,92 @@ fn membership_panel<DB: DrawingBackend>(
 ) -> DrawResult {
     let i = p.input;
     let scale = input_scale(p.last, i);
-    let x = shown_inputs(p, scale);
-    let (w, h) = area.dim_in_pixel();
-    let (xc, xf) = lin_axis(x.0, x.1, x, max_labels(w, 80.0, l));
-    let (yc, yf) = lin_axis(0.0, 1.08, (0.0, 1.0), max_labels(h, 40.0, l).min(6));
-    let mut c = build(area, l, &membership_caption(p, scale), xc, yc, 70.0)?;
+    let full = shown_inputs(p, scale);
+    let x = zoomed_inputs(p.visited, full);
+    let y = curve_range(p, x, scale);
+    let (aw, _) = area.dim_in_pixel();
+    let (zoomed, whole) = area.split_horizontally(aw * 70 / 100);
+    let (w, h) = zoomed.dim_in_pixel();
+    let (xc, xf) = lin_axis(x.0, x.1, x, max_labels(w, 80.0, l).min(6));
+    let (yc, yf) = lin_axis(y.0, y.1, y, max_labels(h, 40.0, l).min(6));
+    let mut c = build(&zoomed, l, &membership_caption(p, scale), xc, yc, 70.0)?;
     let (name, unit) = INPUTS[i];
-    mesh(&mut c, l, &format!("{name} ({unit})"), "μ", &xf, &yf, true)?;
-    if let Some(corners) = seen_band(p.seen, x, w) {
+    let x_desc = format!("{name} ({unit}), the range visited");
+    mesh(&mut c, l, &x_desc, "μ", &xf, &yf, true)?;
+    if let Some([(a, _), (b, _)]) = seen_band(p.seen, x, w) {
         c.draw_series(std::iter::once(Rectangle::new(
-            corners,
+            [(a, y.0), (b, y.1)],
             rgb(SEEN_BAND).filled(),
         )))
         .msg()?;
     }
+    draw_curves(&mut c, l, p, x, scale)?;
+    membership_whole(&whole, l, p, (full, x), scale)
+}
+
+/// The x range of the zoomed panel: the inputs `visited` (unscaled) with 8 % either side, kept
+/// inside the full range `full`; the full range when nothing was visited.
+fn zoomed_inputs(visited: (f64, f64), full: (f64, f64)) -> (f64, f64) {
+    if visited.0.partial_cmp(&visited.1).is_none_or(|o| o.is_gt()) {
+        return full;
+    }
+    let (lo, hi) = padded_range([visited.0, visited.1].into_iter(), 0.08);
+    let (lo, hi) = (lo.max(full.0), hi.min(full.1));
+    if lo < hi { (lo, hi) } else { full }
+}
+
+/// The μ range of every curve of the panel over `x`, padded so no curve lies on an axis line.
+fn curve_range(p: &MembershipPanel, x: (f64, f64), scale: f64) -> (f64, f64) {
+    let vals = [p.initial, p.last].into_iter().flat_map(|net| {
+        (0..net.p).flat_map(move |k| {
+            membership_curve(net, p.input, k, x, scale)
+                .into_iter()
+                .map(|q| q.1)
+        })
+    });
+    let (lo, hi) = padded_range(vals, 0.12);
+    (lo.max(-0.05), hi.min(1.1))
+}
+
+/// The final curves, then the initial ones, over `x`.
+fn draw_curves<DB: DrawingBackend>(
+    c: &mut ChartContext<'_, DB, Cartesian2d<Lin, Lin>>,
+    l: &Layout,
+    p: &MembershipPanel,
+    x: (f64, f64),
+    scale: f64,
+) -> DrawResult {
     for (net, st) in [(p.last, final_style()), (p.initial, INITIAL_STYLE)] {
         for k in 0..net.p {
-            let pts = membership_curve(net, i, k, x, scale);
+            let pts = membership_curve(net, p.input, k, x, scale);
             c.draw_series(std::iter::once(DashPath::new(pts, st, l.line_w(), l)))
                 .msg()?;
         }
     }
+    Ok(())
+}
+
+/// The second panel: the memberships over their whole range `full`, the zoomed window `zoom`
+/// outlined.
+fn membership_whole<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    p: &MembershipPanel,
+    (full, zoom): ((f64, f64), (f64, f64)),
+    scale: f64,
+) -> DrawResult {
+    let (w, _) = area.dim_in_pixel();
+    let (xc, xf) = lin_axis(full.0, full.1, full, max_labels(w, 80.0, l).min(3));
+    let (yc, yf) = lin_axis(0.0, 1.1, (0.0, 1.0), 3);
+    let mut c = build(area, l, "whole range", xc, yc, 40.0)?;
+    mesh(&mut c, l, INPUTS[p.input].0, "", &xf, &yf, false)?;
+    draw_curves(&mut c, l, p, full, scale)?;
+    let edge = RGBColor(0x33, 0x33, 0x33).stroke_width(l.px(1.0));
+    c.draw_series(std::iter::once(Rectangle::new(
+        [(zoom.0, 0.0), (zoom.1, 1.05)],
+        edge,
+    )))
+    .msg()?;
     Ok(())
 }
 
@@ -350,7 +422,7 @@ fn draw_weight_cells<DB: DrawingBackend>(
                     .color(&tc)
                     .pos(Pos::new(HPos::Center, VPos::Center));
                 c.draw_series(std::iter::once(Text::new(
-                    crate::fmt::typeset_sig(v, 3),
+                    crate::fmt::typeset_fixed(v, weight_decimals(ws.lim)),
                     (x, y),
                     st,
                 )))
@@ -359,6 +431,15 @@ fn draw_weight_cells<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// The decimals every weight label is written with: three significant digits of the largest
+/// |w| `lim`, so that all cells share one format (`5.31`, `0.18`, `−4.02`).
+fn weight_decimals(lim: f64) -> usize {
+    if lim <= 0.0 || !lim.is_finite() {
+        return 2;
+    }
+    (2 - lim.log10().floor() as i64).clamp(0, 6) as usize
 }
 
 /// White lines between the `q` × `q` cells (and around them).
@@ -386,6 +467,26 @@ fn draw_cell_borders<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weights_share_one_format_and_the_zoom_is_the_visited_range() {
+        // Three significant digits of the largest weight, the same decimals for every cell.
+        assert_eq!(weight_decimals(5.31), 2);
+        assert_eq!(weight_decimals(0.0531), 4);
+        assert_eq!(weight_decimals(531.0), 0);
+        assert_eq!(weight_decimals(0.0), 2);
+        // The zoom: the visited range with 8 % either side, inside the full range.
+        let z = zoomed_inputs((-0.2, 0.3), (-4.0, 4.0));
+        assert!(
+            (z.0 + 0.24).abs() < 1e-12 && (z.1 - 0.34).abs() < 1e-12,
+            "{z:?}"
+        );
+        assert_eq!(zoomed_inputs((-5.0, 5.0), (-4.0, 4.0)), (-4.0, 4.0));
+        assert_eq!(
+            zoomed_inputs((f64::INFINITY, f64::NEG_INFINITY), (-4.0, 4.0)),
+            (-4.0, 4.0)
+        );
+    }
 
     #[test]
     fn the_seen_band_is_cut_to_the_range_and_never_too_thin() {

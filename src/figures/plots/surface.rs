@@ -16,10 +16,32 @@ use crate::figures::draw::{
 use crate::figures::{FigureData, FnnData, JOINT_PATH_COLOURS};
 use crate::sim::fuzzy::{FuzzyParams, Surface};
 
-/// Colour bands of the surface (odd, so one band is centred on zero).
-const SURFACE_LEVELS: usize = 21;
-/// Cells across and up the surface's plotting range.
-const SURFACE_CELLS: (usize, usize) = (160, 110);
+/// The surface's resolution: colour bands (odd, so one band is centred on zero) and cells across
+/// and up the plotting range, each cell coloured by the surface bilinearly interpolated at its
+/// centre. Fine enough that the colours run smoothly (adjacent bands 2 % of the scale apart in
+/// a bitmap, 5 % in SVG, where each run of cells is an element and the file is kept under
+/// about 400 kB); at most 200 × 200 cells, to keep the work per figure small.
+#[derive(Clone, Copy, Debug)]
+struct Resolution {
+    levels: usize,
+    cells: (usize, usize),
+}
+
+impl Resolution {
+    fn of(l: &Layout) -> Self {
+        if l.bitmap {
+            Resolution {
+                levels: 101,
+                cells: (200, 200),
+            }
+        } else {
+            Resolution {
+                levels: 41,
+                cells: (200, 110),
+            }
+        }
+    }
+}
 /// Samples of the surface (`FuzzyLaw::surface`) over the input universe.
 const SURFACE_SAMPLES: usize = 241;
 /// The plotted range, as a multiple of the input universe (beyond it the inputs saturate).
@@ -48,7 +70,7 @@ const UNIVERSE_STYLE: SeriesStyle = SeriesStyle {
 struct Band {
     /// Opposite corners (em, ėm).
     corners: [(f64, f64); 2],
-    /// The colour band, 0 to [`SURFACE_LEVELS`] − 1.
+    /// The colour band, 0 to the resolution's levels − 1.
     level: usize,
 }
 
@@ -74,13 +96,13 @@ pub(super) fn surface<DB: DrawingBackend>(
     let s = f.fuzzy.law().surface(SURFACE_SAMPLES, SURFACE_SAMPLES);
     let extent = (s.em_max * SURFACE_MARGIN, s.emd_max * SURFACE_MARGIN);
     let mut c = surface_chart(&main, l, extent)?;
-    let bands = surface_bands(&s, extent);
-    c.draw_series(bands.iter().map(|b| {
-        Rectangle::new(
-            b.corners,
-            rgb(level_colour(b.level, SURFACE_LEVELS)).filled(),
-        )
-    }))
+    let res = Resolution::of(l);
+    let bands = surface_bands(&s, extent, res);
+    c.draw_series(
+        bands
+            .iter()
+            .map(|b| Rectangle::new(b.corners, rgb(level_colour(b.level, res.levels)).filled())),
+    )
     .msg()?;
     draw_universe_edge(&mut c, l, &s)?;
     draw_operating_paths(&mut c, l, f, extent)?;
@@ -89,7 +111,7 @@ pub(super) fn surface<DB: DrawingBackend>(
         &bar,
         l,
         (-gu, gu),
-        SURFACE_LEVELS,
+        res.levels,
         ("τf", "N·m"),
         l.px(58.0) + l.caption_font() as u32,
     )
@@ -165,19 +187,29 @@ fn output_range(s: &Surface) -> f64 {
     s.gu.abs().max(f64::MIN_POSITIVE)
 }
 
-/// The surface's value nearest to (em, ėm), the inputs saturated at the universe's edge.
+/// The surface at (em, ėm), interpolated bilinearly between its four nearest samples, the
+/// inputs saturated at the universe's edge.
 fn sample_at(s: &Surface, em: f64, emd: f64) -> f64 {
-    let idx = |v: f64, max: f64, n: usize| {
+    // The sample index below u, and how far u lies past it (0 to 1).
+    let cell = |v: f64, max: f64, n: usize| {
         let u = ((v / max).clamp(-1.0, 1.0) + 1.0) * 0.5 * (n - 1) as f64;
-        (u.round() as usize).min(n - 1)
+        let i = (u.floor() as usize).min(n.saturating_sub(2));
+        (i, (u - i as f64).clamp(0.0, 1.0))
     };
-    s.at(idx(em, s.em_max, s.nx), idx(emd, s.emd_max, s.ny))
+    if s.nx < 2 || s.ny < 2 {
+        return s.at(0, 0);
+    }
+    let (c, fx) = cell(em, s.em_max, s.nx);
+    let (r, fy) = cell(emd, s.emd_max, s.ny);
+    let lo = s.at(c, r) * (1.0 - fx) + s.at(c + 1, r) * fx;
+    let hi = s.at(c, r + 1) * (1.0 - fx) + s.at(c + 1, r + 1) * fx;
+    lo * (1.0 - fy) + hi * fy
 }
 
-/// The [`SURFACE_CELLS`] over ±`extent`, each coloured by the surface at its centre, merged
+/// The resolution's cells over ±`extent`, each coloured by the surface at its centre, merged
 /// along each row into runs of one band.
-fn surface_bands(s: &Surface, (ex, ey): (f64, f64)) -> Vec<Band> {
-    let (nx, ny) = SURFACE_CELLS;
+fn surface_bands(s: &Surface, (ex, ey): (f64, f64), res: Resolution) -> Vec<Band> {
+    let (nx, ny) = res.cells;
     let gu = output_range(s);
     let cx = |i: usize| -ex + 2.0 * ex * i as f64 / nx as f64;
     let cy = |i: usize| -ey + 2.0 * ey * i as f64 / ny as f64;
@@ -187,7 +219,7 @@ fn surface_bands(s: &Surface, (ex, ey): (f64, f64)) -> Vec<Band> {
         let levels: Vec<usize> = (0..nx)
             .map(|col| {
                 let xm = 0.5 * (cx(col) + cx(col + 1));
-                level_of(sample_at(s, xm, yc), -gu, gu, SURFACE_LEVELS)
+                level_of(sample_at(s, xm, yc), -gu, gu, res.levels)
             })
             .collect();
         for (start, end, level) in runs(&levels) {
@@ -266,6 +298,24 @@ fn draw_operating_paths<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_surface_is_interpolated_between_its_samples() {
+        let s = Surface {
+            nx: 2,
+            ny: 2,
+            em_max: 1.0,
+            emd_max: 1.0,
+            gu: 10.0,
+            values: vec![0.0, 4.0, 8.0, 12.0],
+        };
+        assert_eq!(sample_at(&s, -1.0, -1.0), 0.0);
+        assert_eq!(sample_at(&s, 1.0, 1.0), 12.0);
+        assert_eq!(sample_at(&s, 0.0, 0.0), 6.0);
+        assert_eq!(sample_at(&s, 0.5, -1.0), 3.0);
+        // Saturated beyond the universe.
+        assert_eq!(sample_at(&s, 5.0, 5.0), 12.0);
+    }
 
     #[test]
     fn runs_cover_the_row_in_order() {

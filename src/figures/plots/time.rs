@@ -451,10 +451,11 @@ fn learning_panel<DB: DrawingBackend>(
     l: &Layout,
     j: usize,
 ) -> DrawResult {
+    let whole = whole_periods(d);
     let all: Vec<f64> = d
         .controllers
         .iter()
-        .flat_map(|c| c.rms_per_period[j].iter().map(|p| p.1))
+        .flat_map(|c| c.rms_per_period[j].iter().take(whole).map(|p| p.1))
         .collect();
     let (lo, hi) = rms_decades(&all);
     let (w, _) = area.dim_in_pixel();
@@ -474,13 +475,14 @@ fn learning_panel<DB: DrawingBackend>(
         return note(
             &c,
             l,
-            "the run is shorter than half a trajectory period: no RMS to show",
+            "the run is shorter than one trajectory period: no RMS to show",
         );
     }
     let range = (10f64.powi(lo), 10f64.powi(hi));
     for ctl in d.controllers.iter().rev() {
         let pts: Vec<(f64, f64)> = ctl.rms_per_period[j]
             .iter()
+            .take(whole)
             .map(|&(t, v)| (t, onto_log_axis(v, range)))
             .collect();
         draw_marked_curve(&mut c, l, ctl, pts)?;
@@ -488,22 +490,37 @@ fn learning_panel<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The whole trajectory periods of the run: the learning curve shows these only (a trailing
+/// part of a period is a different average, and would make a false turn at the end).
+fn whole_periods(d: &FigureData) -> usize {
+    let n = d.duration_s / d.period_s() + 1e-9;
+    if n.is_finite() && n >= 1.0 {
+        n.floor() as usize
+    } else {
+        0
+    }
+}
+
 /// Decades of the RMS values: the data's own (tight, not the 1 % floor of a dense trace), at
-/// least one; 10⁻⁴ to 1 when there are none.
+/// least one, and at least a tenth of a decade clear of the lowest and the highest value so
+/// that no curve lies on an axis line; 10⁻⁴ to 1 when there are none.
 fn rms_decades(values: &[f64]) -> (i32, i32) {
     if values.is_empty() {
         return (-4, 0);
     }
     let (lo, hi) = log_decades(values, 12);
-    let min = values
-        .iter()
-        .copied()
-        .filter(|v| *v > 0.0)
-        .fold(f64::INFINITY, f64::min);
+    let pos = || values.iter().copied().filter(|v| *v > 0.0 && v.is_finite());
+    let min = pos().fold(f64::INFINITY, f64::min);
+    let max = pos().fold(0.0, f64::max);
     let lo = if min.is_finite() {
-        min.log10().floor() as i32
+        (min.log10() - 0.1).floor() as i32
     } else {
         lo
+    };
+    let hi = if max > 0.0 {
+        hi.max((max.log10() + 0.1).ceil() as i32)
+    } else {
+        hi
     };
     (lo.min(hi - 1), hi)
 }
@@ -601,9 +618,36 @@ mod tests {
     }
 
     #[test]
+    fn the_learning_curve_counts_whole_periods_only() {
+        let period = std::f64::consts::TAU;
+        let mut d = FigureData {
+            preset_name: String::new(),
+            stem: "x".into(),
+            paper_table: None,
+            paper_case: None,
+            dt_s: 1e-3,
+            duration_s: 30.0,
+            tau_max: 300.0,
+            period_s: period,
+            q_ref: Default::default(),
+            controllers: vec![],
+            fnn: None,
+        };
+        // 30 s is 4.77 periods: four whole ones, the 4.87 s tail left out.
+        assert_eq!(whole_periods(&d), 4);
+        d.duration_s = 4.0 * period;
+        assert_eq!(whole_periods(&d), 4);
+        d.duration_s = 4.0;
+        assert_eq!(whole_periods(&d), 0);
+    }
+
+    #[test]
     fn rms_decades_are_the_data_own() {
         assert_eq!(rms_decades(&[]), (-4, 0));
         assert_eq!(rms_decades(&[3e-3, 0.2]), (-3, 0));
+        // A value a hair above a decade does not sit on the bottom axis line, nor one just
+        // below a decade on the top one.
+        assert_eq!(rms_decades(&[1.02e-4, 9.5e-3]), (-5, -1));
         assert_eq!(rms_decades(&[0.0]), (-6, 0));
     }
 }
