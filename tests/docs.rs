@@ -407,6 +407,20 @@ fn verdict_rules() -> String {
         verdict::TRANSIENT_SHARE * 100.0,
         verdict::WINDUP_GAP_S
     ));
+    s.push_str(&format!(
+        "\nOne rule for every cell: it is `≈` only when it is within its band and stays there \
+         when measured the way each reason for its measure's departures measures it: msat \
+         without the first {} s (opening torque), an mse with less than {} % of its Σe² in the \
+         opening (opening transient), ts in the band the paper's msse gives (band tied to its \
+         msse). A cell within the band that fails one of these departs as `coincidence`, with \
+         the measurement. A cell within a factor {} of a ratio band's edge, or {} s of ts's, \
+         keeps its verdict and is marked `*`, with a line saying how far inside or outside it \
+         lies.\n",
+        verdict::OPENING_S,
+        verdict::TRANSIENT_SHARE * 100.0,
+        1.0 + verdict::EDGE,
+        verdict::EDGE * 2.0 * 0.5,
+    ));
     s
 }
 
@@ -511,7 +525,9 @@ fn verdict_count() -> String {
         .unwrap();
     assert!(out.status.success());
     let tables: Vec<Value> = serde_json::from_slice(&out.stdout).unwrap();
-    let mut s = String::from("| table | controller | cells `≈` | departing |\n|---|---|---|---|\n");
+    let mut s = String::from(
+        "| table | controller | cells `≈` | departing | at the band's edge (`*`) |\n|---|---|---|---|---|\n",
+    );
     let (mut agree, mut all) = (0, 0);
     for t in &tables {
         let table = &t["params"]["paper"]["table"];
@@ -535,11 +551,17 @@ fn verdict_count() -> String {
                 .filter(|(_, c)| c["verdict"] != "≈")
                 .map(|(n, c)| format!("{n} ({})", c["reason"].as_str().unwrap_or("none")))
                 .collect();
+            let edge: Vec<String> = cells
+                .iter()
+                .filter(|(_, c)| c.get("edge").is_some_and(|e| !e.is_null()))
+                .map(|(n, c)| format!("{n} ({})", c["verdict"].as_str().unwrap_or("")))
+                .collect();
             let n = cells.len() - departing.len();
             s.push_str(&format!(
-                "| {table} | {label} | {n} of {} | {} |\n",
+                "| {table} | {label} | {n} of {} | {} | {} |\n",
                 cells.len(),
-                departing.join(", ")
+                departing.join(", "),
+                edge.join(", ")
             ));
             agree += n;
             all += cells.len();

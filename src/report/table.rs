@@ -437,12 +437,13 @@ pub fn paper_table(r: &Report) -> String {
     s
 }
 
-/// `≈ 0.84` or `departs`, for a table cell.
+/// `≈ 0.84` or `departs`, for a table cell, marked `*` when it lies at its band's edge.
 pub fn cell_text(c: &Cell) -> String {
+    let mark = if c.edge.is_some() { "*" } else { "" };
     match (c.verdict, c.ratio) {
-        (Verdict::Agrees, Some(r)) => format!("≈ {}", fmt_ratio(r)),
-        (Verdict::Agrees, None) => "≈".into(),
-        (Verdict::Departs, _) => "departs".into(),
+        (Verdict::Agrees, Some(r)) => format!("≈ {}{mark}", fmt_ratio(r)),
+        (Verdict::Agrees, None) => format!("≈{mark}"),
+        (Verdict::Departs, _) => format!("departs{mark}"),
     }
 }
 
@@ -463,23 +464,30 @@ fn cell_name(m: Measure, joint: Option<usize>) -> String {
 }
 
 /// The lines under a controller's verdict row: one per departing cell, with its ratio, reason
-/// and measurement.
+/// and measurement, and one per cell at its band's edge (marked `*` in the row).
 pub fn departure_lines(v: &Verdicts, indent: &str) -> String {
     let mut s = String::new();
     for (m, joint, c) in v.cells() {
-        if c.verdict != Verdict::Departs {
-            continue;
-        }
         let ratio = c
             .ratio
             .map_or(String::new(), |r| format!(" ×{}", fmt_ratio(r)));
-        let _ = writeln!(
-            s,
-            "{indent}{}{ratio}: {}: {}",
-            cell_name(m, joint),
-            c.reason.map_or("", Reason::short),
-            c.detail.as_deref().unwrap_or("")
-        );
+        if c.verdict == Verdict::Departs {
+            let _ = writeln!(
+                s,
+                "{indent}{}{ratio}: {}: {}",
+                cell_name(m, joint),
+                c.reason.map_or("", Reason::short),
+                c.detail.as_deref().unwrap_or("")
+            );
+        }
+        if let Some(edge) = &c.edge {
+            let _ = writeln!(
+                s,
+                "{indent}{}{ratio}*: at the band's edge, where the paper's printed digits alone \
+                 could move it across: {edge}",
+                cell_name(m, joint),
+            );
+        }
     }
     s
 }

@@ -15,6 +15,7 @@
 //! | [`Reason::BandFromMsse`] | ts | the joint that settles last has its band set by its own msse |
 //! | [`Reason::FnnWindup`] | ts | that joint settles within [`WINDUP_GAP_S`] of the end of its FNN wind-up |
 //! | [`Reason::TighterTracking`] | msse, mse | armlab is below the paper and nothing above applies |
+//! | [`Reason::Coincidence`] | mse, msat, ts | within the band, but not when measured as a reason above measures it where the cell departs |
 //! | [`Reason::Diverged`] | any | armlab's run has no value |
 
 use nalgebra::Vector2;
@@ -32,6 +33,10 @@ pub const OPENING_S: f64 = 1.0;
 
 /// The share of Σe² in the opening above which an mse is said to measure the opening transient.
 pub const TRANSIENT_SHARE: f64 = 0.9;
+
+/// A cell this close to its band's edge (a factor 1.02 for a ratio band, 2 % of the width for
+/// ts's ±0.5 s) is reported as at the edge ([`Cell::edge`]).
+pub const EDGE: f64 = 0.02;
 
 /// How close (s) a joint's settling must follow the end of its FNN wind-up (em beyond the fuzzy
 /// input range ±1/Ge) for the wind-up to be its cause.
@@ -78,6 +83,45 @@ impl Tolerance {
             Tolerance::Within(d) => (a - p).abs() <= d,
         }
     }
+
+    /// When `a` lies within [`EDGE`] of the band's edge (inside or out): how far, in words
+    /// (`0.3 % inside 1/1.5`).
+    pub fn edge(self, a: f64, p: f64) -> Option<String> {
+        match self {
+            Tolerance::Ratio(f) => {
+                let r = a / p;
+                if !(r.is_finite() && r > 0.0) {
+                    return None;
+                }
+                let (edge, name) = if r < 1.0 {
+                    (1.0 / f, format!("1/{}", fmt::decimals3(f)))
+                } else {
+                    (f, fmt::decimals3(f))
+                };
+                let off = if r < 1.0 { r / edge } else { edge / r };
+                let side = if off >= 1.0 { "inside" } else { "outside" };
+                (off.max(1.0 / off) <= 1.0 + EDGE).then(|| {
+                    format!(
+                        "r = {:.4}, {} % {side} the band's edge {name}",
+                        r,
+                        fmt::decimals3(((off.max(1.0 / off)) - 1.0) * 100.0)
+                    )
+                })
+            }
+            Tolerance::Within(d) => {
+                let gap = d - (a - p).abs();
+                (gap.abs() <= EDGE * 2.0 * d).then(|| {
+                    format!(
+                        "|armlab − paper| = {} s, {} s {} the band's edge ±{} s",
+                        fmt::decimals3((a - p).abs()),
+                        fmt::decimals3(gap.abs()),
+                        if gap >= 0.0 { "inside" } else { "outside" },
+                        fmt::decimals3(d)
+                    )
+                })
+            }
+        }
+    }
 }
 
 /// The verdict on one cell.
@@ -109,6 +153,11 @@ pub enum Reason {
     FnnWindup,
     /// armlab tracks tighter than the paper with its calibrated gains and rates.
     TighterTracking,
+    /// Within the band only by a coincidence that a reason above explains away where the cell
+    /// departs: the same measurement taken the way that reason takes it (msat without the
+    /// opening, an mse that is the opening transient, ts in the band the paper's msse gives)
+    /// lies outside the band.
+    Coincidence,
     /// armlab's run diverged: it has no value.
     Diverged,
     /// No documented cause applies.
@@ -125,6 +174,7 @@ impl Reason {
             Reason::BandFromMsse => "band tied to its msse",
             Reason::FnnWindup => "FNN wind-up",
             Reason::TighterTracking => "tighter than the paper",
+            Reason::Coincidence => "within the band by coincidence",
             Reason::Diverged => "diverged",
             Reason::Unexplained => "unexplained",
         }
@@ -149,6 +199,11 @@ pub struct Cell {
     /// For [`Reason::TorqueLimitBound`]: the bound (rad²).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bound: Option<f64>,
+    /// Within [`EDGE`] of its band's edge, inside or out: how far, in words (absent otherwise).
+    /// Such a cell keeps its verdict and is marked, since the paper's printed digits alone
+    /// could move it across.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<String>,
 }
 
 /// The verdicts on one controller's row.
@@ -411,6 +466,14 @@ pub fn attach(report: &mut Report, ev: &Evidence) {
 }
 
 /// The verdicts on `c` (controller `kind` of a run of `scn`) against the paper's row `p`.
+///
+/// One rule for every cell: it is `≈` when its value is within the band *and* each reason
+/// that explains departures of its measure, measured the way that reason measures it, keeps
+/// it there (msat without the opening, [`Reason::OpeningTorque`]; an mse with less than
+/// [`TRANSIENT_SHARE`] of Σe² in the opening, [`Reason::OpeningTransient`]; ts in the band
+/// the paper's msse gives, [`Reason::BandFromMsse`]); otherwise it departs, for the reason
+/// found, or [`Reason::Coincidence`] when the band held only by what that reason explains
+/// away. A cell within [`EDGE`] of its band's edge keeps its verdict and says so.
 pub fn judge(
     scn: &Scenario,
     kind: ControllerKind,
@@ -419,65 +482,184 @@ pub fn judge(
     ev: &Evidence,
 ) -> Verdicts {
     let j = |joint: usize| ev.joint(kind, joint).copied().unwrap_or_default();
-    let cell = |m: Measure, a: Option<f64>, pv: f64, why: &dyn Fn(f64) -> Why| {
-        let Some(a) = a else {
-            return Cell {
-                armlab: None,
-                paper: pv,
-                ratio: None,
-                verdict: Verdict::Departs,
-                reason: Some(Reason::Diverged),
-                detail: Some("armlab's run diverged: no value".into()),
-                bound: None,
-            };
-        };
-        let ratio = (pv != 0.0).then(|| a / pv);
-        if tolerance(m).agrees(a, pv) {
-            return Cell {
-                armlab: Some(a),
-                paper: pv,
-                ratio,
-                verdict: Verdict::Agrees,
-                reason: None,
-                detail: None,
-                bound: None,
-            };
-        }
-        let w = why(a);
-        Cell {
-            armlab: Some(a),
-            paper: pv,
-            ratio,
-            verdict: Verdict::Departs,
-            reason: Some(w.reason),
-            detail: Some(w.detail),
-            bound: w.bound,
-        }
-    };
     let msse = [0, 1].map(|i| {
-        cell(Measure::Msse, c.msse[i], p.msse[i], &|a| {
-            tighter_or_unexplained(Measure::Msse, a, p.msse[i])
-        })
+        make_cell(
+            Measure::Msse,
+            c.msse[i],
+            p.msse[i],
+            &|a| tighter_or_unexplained(Measure::Msse, a, p.msse[i]),
+            &|_| None,
+        )
     });
     let mse = [0, 1].map(|i| {
-        cell(Measure::Mse, c.mse[i], p.mse[i], &|a| {
-            why_mse(scn, i, a, p.mse[i], &j(i))
-        })
+        make_cell(
+            Measure::Mse,
+            c.mse[i],
+            p.mse[i],
+            &|a| why_mse(scn, i, a, p.mse[i], &j(i)),
+            &|a| mse_coincidence(a, p.mse[i], &j(i)),
+        )
     });
     let msat = [0, 1].map(|i| {
-        cell(Measure::Msat, c.msat[i], p.msat[i], &|a| {
-            why_msat(scn, a, p.msat[i], &j(i), ev)
-        })
+        make_cell(
+            Measure::Msat,
+            c.msat[i],
+            p.msat[i],
+            &|a| why_msat(scn, a, p.msat[i], &j(i), ev),
+            &|a| msat_coincidence(scn, a, p.msat[i], &j(i), ev),
+        )
     });
-    let ts = cell(Measure::Ts, c.ts_max, p.ts, &|a| {
-        why_ts(scn, c, a, p.ts, [j(0), j(1)], ev)
-    });
+    let ts = make_cell(
+        Measure::Ts,
+        c.ts_max,
+        p.ts,
+        &|a| why_ts(scn, c, a, p.ts, [j(0), j(1)], ev),
+        &|a| ts_coincidence(c, a, p.ts, [j(0), j(1)], ev),
+    );
     Verdicts {
         msse,
         mse,
         msat,
         ts,
     }
+}
+
+/// One cell of measure `m`: armlab's value `a` (none when its run diverged) against the
+/// paper's `pv`; `why` explains a value outside the band, `coincidence` finds a value inside it
+/// that holds only by what a reason explains away elsewhere.
+fn make_cell(
+    m: Measure,
+    a: Option<f64>,
+    pv: f64,
+    why: &dyn Fn(f64) -> Why,
+    coincidence: &dyn Fn(f64) -> Option<Why>,
+) -> Cell {
+    let Some(a) = a else {
+        return Cell {
+            armlab: None,
+            paper: pv,
+            ratio: None,
+            verdict: Verdict::Departs,
+            reason: Some(Reason::Diverged),
+            detail: Some("armlab's run diverged: no value".into()),
+            bound: None,
+            edge: None,
+        };
+    };
+    let ratio = (pv != 0.0).then(|| a / pv);
+    let edge = tolerance(m).edge(a, pv);
+    let w = if tolerance(m).agrees(a, pv) {
+        match coincidence(a) {
+            None => {
+                return Cell {
+                    armlab: Some(a),
+                    paper: pv,
+                    ratio,
+                    verdict: Verdict::Agrees,
+                    reason: None,
+                    detail: None,
+                    bound: None,
+                    edge,
+                };
+            }
+            Some(w) => w,
+        }
+    } else {
+        why(a)
+    };
+    Cell {
+        armlab: Some(a),
+        paper: pv,
+        ratio,
+        verdict: Verdict::Departs,
+        reason: Some(w.reason),
+        detail: Some(w.detail),
+        bound: w.bound,
+        edge,
+    }
+}
+
+/// An mse within the band that is the opening transient (at least [`TRANSIENT_SHARE`] of its
+/// Σe² in the opening): [`Reason::OpeningTransient`] says such an mse measures how fast the
+/// opening error is closed, not tracking, so its agreement is a coincidence.
+fn mse_coincidence(a: f64, p: f64, ev: &JointEvidence) -> Option<Why> {
+    let s = ev.opening_share()?;
+    (s >= TRANSIENT_SHARE).then(|| {
+        why(
+            Reason::Coincidence,
+            format!(
+                "{:.2}× the paper's, inside the band, but {} % of its Σe² falls in the first \
+                 {OPENING_S} s: like the mse that depart as the opening transient, it measures \
+                 how fast the error from q(0) is closed, not tracking",
+                a / p,
+                fmt::percent(s)
+            ),
+        )
+    })
+}
+
+/// The msat of a joint without the opening (mean of τ² over the rest of the run), if the run is
+/// longer than the opening.
+fn steady_msat(ev: &JointEvidence, e: &Evidence) -> Option<f64> {
+    let rest_steps = ev.n.saturating_sub(e.opening_steps);
+    (rest_steps > 0).then(|| (ev.sum_tau2 - ev.sum_tau2_opening) / rest_steps as f64)
+}
+
+/// An msat within the band whose part without the opening lies outside it: where msat departs,
+/// [`Reason::OpeningTorque`] takes the opening out, so here the opening's torque makes up the
+/// difference by coincidence.
+fn msat_coincidence(
+    scn: &Scenario,
+    a: f64,
+    p: f64,
+    ev: &JointEvidence,
+    e: &Evidence,
+) -> Option<Why> {
+    let steady = steady_msat(ev, e)?;
+    (!tolerance(Measure::Msat).agrees(steady, p)).then(|| {
+        why(
+            Reason::Coincidence,
+            format!(
+                "{:.2}× the paper's with the opening, but the rest of the run alone has {}, \
+                 {:.2}× the paper's: the first {OPENING_S} s (at up to ±{} N·m), which the \
+                 opening-torque cells leave out, makes up the difference",
+                a / p,
+                in_unit(Measure::Msat, steady),
+                steady / p,
+                fmt::decimals3(scn.plant.tau_max)
+            ),
+        )
+    })
+}
+
+/// A ts within the band that would fall outside it in the band the paper's msse gives, when
+/// its band is set by its own msse ([`Reason::BandFromMsse`]).
+fn ts_coincidence(
+    c: &ControllerReport,
+    a: f64,
+    p: f64,
+    ev: [JointEvidence; 2],
+    e: &Evidence,
+) -> Option<Why> {
+    let j = match c.ts {
+        [Some(t0), Some(t1)] if t1 > t0 => 1,
+        _ => 0,
+    };
+    let jev = &ev[j];
+    jev.paper_band?;
+    let t_paper = jev.last_above_paper_band.map_or(0.0, |k| e.t(k + 1));
+    (!tolerance(Measure::Ts).agrees(t_paper, p)).then(|| {
+        why(
+            Reason::Coincidence,
+            format!(
+                "{} s, inside the band, but in the band the paper's msse gives joint {} settles \
+                 at {} s: its ts is tied to its own msse",
+                fmt::decimals3(a),
+                j + 1,
+                fmt::decimals3(t_paper)
+            ),
+        )
+    })
 }
 
 /// A reason with its measurement.
@@ -571,9 +753,7 @@ fn why_mse(scn: &Scenario, joint: usize, a: f64, p: f64, ev: &JointEvidence) -> 
 }
 
 fn why_msat(scn: &Scenario, a: f64, p: f64, ev: &JointEvidence, e: &Evidence) -> Why {
-    let rest_steps = ev.n.saturating_sub(e.opening_steps);
-    if rest_steps > 0 {
-        let steady = (ev.sum_tau2 - ev.sum_tau2_opening) / rest_steps as f64;
+    if let Some(steady) = steady_msat(ev, e) {
         let opening_part = ev.sum_tau2_opening * scn.sim.dt_s / (ev.n as f64 * scn.sim.dt_s);
         if tolerance(Measure::Msat).agrees(steady, p) {
             return why(

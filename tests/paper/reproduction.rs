@@ -18,31 +18,34 @@ use armlab::sim::{ControllerKind, Lab, RunStatus};
 enum Want {
     Agrees,
     Departs(Reason),
+    /// Within the tolerance, but departing as [`Reason::Coincidence`]: measured as a reason
+    /// for its measure's departures measures it, it lies outside.
+    Coincides,
 }
 
 /// The cells of `table`'s row for `kind`, in table order (msse j1, j2, mse j1, j2, msat j1, j2,
 /// ts): the departures are the README's, every other cell agrees.
 fn expected(table: u32, kind: ControllerKind) -> [Want; 7] {
     use Reason::*;
-    use Want::{Agrees as OK, Departs as D};
+    use Want::{Agrees as OK, Coincides as C, Departs as D};
     match (table, kind) {
         (2, ControllerKind::FuzzyFnn) => [
             OK,
             OK,
             D(OpeningTransient),
             D(TorqueLimitBound),
-            OK,
+            C,
             D(OpeningTorque),
             OK,
         ],
-        (2, ControllerKind::ComputedTorque) => [OK, OK, OK, OK, OK, D(OpeningTorque), OK],
+        (2, ControllerKind::ComputedTorque) => [OK, OK, OK, C, OK, D(OpeningTorque), OK],
         (3, ControllerKind::FuzzyFnn) => [
             OK,
             OK,
             D(OpeningTransient),
             D(TorqueLimitBound),
-            OK,
-            OK,
+            C,
+            C,
             D(FnnWindup),
         ],
         (3, ControllerKind::ComputedTorque) => {
@@ -53,11 +56,11 @@ fn expected(table: u32, kind: ControllerKind) -> [Want; 7] {
             D(TighterTracking),
             D(OpeningTransient),
             D(TorqueLimitBound),
-            OK,
-            OK,
+            C,
+            C,
             OK,
         ],
-        (4, ControllerKind::ComputedTorque) => [OK; 7],
+        (4, ControllerKind::ComputedTorque) => [OK, OK, OK, C, OK, C, C],
         other => panic!("no paper row for {other:?}"),
     }
 }
@@ -110,6 +113,11 @@ fn tables_2_to_4_are_reproduced_within_the_verdict_tolerances() {
                             verdict::tolerance(m)
                         );
                         assert_eq!(cell.verdict, Verdict::Agrees, "{name}: {cell:?}");
+                    }
+                    Want::Coincides => {
+                        assert!(agrees, "{name}: {a:e} is outside the band of {pv:e}");
+                        assert_eq!(cell.verdict, Verdict::Departs, "{name}: {cell:?}");
+                        assert_eq!(cell.reason, Some(Reason::Coincidence), "{name}: {cell:?}");
                     }
                     Want::Departs(reason) => {
                         assert!(!agrees, "{name}: {a:e} now agrees with {pv:e}");

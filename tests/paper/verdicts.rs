@@ -59,19 +59,22 @@ fn table_2_verdicts_match_the_hand_written_expectation() {
         (
             ControllerKind::FuzzyFnn,
             // msse j1, j2, mse j1, j2, msat j1, j2, ts
+            // msat j1 is 0.99× the paper's with the opening but 0.86× without it: within the
+            // band only by the opening the opening-torque cells leave out.
             [
                 OK,
                 OK,
                 Some(OpeningTransient),
                 Some(TorqueLimitBound),
-                OK,
+                Some(Coincidence),
                 Some(OpeningTorque),
                 OK,
             ],
         ),
         (
             ControllerKind::ComputedTorque,
-            [OK, OK, OK, OK, OK, Some(OpeningTorque), OK],
+            // mse j2 is 1.33× the paper's, but 95.7 % of its Σe² is the opening transient.
+            [OK, OK, OK, Some(Coincidence), OK, Some(OpeningTorque), OK],
         ),
     ];
     for (kind, want) in rows {
@@ -158,9 +161,10 @@ fn every_departure_has_a_documented_reason() {
                         Reason::TorqueLimitBound,
                         Reason::OpeningTransient,
                         Reason::TighterTracking,
+                        Reason::Coincidence,
                     ],
-                    Measure::Msat => &[Reason::OpeningTorque],
-                    Measure::Ts => &[Reason::BandFromMsse, Reason::FnnWindup],
+                    Measure::Msat => &[Reason::OpeningTorque, Reason::Coincidence],
+                    Measure::Ts => &[Reason::BandFromMsse, Reason::FnnWindup, Reason::Coincidence],
                 };
                 assert!(
                     allowed.contains(&reason),
@@ -183,7 +187,8 @@ fn the_table_shows_a_verdict_row_and_the_reasons() {
         .filter(|l| l.trim_start().starts_with("verdict"))
         .collect();
     assert_eq!(verdict_rows.len(), 2, "{text}");
-    // Fuzzy + FNN: ≈ 0.84 ≈ 1.19 departs departs ≈ 0.99 departs ≈ 0.98.
+    // Fuzzy + FNN: ≈ 0.84 ≈ 1.19 departs departs departs departs ≈ 0.98 (msat j1 is within
+    // its band only with the opening).
     let tokens: Vec<&str> = verdict_rows[0].split_whitespace().collect();
     assert_eq!(tokens[0], "verdict");
     let marks: Vec<&str> = tokens[1..]
@@ -193,7 +198,7 @@ fn the_table_shows_a_verdict_row_and_the_reasons() {
         .collect();
     assert_eq!(
         marks,
-        ["≈", "≈", "departs", "departs", "≈", "departs", "≈"],
+        ["≈", "≈", "departs", "departs", "departs", "departs", "≈"],
         "{text}"
     );
     assert!(
@@ -202,6 +207,11 @@ fn the_table_shows_a_verdict_row_and_the_reasons() {
     );
     assert!(text.contains("mse j1 ×0.30: opening transient"), "{text}");
     assert_eq!(text.matches(": opening torque:").count(), 2, "{text}");
+    assert_eq!(
+        text.matches(": within the band by coincidence:").count(),
+        2,
+        "{text}"
+    );
     assert_eq!(text.matches("(not in the paper)").count(), 3, "{text}");
 }
 
@@ -226,6 +236,100 @@ fn the_json_has_a_verdict_and_a_reason_per_cell() {
                 assert!(verdict == "≈" || verdict == "departs", "{cell}");
                 assert_eq!(cell["reason"].is_null(), verdict == "≈", "{cell}");
                 assert!(cell["ratio"].is_number() && cell["paper"].is_number());
+            }
+        }
+    }
+}
+
+/// One rule for every cell: no cell of Tables 2–4 is `≈` while the measurement a departure
+/// reason takes elsewhere puts it outside its band. Recomputed here from a run of each tabled
+/// preset's own per-step data, not from the verdicts: msat without the first second, the
+/// share of Σe² in the first second (an mse that is the opening transient), and ts in the band
+/// the paper's msse gives. On main at 5260bdc this listed 9 cells (Table 4's two joint-2 msat
+/// at 0.72× and 0.73× the paper's without the opening among them); each now departs as
+/// `coincidence`.
+#[test]
+fn no_cell_agrees_by_what_a_reason_explains_away_elsewhere() {
+    use armlab::sim::metrics::Measure;
+    use armlab::sim::{Lab, Scenario};
+    let mut listed = Vec::new();
+    for r in reports() {
+        let mut scn: Scenario = r.params.clone();
+        scn.lab.controllers = ControllerKind::ALL.to_vec();
+        let mut lab = Lab::new(scn.clone());
+        let mut ev = verdict::Evidence::new(&lab);
+        lab.run_to_end(|s| ev.push(s));
+        let opening = (verdict::OPENING_S / scn.sim.dt_s).round() as u64;
+        for kind in ControllerKind::PAPER {
+            let c = r.controllers.get(kind).unwrap();
+            let p = c.paper.unwrap();
+            for (m, joint, cell) in verdicts(r, kind).cells() {
+                if cell.verdict != Verdict::Agrees {
+                    continue;
+                }
+                let j = joint.unwrap_or(match c.ts {
+                    [Some(t0), Some(t1)] if t1 > t0 => 1,
+                    _ => 0,
+                });
+                let je = ev.joint(kind, j).unwrap();
+                let name = format!("{} {} {} j{}", r.preset, kind.key(), m.name(), j + 1);
+                let outside = match m {
+                    Measure::Msat => {
+                        let steady = (je.sum_tau2 - je.sum_tau2_opening) / (je.n - opening) as f64;
+                        let ratio = steady / p.msat[j];
+                        !(1.0 / 1.1..=1.1).contains(&ratio)
+                    }
+                    Measure::Mse => je.opening_share().unwrap() >= verdict::TRANSIENT_SHARE,
+                    Measure::Ts => {
+                        let t = je
+                            .last_above_paper_band
+                            .map_or(0.0, |k| (k + 1) as f64 * scn.sim.dt_s);
+                        (t - p.ts).abs() > 0.5
+                    }
+                    Measure::Msse => false,
+                };
+                if outside {
+                    listed.push(name);
+                }
+            }
+        }
+    }
+    assert!(listed.is_empty(), "agree by coincidence: {listed:#?}");
+}
+
+/// A cell within 2 % of its band's edge keeps its verdict and is marked: Table 3's fuzzy + FNN
+/// joint-2 msse, 0.668× the paper's, 0.26 % inside 1/1.5, reads `≈ 0.67*` with a line saying
+/// so; a cell far from its edge has no mark.
+#[test]
+fn a_cell_at_the_band_edge_is_marked() {
+    let r = table(3);
+    let v = verdicts(r, ControllerKind::FuzzyFnn);
+    let cell = &v.msse[1];
+    assert_eq!(cell.verdict, Verdict::Agrees);
+    let edge = cell.edge.as_deref().expect("marked at the edge");
+    assert!(edge.contains("inside the band's edge 1/1.5"), "{edge}");
+    assert!(v.msse[0].edge.is_none(), "{:?}", v.msse[0]);
+    let text = armlab::report::paper_table(r);
+    assert!(text.contains("≈ 0.67*"), "{text}");
+    assert!(
+        text.contains("msse j2 ×0.67*: at the band's edge"),
+        "{text}"
+    );
+    // Every marked cell is within 2 % of an edge of its band.
+    for r in reports() {
+        for kind in ControllerKind::PAPER {
+            for (m, _, c) in verdicts(r, kind).cells() {
+                let (Some(_), Some(a)) = (&c.edge, c.armlab) else {
+                    continue;
+                };
+                let near = match verdict::tolerance(m) {
+                    verdict::Tolerance::Ratio(f) => {
+                        let r = a / c.paper;
+                        [f, 1.0 / f].iter().any(|e| (r / e).max(e / r) <= 1.02)
+                    }
+                    verdict::Tolerance::Within(d) => ((a - c.paper).abs() - d).abs() <= 0.02,
+                };
+                assert!(near, "{} {}: {c:?}", r.preset, m.name());
             }
         }
     }
