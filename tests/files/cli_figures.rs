@@ -172,7 +172,7 @@ fn the_paper_gives_three_figure_sets_and_the_verdict_tables() {
     assert_eq!(names(dir.path()), sorted(want));
     let fig = std::fs::read_to_string(dir.path().join("paper-case2-fuzzy_fnn-joint2.svg")).unwrap();
     for label in [
-        "Fuzzy + FNN, joint 2 (paper Fig. 12)",
+        "Fuzzy + FNN, joint 2, Fig. 12",
         "b = 50",
         "b = 100 (Table 4)",
         "b = 150",

@@ -99,7 +99,8 @@ pub(super) fn time_panel<DB: DrawingBackend>(
         caption: &p.caption,
         y_name: &p.y_name,
         unit: &p.unit,
-        x_axis: lin_axis(x0, x1, (x0, x1), max_labels(w, 90.0, l)),
+        // At least four labels, which a panel drawn for print (text scaled to its width) needs.
+        x_axis: lin_axis(x0, x1, (x0, x1), max_labels(w, 90.0, l).max(4)),
     };
     let content = PanelContent {
         lines: clip_to_time(p.lines, p.x),
@@ -109,7 +110,7 @@ pub(super) fn time_panel<DB: DrawingBackend>(
     };
     match p.y {
         YAxis::Lin(range, ticks) => {
-            let y_labels = max_labels(h, 34.0, l).min(10);
+            let y_labels = max_labels(h, 34.0, l).clamp(4, 10);
             draw_lin_panel(area, l, frame, (range, ticks), y_labels, content)
         }
         YAxis::Log(lo, hi) => draw_log_panel(area, l, frame, (lo, hi), content),

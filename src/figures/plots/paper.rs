@@ -50,9 +50,10 @@ const ZERO_STYLE: SeriesStyle = SeriesStyle {
     dash: SOLID,
 };
 
-/// The width (px at scale 1) the print layout is designed for: the tick font, 14 px at scale 1,
-/// is then 14/370 of the width, 9.1 pt of a figure printed 85 mm (240.9 pt) wide.
-pub(crate) const PRINT_DESIGN_WIDTH: f64 = 370.0;
+/// The width (px at scale 1) the print layout is designed for: the tick font, 14 px at scale 1
+/// (plotters' size; its em is size / 1.24, as both backends draw it), then has an em of
+/// 14 / 1.24 / 300 of the width, 9.07 pt of a figure printed 85 mm (240.9 pt) wide.
+pub(crate) const PRINT_DESIGN_WIDTH: f64 = 300.0;
 
 /// The height of a paper-layout figure `w` px wide: 1.3 w (85 × 110 mm printed), within the
 /// accepted heights.
@@ -63,7 +64,7 @@ pub(crate) fn print_height(w: u32) -> u32 {
     ) as u32
 }
 
-/// The layout of a paper-layout figure `w` px wide: everything scaled by w / 370.
+/// The layout of a paper-layout figure `w` px wide: everything scaled by w / 300.
 pub(crate) fn print_layout(w: u32, bitmap: bool) -> Layout {
     Layout {
         s: w as f64 / PRINT_DESIGN_WIDTH,
@@ -84,9 +85,10 @@ pub(crate) fn case_figure<DB: DrawingBackend>(
     let fig = set
         .case
         .error_figure(&c0.key, j + 1)
-        .map_or_else(String::new, |n| format!(" (paper Fig. {n})"));
+        .map_or_else(String::new, |n| format!(", Fig. {n}"));
     let title = format!("{}, joint {}{fig}", capitalised(&c0.label), j + 1);
-    let subtitle = format!("the paper's {}, its presets overlaid", set.case.name());
+    // Short, so that it fits at its full size (9 pt and more in print).
+    let subtitle = format!("the paper's {}, overlaid", set.case.name());
     let mut legend = vec![LegendEntry {
         swatch: Swatch::Line(REF_STYLE, l.px(1.0)),
         label: "qd".into(),
