@@ -216,7 +216,9 @@ pub struct FiguresArgs {
     /// Override a preset key (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with_all = ["paper", "sweep", "tune"])]
     pub set: Vec<String>,
-    /// The three tabled presets with every controller, and tables.md (the verdict tables).
+    /// The three tabled presets with every controller, tables.md (the verdict tables), and the
+    /// paper's figure set: per case, controller and joint, the position and error of every
+    /// preset of the case overlaid (paper-case1-…, paper-case2-…), drawn for print.
     #[arg(long, conflicts_with_all = ["sweep", "tune"])]
     pub paper: bool,
     /// A tune's history (`armlab tune … --history FILE.csv`, its sidecar beside it): the

@@ -316,7 +316,7 @@ impl Columns {
                 want,
             });
         }
-        let r = Record(rec);
+        let r = CsvFields(rec);
         let index = r.int(0)?;
         let seed = r.int(1)?;
         let values = (0..self.keys.len())
@@ -335,7 +335,7 @@ impl Columns {
     }
 
     /// One controller's outcome from the fields of record `r` from `b` on.
-    fn outcome(&self, r: &Record<'_>, b: usize) -> Result<RowOutcome, RowError> {
+    fn outcome(&self, r: &CsvFields<'_>, b: usize) -> Result<RowOutcome, RowError> {
         let mut o = RowOutcome {
             msse: [None; 2],
             mse: [None; 2],
@@ -378,9 +378,9 @@ impl Columns {
 }
 
 /// The fields of one CSV record, read by position; errors name the field (1-based).
-struct Record<'a>(&'a csv::StringRecord);
+struct CsvFields<'a>(&'a csv::StringRecord);
 
-impl Record<'_> {
+impl CsvFields<'_> {
     fn field(&self, i: usize) -> &str {
         self.0.get(i).unwrap_or("")
     }

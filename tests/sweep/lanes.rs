@@ -238,7 +238,10 @@ fn what_the_lanes_do_not_take_goes_to_the_scalar_path() {
     lag.actuator.lag_s = 1e-3;
     let mut seed_only = s.clone();
     seed_only.sensor.seed = 7;
-    assert!(lanes::supports(&seed_only), "a seed without noise is an ideal sensor");
+    assert!(
+        lanes::supports(&seed_only),
+        "a seed without noise is an ideal sensor"
+    );
     for (what, t) in [
         ("fnn off", off),
         ("update after", after),
