@@ -474,3 +474,66 @@ fn figures_of_a_tune_are_drawn_from_its_history() {
     );
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
 }
+
+/// A tune with the realism options on (issue 24: the new surfaces held): every candidate sees
+/// the preset's seeded sensor noise, so the history is the same for `--jobs` 1 and 2, another
+/// sensor seed gives another history, the objective may name tv, and the tuned preset (noise,
+/// seed and lag carried in it) reproduces the reported objective bit for bit under `run`.
+#[test]
+fn a_tune_on_a_noisy_plant_is_reproducible_and_its_preset_carries_the_noise() {
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = |seed: &str, jobs: &str, name: &str| {
+        let mut args = vec!["tune"];
+        args.extend(CASE);
+        let seed = format!("sensor.seed={seed}");
+        let (out, hist) = (format!("{name}.toml"), format!("{name}.csv"));
+        args.extend([
+            "--set",
+            "sensor.noise_rad=[1e-4,1e-4]",
+            "--set",
+            &seed,
+            "--set",
+            "actuator.lag_s=0.002",
+            "--controller",
+            "fuzzy",
+            "--alone",
+            "--vary",
+            "fuzzy.ge=100:10000",
+            "--objective",
+            "msse+1e-3*tv",
+            "--method",
+            "pso",
+            "--budget",
+            "24",
+            "--seed",
+            "3",
+            "--jobs",
+            jobs,
+            "--out",
+            &out,
+            "--history",
+            &hist,
+            "--json",
+        ]);
+        let o = armlab(dir.path(), &args);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        let csv = std::fs::read_to_string(dir.path().join(&hist)).unwrap();
+        (json(&o), csv, out)
+    };
+    let (v1, h1, out) = noisy("5", "1", "a");
+    let (_, h2, _) = noisy("5", "2", "b");
+    let (_, h3, _) = noisy("6", "1", "c");
+    assert!(h1 == h2, "the histories of --jobs 1 and 2 differ");
+    assert!(h1 != h3, "another sensor seed gave the same history");
+    assert!(h1.lines().next().unwrap().contains("tv1_nm"), "{h1}");
+    let preset = std::fs::read_to_string(dir.path().join(&out)).unwrap();
+    assert!(
+        preset.contains("noise_rad") && preset.contains("lag_s"),
+        "{preset}"
+    );
+    let best = v1["best"]["objective"].as_f64().unwrap();
+    let run = json(&armlab(dir.path(), &["run", &out, "--json"]));
+    let fuzzy = &run["controllers"]["fuzzy"];
+    let again = 0.0 + 1.0 * worst(&fuzzy["msse"]) + 1e-3 * worst(&fuzzy["tv"]);
+    assert_eq!(again.to_bits(), best.to_bits(), "{again:e} vs {best:e}");
+}
