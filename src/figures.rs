@@ -338,16 +338,12 @@ pub fn figure_names(with_fnn: bool) -> Vec<&'static str> {
 /// running anything.
 pub fn file_names(stem: &str, with_fnn: bool, format: Format) -> Vec<String> {
     let stem = safe_stem(stem);
-    let mut out = Vec::new();
-    for name in figure_names(with_fnn) {
-        if matches!(format, Format::Svg | Format::Both) {
-            out.push(format!("{stem}-{name}.svg"));
-        }
-        if matches!(format, Format::Png | Format::Both) {
-            out.push(format!("{stem}-{name}.png"));
-        }
-    }
-    out
+    with_extensions(
+        figure_names(with_fnn)
+            .into_iter()
+            .map(|name| format!("{stem}-{name}")),
+        format,
+    )
 }
 
 /// Renders every figure of `data`: (file name, bytes) pairs, `<stem>-<figure>.svg` and/or `.png`
@@ -356,10 +352,7 @@ pub fn render(
     data: &FigureData,
     opts: &FigureOptions,
 ) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
-    check_size(opts.size).map_err(|why| FigureError::Size {
-        given: format!("{}x{}", opts.size.0, opts.size.1),
-        why,
-    })?;
+    checked_size(opts)?;
     validate(data)?;
     register_font()?;
     let stem = safe_stem(&data.stem);
@@ -368,20 +361,13 @@ pub fn render(
         .iter()
         .filter(|f| data.fnn.is_some() || !f.needs_fnn)
     {
-        if matches!(opts.format, Format::Svg | Format::Both) {
-            let name = format!("{stem}-{}.svg", fig.name);
-            let bytes = plots::svg(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            out.push((name, bytes));
-        }
-        if matches!(opts.format, Format::Png | Format::Both) {
-            let name = format!("{stem}-{}.png", fig.name);
-            let rgb = plots::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
-                figure: name.clone(),
-                message,
-            })?;
-            out.push((name, bytes));
-        }
+        emit(
+            &mut out,
+            &format!("{stem}-{}", fig.name),
+            (opts.format, opts.size),
+            || plots::svg(fig, data, opts.size),
+            || plots::bitmap(fig, data, opts.size),
+        )?;
     }
     Ok(out)
 }
@@ -433,16 +419,8 @@ impl PaperSet {
 /// The file names [`render_paper`] gives the sets of `cases` run with the controllers `keys`,
 /// in its order: `paper-<case1|case2>-<controller>-joint<1|2>.svg` and/or `.png`.
 pub fn paper_file_names(cases: &[PaperCase], keys: &[&str], format: Format) -> Vec<String> {
-    let mut out = Vec::new();
-    for (stem, _, _) in cases.iter().flat_map(|&c| paper_stems(c, keys)) {
-        if matches!(format, Format::Svg | Format::Both) {
-            out.push(format!("{stem}.svg"));
-        }
-        if matches!(format, Format::Png | Format::Both) {
-            out.push(format!("{stem}.png"));
-        }
-    }
-    out
+    let stems = cases.iter().flat_map(|&c| paper_stems(c, keys));
+    with_extensions(stems.map(|(stem, _, _)| stem), format)
 }
 
 /// The size of the paper-layout figures for options `opts`: its width, 1.3 × as tall.
@@ -458,10 +436,7 @@ pub fn render_paper(
     sets: &[PaperSet],
     opts: &FigureOptions,
 ) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
-    check_size(opts.size).map_err(|why| FigureError::Size {
-        given: format!("{}x{}", opts.size.0, opts.size.1),
-        why,
-    })?;
+    checked_size(opts)?;
     for set in sets {
         let Some((_, first)) = set.runs.first() else {
             return Err(FigureError::Data("a paper case without presets".into()));
@@ -486,22 +461,13 @@ pub fn render_paper(
     let mut out = Vec::new();
     for set in sets {
         for (stem, k, j) in set.figures() {
-            if matches!(opts.format, Format::Svg | Format::Both) {
-                let name = format!("{stem}.svg");
-                let bytes = plots::paper_figure(set, (k, j), size.0, false)
-                    .map_err(|m| draw_err(&name, m))?;
-                out.push((name, bytes));
-            }
-            if matches!(opts.format, Format::Png | Format::Both) {
-                let name = format!("{stem}.png");
-                let rgb = plots::paper_figure(set, (k, j), size.0, true)
-                    .map_err(|m| draw_err(&name, m))?;
-                let bytes = encode_png(&rgb, size).map_err(|message| FigureError::Png {
-                    figure: name.clone(),
-                    message,
-                })?;
-                out.push((name, bytes));
-            }
+            emit(
+                &mut out,
+                &stem,
+                (opts.format, size),
+                || plots::paper_figure(set, (k, j), size.0, false),
+                || plots::paper_figure(set, (k, j), size.0, true),
+            )?;
         }
     }
     Ok(out)
@@ -595,21 +561,17 @@ pub const RATIO_CLAIM: f64 = 10.0;
 
 /// The file names [`render_sweep`] gives `data`, in its order.
 pub fn sweep_file_names(data: &SweepData, format: Format) -> Vec<String> {
+    with_extensions(sweep_stems(data), format)
+}
+
+/// A sweep's figures' names without their extensions, in [`render_sweep`]'s order.
+fn sweep_stems(data: &SweepData) -> Vec<String> {
     let stem = safe_stem(&data.stem);
     let parts: Vec<String> = match &data.shape {
         SweepShape::Grid { maps, .. } => maps.iter().map(|m| format!("map-{}", m.key)).collect(),
         SweepShape::Distribution { .. } => vec!["distribution".into()],
     };
-    let mut out = Vec::new();
-    for p in parts {
-        if matches!(format, Format::Svg | Format::Both) {
-            out.push(format!("{stem}-{p}.svg"));
-        }
-        if matches!(format, Format::Png | Format::Both) {
-            out.push(format!("{stem}-{p}.png"));
-        }
-    }
-    out
+    parts.into_iter().map(|p| format!("{stem}-{p}")).collect()
 }
 
 /// Renders the figures of a sweep: (file name, bytes) in the order of [`sweep_file_names`].
@@ -617,10 +579,7 @@ pub fn render_sweep(
     data: &SweepData,
     opts: &FigureOptions,
 ) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
-    check_size(opts.size).map_err(|why| FigureError::Size {
-        given: format!("{}x{}", opts.size.0, opts.size.1),
-        why,
-    })?;
+    checked_size(opts)?;
     if data.stem.trim().is_empty() {
         return Err(FigureError::Data("the sweep's stem is empty".into()));
     }
@@ -636,28 +595,19 @@ pub fn render_sweep(
         _ => {}
     }
     register_font()?;
-    let names = sweep_file_names(data, opts.format);
-    let mut out = Vec::with_capacity(names.len());
     let figures: Vec<sweep::SweepFigure> = match &data.shape {
         SweepShape::Grid { maps, .. } => (0..maps.len()).map(sweep::SweepFigure::Map).collect(),
         SweepShape::Distribution { .. } => vec![sweep::SweepFigure::Distribution],
     };
-    let mut names = names.into_iter();
-    for fig in figures {
-        if matches!(opts.format, Format::Svg | Format::Both) {
-            let name = names.next().unwrap_or_default();
-            let bytes = sweep::svg(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            out.push((name, bytes));
-        }
-        if matches!(opts.format, Format::Png | Format::Both) {
-            let name = names.next().unwrap_or_default();
-            let rgb = sweep::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
-                figure: name.clone(),
-                message,
-            })?;
-            out.push((name, bytes));
-        }
+    let mut out = Vec::new();
+    for (fig, stem) in figures.into_iter().zip(sweep_stems(data)) {
+        emit(
+            &mut out,
+            &stem,
+            (opts.format, opts.size),
+            || sweep::svg(fig, data, opts.size),
+            || sweep::bitmap(fig, data, opts.size),
+        )?;
     }
     Ok(out)
 }
@@ -707,17 +657,13 @@ pub struct TuneData {
 
 /// The file names [`render_tune`] gives `data`, in its order.
 pub fn tune_file_names(data: &TuneData, format: Format) -> Vec<String> {
+    with_extensions(tune_stems(data), format)
+}
+
+/// A tune's figures' names without their extensions, in [`render_tune`]'s order.
+fn tune_stems(data: &TuneData) -> [String; 2] {
     let stem = safe_stem(&data.stem);
-    let mut out = Vec::new();
-    for p in ["objective", "paths"] {
-        if matches!(format, Format::Svg | Format::Both) {
-            out.push(format!("{stem}-{p}.svg"));
-        }
-        if matches!(format, Format::Png | Format::Both) {
-            out.push(format!("{stem}-{p}.png"));
-        }
-    }
-    out
+    ["objective", "paths"].map(|p| format!("{stem}-{p}"))
 }
 
 /// Renders the figures of a tune: (file name, bytes) in the order of [`tune_file_names`].
@@ -725,10 +671,7 @@ pub fn render_tune(
     data: &TuneData,
     opts: &FigureOptions,
 ) -> Result<Vec<(String, Vec<u8>)>, FigureError> {
-    check_size(opts.size).map_err(|why| FigureError::Size {
-        given: format!("{}x{}", opts.size.0, opts.size.1),
-        why,
-    })?;
+    checked_size(opts)?;
     if data.points.is_empty() || data.keys.is_empty() {
         return Err(FigureError::Data(
             "the tune has no evaluations to draw".into(),
@@ -744,25 +687,66 @@ pub fn render_tune(
         ));
     }
     register_font()?;
-    let mut names = tune_file_names(data, opts.format).into_iter();
     let mut out = Vec::new();
-    for fig in [tune::TuneFigure::Objective, tune::TuneFigure::Paths] {
-        if matches!(opts.format, Format::Svg | Format::Both) {
-            let name = names.next().unwrap_or_default();
-            let bytes = tune::svg(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            out.push((name, bytes));
-        }
-        if matches!(opts.format, Format::Png | Format::Both) {
-            let name = names.next().unwrap_or_default();
-            let rgb = tune::bitmap(fig, data, opts.size).map_err(|m| draw_err(&name, m))?;
-            let bytes = encode_png(&rgb, opts.size).map_err(|message| FigureError::Png {
-                figure: name.clone(),
-                message,
-            })?;
-            out.push((name, bytes));
-        }
+    let figures = [tune::TuneFigure::Objective, tune::TuneFigure::Paths];
+    for (fig, stem) in figures.into_iter().zip(tune_stems(data)) {
+        emit(
+            &mut out,
+            &stem,
+            (opts.format, opts.size),
+            || tune::svg(fig, data, opts.size),
+            || tune::bitmap(fig, data, opts.size),
+        )?;
     }
     Ok(out)
+}
+
+/// Renders one figure named `stem` as `format` asks, in `size`: `<stem>.svg` from `svg`,
+/// `<stem>.png` encoded from the RGB pixels of `bitmap`, pushed to `out` in that order.
+fn emit(
+    out: &mut Vec<(String, Vec<u8>)>,
+    stem: &str,
+    (format, size): (Format, (u32, u32)),
+    svg: impl FnOnce() -> Result<Vec<u8>, String>,
+    bitmap: impl FnOnce() -> Result<Vec<u8>, String>,
+) -> Result<(), FigureError> {
+    if matches!(format, Format::Svg | Format::Both) {
+        let name = format!("{stem}.svg");
+        let bytes = svg().map_err(|m| draw_err(&name, m))?;
+        out.push((name, bytes));
+    }
+    if matches!(format, Format::Png | Format::Both) {
+        let name = format!("{stem}.png");
+        let rgb = bitmap().map_err(|m| draw_err(&name, m))?;
+        let bytes = encode_png(&rgb, size).map_err(|message| FigureError::Png {
+            figure: name.clone(),
+            message,
+        })?;
+        out.push((name, bytes));
+    }
+    Ok(())
+}
+
+/// `opts.size` checked against the allowed ranges.
+fn checked_size(opts: &FigureOptions) -> Result<(), FigureError> {
+    check_size(opts.size).map_err(|why| FigureError::Size {
+        given: format!("{}x{}", opts.size.0, opts.size.1),
+        why,
+    })
+}
+
+/// Each of `stems` as the files `format` gives: `<stem>.svg` and/or `<stem>.png`, in order.
+fn with_extensions(stems: impl IntoIterator<Item = String>, format: Format) -> Vec<String> {
+    let mut out = Vec::new();
+    for stem in stems {
+        if matches!(format, Format::Svg | Format::Both) {
+            out.push(format!("{stem}.svg"));
+        }
+        if matches!(format, Format::Png | Format::Both) {
+            out.push(format!("{stem}.png"));
+        }
+    }
+    out
 }
 
 fn draw_err(figure: &str, message: String) -> FigureError {

@@ -163,3 +163,30 @@ pub fn fd_closed(fd: i32) -> bool {
         Err(_) => false,
     }
 }
+
+/// A progress bar on standard error over `len` things (`what`: their plural and the unit of
+/// their rate, `["runs", "runs/s"]`), or a hidden one unless `show`.
+pub fn progress_bar(
+    len: u64,
+    [plural, rate]: [&'static str; 2],
+    show: bool,
+) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let template =
+        format!("{{bar:30}} {{pos}}/{{len}} {plural} · {{rate}} · ETA {{eta}} · {{msg}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        pb.set_style(style.with_key(
+            "rate",
+            move |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.1} {rate}", s.per_sec());
+            },
+        ));
+    }
+    pb
+}

@@ -130,28 +130,6 @@ fn print_summary(s: &Summary, preset: &str, json: bool, status: Exit) -> Exit {
     emit(&text, status)
 }
 
-fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
-    if !show {
-        return indicatif::ProgressBar::hidden();
-    }
-    let pb = indicatif::ProgressBar::with_draw_target(
-        Some(len),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} runs · {rate} · ETA {eta} · {msg}",
-    ) {
-        pb.set_style(style.with_key(
-            "rate",
-            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.1} runs/s", s.per_sec());
-            },
-        ));
-    }
-    pb.set_message("0 diverged");
-    pb
-}
-
 /// `armlab sweep PRESET … --out FILE.csv`.
 fn sweep(a: &SweepArgs) -> Result<Exit, String> {
     let (Some(preset), Some(out)) = (a.preset.as_deref(), a.out.as_deref()) else {
@@ -408,7 +386,8 @@ fn write_rows(plan: &Plan, todo: &Todo, jobs: usize, stop: &AtomicBool, to: RowS
         columns,
         progress,
     } = to;
-    let pb = progress_bar(todo.len(), progress);
+    let pb = super::out::progress_bar(todo.len(), ["runs", "runs/s"], progress);
+    pb.set_message("0 diverged");
     let mut diverged = 0u64;
     let mut writer = csv_writer(file);
     let result = execute(plan, todo, jobs, stop, |row| {

@@ -215,29 +215,6 @@ fn open_history(a: &TuneArgs, tune: &Tune) -> Result<Option<(History, Vec<Record
     )))
 }
 
-fn progress_bar(len: u64, done: u64, show: bool) -> indicatif::ProgressBar {
-    if !show {
-        return indicatif::ProgressBar::hidden();
-    }
-    let pb = indicatif::ProgressBar::with_draw_target(
-        Some(len),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:30} {pos}/{len} evaluations · {rate} · ETA {eta} · {msg}",
-    ) {
-        pb.set_style(style.with_key(
-            "rate",
-            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.1} evals/s", s.per_sec());
-            },
-        ));
-    }
-    pb.set_position(done);
-    pb.set_message("no feasible candidate yet");
-    pb
-}
-
 fn tune(a: &TuneArgs) -> Result<Exit, String> {
     let tune = Tune::compile(spec_of(a)).map_err(|e| e.to_string())?;
     check_target(&a.out, "--out", a.force || a.resume, "--force replaces it")?;
@@ -250,7 +227,9 @@ fn tune(a: &TuneArgs) -> Result<Exit, String> {
     let signals = signals::stop_flag(&stop, true);
     let jobs = a.jobs.map_or_else(default_jobs, usize::from);
     let show = std::io::stderr().is_terminal() && !a.quiet;
-    let pb = progress_bar(tune.spec.budget, resumed.len() as u64, show);
+    let pb = super::out::progress_bar(tune.spec.budget, ["evaluations", "evals/s"], show);
+    pb.set_position(resumed.len() as u64);
+    pb.set_message("no feasible candidate yet");
     let mut best: Option<f64> = search::best(&resumed).and_then(|r| r.eval.objective);
     let mut writer = hist.as_mut().map(|(h, _)| (&mut h.writer, h.path.clone()));
     let mut sink = |r: &Record| -> Result<(), String> {
